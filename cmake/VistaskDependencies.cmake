@@ -7,3 +7,9 @@ find_package(VISP 3.5 REQUIRED COMPONENTS visp_core visp_robot visp_vs visp_io v
 find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc calib3d)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(APRILTAG REQUIRED IMPORTED_TARGET apriltag)
+
+# Point clouds (perception only, included from its .cpp files). Debian's VTK config names
+# a missing MPI target and nothing here needs VTK, so PCL is found without it.
+set(CMAKE_DISABLE_FIND_PACKAGE_VTK ON)
+find_package(PCL 1.13 REQUIRED COMPONENTS common io kdtree search filters sample_consensus segmentation surface features)
+find_package(octomap 1.9 REQUIRED)

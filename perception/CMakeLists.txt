@@ -1,5 +1,7 @@
-# vistask::perception: tag detection and pose (this part), on ViSP's detection module.
-# vistask::tasks is linked for vistask::Error only.
+# vistask::perception: tags, dots and hand-eye calibration on ViSP; clouds, tabletop
+# objects, normals and octree rays on PCL and OctoMap. vistask::tasks is linked for
+# vistask::Error and tasks::CameraView. PCL and OctoMap stay private: their headers are
+# included from this module's .cpp files only.
 vistask_add_module(perception
   SOURCES
     src/tag_pose_choice.cpp
@@ -9,4 +11,6 @@ vistask_add_module(perception
     src/calibration_poses.cpp
     src/dot_tracker.cpp
   PUBLIC vistask::tasks visp_core visp_detection visp_blob
-  PRIVATE visp_io visp_vision opencv_core opencv_calib3d)
+  PRIVATE visp_io visp_vision opencv_core opencv_calib3d ${PCL_LIBRARIES} ${OCTOMAP_LIBRARIES})
+target_include_directories(vistask_perception SYSTEM PRIVATE ${PCL_INCLUDE_DIRS} ${OCTOMAP_INCLUDE_DIRS})
+target_compile_definitions(vistask_perception PRIVATE ${PCL_DEFINITIONS})

@@ -1,0 +1,77 @@
+#pragma once
+//! \file rgbd_sensor.hpp
+//! A simulated Kinect-class RGB-D sensor: ray-cast depth, colour and labels of an
+//! RgbdScene, with a depth noise model that grows quadratically with depth, disparity
+//! quantisation, and missing depth at discontinuities and grazing angles. Seeded.
+
+#include <cstdint>
+
+#include <visp3/core/vpCameraParameters.h>
+#include <visp3/core/vpHomogeneousMatrix.h>
+
+#include <vistask/robots/rgbd_frame.hpp>
+#include <vistask/robots/rgbd_scene.hpp>
+
+namespace vistask::robots {
+
+//! Depth noise and missing data. The defaults are those of a Kinect v1 (the sources are
+//! cited in rgbd_sensor.cpp).
+struct DepthNoiseParams {
+  //! Off: exact depth, no quantisation, no missing data except where nothing is hit.
+  bool enabled{true};
+  //! Axial noise sigma_z(z) = axial_a + axial_b (z - axial_z0)^2 [m].
+  double axial_a{0.0012};
+  double axial_b{0.0019};
+  double axial_z0{0.4};
+  //! Disparity quantisation: depth is rounded to the nearest multiple of disparity_step_px
+  //! in disparity d = f b / z (0: no quantisation).
+  double baseline_m{0.075};
+  double disparity_step_px{0.125};
+  //! Depth is missing where the angle between the viewing ray and the surface normal
+  //! exceeds this [deg].
+  double grazing_angle_deg{78.0};
+  //! Depth is missing at pixels within this distance of a depth discontinuity larger than
+  //! discontinuity_m [px].
+  int discontinuity_px{1};
+  double discontinuity_m{0.03};
+  //! Valid depth range [m]; outside it depth is missing.
+  double min_range_m{0.4};
+  double max_range_m{4.0};
+
+  //! Throws vistask::Error naming the bad value.
+  void validate() const;
+};
+
+struct RgbdSensorParams {
+  unsigned width{640};
+  unsigned height{480};
+  //! Kinect-like: f = 525 px, principal point at the image centre.
+  vpCameraParameters intrinsics{525.0, 525.0, 319.5, 239.5};
+  DepthNoiseParams noise;
+  //! Seed of the depth noise; frame n of a sensor draws from (seed, n).
+  std::uint64_t seed{1};
+
+  void validate() const;
+};
+
+class RgbdSensor {
+ public:
+  //! Throws vistask::Error on invalid parameters.
+  explicit RgbdSensor(const RgbdSensorParams& params = {});
+
+  //! Renders the scene seen from wMk. Deterministic: the n-th call of a sensor gives the
+  //! same frame for the same seed, scene and pose. Throws vistask::Error if the scene is
+  //! invalid (RgbdScene::validate).
+  RgbdFrame render(const RgbdScene& scene, const vpHomogeneousMatrix& wMk);
+
+  //! Renders into an existing frame, reusing its buffers (the per-cycle form).
+  void render(const RgbdScene& scene, const vpHomogeneousMatrix& wMk, RgbdFrame& frame);
+
+  const RgbdSensorParams& params() const { return params_; }
+
+ private:
+  RgbdSensorParams params_;
+  std::uint64_t frame_index_{0};
+};
+
+}  // namespace vistask::robots

@@ -1,0 +1,51 @@
+#pragma once
+//! \file tabletop_scene.hpp
+//! Seeded random tabletop scenes: a table (a finite horizontal plane) on a floor, with
+//! objects (boxes, cylinders, spheres) standing on it, and an RGB-D sensor pose looking
+//! down at the table.
+
+#include <cstdint>
+#include <vector>
+
+#include <visp3/core/vpHomogeneousMatrix.h>
+
+#include <vistask/robots/rgbd_scene.hpp>
+
+namespace vistask::robots {
+
+struct TabletopSceneParams {
+  int min_objects{3};
+  int max_objects{8};
+  //! Object size range: every edge, diameter and height is drawn in it [m].
+  double min_object_size{0.04};
+  double max_object_size{0.20};
+  //! Table top: a rectangle at table_height above the floor [m].
+  double table_length{1.2};
+  double table_width{0.8};
+  double table_height{0.75};
+  //! Sensor: distance from the table centre [m], and the angle of the optical axis below
+  //! the horizontal [deg].
+  double min_distance{0.6};
+  double max_distance{1.5};
+  double min_tilt_deg{30.0};
+  double max_tilt_deg{60.0};
+
+  void validate() const;
+};
+
+struct TabletopScene {
+  RgbdScene scene;
+  //! The sensor pose the scene was made for.
+  vpHomogeneousMatrix wMk;
+  std::uint16_t table_id{0};
+  std::uint16_t floor_id{0};
+  //! The ids of the objects on the table.
+  std::vector<std::uint16_t> object_ids;
+};
+
+//! A random scene: objects do not overlap each other, stand on the table (a face or a cap
+//! on it, rotated about the vertical) and lie inside it; the world frame's z is up, the
+//! floor is z = 0. Deterministic in seed.
+TabletopScene random_tabletop(std::uint64_t seed, const TabletopSceneParams& params = {});
+
+}  // namespace vistask::robots
