@@ -10,6 +10,9 @@ vistask_add_module(perception
     src/hand_eye.cpp
     src/calibration_poses.cpp
     src/dot_tracker.cpp
+    src/normals.cpp
+    src/octree_map.cpp
+    src/snapping.cpp
   PUBLIC vistask::tasks visp_core visp_detection visp_blob
   PRIVATE visp_io visp_vision opencv_core opencv_calib3d ${PCL_LIBRARIES} ${OCTOMAP_LIBRARIES})
 target_include_directories(vistask_perception SYSTEM PRIVATE ${PCL_INCLUDE_DIRS} ${OCTOMAP_INCLUDE_DIRS})

@@ -37,3 +37,10 @@ if(TARGET vistask_detect_tags)
   add_test(NAME tool_detect_tags_missing_file COMMAND vistask_detect_tags /nonexistent/image.pgm)
   set_tests_properties(tool_detect_tags_missing_file PROPERTIES WILL_FAIL TRUE)
 endif()
+
+# Surface normals, the octree map with ray casting, snapping to objects (analytic clouds from
+# surface_clouds.hpp).
+vistask_add_test(test_surface
+  SOURCES
+    test_normals.cpp
+  LIBS vistask::perception vistask::robots)

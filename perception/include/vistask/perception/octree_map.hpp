@@ -1,0 +1,133 @@
+#pragma once
+//! \file octree_map.hpp
+//! An occupancy octree of the scene (OctoMap's OcTree) built from an organised cloud, for
+//! pointing (thesis §4.3.1.1): a ray from the user's arm is cast into it, either voxel by
+//! voxel (OcTree::castRay, the default) or with the thesis's search over spheres stepped
+//! along the ray (eq 4.2), kept for comparison. The map is in the world frame w; the cloud
+//! is in the sensor frame k and is placed with the sensor pose wMk.
+
+#include <cstddef>
+#include <memory>
+#include <string>
+
+#include <visp3/core/vpColVector.h>
+#include <visp3/core/vpHomogeneousMatrix.h>
+
+#include <vistask/perception/cloud.hpp>
+
+namespace vistask::perception {
+
+//! How the cells of a frame enter the map.
+enum class OctreeInsertion {
+  //! Occupied cells only: the keys of the points, deduplicated, each set to the occupancy
+  //! clamping maximum (OcTree::setNodeValue, lazily, then one updateInnerOccupancy). The
+  //! default: the fastest (tests/bench/bench_octree.cpp).
+  OccupiedKeys,
+  //! Occupied cells only, as OctoMap's own per-point update: OcTree::updateNode(point,
+  //! true) for every point, kept as the reference for OccupiedKeys.
+  OccupiedPerPoint,
+  //! OcTree::insertPointCloud from the sensor origin: free space along every ray as well as
+  //! the end points (OctoMap's full sensor model, about 100 times slower).
+  FreeSpaceRays,
+};
+
+struct OctreeMapParams {
+  //! Edge of the finest cells [m].
+  double resolution{0.01};
+  OctreeInsertion insertion{OctreeInsertion::OccupiedKeys};
+  //! FreeSpaceRays only: rays are cut at this range, end points beyond it are left out
+  //! [m, <= 0: no limit].
+  double max_insert_range{-1.0};
+
+  //! Throws vistask::Error naming the bad value.
+  void validate() const;
+};
+
+enum class RayStatus {
+  Hit,             //!< an occupied cell is on the ray within max_range
+  Miss,            //!< no occupied cell within max_range (or an empty map)
+  OriginOccupied,  //!< the origin is inside an occupied cell (the user's own hand, say)
+  OutsideMap,      //!< the origin is outside the octree's key range (about +/- 327 m at 1 cm)
+  InvalidRay,      //!< non-finite origin or direction, zero direction, or max_range <= 0
+};
+std::string to_string(RayStatus s);
+
+//! The result of a ray query, in the world frame.
+struct RayHit {
+  RayStatus status{RayStatus::Miss};
+  //! Centre of the occupied cell hit (size 3 when Hit or OriginOccupied, else empty) [m].
+  vpColVector cell_w;
+  //! Where the ray enters that cell (size 3 when Hit; the origin when OriginOccupied): the
+  //! point of the surface, to within a cell [m].
+  vpColVector point_w;
+  //! Distance from the origin to point_w along the ray [m].
+  double range{0.0};
+
+  bool hit() const { return status == RayStatus::Hit; }
+};
+
+//! The sphere search of thesis eq 4.2: spheres of `radius` centred on the ray at
+//! t = start_range, start_range + step, ... <= max_range; the first sphere that holds the
+//! centre of an occupied cell gives the hit, the cell whose centre is closest to the
+//! sphere's centre.
+struct SphereSearchParams {
+  double radius{0.02};  //!< [m]
+  double step{0.01};    //!< [m], at most 2 radius so the spheres overlap
+  //! First sphere centre, from the origin [m]: skips the cells of the pointing arm itself.
+  double start_range{0.0};
+  double max_range{3.0};  //!< [m]
+
+  //! Throws vistask::Error naming the bad value.
+  void validate() const;
+};
+
+//! The occupancy octree. Kept between frames: build() clears it and reuses the tree.
+class OctreeMap {
+ public:
+  //! Throws vistask::Error on invalid params.
+  explicit OctreeMap(const OctreeMapParams& params = {});
+  ~OctreeMap();
+  OctreeMap(OctreeMap&&) noexcept;
+  OctreeMap& operator=(OctreeMap&&) noexcept;
+  OctreeMap(const OctreeMap&) = delete;
+  OctreeMap& operator=(const OctreeMap&) = delete;
+
+  //! Replaces the map by the cells of `cloud` (in k) seen from wMk. Points without depth
+  //! are skipped; an empty or all-NaN cloud gives an empty map. Returns the number of
+  //! points inserted. Never throws on data.
+  std::size_t build(const OrganisedCloud& cloud, const vpHomogeneousMatrix& wMk);
+  //! Adds the cells of `cloud` to the map without clearing it (several views).
+  std::size_t insert(const OrganisedCloud& cloud, const vpHomogeneousMatrix& wMk);
+  //! Empties the map, keeping its parameters.
+  void clear();
+
+  //! The first occupied cell along the ray from origin_w in direction_w (any length > 0)
+  //! within max_range [m], with OctoMap's voxel traversal (OcTree::castRay). Never throws.
+  RayHit cast_ray(const vpColVector& origin_w, const vpColVector& direction_w,
+                  double max_range) const;
+
+  //! The same ray searched with spheres stepped along it (thesis eq 4.2). Hit carries the
+  //! chosen cell's centre in both cell_w and point_w, and range its distance along the ray
+  //! (the projection of the centre on the ray). Never throws on data; throws
+  //! vistask::Error on invalid params.
+  RayHit sphere_search(const vpColVector& origin_w, const vpColVector& direction_w,
+                       const SphereSearchParams& params) const;
+
+  //! True when the cell holding p_w is occupied.
+  bool occupied(const vpColVector& p_w) const;
+  //! Number of occupied leaves at the finest resolution.
+  std::size_t occupied_cells() const;
+  //! Number of nodes of the tree (inner nodes included).
+  std::size_t size() const;
+  bool empty() const { return size() == 0; }
+  //! Bytes used by the tree (OcTree::memoryUsage).
+  std::size_t memory_usage() const;
+  const OctreeMapParams& params() const { return params_; }
+
+ private:
+  struct Impl;
+  OctreeMapParams params_;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace vistask::perception

@@ -1,0 +1,199 @@
+#pragma once
+//! \file surface_clouds.hpp
+//! Test helper for the surface tests (normals, octree, snapping): an analytic ray caster of
+//! RgbdScene planes, boxes and spheres into an organised cloud, with the per-pixel
+//! ground-truth label and surface normal, and Gaussian axial depth noise of a Kinect v1,
+//! sigma_z(z) = 1.2 mm + 1.9 mm (z - 0.4 m)^2 (Nguyen, Izadi, Lovell, "Modeling Kinect
+//! sensor noise for improved 3D reconstruction and tracking", 3DIMPVT 2012). It is
+//! independent of robots::RgbdSensor, so the tests keep a ground truth that is not the
+//! code under test's neighbour. Cylinders are not drawn.
+
+#include <array>
+#include <cmath>
+#include <cstdint>
+#include <limits>
+#include <random>
+#include <vector>
+
+#include <visp3/core/vpHomogeneousMatrix.h>
+
+#include <vistask/perception/cloud.hpp>
+#include <vistask/perception/tabletop.hpp>
+#include <vistask/robots/rgbd_scene.hpp>
+
+namespace vistask::test {
+
+//! A rendered frame and its ground truth, per pixel (index v * width + u).
+struct AnalyticFrame {
+  perception::OrganisedCloud cloud;
+  //! SceneSolid::id seen at each pixel, 0 for none.
+  std::vector<std::uint16_t> label;
+  //! Unit surface normal at each pixel in k, toward the sensor (0 where label is 0).
+  std::vector<std::array<double, 3>> normal_k;
+  vpHomogeneousMatrix wMk;
+};
+
+struct AnalyticSensor {
+  unsigned width{640};
+  unsigned height{480};
+  double f{525.0};
+  double cx{319.5};
+  double cy{239.5};
+  bool noise{true};
+  std::uint64_t seed{1};
+};
+
+inline double kinect_sigma(double z) {
+  return 0.0012 + 0.0019 * (z - 0.4) * (z - 0.4);
+}
+
+namespace detail {
+
+//! Ray o + t d (in w) against a solid, in the solid's frame: the smallest t > 0 and the
+//! normal (in w) there, or false.
+inline bool intersect(const robots::SceneSolid& s, const double o_w[3], const double d_w[3],
+                      double& t_hit, double n_w[3]) {
+  const vpHomogeneousMatrix& M = s.wMo;
+  double o[3], d[3];
+  for (int j = 0; j < 3; ++j) {
+    o[j] =
+        M[0][j] * (o_w[0] - M[0][3]) + M[1][j] * (o_w[1] - M[1][3]) + M[2][j] * (o_w[2] - M[2][3]);
+    d[j] = M[0][j] * d_w[0] + M[1][j] * d_w[1] + M[2][j] * d_w[2];
+  }
+  double n_o[3] = {0, 0, 0};
+  switch (s.shape) {
+    case robots::Shape::Plane: {
+      if (d[2] == 0.0) return false;
+      const double t = -o[2] / d[2];
+      if (!(t > 0.0)) return false;
+      const double x = o[0] + t * d[0], y = o[1] + t * d[1];
+      if (std::fabs(x) > 0.5 * s.size[0] || std::fabs(y) > 0.5 * s.size[1]) return false;
+      t_hit = t;
+      n_o[2] = d[2] < 0.0 ? 1.0 : -1.0;
+      break;
+    }
+    case robots::Shape::Box: {
+      double t0 = -std::numeric_limits<double>::infinity(), t1 = -t0;
+      int axis = -1;
+      double sign = 0.0;
+      for (int i = 0; i < 3; ++i) {
+        const double h = 0.5 * s.size[i];
+        if (d[i] == 0.0) {
+          if (std::fabs(o[i]) > h) return false;
+          continue;
+        }
+        double ta = (-h - o[i]) / d[i], tb = (h - o[i]) / d[i];
+        double sa = -1.0;
+        if (ta > tb) std::swap(ta, tb), sa = 1.0;
+        if (ta > t0) t0 = ta, axis = i, sign = sa;
+        t1 = std::min(t1, tb);
+      }
+      if (t0 > t1 || !(t0 > 0.0) || axis < 0) return false;
+      t_hit = t0;
+      n_o[axis] = sign;
+      break;
+    }
+    case robots::Shape::Sphere: {
+      const double r = 0.5 * s.size[0];
+      const double b = o[0] * d[0] + o[1] * d[1] + o[2] * d[2];
+      const double dd = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
+      const double c = o[0] * o[0] + o[1] * o[1] + o[2] * o[2] - r * r;
+      const double disc = b * b - dd * c;
+      if (disc < 0.0) return false;
+      const double t = (-b - std::sqrt(disc)) / dd;
+      if (!(t > 0.0)) return false;
+      t_hit = t;
+      for (int i = 0; i < 3; ++i) n_o[i] = (o[i] + t * d[i]) / r;
+      break;
+    }
+    case robots::Shape::Cylinder:
+      return false;
+  }
+  for (int i = 0; i < 3; ++i) n_w[i] = M[i][0] * n_o[0] + M[i][1] * n_o[1] + M[i][2] * n_o[2];
+  return true;
+}
+
+}  // namespace detail
+
+//! Renders `scene` seen from wMk (z_k the optical axis, x right, y down). Depth beyond
+//! 4 m or below 0.4 m is missing, as for the Kinect.
+inline AnalyticFrame render_analytic(const robots::RgbdScene& scene, const vpHomogeneousMatrix& wMk,
+                                     const AnalyticSensor& sensor = {}) {
+  AnalyticFrame f;
+  f.wMk = wMk;
+  const unsigned n = sensor.width * sensor.height;
+  f.cloud.width = sensor.width;
+  f.cloud.height = sensor.height;
+  f.cloud.points.assign(
+      n, perception::CloudPoint{std::nanf(""), std::nanf(""), std::nanf(""), 0, 0, 0});
+  f.label.assign(n, 0);
+  f.normal_k.assign(n, {0.0, 0.0, 0.0});
+  std::mt19937_64 rng(sensor.seed);
+  std::normal_distribution<double> gauss(0.0, 1.0);
+  const double o_w[3] = {wMk[0][3], wMk[1][3], wMk[2][3]};
+  for (unsigned v = 0; v < sensor.height; ++v) {
+    for (unsigned u = 0; u < sensor.width; ++u) {
+      const double d_k[3] = {(u - sensor.cx) / sensor.f, (v - sensor.cy) / sensor.f, 1.0};
+      double d_w[3];
+      for (int i = 0; i < 3; ++i)
+        d_w[i] = wMk[i][0] * d_k[0] + wMk[i][1] * d_k[1] + wMk[i][2] * d_k[2];
+      double best = std::numeric_limits<double>::infinity(), n_best[3] = {0, 0, 0};
+      std::uint16_t id = 0;
+      for (const robots::SceneSolid& s : scene.solids) {
+        double t = 0.0, n_w[3];
+        if (detail::intersect(s, o_w, d_w, t, n_w) && t < best) {
+          best = t, id = s.id;
+          for (int i = 0; i < 3; ++i) n_best[i] = n_w[i];
+        }
+      }
+      // Normal draws happen for every pixel so that the noise of a pixel does not depend on
+      // what the other pixels see.
+      const double g = gauss(rng);
+      if (id == 0 || best < 0.4 || best > 4.0) continue;
+      const std::size_t i = std::size_t(v) * sensor.width + u;
+      const double z = sensor.noise ? best + kinect_sigma(best) * g : best;
+      f.cloud.points[i] =
+          perception::CloudPoint{float(z * d_k[0]), float(z * d_k[1]), float(z), 200, 200, 200};
+      f.label[i] = id;
+      for (int j = 0; j < 3; ++j) {
+        f.normal_k[i][j] = wMk[0][j] * n_best[0] + wMk[1][j] * n_best[1] + wMk[2][j] * n_best[2];
+      }
+    }
+  }
+  return f;
+}
+
+//! A sensor pose looking from eye_w at target_w, with the image's down direction as close
+//! as possible to -z_w (the world's z is up).
+inline vpHomogeneousMatrix look_at(const std::array<double, 3>& eye_w,
+                                   const std::array<double, 3>& target_w) {
+  double z[3] = {target_w[0] - eye_w[0], target_w[1] - eye_w[1], target_w[2] - eye_w[2]};
+  const double nz = std::sqrt(z[0] * z[0] + z[1] * z[1] + z[2] * z[2]);
+  for (double& c : z) c /= nz;
+  // x = z ^ up_w points right when y points down.
+  double x[3] = {z[1] * 1.0 - z[2] * 0.0, z[2] * 0.0 - z[0] * 1.0, 0.0};
+  const double nx = std::sqrt(x[0] * x[0] + x[1] * x[1]);
+  for (double& c : x) c /= nx;
+  const double y[3] = {z[1] * x[2] - z[2] * x[1], z[2] * x[0] - z[0] * x[2],
+                       z[0] * x[1] - z[1] * x[0]};
+  vpHomogeneousMatrix M;
+  for (int i = 0; i < 3; ++i) {
+    M[i][0] = x[i], M[i][1] = y[i], M[i][2] = z[i], M[i][3] = eye_w[i];
+  }
+  return M;
+}
+
+//! The TabletopObject of a box standing upright (z_o up) seen from wMk, from its ground
+//! truth: centroid at the box centre, box frame = the solid's frame, top point above it.
+inline perception::TabletopObject object_from_box(const robots::SceneSolid& box,
+                                                  const vpHomogeneousMatrix& wMk) {
+  perception::TabletopObject o;
+  o.kMb = wMk.inverse() * box.wMo;
+  o.extents = vpColVector({box.size[0], box.size[1], box.size[2]});
+  o.centroid = vpColVector({o.kMb[0][3], o.kMb[1][3], o.kMb[2][3]});
+  o.top_point = vpColVector(3);
+  for (int i = 0; i < 3; ++i) o.top_point[i] = o.kMb[i][3] + o.kMb[i][2] * 0.5 * box.size[2];
+  return o;
+}
+
+}  // namespace vistask::test
