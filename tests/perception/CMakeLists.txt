@@ -43,4 +43,6 @@ endif()
 vistask_add_test(test_surface
   SOURCES
     test_normals.cpp
+    test_octree_map.cpp
+    test_snapping.cpp
   LIBS vistask::perception vistask::robots)

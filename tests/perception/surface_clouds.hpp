@@ -196,4 +196,51 @@ inline perception::TabletopObject object_from_box(const robots::SceneSolid& box,
   return o;
 }
 
+//! A fixed tabletop for the octree and snapping tests: a floor (id 1) at z = 0, a
+//! 1.2 m x 0.8 m table (id 2) at z = 0.75 m, and four boxes (ids 10-13) in a row along y
+//! on it, 6-12 cm tall; the sensor 1.25 m from the table centre, 37 deg down, on the -x
+//! side.
+struct Tabletop {
+  robots::RgbdScene scene;
+  vpHomogeneousMatrix wMk;
+  std::vector<std::size_t> boxes;  //!< indices into scene.solids
+};
+
+inline Tabletop fixed_tabletop() {
+  Tabletop t;
+  robots::SceneSolid floor;
+  floor.id = 1;
+  floor.shape = robots::Shape::Plane;
+  floor.size = {{5.0, 5.0, 0.0}};
+  t.scene.solids.push_back(floor);
+  robots::SceneSolid table;
+  table.id = 2;
+  table.shape = robots::Shape::Plane;
+  table.size = {{0.8, 1.2, 0.0}};
+  table.wMo = vpHomogeneousMatrix(0.0, 0.0, 0.75, 0.0, 0.0, 0.0);
+  t.scene.solids.push_back(table);
+  const double y[4] = {-0.36, -0.12, 0.12, 0.36};
+  const std::array<double, 3> size[4] = {
+      {{0.08, 0.06, 0.10}}, {{0.12, 0.10, 0.06}}, {{0.05, 0.05, 0.12}}, {{0.10, 0.14, 0.08}}};
+  const double yaw[4] = {0.2, -0.4, 0.0, 0.7};
+  for (int k = 0; k < 4; ++k) {
+    robots::SceneSolid box;
+    box.id = std::uint16_t(10 + k);
+    box.shape = robots::Shape::Box;
+    box.size = size[k];
+    box.wMo = vpHomogeneousMatrix(0.05 * (k % 2), y[k], 0.75 + 0.5 * size[k][2], 0.0, 0.0, yaw[k]);
+    t.boxes.push_back(t.scene.solids.size());
+    t.scene.solids.push_back(box);
+  }
+  t.wMk = look_at({-1.0, 0.0, 1.5}, {0.0, 0.0, 0.75});
+  return t;
+}
+
+//! The top point of an upright box, in w.
+inline vpColVector top_point_w(const robots::SceneSolid& box) {
+  vpColVector p(3);
+  for (int i = 0; i < 3; ++i) p[i] = box.wMo[i][3] + box.wMo[i][2] * 0.5 * box.size[2];
+  return p;
+}
+
 }  // namespace vistask::test

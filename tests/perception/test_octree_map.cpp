@@ -1,0 +1,257 @@
+#include <vistask/perception/octree_map.hpp>
+
+#include <cmath>
+#include <random>
+#include <string>
+
+#include <gtest/gtest.h>
+
+#include <vistask/tasks/error.hpp>
+
+#include "surface_clouds.hpp"
+
+using namespace vistask::perception;
+using vistask::test::AnalyticFrame;
+using vistask::test::fixed_tabletop;
+using vistask::test::render_analytic;
+using vistask::test::Tabletop;
+
+namespace {
+
+vpColVector v3(double x, double y, double z) {
+  return vpColVector({x, y, z});
+}
+
+vpColVector world_point(const AnalyticFrame& f, std::size_t i) {
+  const CloudPoint& p = f.cloud.points[i];
+  const vpColVector p_k({p.x, p.y, p.z, 1.0});
+  const vpColVector p_w = f.wMk * p_k;
+  return v3(p_w[0], p_w[1], p_w[2]);
+}
+
+const AnalyticFrame& tabletop_frame() {
+  static const AnalyticFrame f = [] {
+    const Tabletop t = fixed_tabletop();
+    return render_analytic(t.scene, t.wMk);
+  }();
+  return f;
+}
+
+OrganisedCloud nan_cloud(unsigned w, unsigned h) {
+  OrganisedCloud c;
+  c.width = w;
+  c.height = h;
+  c.points.assign(std::size_t(w) * h, CloudPoint{NAN, NAN, NAN, 0, 0, 0});
+  return c;
+}
+
+}  // namespace
+
+TEST(OctreeMap, InvalidParamsNameTheBadValue) {
+  for (const double r : {0.0, -0.01, double(NAN), 100.0}) {
+    OctreeMapParams p;
+    p.resolution = r;
+    try {
+      OctreeMap map(p);
+      FAIL() << "no error for resolution " << r;
+    } catch (const vistask::Error& e) {
+      EXPECT_NE(std::string(e.what()).find("resolution = "), std::string::npos) << e.what();
+    }
+  }
+  OctreeMapParams p;
+  p.max_insert_range = INFINITY;
+  EXPECT_THROW(OctreeMap{p}, vistask::Error);
+
+  SphereSearchParams s;
+  s.step = 0.05;  // > 2 radius
+  try {
+    s.validate();
+    FAIL() << "no error";
+  } catch (const vistask::Error& e) {
+    EXPECT_NE(std::string(e.what()).find("step = 0.05"), std::string::npos) << e.what();
+  }
+  s = SphereSearchParams{};
+  s.max_range = 0.0;
+  EXPECT_THROW(s.validate(), vistask::Error);
+  s = SphereSearchParams{};
+  s.radius = -1.0;
+  OctreeMap map;
+  EXPECT_THROW(map.sphere_search(v3(0, 0, 0), v3(1, 0, 0), s), vistask::Error);
+}
+
+TEST(OctreeMap, EmptyAndAllNanCloudsGiveAnEmptyMapAndMisses) {
+  for (const auto mode : {OctreeInsertion::OccupiedKeys, OctreeInsertion::OccupiedPerPoint,
+                          OctreeInsertion::FreeSpaceRays}) {
+    OctreeMapParams p;
+    p.insertion = mode;
+    OctreeMap map(p);
+    EXPECT_EQ(map.build(OrganisedCloud{}, vpHomogeneousMatrix()), 0u);
+    EXPECT_TRUE(map.empty());
+    EXPECT_EQ(map.build(nan_cloud(640, 480), vpHomogeneousMatrix(0, 0, 1, 0, 0, 0)), 0u);
+    EXPECT_TRUE(map.empty());
+    EXPECT_EQ(map.occupied_cells(), 0u);
+    const RayHit r = map.cast_ray(v3(0, 0, 0), v3(0, 0, 1), 5.0);
+    EXPECT_EQ(r.status, RayStatus::Miss);
+    EXPECT_FALSE(r.hit());
+    EXPECT_EQ(r.cell_w.size(), 0u);
+    EXPECT_EQ(map.sphere_search(v3(0, 0, 0), v3(0, 0, 1), {}).status, RayStatus::Miss);
+    EXPECT_FALSE(map.occupied(v3(0, 0, 1)));
+  }
+}
+
+TEST(OctreeMap, BadRaysGiveAStatus) {
+  OctreeMap map;
+  const AnalyticFrame& f = tabletop_frame();
+  ASSERT_GT(map.build(f.cloud, f.wMk), 100000u);
+  EXPECT_EQ(map.cast_ray(v3(0, 0, 2), v3(0, 0, 0), 3.0).status, RayStatus::InvalidRay);
+  EXPECT_EQ(map.cast_ray(v3(0, 0, NAN), v3(0, 0, -1), 3.0).status, RayStatus::InvalidRay);
+  EXPECT_EQ(map.cast_ray(v3(0, 0, 2), v3(0, INFINITY, -1), 3.0).status, RayStatus::InvalidRay);
+  EXPECT_EQ(map.cast_ray(v3(0, 0, 2), v3(0, 0, -1), 0.0).status, RayStatus::InvalidRay);
+  EXPECT_EQ(map.cast_ray(v3(0, 0, 2), v3(0, 0, -1), NAN).status, RayStatus::InvalidRay);
+  EXPECT_EQ(map.cast_ray(vpColVector(2), v3(0, 0, -1), 3.0).status, RayStatus::InvalidRay);
+  EXPECT_EQ(map.cast_ray(v3(1e4, 0, 2), v3(0, 0, -1), 3.0).status, RayStatus::OutsideMap);
+  EXPECT_EQ(map.sphere_search(v3(0, 0, 2), v3(0, 0, 0), {}).status, RayStatus::InvalidRay);
+  EXPECT_EQ(map.sphere_search(v3(1e4, 0, 2), v3(0, 0, -1), {}).status, RayStatus::OutsideMap);
+  // Away from everything, and too short to reach the table.
+  EXPECT_EQ(map.cast_ray(v3(0, 0, 2), v3(0, 0, 1), 10.0).status, RayStatus::Miss);
+  EXPECT_EQ(map.cast_ray(v3(0, 0.05, 2), v3(0, 0, -1), 1.0).status, RayStatus::Miss);
+  EXPECT_EQ(map.cast_ray(v3(0, 0.05, 2), v3(0, 0, -1), 1.3).status, RayStatus::Hit);
+  // From inside an occupied cell.
+  const vpColVector p = world_point(f, 240 * 640 + 320);
+  ASSERT_TRUE(map.occupied(p));
+  const RayHit r = map.cast_ray(p, v3(0, 0, 1), 1.0);
+  EXPECT_EQ(r.status, RayStatus::OriginOccupied);
+  ASSERT_EQ(r.cell_w.size(), 3u);
+  EXPECT_LE((r.cell_w - p).frobeniusNorm(), 0.5 * std::sqrt(3.0) * 0.01 + 1e-6);
+  EXPECT_EQ(to_string(RayStatus::OriginOccupied), "OriginOccupied");
+}
+
+// The three insertions mark the same cells occupied; free-space rays add free cells.
+TEST(OctreeMap, InsertionModesAgreeOnOccupiedCells) {
+  // Every 8th pixel of every 8th row: free-space rays for the full frame take seconds.
+  AnalyticFrame f = tabletop_frame();
+  for (unsigned v = 0; v < f.cloud.height; ++v)
+    for (unsigned u = 0; u < f.cloud.width; ++u)
+      if (u % 8 || v % 8) f.cloud.at(u, v) = CloudPoint{NAN, NAN, NAN, 0, 0, 0};
+  std::size_t cells[3], nodes[3];
+  int k = 0;
+  for (const auto mode : {OctreeInsertion::OccupiedKeys, OctreeInsertion::OccupiedPerPoint,
+                          OctreeInsertion::FreeSpaceRays}) {
+    OctreeMapParams p;
+    p.insertion = mode;
+    OctreeMap map(p);
+    map.build(f.cloud, f.wMk);
+    cells[k] = map.occupied_cells();
+    nodes[k] = map.size();
+    for (std::size_t i = 0; i < f.cloud.points.size(); i += 97) {
+      if (f.cloud.points[i].valid()) {
+        EXPECT_TRUE(map.occupied(world_point(f, i))) << i;
+      }
+    }
+    ++k;
+  }
+  EXPECT_GT(cells[0], 2000u);
+  EXPECT_EQ(cells[0], cells[1]);
+  EXPECT_EQ(cells[0], cells[2]);
+  EXPECT_EQ(nodes[0], nodes[1]);
+  EXPECT_GT(nodes[2], 2 * nodes[0]);
+}
+
+TEST(OctreeMap, RebuildingReusesTheTreeWithoutGrowing) {
+  const AnalyticFrame& a = tabletop_frame();
+  const AnalyticFrame b = render_analytic(fixed_tabletop().scene,
+                                          vistask::test::look_at({-0.8, 0.5, 1.4}, {0, 0, 0.75}));
+  OctreeMap map;
+  map.build(a.cloud, a.wMk);
+  const std::size_t size_a = map.size(), memory_a = map.memory_usage();
+  map.build(b.cloud, b.wMk);
+  EXPECT_NE(map.size(), size_a);
+  for (int k = 0; k < 10; ++k) {
+    map.build(a.cloud, a.wMk);
+    EXPECT_EQ(map.size(), size_a);
+    EXPECT_EQ(map.memory_usage(), memory_a);
+  }
+  // insert() adds a view; clear() empties.
+  const std::size_t cells_a = map.occupied_cells();
+  map.insert(b.cloud, b.wMk);
+  EXPECT_GT(map.occupied_cells(), cells_a);
+  map.clear();
+  EXPECT_TRUE(map.empty());
+  EXPECT_EQ(map.cast_ray(v3(0, 0.05, 2), v3(0, 0, -1), 3.0).status, RayStatus::Miss);
+  // A moved map is usable.
+  OctreeMap moved = std::move(map);
+  moved.build(a.cloud, a.wMk);
+  EXPECT_EQ(moved.size(), size_a);
+}
+
+// OctoMap's traversal, run on the ray clipped to the occupied bounds, against dense
+// sampling of the unclipped ray: the first occupied cell is found, none is skipped.
+TEST(OctreeMap, CastRayFindsTheFirstOccupiedCellOfDenseSampling) {
+  const AnalyticFrame& f = tabletop_frame();
+  OctreeMap map;
+  map.build(f.cloud, f.wMk);
+  const double res = map.params().resolution;
+  std::mt19937_64 rng(42);
+  std::uniform_real_distribution<double> uni(-1.0, 1.0);
+  int hits = 0;
+  for (int trial = 0; trial < 300; ++trial) {
+    const vpColVector o = v3(0.8 * uni(rng), 0.8 * uni(rng), 1.3 + 0.4 * uni(rng));
+    const vpColVector target = v3(0.5 * uni(rng), 0.7 * uni(rng), 0.75 + 0.1 * uni(rng));
+    const vpColVector d = (target - o).normalize();
+    const double max_range = 2.0;
+    const RayHit r = map.cast_ray(o, target - o, max_range);
+    double t_first = -1.0;
+    for (double t = 0.0; t <= max_range; t += res / 20.0) {
+      if (map.occupied(o + t * d)) {
+        t_first = t;
+        break;
+      }
+    }
+    if (r.hit()) {
+      ++hits;
+      EXPECT_TRUE(map.occupied(r.cell_w));
+      EXPECT_TRUE(t_first < 0.0 || r.range <= t_first + 1e-6) << trial;
+      // The cell entry point is on the ray, in the cell.
+      EXPECT_LT((o + r.range * d - r.point_w).frobeniusNorm(), 1e-9);
+      EXPECT_LE((r.point_w - r.cell_w).frobeniusNorm(), 0.5 * std::sqrt(3.0) * res + 1e-6);
+    } else {
+      EXPECT_EQ(r.status, RayStatus::Miss);
+      EXPECT_LT(t_first, 0.0) << trial << ": sampling found a cell at " << t_first;
+    }
+  }
+  EXPECT_GT(hits, 150);  // the others pass through gaps or beyond the floor in range
+}
+
+// The sphere search of eq 4.2 on a bare table: the first sphere that touches the table's
+// cells is at most a radius (and the cells' half size and the noise) above it, and not
+// beyond the voxel hit by more than a step.
+TEST(OctreeMap, SphereSearchStopsWithinARadiusOfTheSurface) {
+  Tabletop t = fixed_tabletop();
+  t.scene.solids.resize(2);  // floor and table only
+  const AnalyticFrame f = render_analytic(t.scene, t.wMk);
+  OctreeMap map;
+  map.build(f.cloud, f.wMk);
+  const double res = map.params().resolution;
+  SphereSearchParams sp;
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> uni(-1.0, 1.0);
+  for (int trial = 0; trial < 100; ++trial) {
+    const vpColVector target = v3(0.3 * uni(rng), 0.5 * uni(rng), 0.75);
+    const double a = M_PI * uni(rng), e = (50.0 + 20.0 * uni(rng)) * M_PI / 180.0;
+    const vpColVector o =
+        target + 1.5 * v3(std::cos(a) * std::cos(e), std::sin(a) * std::cos(e), std::sin(e));
+    const RayHit r = map.cast_ray(o, target - o, sp.max_range);
+    const RayHit s = map.sphere_search(o, target - o, sp);
+    ASSERT_TRUE(r.hit()) << trial;
+    ASSERT_TRUE(s.hit()) << trial;
+    EXPECT_LE(std::fabs(r.point_w[2] - 0.75), res + 1e-6) << trial;
+    EXPECT_TRUE(map.occupied(s.cell_w));
+    const vpColVector centre = o + s.range * (target - o).normalize();
+    EXPECT_LE(s.range, r.range + sp.step) << trial;
+    // The sphere centre that found the cell: its height above the table.
+    const double t_centre = std::ceil((s.range - sp.start_range) / sp.step) * sp.step;
+    const vpColVector c = o + t_centre * (target - o).normalize();
+    EXPECT_LE(c[2] - 0.75, sp.radius + res + 0.01) << trial;
+    EXPECT_LE((s.cell_w - centre).frobeniusNorm(), sp.radius + 1e-9) << trial;
+  }
+}

@@ -1,0 +1,182 @@
+#include <vistask/perception/snapping.hpp>
+
+#include <cmath>
+#include <cstdio>
+#include <string>
+
+#include <gtest/gtest.h>
+
+#include <vistask/perception/octree_map.hpp>
+#include <vistask/tasks/error.hpp>
+
+#include "surface_clouds.hpp"
+
+using namespace vistask::perception;
+using vistask::test::fixed_tabletop;
+using vistask::test::object_from_box;
+using vistask::test::render_analytic;
+using vistask::test::Tabletop;
+
+namespace {
+
+vpColVector v3(double x, double y, double z) {
+  return vpColVector({x, y, z});
+}
+
+//! An upright box object in k = w.
+TabletopObject box(double x, double y, double z, double sx, double sy, double sz,
+                   double yaw = 0.0) {
+  vistask::robots::SceneSolid s;
+  s.shape = vistask::robots::Shape::Box;
+  s.size = {{sx, sy, sz}};
+  s.wMo = vpHomogeneousMatrix(x, y, z, 0.0, 0.0, yaw);
+  return object_from_box(s, vpHomogeneousMatrix());
+}
+
+std::vector<std::size_t> order(const std::vector<RankedObject>& r) {
+  std::vector<std::size_t> o;
+  for (const RankedObject& x : r) o.push_back(x.index);
+  return o;
+}
+
+}  // namespace
+
+TEST(Snapping, DistanceToTheBoxIsZeroInsideAndEuclideanOutside) {
+  const TabletopObject b = box(1.0, 2.0, 0.5, 0.2, 0.1, 0.4, M_PI / 2);  // x_b along y_w
+  EXPECT_EQ(distance_to_box(v3(1.0, 2.0, 0.5), b), 0.0);
+  EXPECT_EQ(distance_to_box(v3(1.04, 2.09, 0.69), b), 0.0);
+  // Rotated: the 0.2 m edge runs along y_w, the 0.1 m one along x_w.
+  EXPECT_NEAR(distance_to_box(v3(1.0, 2.3, 0.5), b), 0.2, 1e-12);
+  EXPECT_NEAR(distance_to_box(v3(1.3, 2.0, 0.5), b), 0.25, 1e-12);
+  EXPECT_NEAR(distance_to_box(v3(1.05 + 0.03, 2.1 + 0.04, 0.5), b), 0.05, 1e-12);
+  EXPECT_NEAR(distance_to_box(v3(1.0, 2.0, 0.7 + 0.1), b), 0.1, 1e-12);
+  TabletopObject bad = b;
+  bad.extents = vpColVector(2);
+  EXPECT_TRUE(std::isinf(distance_to_box(v3(1, 2, 0.5), bad)));
+  EXPECT_TRUE(std::isinf(distance_to_box(v3(NAN, 2, 0.5), b)));
+}
+
+TEST(Snapping, RanksByDistanceAndTheMetricMatters) {
+  // A long box (0) and a small one (1) beside its end: a point on the long box's end face
+  // is inside its box but nearer the small box's centroid.
+  const std::vector<TabletopObject> objects = {box(0.0, 0.0, 0.05, 0.6, 0.1, 0.1),
+                                               box(0.4, 0.0, 0.03, 0.06, 0.06, 0.06),
+                                               box(0.0, 0.5, 0.05, 0.1, 0.1, 0.1)};
+  const vpColVector hit = v3(0.29, 0.0, 0.08);
+  const auto by_box = rank_objects(hit, objects);
+  EXPECT_EQ(order(by_box), (std::vector<std::size_t>{0, 1, 2}));
+  EXPECT_EQ(by_box[0].distance, 0.0);
+  EXPECT_NEAR(by_box[1].distance, std::hypot(0.37 - 0.29, 0.08 - 0.06), 1e-12);
+  SnapParams centroid;
+  centroid.metric = SnapMetric::Centroid;
+  const auto by_centroid = rank_objects(hit, objects, centroid);
+  EXPECT_EQ(order(by_centroid), (std::vector<std::size_t>{1, 0, 2}));
+  EXPECT_NEAR(by_centroid[0].distance, std::hypot(0.11, 0.05), 1e-12);
+  for (std::size_t k = 1; k < by_centroid.size(); ++k)
+    EXPECT_LE(by_centroid[k - 1].distance, by_centroid[k].distance);
+
+  // max_distance leaves far objects out; the per-cycle form reuses its output.
+  SnapParams near;
+  near.max_distance = 0.2;
+  std::vector<RankedObject> out(7);
+  rank_objects(hit, objects, near, out);
+  EXPECT_EQ(order(out), (std::vector<std::size_t>{0, 1}));
+}
+
+TEST(Snapping, TiesGoToTheNearerCentroidThenTheLowerIndex) {
+  // Two overlapping boxes both contain the point.
+  const std::vector<TabletopObject> objects = {box(0.0, 0.0, 0.0, 0.4, 0.4, 0.4),
+                                               box(0.1, 0.0, 0.0, 0.4, 0.4, 0.4),
+                                               box(0.1, 0.0, 0.0, 0.4, 0.4, 0.4)};
+  EXPECT_EQ(order(rank_objects(v3(0.09, 0, 0), objects)), (std::vector<std::size_t>{1, 2, 0}));
+}
+
+TEST(Snapping, BadInputGivesAnEmptyOrShorterRanking) {
+  std::vector<TabletopObject> objects = {box(0, 0, 0, 0.1, 0.1, 0.1), box(1, 0, 0, 0.1, 0.1, 0.1)};
+  EXPECT_TRUE(rank_objects(v3(NAN, 0, 0), objects).empty());
+  EXPECT_TRUE(rank_objects(vpColVector(2), objects).empty());
+  EXPECT_TRUE(rank_objects(v3(0, 0, 0), {}).empty());
+  objects[0].centroid = vpColVector();  // malformed: left out, for either metric
+  EXPECT_EQ(order(rank_objects(v3(0, 0, 0), objects)), (std::vector<std::size_t>{1}));
+  SnapParams c;
+  c.metric = SnapMetric::Centroid;
+  EXPECT_EQ(order(rank_objects(v3(0, 0, 0), objects, c)), (std::vector<std::size_t>{1}));
+  SnapParams p;
+  p.max_distance = -1.0;
+  try {
+    rank_objects(v3(0, 0, 0), objects, p);
+    FAIL() << "no error";
+  } catch (const vistask::Error& e) {
+    EXPECT_NE(std::string(e.what()).find("max_distance = -1"), std::string::npos) << e.what();
+  }
+}
+
+TEST(Snapping, WorldPointAndSensorFrameObjectsAgreeWithTheSensorFrameForm) {
+  const vpHomogeneousMatrix wMk(0.3, -0.2, 1.4, 2.0, 0.3, -0.5);
+  std::vector<TabletopObject> objects;
+  for (int k = 0; k < 5; ++k) objects.push_back(box(0.1 * k, 0.05 * k * k, 1.0, 0.05, 0.08, 0.1));
+  const vpColVector hit_k = v3(0.22, 0.1, 1.02);
+  const vpColVector hit_w4 = wMk * vpColVector({hit_k[0], hit_k[1], hit_k[2], 1.0});
+  const auto a = rank_objects(hit_k, objects);
+  const auto b = rank_objects(v3(hit_w4[0], hit_w4[1], hit_w4[2]), wMk, objects);
+  ASSERT_EQ(a.size(), b.size());
+  for (std::size_t k = 0; k < a.size(); ++k) {
+    EXPECT_EQ(a[k].index, b[k].index);
+    EXPECT_NEAR(a[k].distance, b[k].distance, 1e-12);
+  }
+}
+
+// Acceptance (issue 4, item 3): a ray aimed at an object's top point from 1.5 m away hits
+// within one voxel of the surface, snapping returns that object first, and the sphere
+// search gives the same object. Kinect noise on; the objects are built from the ground
+// truth of the boxes, in the sensor frame. Measured (1 cm voxels, 4 objects x 5 azimuths):
+// vertical distance of the hit to the top face <= 0.5 cm, to the aimed point <= 1.5 cm.
+TEST(Snapping, RayAtTheTopPointFromOnePointFiveMetresHitsAndSnapsToTheObject) {
+  const Tabletop t = fixed_tabletop();
+  const auto frame = render_analytic(t.scene, t.wMk);
+  OctreeMap map;
+  map.build(frame.cloud, frame.wMk);
+  const double res = map.params().resolution;
+  std::vector<TabletopObject> objects;
+  for (std::size_t i : t.boxes) objects.push_back(object_from_box(t.scene.solids[i], t.wMk));
+  SnapParams by_centroid;
+  by_centroid.metric = SnapMetric::Centroid;
+  double worst_surface = 0.0, worst_point = 0.0, worst_sphere = 0.0;
+  for (std::size_t k = 0; k < t.boxes.size(); ++k) {
+    const auto& solid = t.scene.solids[t.boxes[k]];
+    const vpColVector top = vistask::test::top_point_w(solid);
+    // The user stands across the table from the sensor, the hand 35 deg above the object.
+    for (const double azimuth_deg : {-40.0, -20.0, 0.0, 20.0, 40.0}) {
+      const double a = azimuth_deg * M_PI / 180.0, e = 35.0 * M_PI / 180.0;
+      const vpColVector u = v3(std::cos(a) * std::cos(e), std::sin(a) * std::cos(e), std::sin(e));
+      const vpColVector origin = top + 1.5 * u;
+      const RayHit hit = map.cast_ray(origin, top - origin, 3.0);
+      ASSERT_TRUE(hit.hit()) << "box " << k << ", azimuth " << azimuth_deg;
+      const double to_surface = std::fabs(hit.point_w[2] - top[2]);
+      const double to_point = (hit.point_w - top).frobeniusNorm();
+      worst_surface = std::max(worst_surface, to_surface);
+      worst_point = std::max(worst_point, to_point);
+      // Within one voxel, inclusive: with the top face on a cell boundary the noise puts
+      // points in the cell above it, whose top face the ray enters.
+      EXPECT_LE(to_surface, res + 1e-6) << "box " << k << ", azimuth " << azimuth_deg;
+      EXPECT_LE(std::fabs(hit.cell_w[2] - top[2]), res) << "box " << k;
+      EXPECT_NEAR(hit.range, 1.5, 2.0 * res);
+
+      const auto ranked = rank_objects(hit.point_w, t.wMk, objects);
+      ASSERT_EQ(ranked.size(), objects.size());
+      EXPECT_EQ(ranked[0].index, k) << "azimuth " << azimuth_deg;
+      EXPECT_LE(ranked[0].distance, res + 1e-6);
+      EXPECT_EQ(rank_objects(hit.point_w, t.wMk, objects, by_centroid)[0].index, k);
+
+      SphereSearchParams sp;
+      const RayHit s = map.sphere_search(origin, top - origin, sp);
+      ASSERT_TRUE(s.hit());
+      worst_sphere = std::max(worst_sphere, (s.cell_w - top).frobeniusNorm());
+      EXPECT_EQ(rank_objects(s.point_w, t.wMk, objects)[0].index, k);
+    }
+  }
+  std::printf(
+      "ray at top points: hit to top face <= %.4f m, to the aimed point <= %.4f m, "
+      "sphere search cell to the aimed point <= %.4f m\n",
+      worst_surface, worst_point, worst_sphere);
+}
