@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <iterator>
 #include <limits>
 #include <sstream>
 #include <vector>
@@ -80,9 +81,65 @@ std::uint64_t pack(const octomap::OcTreeKey& k) {
   return std::uint64_t(k[0]) | (std::uint64_t(k[1]) << 16) | (std::uint64_t(k[2]) << 32);
 }
 
+double t_of(const vpHomogeneousMatrix& M, int i) {
+  return M[i][3];
+}
+
 octomap::OcTreeKey unpack(std::uint64_t p) {
   return octomap::OcTreeKey(octomap::key_type(p & 0xffff), octomap::key_type((p >> 16) & 0xffff),
                             octomap::key_type((p >> 32) & 0xffff));
+}
+
+constexpr int tree_depth = 16;
+constexpr int tree_max_val = 32768;
+
+//! OcTree::coordToKeyChecked for one coordinate, inlined: floor(c / resolution) + 32768
+//! when it is in [0, 65536).
+inline bool to_key(double c, double factor, octomap::key_type& key) {
+  const double v = c * factor;
+  if (!(v > -double(tree_max_val) - 1.0 && v < double(tree_max_val) + 1.0)) return false;
+  int i = int(v);
+  i -= (v < double(i));  // floor
+  i += tree_max_val;
+  if (i < 0 || i >= 2 * tree_max_val) return false;
+  key = octomap::key_type(i);
+  return true;
+}
+
+//! Sets the leaves of the sorted keys [begin, end) to `value`, creating the missing nodes,
+//! as OcTree::setNodeValue(key, value, lazy_eval = true) does for each, but descending from
+//! the deepest ancestor shared with the previous key instead of from the root: consecutive
+//! sorted keys share all but their last few levels. Requires a tree that was never pruned
+//! (every node without children is a leaf at the finest depth).
+void set_leaves(octomap::OcTree& tree, const std::uint64_t* begin, const std::uint64_t* end,
+                float value) {
+  if (begin == end) return;
+  if (!tree.getRoot()) tree.setNodeValue(unpack(*begin), value, true);  // creates the root
+  octomap::OcTreeNode* path[tree_depth + 1];
+  path[0] = tree.getRoot();
+  octomap::OcTreeKey previous;
+  bool have_previous = false;
+  for (const std::uint64_t* it = begin; it != end; ++it) {
+    const octomap::OcTreeKey key = unpack(*it);
+    int depth = 0;
+    if (have_previous) {
+      const unsigned diff = unsigned(key[0] ^ previous[0]) | unsigned(key[1] ^ previous[1]) |
+                            unsigned(key[2] ^ previous[2]);
+      if (diff == 0) continue;
+      // Bit b of the key picks the child at depth 15 - b: the highest differing bit gives
+      // the deepest common ancestor.
+      depth = tree_depth - 1 - (31 - __builtin_clz(diff));
+    }
+    for (; depth < tree_depth; ++depth) {
+      octomap::OcTreeNode* node = path[depth];
+      const unsigned pos = octomap::computeChildIdx(key, tree_depth - 1 - depth);
+      path[depth + 1] = tree.nodeChildExists(node, pos) ? tree.getNodeChild(node, pos)
+                                                        : tree.createNodeChild(node, pos);
+    }
+    path[tree_depth]->setLogOdds(value);
+    previous = key;
+    have_previous = true;
+  }
 }
 
 }  // namespace
@@ -143,10 +200,117 @@ struct OctreeMap::Impl {
   octomap::OcTree tree;
   //! Bounds of the inserted points [m]: rays are clipped to it before traversal.
   Box bounds;
+  //! OccupiedKeys: the keys of the last build, sorted and unique, which are exactly the
+  //! occupied leaves of the tree while held_valid (no insert() or other mode since); the
+  //! tree's other leaves are the `stale` keys, cells of earlier frames set free. The next
+  //! build then only frees the cells that are gone and sets the new ones, most of them
+  //! already allocated: consecutive frames share most cells, and allocating and freeing
+  //! nodes is most of the cost of a full rebuild (tests/bench/bench_octree.cpp). OctoMap's
+  //! deleteNode cannot be used instead: in 1.9 it frees an inner node whose emptied child
+  //! array is still allocated (an assertion in its debug builds, a leak otherwise).
+  std::vector<std::uint64_t> held, stale;
+  bool held_valid{false};
   //! Per-frame buffers, kept between frames.
-  std::vector<std::uint64_t> keys;
+  std::vector<std::uint64_t> keys, sort_buffer, row, gone, merged;
+  std::vector<std::uint32_t> counts;
   octomap::Pointcloud scan;
+
+  //! Transforms the valid points of `cloud` to w and, by mode: appends their keys to
+  //! `keys` (sorted and unique on return), updates the tree per point, or fills `scan`.
+  //! Grows `bounds`. Returns the number of points taken.
+  std::size_t collect(const OrganisedCloud& cloud, const vpHomogeneousMatrix& wMk,
+                      OctreeInsertion mode);
+  //! Sorts `keys` (LSD radix sort on the three 16-bit key components) and drops repeats.
+  void sort_unique_keys();
 };
+
+std::size_t OctreeMap::Impl::collect(const OrganisedCloud& cloud, const vpHomogeneousMatrix& wMk,
+                                     OctreeInsertion mode) {
+  double R[3][3], t[3];
+  for (int i = 0; i < 3; ++i) {
+    for (int j = 0; j < 3; ++j) R[i][j] = wMk[i][j];
+    t[i] = wMk[i][3];
+  }
+  keys.clear();
+  scan.clear();
+  const double factor = 1.0 / tree.getResolution();
+  const std::uint64_t none = ~std::uint64_t(0);
+  // Neighbouring pixels mostly fall in the same cell: the key of the pixel to the left and
+  // of the one above are dropped before sorting.
+  const std::size_t width = std::max<std::size_t>(1, cloud.width);
+  row.assign(width, none);
+  std::size_t inserted = 0, u = 0;
+  std::uint64_t left = none;
+  unsigned kmin[3] = {~0u, ~0u, ~0u}, kmax[3] = {0u, 0u, 0u};
+  for (const CloudPoint& p : cloud.points) {
+    const std::size_t col = u;
+    if (++u == width) u = 0;
+    if (!p.valid() || !std::isfinite(p.x) || !std::isfinite(p.y)) {
+      row[col] = left = none;
+      continue;
+    }
+    const double x = R[0][0] * p.x + R[0][1] * p.y + R[0][2] * p.z + t[0];
+    const double y = R[1][0] * p.x + R[1][1] * p.y + R[1][2] * p.z + t[1];
+    const double z = R[2][0] * p.x + R[2][1] * p.y + R[2][2] * p.z + t[2];
+    octomap::OcTreeKey key;
+    if (!to_key(x, factor, key[0]) || !to_key(y, factor, key[1]) || !to_key(z, factor, key[2])) {
+      row[col] = left = none;  // outside the key range
+      continue;
+    }
+    ++inserted;
+    const std::uint64_t k = pack(key);
+    if (k != left) {
+      for (int i = 0; i < 3; ++i) {
+        kmin[i] = std::min(kmin[i], unsigned(key[i]));
+        kmax[i] = std::max(kmax[i], unsigned(key[i]));
+      }
+    }
+    switch (mode) {
+      case OctreeInsertion::OccupiedKeys:
+        if (k != left && k != row[col]) keys.push_back(k);
+        break;
+      case OctreeInsertion::OccupiedPerPoint:
+        tree.updateNode(key, true, true);
+        break;
+      case OctreeInsertion::FreeSpaceRays:
+        scan.push_back(float(x), float(y), float(z));
+        break;
+    }
+    row[col] = left = k;
+  }
+  if (inserted > 0) {
+    // The cells' outer faces (the points are inside them).
+    const double res = tree.getResolution();
+    const octomap::OcTreeKey lo{octomap::key_type(kmin[0]), octomap::key_type(kmin[1]),
+                                octomap::key_type(kmin[2])};
+    const octomap::OcTreeKey hi{octomap::key_type(kmax[0]), octomap::key_type(kmax[1]),
+                                octomap::key_type(kmax[2])};
+    const octomap::point3d a = tree.keyToCoord(lo), b = tree.keyToCoord(hi);
+    bounds.add(a.x() - 0.5 * res, a.y() - 0.5 * res, a.z() - 0.5 * res);
+    bounds.add(b.x() + 0.5 * res, b.y() + 0.5 * res, b.z() + 0.5 * res);
+  }
+  if (mode == OctreeInsertion::OccupiedKeys) sort_unique_keys();
+  return inserted;
+}
+
+void OctreeMap::Impl::sort_unique_keys() {
+  sort_buffer.resize(keys.size());
+  counts.resize(1u << 16);
+  for (int pass = 0; pass < 3; ++pass) {
+    const int shift = 16 * pass;
+    std::fill(counts.begin(), counts.end(), 0u);
+    for (std::uint64_t k : keys) ++counts[(k >> shift) & 0xffff];
+    std::uint32_t sum = 0;
+    for (std::uint32_t& c : counts) {
+      const std::uint32_t n = c;
+      c = sum;
+      sum += n;
+    }
+    for (std::uint64_t k : keys) sort_buffer[counts[(k >> shift) & 0xffff]++] = k;
+    keys.swap(sort_buffer);
+  }
+  keys.erase(std::unique(keys.begin(), keys.end()), keys.end());
+}
 
 OctreeMap::OctreeMap(const OctreeMapParams& params) : params_(params) {
   params_.validate();
@@ -160,59 +324,73 @@ OctreeMap& OctreeMap::operator=(OctreeMap&&) noexcept = default;
 void OctreeMap::clear() {
   impl_->tree.clear();
   impl_->bounds = Box{};
+  impl_->held.clear();
+  impl_->stale.clear();
+  impl_->held_valid = false;
 }
 
 std::size_t OctreeMap::build(const OrganisedCloud& cloud, const vpHomogeneousMatrix& wMk) {
-  clear();
-  return insert(cloud, wMk);
+  if (params_.insertion != OctreeInsertion::OccupiedKeys) {
+    clear();
+    return insert(cloud, wMk);
+  }
+  Impl& m = *impl_;
+  octomap::OcTree& tree = m.tree;
+  m.bounds = Box{};
+  const std::size_t inserted = m.collect(cloud, wMk, OctreeInsertion::OccupiedKeys);
+  // Leaves are set lazily and inner nodes are left as they are: the tree is never pruned,
+  // so every inner node has children, and search(), castRay() and the leaf iterators only
+  // ever read leaves.
+  const float occupied = tree.getClampingThresMaxLog();
+  const float free = tree.getClampingThresMinLog();
+  if (m.held_valid) {
+    // One merge of the sorted lists: gone = held - keys are set free, new = keys - held
+    // set occupied (allocated unless stale).
+    m.gone.clear();
+    m.merged.clear();
+    auto a = m.held.begin(), b = m.keys.begin();
+    const auto a_end = m.held.end(), b_end = m.keys.end();
+    while (a != a_end && b != b_end) {
+      if (*a < *b) {
+        m.gone.push_back(*a++);
+      } else if (*b < *a) {
+        m.merged.push_back(*b++);
+      } else {
+        ++a, ++b;
+      }
+    }
+    m.gone.insert(m.gone.end(), a, a_end);
+    m.merged.insert(m.merged.end(), b, b_end);
+    set_leaves(tree, m.gone.data(), m.gone.data() + m.gone.size(), free);
+    set_leaves(tree, m.merged.data(), m.merged.data() + m.merged.size(), occupied);
+    // stale = (stale + gone) - keys.
+    m.merged.clear();
+    std::set_union(m.stale.begin(), m.stale.end(), m.gone.begin(), m.gone.end(),
+                   std::back_inserter(m.merged));
+    m.stale.clear();
+    std::set_difference(m.merged.begin(), m.merged.end(), m.keys.begin(), m.keys.end(),
+                        std::back_inserter(m.stale));
+  }
+  // A first build, or more stale cells than live ones (the scene or the sensor moved):
+  // start again from an empty tree.
+  if (!m.held_valid || m.stale.size() > m.keys.size()) {
+    tree.clear();
+    m.stale.clear();
+    set_leaves(tree, m.keys.data(), m.keys.data() + m.keys.size(), occupied);
+  }
+  m.held.swap(m.keys);
+  m.held_valid = true;
+  return inserted;
 }
 
 std::size_t OctreeMap::insert(const OrganisedCloud& cloud, const vpHomogeneousMatrix& wMk) {
   Impl& m = *impl_;
-  double R[3][3], t[3];
-  for (int i = 0; i < 3; ++i) {
-    for (int j = 0; j < 3; ++j) R[i][j] = wMk[i][j];
-    t[i] = wMk[i][3];
-  }
   octomap::OcTree& tree = m.tree;
-  const OctreeInsertion mode = params_.insertion;
-  m.keys.clear();
-  m.scan.clear();
-  std::size_t inserted = 0;
-  std::uint64_t previous = ~std::uint64_t(0);
-  for (const CloudPoint& p : cloud.points) {
-    if (!p.valid() || !std::isfinite(p.x) || !std::isfinite(p.y)) continue;
-    const double x = R[0][0] * p.x + R[0][1] * p.y + R[0][2] * p.z + t[0];
-    const double y = R[1][0] * p.x + R[1][1] * p.y + R[1][2] * p.z + t[1];
-    const double z = R[2][0] * p.x + R[2][1] * p.y + R[2][2] * p.z + t[2];
-    octomap::OcTreeKey key;
-    if (!tree.coordToKeyChecked(x, y, z, key)) continue;  // outside the key range
-    ++inserted;
-    m.bounds.add(x, y, z);
-    switch (mode) {
-      case OctreeInsertion::OccupiedKeys: {
-        // Neighbouring pixels mostly fall in the same cell: drop runs before sorting.
-        const std::uint64_t k = pack(key);
-        if (k != previous) m.keys.push_back(k);
-        previous = k;
-        break;
-      }
-      case OctreeInsertion::OccupiedPerPoint:
-        tree.updateNode(key, true, true);
-        break;
-      case OctreeInsertion::FreeSpaceRays:
-        m.scan.push_back(float(x), float(y), float(z));
-        break;
-    }
-  }
-
-  switch (mode) {
+  const std::size_t inserted = m.collect(cloud, wMk, params_.insertion);
+  switch (params_.insertion) {
     case OctreeInsertion::OccupiedKeys: {
-      std::sort(m.keys.begin(), m.keys.end());
-      m.keys.erase(std::unique(m.keys.begin(), m.keys.end()), m.keys.end());
-      const float occupied = tree.getClampingThresMaxLog();
-      for (std::uint64_t k : m.keys) tree.setNodeValue(unpack(k), occupied, true);
-      tree.updateInnerOccupancy();
+      set_leaves(tree, m.keys.data(), m.keys.data() + m.keys.size(), tree.getClampingThresMaxLog());
+      m.held_valid = false;  // the tree now holds more than the last build's keys
       break;
     }
     case OctreeInsertion::OccupiedPerPoint:
@@ -222,8 +400,9 @@ std::size_t OctreeMap::insert(const OrganisedCloud& cloud, const vpHomogeneousMa
       if (!m.scan.size()) break;
       // End points beyond max_insert_range are not marked occupied; the bounds only need to
       // hold the occupied cells, so they stay a superset.
-      tree.insertPointCloud(m.scan, octomap::point3d(float(t[0]), float(t[1]), float(t[2])),
-                            params_.max_insert_range, false, true);
+      tree.insertPointCloud(
+          m.scan, octomap::point3d(float(t_of(wMk, 0)), float(t_of(wMk, 1)), float(t_of(wMk, 2))),
+          params_.max_insert_range, false, true);
       break;
   }
   return inserted;

@@ -12,3 +12,5 @@ vistask_add_benchmark(bench_hexagon_montecarlo SOURCES bench_hexagon_montecarlo.
   LIBS vistask_test_support)
 vistask_add_benchmark(bench_render SOURCES bench_render.cpp LIBS vistask::robots)
 vistask_add_benchmark(bench_tag_detection SOURCES bench_tag_detection.cpp LIBS vistask::perception vistask::robots)
+vistask_add_benchmark(bench_normals SOURCES bench_normals.cpp LIBS vistask::perception vistask::robots)
+vistask_add_benchmark(bench_octree SOURCES bench_octree.cpp LIBS vistask::perception vistask::robots)

@@ -128,11 +128,11 @@ TEST(OctreeMap, BadRaysGiveAStatus) {
 
 // The three insertions mark the same cells occupied; free-space rays add free cells.
 TEST(OctreeMap, InsertionModesAgreeOnOccupiedCells) {
-  // Every 8th pixel of every 8th row: free-space rays for the full frame take seconds.
+  // Every 12th pixel of every 12th row: free-space rays for a full frame take seconds.
   AnalyticFrame f = tabletop_frame();
   for (unsigned v = 0; v < f.cloud.height; ++v)
     for (unsigned u = 0; u < f.cloud.width; ++u)
-      if (u % 8 || v % 8) f.cloud.at(u, v) = CloudPoint{NAN, NAN, NAN, 0, 0, 0};
+      if (u % 12 || v % 12) f.cloud.at(u, v) = CloudPoint{NAN, NAN, NAN, 0, 0, 0};
   std::size_t cells[3], nodes[3];
   int k = 0;
   for (const auto mode : {OctreeInsertion::OccupiedKeys, OctreeInsertion::OccupiedPerPoint,
@@ -150,38 +150,74 @@ TEST(OctreeMap, InsertionModesAgreeOnOccupiedCells) {
     }
     ++k;
   }
-  EXPECT_GT(cells[0], 2000u);
+  EXPECT_GT(cells[0], 1000u);
   EXPECT_EQ(cells[0], cells[1]);
   EXPECT_EQ(cells[0], cells[2]);
   EXPECT_EQ(nodes[0], nodes[1]);
   EXPECT_GT(nodes[2], 2 * nodes[0]);
 }
 
-TEST(OctreeMap, RebuildingReusesTheTreeWithoutGrowing) {
-  const AnalyticFrame& a = tabletop_frame();
-  const AnalyticFrame b = render_analytic(fixed_tabletop().scene,
-                                          vistask::test::look_at({-0.8, 0.5, 1.4}, {0, 0, 0.75}));
-  OctreeMap map;
-  map.build(a.cloud, a.wMk);
-  const std::size_t size_a = map.size(), memory_a = map.memory_usage();
-  map.build(b.cloud, b.wMk);
-  EXPECT_NE(map.size(), size_a);
-  for (int k = 0; k < 10; ++k) {
-    map.build(a.cloud, a.wMk);
-    EXPECT_EQ(map.size(), size_a);
-    EXPECT_EQ(map.memory_usage(), memory_a);
+// build() keeps the tree between frames (OccupiedKeys): cells gone since the last frame are
+// set free rather than deleted, until they outnumber the live ones. Whatever the sequence,
+// the occupied cells and every ray are those of a map built fresh from the same frame, and
+// the tree stays bounded.
+TEST(OctreeMap, RebuildingEqualsAFreshBuildAndStaysBounded) {
+  const Tabletop t = fixed_tabletop();
+  std::vector<AnalyticFrame> frames;
+  for (std::uint64_t seed = 1; seed <= 3; ++seed) {  // a fixed sensor, fresh noise
+    vistask::test::AnalyticSensor sensor;
+    sensor.seed = seed;
+    frames.push_back(render_analytic(t.scene, t.wMk, sensor));
   }
+  frames.push_back(
+      render_analytic(t.scene, vistask::test::look_at({-0.8, 0.5, 1.4}, {0, 0, 0.75})));
+  frames.push_back(frames[0]);
+  frames.back().cloud = nan_cloud(640, 480);  // nothing seen
+  const int sequence[] = {0, 1, 2, 0, 3, 1, 4, 2, 1, 0, 3, 3, 0};
+  OctreeMap map;
+  std::mt19937_64 rng(3);
+  std::uniform_real_distribution<double> uni(-1.0, 1.0);
+  std::size_t max_size = 0;
+  for (const int k : sequence) {
+    const AnalyticFrame& f = frames[std::size_t(k)];
+    OctreeMap fresh;
+    EXPECT_EQ(map.build(f.cloud, f.wMk), fresh.build(f.cloud, f.wMk));
+    ASSERT_EQ(map.occupied_cells(), fresh.occupied_cells()) << "frame " << k;
+    EXPECT_LE(map.size(), 2 * fresh.size() + 32) << "frame " << k;
+    max_size = std::max(max_size, map.size());
+    for (int r = 0; r < 50; ++r) {
+      const vpColVector o = v3(0.8 * uni(rng), 0.8 * uni(rng), 1.5);
+      const vpColVector d = v3(0.4 * uni(rng), 0.6 * uni(rng), 0.75) - o;
+      const RayHit a = map.cast_ray(o, d, 3.0), b = fresh.cast_ray(o, d, 3.0);
+      ASSERT_EQ(a.status, b.status) << "frame " << k << ", ray " << r;
+      if (a.hit()) {
+        EXPECT_EQ(a.cell_w, b.cell_w);
+        EXPECT_EQ(a.range, b.range);
+      }
+    }
+  }
+  // The same frame again: nothing changes.
+  const std::size_t size = map.size();
+  map.build(frames[0].cloud, frames[0].wMk);
+  map.build(frames[0].cloud, frames[0].wMk);
+  EXPECT_EQ(map.size(), size);
   // insert() adds a view; clear() empties.
-  const std::size_t cells_a = map.occupied_cells();
-  map.insert(b.cloud, b.wMk);
-  EXPECT_GT(map.occupied_cells(), cells_a);
+  const std::size_t cells = map.occupied_cells();
+  map.insert(frames[3].cloud, frames[3].wMk);
+  EXPECT_GT(map.occupied_cells(), cells);
+  map.build(frames[1].cloud, frames[1].wMk);  // after insert(): a full rebuild
+  OctreeMap fresh;
+  fresh.build(frames[1].cloud, frames[1].wMk);
+  EXPECT_EQ(map.occupied_cells(), fresh.occupied_cells());
+  EXPECT_EQ(map.size(), fresh.size());
   map.clear();
   EXPECT_TRUE(map.empty());
   EXPECT_EQ(map.cast_ray(v3(0, 0.05, 2), v3(0, 0, -1), 3.0).status, RayStatus::Miss);
   // A moved map is usable.
   OctreeMap moved = std::move(map);
-  moved.build(a.cloud, a.wMk);
-  EXPECT_EQ(moved.size(), size_a);
+  moved.build(frames[0].cloud, frames[0].wMk);
+  fresh.build(frames[0].cloud, frames[0].wMk);
+  EXPECT_EQ(moved.occupied_cells(), fresh.occupied_cells());
 }
 
 // OctoMap's traversal, run on the ray clipped to the occupied bounds, against dense

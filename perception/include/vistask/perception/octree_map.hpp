@@ -19,15 +19,18 @@ namespace vistask::perception {
 
 //! How the cells of a frame enter the map.
 enum class OctreeInsertion {
-  //! Occupied cells only: the keys of the points, deduplicated, each set to the occupancy
-  //! clamping maximum (OcTree::setNodeValue, lazily, then one updateInnerOccupancy). The
-  //! default: the fastest (tests/bench/bench_octree.cpp).
+  //! Occupied cells only, the default and the fastest (tests/bench/bench_octree.cpp): the
+  //! keys of the points, deduplicated, set to the occupancy clamping maximum. build() keeps
+  //! the tree between frames and only changes the cells that differ from the last build
+  //! (cells gone are set free, not deleted, until they outnumber the live ones), so a fixed
+  //! sensor's next frame allocates few nodes. Inner nodes carry no occupancy (the tree is
+  //! never pruned; every query reads leaves).
   OccupiedKeys,
   //! Occupied cells only, as OctoMap's own per-point update: OcTree::updateNode(point,
-  //! true) for every point, kept as the reference for OccupiedKeys.
+  //! true) for every point into an emptied tree, kept as the reference for OccupiedKeys.
   OccupiedPerPoint,
   //! OcTree::insertPointCloud from the sensor origin: free space along every ray as well as
-  //! the end points (OctoMap's full sensor model, about 100 times slower).
+  //! the end points (OctoMap's full sensor model, several hundred times slower).
   FreeSpaceRays,
 };
 
@@ -81,7 +84,8 @@ struct SphereSearchParams {
   void validate() const;
 };
 
-//! The occupancy octree. Kept between frames: build() clears it and reuses the tree.
+//! The occupancy octree, kept between frames: build() replaces its content, reusing the
+//! tree's nodes where it can.
 class OctreeMap {
  public:
   //! Throws vistask::Error on invalid params.
@@ -92,9 +96,10 @@ class OctreeMap {
   OctreeMap(const OctreeMap&) = delete;
   OctreeMap& operator=(const OctreeMap&) = delete;
 
-  //! Replaces the map by the cells of `cloud` (in k) seen from wMk. Points without depth
-  //! are skipped; an empty or all-NaN cloud gives an empty map. Returns the number of
-  //! points inserted. Never throws on data.
+  //! Replaces the map by the cells of `cloud` (in k) seen from wMk: afterwards the occupied
+  //! cells are exactly those of this cloud. Points without depth are skipped; an empty or
+  //! all-NaN cloud gives a map with no occupied cell. Returns the number of points
+  //! inserted. Never throws on data.
   std::size_t build(const OrganisedCloud& cloud, const vpHomogeneousMatrix& wMk);
   //! Adds the cells of `cloud` to the map without clearing it (several views).
   std::size_t insert(const OrganisedCloud& cloud, const vpHomogeneousMatrix& wMk);
@@ -117,9 +122,10 @@ class OctreeMap {
   bool occupied(const vpColVector& p_w) const;
   //! Number of occupied leaves at the finest resolution.
   std::size_t occupied_cells() const;
-  //! Number of nodes of the tree (inner nodes included).
+  //! Number of nodes of the tree (inner nodes and free leaves included).
   std::size_t size() const;
-  bool empty() const { return size() == 0; }
+  //! True when no cell is occupied.
+  bool empty() const { return occupied_cells() == 0; }
   //! Bytes used by the tree (OcTree::memoryUsage).
   std::size_t memory_usage() const;
   const OctreeMapParams& params() const { return params_; }

@@ -1,0 +1,165 @@
+//! \file bench_octree.cpp
+//! The octree map on one 640x480 frame (the fixed tabletop of the surface tests, Kinect
+//! noise, 1 cm cells): building it from the occupied cells only (keys deduplicated then
+//! set, the default; OctoMap's per-point updateNode; the full free-space ray insertion),
+//! then one pointing ray from 1.5 m at an object's top point, cast voxel by voxel and
+//! snapped to the four objects, against the thesis's sphere search (eq 4.2). Goals: build
+//! <= 10 ms, ray + snap <= 20 us. Run:
+//!   ./bench_octree --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
+
+#include <cmath>
+#include <vector>
+
+#include <benchmark/benchmark.h>
+
+#include <vistask/perception/octree_map.hpp>
+#include <vistask/perception/snapping.hpp>
+
+#include "../perception/surface_clouds.hpp"
+
+namespace {
+
+using namespace vistask::perception;
+
+const vistask::test::AnalyticFrame& frame() {
+  static const vistask::test::AnalyticFrame f = [] {
+    const vistask::test::Tabletop t = vistask::test::fixed_tabletop();
+    return vistask::test::render_analytic(t.scene, t.wMk);
+  }();
+  return f;
+}
+
+//! Another frame from the same pose (noise seed 2): what a fixed sensor sees next.
+const vistask::test::AnalyticFrame& next_frame() {
+  static const vistask::test::AnalyticFrame f = [] {
+    const vistask::test::Tabletop t = vistask::test::fixed_tabletop();
+    vistask::test::AnalyticSensor sensor;
+    sensor.seed = 2;
+    return vistask::test::render_analytic(t.scene, t.wMk, sensor);
+  }();
+  return f;
+}
+
+//! A frame from another pose, 25 cm to the side.
+const vistask::test::AnalyticFrame& moved_frame() {
+  static const vistask::test::AnalyticFrame f = [] {
+    const vistask::test::Tabletop t = vistask::test::fixed_tabletop();
+    return vistask::test::render_analytic(
+        t.scene, vistask::test::look_at({-1.0, 0.25, 1.5}, {0.0, 0.0, 0.75}));
+  }();
+  return f;
+}
+
+//! Builds alternately from two frames (each iteration is one build); `fresh` empties the
+//! map before each build, as a map that cannot keep its tree would.
+void build(benchmark::State& state, OctreeInsertion insertion,
+           const vistask::test::AnalyticFrame& second, bool fresh) {
+  const auto& first = frame();
+  OctreeMapParams params;
+  params.insertion = insertion;
+  OctreeMap map(params);
+  map.build(second.cloud, second.wMk);
+  bool odd = false;
+  for (auto _ : state) {
+    const auto& f = odd ? second : first;
+    odd = !odd;
+    if (fresh) map.clear();
+    benchmark::DoNotOptimize(map.build(f.cloud, f.wMk));
+  }
+  state.counters["cells"] = double(map.occupied_cells());
+  state.counters["nodes"] = double(map.size());
+}
+
+//! The default: a fixed sensor, frames with fresh noise.
+void BM_OctreeBuildOccupied(benchmark::State& state) {
+  build(state, OctreeInsertion::OccupiedKeys, next_frame(), false);
+}
+BENCHMARK(BM_OctreeBuildOccupied)->Unit(benchmark::kMillisecond);
+
+//! The sensor moves 25 cm between frames.
+void BM_OctreeBuildOccupiedMoving(benchmark::State& state) {
+  build(state, OctreeInsertion::OccupiedKeys, moved_frame(), false);
+}
+BENCHMARK(BM_OctreeBuildOccupiedMoving)->Unit(benchmark::kMillisecond);
+
+//! The same keys into an emptied tree each frame.
+void BM_OctreeBuildOccupiedFresh(benchmark::State& state) {
+  build(state, OctreeInsertion::OccupiedKeys, next_frame(), true);
+}
+BENCHMARK(BM_OctreeBuildOccupiedFresh)->Unit(benchmark::kMillisecond);
+
+//! OctoMap's own occupied-only update: updateNode per point, into an emptied tree.
+void BM_OctreeBuildOccupiedPerPoint(benchmark::State& state) {
+  build(state, OctreeInsertion::OccupiedPerPoint, next_frame(), true);
+}
+BENCHMARK(BM_OctreeBuildOccupiedPerPoint)->Unit(benchmark::kMillisecond);
+
+//! OctoMap's full sensor model: insertPointCloud with free space along every ray.
+void BM_OctreeBuildFreeSpaceRays(benchmark::State& state) {
+  build(state, OctreeInsertion::FreeSpaceRays, next_frame(), true);
+}
+BENCHMARK(BM_OctreeBuildFreeSpaceRays)->Unit(benchmark::kMillisecond)->Iterations(2);
+
+//! The map, the objects and a pointing ray at the second box's top point.
+struct Pointing {
+  OctreeMap map;
+  std::vector<TabletopObject> objects;
+  vpColVector origin_w, direction_w;
+  vpHomogeneousMatrix wMk;
+};
+
+Pointing& pointing() {
+  static Pointing p = [] {
+    Pointing q;
+    const vistask::test::Tabletop t = vistask::test::fixed_tabletop();
+    const auto& f = frame();
+    q.map.build(f.cloud, f.wMk);
+    for (std::size_t i : t.boxes)
+      q.objects.push_back(vistask::test::object_from_box(t.scene.solids[i], t.wMk));
+    const vpColVector top = vistask::test::top_point_w(t.scene.solids[t.boxes[1]]);
+    const double e = 35.0 * M_PI / 180.0, a = 20.0 * M_PI / 180.0;
+    q.origin_w = top + 1.5 * vpColVector({std::cos(a) * std::cos(e), std::sin(a) * std::cos(e),
+                                          std::sin(e)});
+    q.direction_w = top - q.origin_w;
+    q.wMk = t.wMk;
+    return q;
+  }();
+  return p;
+}
+
+void BM_RayCastAndSnap(benchmark::State& state) {
+  Pointing& p = pointing();
+  std::size_t first = 0;
+  for (auto _ : state) {
+    const RayHit hit = p.map.cast_ray(p.origin_w, p.direction_w, 3.0);
+    if (hit.hit()) first = rank_objects(hit.point_w, p.wMk, p.objects)[0].index;
+    benchmark::DoNotOptimize(first);
+  }
+  if (first != 1) state.SkipWithError("the ray did not snap to its object");
+}
+BENCHMARK(BM_RayCastAndSnap)->Unit(benchmark::kMicrosecond);
+
+void BM_RayCast(benchmark::State& state) {
+  Pointing& p = pointing();
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(p.map.cast_ray(p.origin_w, p.direction_w, 3.0));
+  }
+}
+BENCHMARK(BM_RayCast)->Unit(benchmark::kMicrosecond);
+
+void BM_SphereSearch(benchmark::State& state) {
+  Pointing& p = pointing();
+  const SphereSearchParams params;
+  std::size_t first = 0;
+  for (auto _ : state) {
+    const RayHit hit = p.map.sphere_search(p.origin_w, p.direction_w, params);
+    if (hit.hit()) first = rank_objects(hit.point_w, p.wMk, p.objects)[0].index;
+    benchmark::DoNotOptimize(first);
+  }
+  if (first != 1) state.SkipWithError("the sphere search did not snap to its object");
+}
+BENCHMARK(BM_SphereSearch)->Unit(benchmark::kMicrosecond);
+
+}  // namespace
+
+BENCHMARK_MAIN();
