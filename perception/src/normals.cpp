@@ -78,37 +78,54 @@ std::size_t NormalImage::valid_count() const {
                                                 [](const SurfaceNormal& n) { return n.valid(); }));
 }
 
-NormalImage integral_image_normals(const OrganisedCloud& cloud,
-                                   const IntegralNormalParams& params) {
-  NormalImage out;
-  integral_image_normals(cloud, params, out);
-  return out;
+struct IntegralNormalEstimator::Impl {
+  using Estimator = pcl::IntegralImageNormalEstimation<pcl::PointXYZ, pcl::Normal>;
+  Estimator estimator;
+  pcl::PointCloud<pcl::PointXYZ>::Ptr input{new pcl::PointCloud<pcl::PointXYZ>};
+  pcl::PointCloud<pcl::Normal> normals;
+};
+
+IntegralNormalEstimator::IntegralNormalEstimator(const IntegralNormalParams& params)
+    : params_(params) {
+  params_.validate();
+  impl_ = std::make_unique<Impl>();
+  Impl::Estimator& e = impl_->estimator;
+  e.setNormalEstimationMethod(params_.method == IntegralNormalMethod::Average3DGradient
+                                  ? Impl::Estimator::AVERAGE_3D_GRADIENT
+                                  : Impl::Estimator::COVARIANCE_MATRIX);
+  e.setNormalSmoothingSize(static_cast<float>(params_.smoothing_size_px));
+  e.setMaxDepthChangeFactor(static_cast<float>(params_.max_depth_change_factor));
+  e.setDepthDependentSmoothing(params_.depth_dependent_smoothing);
+  // The cloud is in the sensor frame: the sensor is at the origin.
+  e.setViewPoint(0.0f, 0.0f, 0.0f);
 }
 
-void integral_image_normals(const OrganisedCloud& cloud, const IntegralNormalParams& params,
-                            NormalImage& out) {
-  params.validate();
+IntegralNormalEstimator::~IntegralNormalEstimator() = default;
+IntegralNormalEstimator::IntegralNormalEstimator(IntegralNormalEstimator&&) noexcept = default;
+IntegralNormalEstimator& IntegralNormalEstimator::operator=(IntegralNormalEstimator&&) noexcept =
+    default;
+
+void IntegralNormalEstimator::compute(const OrganisedCloud& cloud, NormalImage& out) {
   out.width = cloud.width;
   out.height = cloud.height;
   out.normals.assign(cloud.points.size(), SurfaceNormal{nan_f, nan_f, nan_f, nan_f});
-  // PCL needs an organised cloud of at least the smoothing rectangle, with some depth.
-  if (!cloud.organised() || cloud.width < 3 || cloud.height < 3 ||
+  // PCL needs an organised cloud larger than its border, with some depth.
+  const double border = params_.smoothing_size_px;
+  if (!cloud.organised() || cloud.width <= 2 * border + 2 || cloud.height <= 2 * border + 2 ||
       cloud.points.size() != std::size_t(cloud.width) * cloud.height ||
       std::none_of(cloud.points.begin(), cloud.points.end(),
                    [](const CloudPoint& p) { return p.valid(); })) {
     return;
   }
 
-  // A fresh PCL cloud per call: IntegralImageNormalEstimation rebuilds its integral images
-  // from the input every time anyway, and this copy is a small part of its cost.
-  pcl::PointCloud<pcl::PointXYZ>::Ptr input(new pcl::PointCloud<pcl::PointXYZ>);
-  input->width = cloud.width;
-  input->height = cloud.height;
-  input->is_dense = false;
-  input->points.resize(cloud.points.size());
+  pcl::PointCloud<pcl::PointXYZ>& input = *impl_->input;
+  input.width = cloud.width;
+  input.height = cloud.height;
+  input.is_dense = false;
+  input.points.resize(cloud.points.size());
   for (std::size_t i = 0; i < cloud.points.size(); ++i) {
     const CloudPoint& p = cloud.points[i];
-    auto& q = input->points[i];
+    auto& q = input.points[i];
     if (p.valid()) {
       q.x = p.x;
       q.y = p.y;
@@ -117,20 +134,11 @@ void integral_image_normals(const OrganisedCloud& cloud, const IntegralNormalPar
       q.x = q.y = q.z = nan_f;
     }
   }
-
-  pcl::IntegralImageNormalEstimation<pcl::PointXYZ, pcl::Normal> estimator;
-  estimator.setNormalEstimationMethod(
-      params.method == IntegralNormalMethod::Average3DGradient
-          ? pcl::IntegralImageNormalEstimation<pcl::PointXYZ, pcl::Normal>::AVERAGE_3D_GRADIENT
-          : pcl::IntegralImageNormalEstimation<pcl::PointXYZ, pcl::Normal>::COVARIANCE_MATRIX);
-  estimator.setNormalSmoothingSize(static_cast<float>(params.smoothing_size_px));
-  estimator.setMaxDepthChangeFactor(static_cast<float>(params.max_depth_change_factor));
-  estimator.setDepthDependentSmoothing(params.depth_dependent_smoothing);
-  // The cloud is in the sensor frame: the sensor is at the origin.
-  estimator.setViewPoint(0.0f, 0.0f, 0.0f);
-  estimator.setInputCloud(input);
-  pcl::PointCloud<pcl::Normal> normals;
-  estimator.compute(normals);
+  // setInputCloud tells PCL the input changed, so that its integral images are rebuilt
+  // (into the same buffers).
+  impl_->estimator.setInputCloud(impl_->input);
+  impl_->estimator.compute(impl_->normals);
+  const pcl::PointCloud<pcl::Normal>& normals = impl_->normals;
   if (normals.size() != out.normals.size()) return;
 
   for (std::size_t i = 0; i < normals.size(); ++i) {
@@ -142,6 +150,18 @@ void integral_image_normals(const OrganisedCloud& cloud, const IntegralNormalPar
     out.normals[i] = SurfaceNormal{n.normal_x, n.normal_y, n.normal_z,
                                    std::isfinite(n.curvature) ? n.curvature : nan_f};
   }
+}
+
+NormalImage integral_image_normals(const OrganisedCloud& cloud,
+                                   const IntegralNormalParams& params) {
+  NormalImage out;
+  integral_image_normals(cloud, params, out);
+  return out;
+}
+
+void integral_image_normals(const OrganisedCloud& cloud, const IntegralNormalParams& params,
+                            NormalImage& out) {
+  IntegralNormalEstimator(params).compute(cloud, out);
 }
 
 namespace {

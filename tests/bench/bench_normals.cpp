@@ -30,9 +30,10 @@ void integral(benchmark::State& state, IntegralNormalMethod method) {
   const OrganisedCloud& cloud = frame();
   IntegralNormalParams params;
   params.method = method;
+  IntegralNormalEstimator estimator(params);
   NormalImage normals;
   for (auto _ : state) {
-    integral_image_normals(cloud, params, normals);
+    estimator.compute(cloud, normals);
     benchmark::DoNotOptimize(normals.normals.data());
   }
 }
@@ -46,6 +47,17 @@ void BM_IntegralImageNormalsCovariance(benchmark::State& state) {
   integral(state, IntegralNormalMethod::CovarianceMatrix);
 }
 BENCHMARK(BM_IntegralImageNormalsCovariance)->Unit(benchmark::kMillisecond);
+
+//! The one-shot function: a new estimator, and new integral images, per frame.
+void BM_IntegralImageNormalsOneShot(benchmark::State& state) {
+  const OrganisedCloud& cloud = frame();
+  NormalImage normals;
+  for (auto _ : state) {
+    integral_image_normals(cloud, IntegralNormalParams{}, normals);
+    benchmark::DoNotOptimize(normals.normals.data());
+  }
+}
+BENCHMARK(BM_IntegralImageNormalsOneShot)->Unit(benchmark::kMillisecond);
 
 void BM_LocalNormals100(benchmark::State& state) {
   const OrganisedCloud& cloud = frame();

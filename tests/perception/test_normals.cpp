@@ -131,6 +131,14 @@ AnalyticFrame box_frame(std::uint64_t seed) {
   return render_analytic(scene, wMk, sensor);
 }
 
+OrganisedCloud nan_cloud_for_test(unsigned w, unsigned h) {
+  OrganisedCloud c;
+  c.width = w;
+  c.height = h;
+  c.points.assign(std::size_t(w) * h, CloudPoint{NAN, NAN, NAN, 0, 0, 0});
+  return c;
+}
+
 struct Errors {
   std::vector<double> deg;
   void print(const char* what) const {
@@ -158,9 +166,10 @@ TEST(IntegralNormals, ParamsNameTheBadValue) {
   EXPECT_THROW(integral_image_normals(OrganisedCloud{}, p), vistask::Error);
 }
 
-// Measured (seed 7, pixels 0.9-1.1 m deep, 12 px from the border):
-//   Average3DGradient, smoothing 20 px, elevation 90/60/40 deg: p95 1.3/1.5/1.9 deg
-//   CovarianceMatrix,  smoothing 20 px: p95 1.0/1.1/1.4 deg.
+// Measured (seed 7, smoothing 20 px, pixels 0.9-1.1 m deep, 12 px from any edge), angle
+// to the true normal, median / p95 / max [deg], elevation 90 / 60 / 40 deg:
+//   Average3DGradient  0.74 / 1.54 / 3.07,  0.60 / 1.29 / 2.77,  0.39 / 0.87 / 1.93
+//   CovarianceMatrix   0.86 / 1.65 / 3.14,  0.75 / 1.34 / 2.46,  0.46 / 0.83 / 1.48
 TEST(IntegralNormals, PlaneAtOneMetreWithKinectNoiseIsWithinFiveDegrees) {
   for (const double elevation : {90.0, 60.0, 40.0}) {
     const AnalyticFrame f = plane_frame(elevation, 7);
@@ -199,8 +208,9 @@ TEST(IntegralNormals, PlaneAtOneMetreWithKinectNoiseIsWithinFiveDegrees) {
   }
 }
 
-// Measured (seed 11, face interiors 12 px from any edge, 0.8-1.2 m deep): Average3DGradient
-// smoothing 20 px: p95 1.4 deg (top), 1.6 / 1.9 deg (sides).
+// Measured (seed 11, Average3DGradient, smoothing 20 px, face interiors 12 px from any
+// edge, 0.8-1.2 m deep), median / p95 / max [deg] per visible face: 0.38 / 0.81 / 1.58,
+// 0.28 / 0.67 / 1.42, 0.11 / 0.30 / 0.53.
 TEST(IntegralNormals, BoxFacesAtOneMetreWithKinectNoiseAreWithinFiveDegrees) {
   const AnalyticFrame f = box_frame(11);
   const std::vector<bool> interior = interior_mask(f, 12);
@@ -299,8 +309,9 @@ TEST(LocalNormals, ParamsNameTheBadValue) {
   EXPECT_THROW(p.validate(), vistask::Error);
 }
 
-// Measured (window radius 7 px, seeds 21/22, 400 pixels per case 0.9-1.1 m deep): plane
-// p95 0.9-1.3 deg; box faces p95 1.1-1.8 deg.
+// Measured (the default window, radius 7 px; every 7th pixel of face interiors
+// 0.85-1.15 m deep), median / p95 / max [deg]: plane head-on 1.56 / 3.03 / 5.22, plane at
+// 40 deg elevation 0.85 / 1.57 / 2.48, box faces 0.58 / 1.24 / 1.76.
 TEST(LocalNormals, PlaneAndBoxFacesAtOneMetreWithKinectNoiseAreWithinFiveDegrees) {
   const LocalNormalParams params;  // the defaults
   auto check = [&](const AnalyticFrame& f, std::uint16_t id, const char* what) {
@@ -498,4 +509,26 @@ TEST(LocalNormals, BatchEqualsSingleAndReusesTheOutput) {
   EXPECT_GT(ok, 50);
   local_normals(f.cloud, {}, params, out);
   EXPECT_TRUE(out.empty());
+}
+
+TEST(IntegralNormals, AKeptEstimatorEqualsTheOneShotFunctionFrameAfterFrame) {
+  IntegralNormalEstimator estimator;
+  NormalImage kept;
+  const OrganisedCloud small = nan_cloud_for_test(64, 48);
+  const AnalyticFrame a = box_frame(1), b = plane_frame(60.0, 2);
+  for (const OrganisedCloud* c : {&a.cloud, &b.cloud, &small, &a.cloud}) {
+    estimator.compute(*c, kept);
+    const NormalImage once = integral_image_normals(*c, estimator.params());
+    ASSERT_EQ(kept.normals.size(), once.normals.size());
+    std::size_t same = 0;
+    for (std::size_t i = 0; i < once.normals.size(); ++i) {
+      const SurfaceNormal &x = kept.normals[i], &y = once.normals[i];
+      same += (x.valid() == y.valid()) &&
+              (!x.valid() || (x.nx == y.nx && x.ny == y.ny && x.nz == y.nz));
+    }
+    EXPECT_EQ(same, once.normals.size());
+  }
+  EXPECT_THROW(IntegralNormalEstimator(IntegralNormalParams{IntegralNormalMethod::Average3DGradient,
+                                                            -1.0, 0.02, false}),
+               vistask::Error);
 }

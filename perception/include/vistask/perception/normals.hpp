@@ -8,6 +8,7 @@
 //!                           with curvature and a status.
 
 #include <cstdint>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -64,13 +65,38 @@ struct NormalImage {
 };
 
 //! Normals of every pixel of an organised cloud, oriented toward the sensor origin; NaN at
-//! pixels without depth, near the image border and where no valid neighbourhood exists.
-//! An unorganised or empty cloud gives an image of its size filled with NaN. Throws
-//! vistask::Error on invalid params only.
+//! pixels without depth, within smoothing_size_px of the image border (PCL's border policy
+//! "ignore") and where no valid neighbourhood exists. An unorganised or empty cloud gives
+//! an image of its size filled with NaN. Throws vistask::Error on invalid params only.
+//! Allocates PCL's integral images (tens of MB) per call: per frame, use
+//! IntegralNormalEstimator.
 NormalImage integral_image_normals(const OrganisedCloud& cloud, const IntegralNormalParams& params);
 //! The same into an existing image, reusing its storage.
 void integral_image_normals(const OrganisedCloud& cloud, const IntegralNormalParams& params,
                             NormalImage& out);
+
+//! integral_image_normals for a stream of frames: keeps PCL's estimator, its integral
+//! images and the converted cloud between calls, which saves most of the cost when the
+//! frame size does not change (tests/bench/bench_normals.cpp).
+class IntegralNormalEstimator {
+ public:
+  //! Throws vistask::Error on invalid params.
+  explicit IntegralNormalEstimator(const IntegralNormalParams& params = {});
+  ~IntegralNormalEstimator();
+  IntegralNormalEstimator(IntegralNormalEstimator&&) noexcept;
+  IntegralNormalEstimator& operator=(IntegralNormalEstimator&&) noexcept;
+  IntegralNormalEstimator(const IntegralNormalEstimator&) = delete;
+  IntegralNormalEstimator& operator=(const IntegralNormalEstimator&) = delete;
+
+  //! As integral_image_normals(cloud, params(), out). Never throws on data.
+  void compute(const OrganisedCloud& cloud, NormalImage& out);
+  const IntegralNormalParams& params() const { return params_; }
+
+ private:
+  struct Impl;
+  IntegralNormalParams params_;
+  std::unique_ptr<Impl> impl_;
+};
 
 struct LocalNormalParams {
   //! The neighbours are the pixels of the (2 r + 1)^2 window around the pixel [px]. With
