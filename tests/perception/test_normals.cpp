@@ -166,8 +166,8 @@ TEST(IntegralNormals, ParamsNameTheBadValue) {
   EXPECT_THROW(integral_image_normals(OrganisedCloud{}, p), vistask::Error);
 }
 
-// Measured (seed 7, smoothing 20 px, pixels 0.9-1.1 m deep, 12 px from any edge), angle
-// to the true normal, median / p95 / max [deg], elevation 90 / 60 / 40 deg:
+// Measured (seed 7, the default smoothing, 20 px, pixels 0.9-1.1 m deep, 12 px from any edge),
+// angle to the true normal, median / p95 / max [deg], elevation 90 / 60 / 40 deg:
 //   Average3DGradient  0.74 / 1.54 / 3.07,  0.60 / 1.29 / 2.77,  0.39 / 0.87 / 1.93
 //   CovarianceMatrix   0.86 / 1.65 / 3.14,  0.75 / 1.34 / 2.46,  0.46 / 0.83 / 1.48
 TEST(IntegralNormals, PlaneAtOneMetreWithKinectNoiseIsWithinFiveDegrees) {
@@ -178,7 +178,6 @@ TEST(IntegralNormals, PlaneAtOneMetreWithKinectNoiseIsWithinFiveDegrees) {
          {IntegralNormalMethod::Average3DGradient, IntegralNormalMethod::CovarianceMatrix}) {
       IntegralNormalParams params;
       params.method = method;
-      params.smoothing_size_px = 20.0;
       const NormalImage normals = integral_image_normals(f.cloud, params);
       ASSERT_EQ(normals.width, f.cloud.width);
       ASSERT_EQ(normals.height, f.cloud.height);
@@ -208,14 +207,13 @@ TEST(IntegralNormals, PlaneAtOneMetreWithKinectNoiseIsWithinFiveDegrees) {
   }
 }
 
-// Measured (seed 11, Average3DGradient, smoothing 20 px, face interiors 12 px from any
-// edge, 0.8-1.2 m deep), median / p95 / max [deg] per visible face: 0.38 / 0.81 / 1.58,
-// 0.28 / 0.67 / 1.42, 0.11 / 0.30 / 0.53.
+// Measured (seed 11, the defaults: Average3DGradient, smoothing 20 px, face interiors 12 px from
+// any edge, 0.8-1.2 m deep), median / p95 / max [deg] per visible face: 0.38 / 0.81 / 1.58, 0.28 /
+// 0.67 / 1.42, 0.11 / 0.30 / 0.53.
 TEST(IntegralNormals, BoxFacesAtOneMetreWithKinectNoiseAreWithinFiveDegrees) {
   const AnalyticFrame f = box_frame(11);
   const std::vector<bool> interior = interior_mask(f, 12);
   IntegralNormalParams params;
-  params.smoothing_size_px = 20.0;
   const NormalImage normals = integral_image_normals(f.cloud, params);
   // One error list per visible face, told apart by the true normal.
   std::vector<std::array<double, 3>> faces;

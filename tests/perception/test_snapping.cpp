@@ -130,7 +130,9 @@ TEST(Snapping, WorldPointAndSensorFrameObjectsAgreeWithTheSensorFrameForm) {
 // within one voxel of the surface, snapping returns that object first, and the sphere
 // search gives the same object. Kinect noise on; the objects are built from the ground
 // truth of the boxes, in the sensor frame. Measured (1 cm voxels, 4 objects x 5 azimuths):
-// vertical distance of the hit to the top face <= 0.5 cm, to the aimed point <= 1.5 cm.
+// the hit's entry point <= 1.00 cm from the top face (exactly one voxel where the face
+// lies on a cell boundary and noise fills the cell above), <= 1.74 cm from the aimed
+// point; the sphere search's cell <= 3.84 cm from it.
 TEST(Snapping, RayAtTheTopPointFromOnePointFiveMetresHitsAndSnapsToTheObject) {
   const Tabletop t = fixed_tabletop();
   const auto frame = render_analytic(t.scene, t.wMk);

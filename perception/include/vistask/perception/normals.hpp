@@ -31,8 +31,10 @@ enum class IntegralNormalMethod {
 struct IntegralNormalParams {
   IntegralNormalMethod method{IntegralNormalMethod::Average3DGradient};
   //! Side of the smoothing rectangle [px] (PCL's normal smoothing size); with
-  //! depth_dependent_smoothing it is scaled by the depth of each pixel.
-  double smoothing_size_px{10.0};
+  //! depth_dependent_smoothing it is scaled by the depth of each pixel. With Kinect noise
+  //! on a plane 1 m away, seen head-on, 95% of the normals are within 1.5 deg at 20 px and
+  //! within 4.4 deg at PCL's usual 10 px (tests/perception/test_normals.cpp).
+  double smoothing_size_px{20.0};
   //! Neighbours whose depth differs by more than factor * 2 (|z| + 1) from a pixel's are
   //! across a discontinuity, and the rectangle shrinks to stay on one side [m per m].
   double max_depth_change_factor{0.02};
