@@ -243,4 +243,100 @@ inline vpColVector top_point_w(const robots::SceneSolid& box) {
   return p;
 }
 
+//! The first solid the ray o + t d (t > 0, in w) meets: its id (0 for none) and t.
+inline std::uint16_t first_hit(const robots::RgbdScene& scene, const vpColVector& o_w,
+                               const vpColVector& d_w, double& t_hit) {
+  const double o[3] = {o_w[0], o_w[1], o_w[2]}, d[3] = {d_w[0], d_w[1], d_w[2]};
+  std::uint16_t id = 0;
+  t_hit = std::numeric_limits<double>::infinity();
+  for (const robots::SceneSolid& s : scene.solids) {
+    double t = 0.0, n[3];
+    if (s.shape == robots::Shape::Cylinder) {
+      // Capped cylinder along z_o: the side, then the caps.
+      const vpHomogeneousMatrix& M = s.wMo;
+      double p[3], e[3];
+      for (int j = 0; j < 3; ++j) {
+        p[j] = M[0][j] * (o[0] - M[0][3]) + M[1][j] * (o[1] - M[1][3]) + M[2][j] * (o[2] - M[2][3]);
+        e[j] = M[0][j] * d[0] + M[1][j] * d[1] + M[2][j] * d[2];
+      }
+      const double r = 0.5 * s.size[0], h = 0.5 * s.size[2];
+      double best = std::numeric_limits<double>::infinity();
+      const double a = e[0] * e[0] + e[1] * e[1], b = p[0] * e[0] + p[1] * e[1],
+                   c = p[0] * p[0] + p[1] * p[1] - r * r;
+      if (a > 0.0 && b * b - a * c >= 0.0) {
+        const double ts = (-b - std::sqrt(b * b - a * c)) / a;
+        if (ts > 0.0 && std::fabs(p[2] + ts * e[2]) <= h) best = ts;
+      }
+      if (e[2] != 0.0) {
+        for (const double zc : {h, -h}) {
+          const double tc = (zc - p[2]) / e[2];
+          const double x = p[0] + tc * e[0], y = p[1] + tc * e[1];
+          if (tc > 0.0 && x * x + y * y <= r * r) best = std::min(best, tc);
+        }
+      }
+      if (!std::isfinite(best)) continue;
+      t = best;
+    } else if (!detail::intersect(s, o, d, t, n)) {
+      continue;
+    }
+    if (t < t_hit) t_hit = t, id = s.id;
+  }
+  return id;
+}
+
+//! Distance from p_w to the surface of a solid [m] (the absolute signed distance).
+inline double surface_distance(const robots::SceneSolid& s, const vpColVector& p_w) {
+  const vpHomogeneousMatrix& M = s.wMo;
+  double p[3];
+  for (int j = 0; j < 3; ++j)
+    p[j] =
+        M[0][j] * (p_w[0] - M[0][3]) + M[1][j] * (p_w[1] - M[1][3]) + M[2][j] * (p_w[2] - M[2][3]);
+  auto box_sdf = [](const double q[3], const double h[3]) {
+    double out = 0.0, in = -std::numeric_limits<double>::infinity();
+    for (int i = 0; i < 3; ++i) {
+      const double e = std::fabs(q[i]) - h[i];
+      out += e > 0.0 ? e * e : 0.0;
+      in = std::max(in, e);
+    }
+    return out > 0.0 ? std::sqrt(out) : in;
+  };
+  switch (s.shape) {
+    case robots::Shape::Plane: {
+      const double h[3] = {0.5 * s.size[0], 0.5 * s.size[1], 0.0};
+      return std::fabs(box_sdf(p, h));
+    }
+    case robots::Shape::Box: {
+      const double h[3] = {0.5 * s.size[0], 0.5 * s.size[1], 0.5 * s.size[2]};
+      return std::fabs(box_sdf(p, h));
+    }
+    case robots::Shape::Sphere:
+      return std::fabs(std::sqrt(p[0] * p[0] + p[1] * p[1] + p[2] * p[2]) - 0.5 * s.size[0]);
+    case robots::Shape::Cylinder: {
+      const double dr = std::hypot(p[0], p[1]) - 0.5 * s.size[0];
+      const double dz = std::fabs(p[2]) - 0.5 * s.size[2];
+      const double out = std::hypot(std::max(dr, 0.0), std::max(dz, 0.0));
+      return std::fabs(out > 0.0 ? out : std::max(dr, dz));
+    }
+  }
+  return std::numeric_limits<double>::infinity();
+}
+
+//! The TabletopObject of any upright solid (z_o up) seen from wMk, from its ground truth:
+//! its bounding box (a sphere's and a cylinder's is the square box around it).
+inline perception::TabletopObject object_from_solid(const robots::SceneSolid& s,
+                                                    const vpHomogeneousMatrix& wMk) {
+  robots::SceneSolid b = s;
+  if (s.shape == robots::Shape::Sphere) b.size = {{s.size[0], s.size[0], s.size[0]}};
+  if (s.shape == robots::Shape::Cylinder) b.size = {{s.size[0], s.size[0], s.size[2]}};
+  return object_from_box(b, wMk);
+}
+
+//! The top point of an upright solid, in w.
+inline vpColVector top_of(const robots::SceneSolid& s) {
+  const double h = s.shape == robots::Shape::Sphere ? 0.5 * s.size[0] : 0.5 * s.size[2];
+  vpColVector p(3);
+  for (int i = 0; i < 3; ++i) p[i] = s.wMo[i][3] + s.wMo[i][2] * h;
+  return p;
+}
+
 }  // namespace vistask::test

@@ -152,8 +152,12 @@ TEST(Snapping, RayAtTheTopPointFromOnePointFiveMetresHitsAndSnapsToTheObject) {
       const double a = azimuth_deg * M_PI / 180.0, e = 35.0 * M_PI / 180.0;
       const vpColVector u = v3(std::cos(a) * std::cos(e), std::sin(a) * std::cos(e), std::sin(e));
       const vpColVector origin = top + 1.5 * u;
+      double t_true = 0.0;
+      ASSERT_EQ(vistask::test::first_hit(t.scene, origin, top - origin, t_true), solid.id)
+          << "the scene occludes the ray";
       const RayHit hit = map.cast_ray(origin, top - origin, 3.0);
       ASSERT_TRUE(hit.hit()) << "box " << k << ", azimuth " << azimuth_deg;
+      EXPECT_LE(vistask::test::surface_distance(solid, hit.point_w), res + 1e-6);
       const double to_surface = std::fabs(hit.point_w[2] - top[2]);
       const double to_point = (hit.point_w - top).frobeniusNorm();
       worst_surface = std::max(worst_surface, to_surface);

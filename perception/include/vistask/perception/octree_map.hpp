@@ -5,6 +5,11 @@
 //! voxel (OcTree::castRay, the default) or with the thesis's search over spheres stepped
 //! along the ray (eq 4.2), kept for comparison. The map is in the world frame w; the cloud
 //! is in the sensor frame k and is placed with the sensor pose wMk.
+//!
+//! The pointing line of eq 4.1, I = J_upper + t (J_hand - J_upper) with J_upper the head
+//! (LHH) or the elbow (LEH), is the ray origin_w = J_upper, direction_w = J_hand - J_upper;
+//! a start range (SphereSearchParams::start_range, or casting from J_hand) beyond the hand
+//! keeps the user's own arm, which is in the cloud too, out of the search.
 
 #include <cstddef>
 #include <memory>
