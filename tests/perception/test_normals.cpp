@@ -530,3 +530,30 @@ TEST(IntegralNormals, AKeptEstimatorEqualsTheOneShotFunctionFrameAfterFrame) {
                                                             -1.0, 0.02, false}),
                vistask::Error);
 }
+
+// At every valid pixel of a frame (every 3rd here), edges and the image border included, a
+// local fit gives a unit normal toward the sensor and a curvature in [0, 1/3].
+TEST(LocalNormals, EveryValidPixelGetsANormalAndACurvature) {
+  const AnalyticFrame f = box_frame(12);
+  const LocalNormalParams params;
+  std::vector<Pixel> pixels;
+  for (int v = 0; v < int(f.cloud.height); v += 3)
+    for (int u = 0; u < int(f.cloud.width); u += 3)
+      if (f.cloud.at(unsigned(u), unsigned(v)).valid()) pixels.push_back({u, v});
+  ASSERT_GT(pixels.size(), 30000u);
+  std::vector<LocalNormal> fits;
+  local_normals(f.cloud, pixels, params, fits);
+  std::size_t ok = 0;
+  for (std::size_t k = 0; k < fits.size(); ++k) {
+    const LocalNormal& r = fits[k];
+    ASSERT_EQ(r.status, LocalNormalStatus::Ok) << pixels[k].u << ", " << pixels[k].v;
+    ++ok;
+    ASSERT_EQ(r.normal.size(), 3u);
+    EXPECT_NEAR(r.normal.frobeniusNorm(), 1.0, 1e-9);
+    EXPECT_LE(vpColVector::dotProd(r.normal, r.point), 0.0);
+    EXPECT_GE(r.curvature, 0.0);
+    EXPECT_LE(r.curvature, 1.0 / 3.0 + 1e-12);
+    EXPECT_GE(r.neighbours, params.min_neighbours);
+  }
+  EXPECT_EQ(ok, pixels.size());
+}
