@@ -92,43 +92,57 @@ bool near_depth(const CloudPoint& p, double z0, double tol) {
 
 //! A 3 m x 3 m floor (id 1) seen from 1 m along the optical axis, the axis at `elevation`
 //! below the horizontal (90 deg: straight down, the plane fronto-parallel).
-AnalyticFrame plane_frame(double elevation_deg, std::uint64_t seed) {
+struct SceneView {
   RgbdScene scene;
+  vpHomogeneousMatrix wMk;
+};
+
+SceneView plane_scene(double elevation_deg) {
+  SceneView s;
   SceneSolid floor;
   floor.id = 1;
   floor.shape = Shape::Plane;
   floor.size = {{3.0, 3.0, 0.0}};
-  scene.solids.push_back(floor);
+  s.scene.solids.push_back(floor);
   const double e = elevation_deg * deg;
   // Straight down, look_at's "up" is degenerate: tilt by a hair.
   const double c = std::max(std::cos(e), 1e-6);
-  const vpHomogeneousMatrix wMk = look_at({-c, 0.0, std::sin(e)}, {0.0, 0.0, 0.0});
+  s.wMk = look_at({-c, 0.0, std::sin(e)}, {0.0, 0.0, 0.0});
+  return s;
+}
+
+AnalyticFrame plane_frame(double elevation_deg, std::uint64_t seed) {
+  const SceneView s = plane_scene(elevation_deg);
   vistask::test::AnalyticSensor sensor;
   sensor.seed = seed;
-  return render_analytic(scene, wMk, sensor);
+  return render_analytic(s.scene, s.wMk, sensor);
 }
 
 //! A 30 cm cube (id 2) on a floor (id 1), turned 30 deg about z, its centre 1 m from the
 //! sensor, seen from 45 deg above: the top and two sides are visible.
-AnalyticFrame box_frame(std::uint64_t seed) {
-  RgbdScene scene;
+SceneView box_scene() {
+  SceneView s;
   SceneSolid floor;
   floor.id = 1;
   floor.shape = Shape::Plane;
   floor.size = {{4.0, 4.0, 0.0}};
-  scene.solids.push_back(floor);
+  s.scene.solids.push_back(floor);
   SceneSolid box;
   box.id = 2;
   box.shape = Shape::Box;
   box.size = {{0.3, 0.3, 0.3}};
   box.wMo = vpHomogeneousMatrix(0.0, 0.0, 0.15, 0.0, 0.0, 30.0 * deg);
-  scene.solids.push_back(box);
+  s.scene.solids.push_back(box);
   const double e = 45.0 * deg;
-  const vpHomogeneousMatrix wMk =
-      look_at({-std::cos(e), 0.0, 0.15 + std::sin(e)}, {0.0, 0.0, 0.15});
+  s.wMk = look_at({-std::cos(e), 0.0, 0.15 + std::sin(e)}, {0.0, 0.0, 0.15});
+  return s;
+}
+
+AnalyticFrame box_frame(std::uint64_t seed) {
+  const SceneView s = box_scene();
   vistask::test::AnalyticSensor sensor;
   sensor.seed = seed;
-  return render_analytic(scene, wMk, sensor);
+  return render_analytic(s.scene, s.wMk, sensor);
 }
 
 OrganisedCloud nan_cloud_for_test(unsigned w, unsigned h) {
