@@ -9,16 +9,23 @@
 //         e = (c*t_c, theta u(c*R_c)) from the detected cMt and the desired c*Mt.
 // Frames: w world (arm base), e flange, c camera (eMc fixed), t tag (detector's frame).
 // Images are rendered (robots::ImageRenderer, grey-level noise), the tag is detected by
-// perception::TagDetector. The program prints the final corner error (detected and
+// perception::TagDetector. The goal is taught by showing, as on a real robot: the camera is
+// put at the desired pose once, and the corners and the tag pose detected in that view
+// (averaged over a few frames) are the desired features. The detector's small systematic
+// corner error at that pose then cancels at convergence. --goal model uses the exact
+// projection of the desired pose instead, and shows that error. The program prints the final corner error (detected and
 // noise-free) and the camera's pose error against the desired pose, and writes a report
 // folder per law (trace.csv, error.png, last.png with the corner trajectories).
 //
-// Usage: 03_eye_in_hand_tag_servo [--law ibvs|uvs|pbvs|all] [--noise GREY] [--report DIR]
+// Usage: 03_eye_in_hand_tag_servo [--law ibvs|uvs|pbvs|all] [--goal taught|model]
+//          [--noise GREY] [--blur PX] [--corner-noise PX] [--report DIR] [--check PX MM DEG]
 
 #include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstdio>
+#include <limits>
+#include <random>
 #include <optional>
 #include <string>
 
@@ -49,15 +56,24 @@ using namespace vistask;
 
 namespace {
 
+// Samples per pixel side for the tag raster: 8 x 8 draws edges to 1/64 px.
+constexpr int kSupersampling = 8;
+
+struct Options {
+  std::string goal = "taught", report = "report_03_eye_in_hand_tag_servo";
+  double grey_noise = 2.0, blur = 0.0, corner_noise = 0.0;
+};
+
 struct Scene {
   robots::Camera camera;
   robots::TagMarker tag;
   robots::BackgroundPlane wall;
   vpHomogeneousMatrix wMc_desired, wMe_start;
   std::array<vpImagePoint, 4> desired_px;
+  vpHomogeneousMatrix cdMt;  // desired tag pose, detector's tag frame
 };
 
-Scene make_scene(const robots::ArmKinematics& arm) {
+Scene make_scene() {
   Scene s;
   s.camera.name = "wrist";
   s.camera.intrinsics = vpCameraParameters(600.0, 600.0, 320.0, 240.0);
@@ -81,8 +97,59 @@ Scene make_scene(const robots::ArmKinematics& arm) {
   const vpHomogeneousMatrix offset(0.04, -0.03, -0.03, vpMath::rad(6), vpMath::rad(-8), vpMath::rad(10));
   s.wMe_start = s.wMc_desired * offset * s.camera.pose.inverse();
   s.desired_px = *robots::project_tag_corners(s.camera, s.wMc_desired * s.camera.pose.inverse(), s.tag);
-  (void)arm;
+  s.cdMt = s.wMc_desired.inverse() * s.tag.pose * robots::visp_tag_frame();
   return s;
+}
+
+// Gaussian noise of sigma [px] on the detected corners, and the tag pose re-estimated from
+// the noisy corners (sigma = 0: the detection as it is).
+class CornerNoise {
+ public:
+  CornerNoise(double sigma, unsigned seed) : sigma_(sigma), rng_(seed) {}
+  void apply(perception::TagDetection& tag, const vpCameraParameters& cam, double size) {
+    if (sigma_ == 0.0) return;
+    std::normal_distribution<double> g(0.0, sigma_);
+    for (auto& c : tag.corners_px) c = vpImagePoint(c.get_i() + g(rng_), c.get_j() + g(rng_));
+    if (const auto p = perception::tag_pose_from_corners(tag.corners_px, cam, size, tag.cMt))
+      tag.cMt = p->cMt;
+  }
+
+ private:
+  double sigma_;
+  std::mt19937 rng_;
+};
+
+// Teach by showing: the camera at the desired pose, `frames` rendered views; the desired
+// corners are the mean of the detected ones, the desired tag pose is estimated from them.
+// Throws if the tag is not seen.
+void teach_goal(Scene& s, const Options& o, int frames) {
+  robots::RenderParams rp;
+  rp.noise_sigma = o.grey_noise;
+  rp.blur_sigma_px = o.blur;
+  rp.seed = 101;  // not the servo's noise
+  rp.supersampling = kSupersampling;
+  robots::ImageRenderer renderer(rp);
+  perception::TagDetectorParams tp;
+  tp.tag_size = s.tag.size_m;
+  perception::TagDetector detector(tp);
+  CornerNoise corner_noise(o.corner_noise, 102);
+  vpImage<unsigned char> I;
+  const vpHomogeneousMatrix wMe = s.wMc_desired * s.camera.pose.inverse();
+  std::array<vpImagePoint, 4> mean{};
+  vpHomogeneousMatrix guess;
+  for (int k = 0; k < frames; ++k) {
+    renderer.render(s.camera, wMe, {}, {s.tag}, s.wall, I);
+    perception::TagResult r = detector.detect(I, s.camera.intrinsics);
+    if (r.status != perception::DetectStatus::Ok || r.tags.size() != 1)
+      throw vistask::Error("03_eye_in_hand_tag_servo: the tag is not seen from the desired pose");
+    corner_noise.apply(r.tags[0], s.camera.intrinsics, s.tag.size_m);
+    for (int i = 0; i < 4; ++i) mean[i] += r.tags[0].corners_px[i] * (1.0 / frames);
+    guess = r.tags[0].cMt;
+  }
+  s.desired_px = mean;
+  const auto cdMt = perception::tag_pose_from_corners(mean, s.camera.intrinsics, s.tag.size_m, guess);
+  if (!cdMt) throw vistask::Error("03_eye_in_hand_tag_servo: no pose from the taught corners");
+  s.cdMt = cdMt->cMt;
 }
 
 // The corners of the tag in the detector's frame (perception/tag_detector.hpp).
@@ -111,9 +178,10 @@ double pose_errors(const vpHomogeneousMatrix& a, const vpHomogeneousMatrix& b, d
   return 1e3 * d.getTranslationVector().frobeniusNorm();
 }
 
-Outcome run(const std::string& law, double noise, const std::string& report) {
+Outcome run(const std::string& law, const Options& o) {
   auto kinematics = robots::viper850();
-  const Scene scene = make_scene(*kinematics);
+  Scene scene = make_scene();
+  if (o.goal == "taught") teach_goal(scene, o, 40);
   const double dt = 0.04;
   robots::SimulatedArm arm(kinematics, vpHomogeneousMatrix(), dt);
   const vpColVector seed = 0.5 * (kinematics->q_min() + kinematics->q_max());
@@ -122,12 +190,14 @@ Outcome run(const std::string& law, double noise, const std::string& report) {
   arm.setPosition(vpRobot::JOINT_STATE, *q0);
 
   robots::RenderParams rp;
-  rp.noise_sigma = noise;
+  rp.seed = 3;
+  rp.supersampling = kSupersampling;
   rp.seed = 3;
   robots::ImageRenderer renderer(rp);
   perception::TagDetectorParams tp;
   tp.tag_size = scene.tag.size_m;
   perception::TagDetector detector(tp);
+  CornerNoise corner_noise(o.corner_noise, 4);
   vpImage<unsigned char> I;
   vpHomogeneousMatrix cMt;  // last detected pose (detector's tag frame)
   std::array<vpImagePoint, 4> detected{};
@@ -137,8 +207,9 @@ Outcome run(const std::string& law, double noise, const std::string& report) {
   // Render, detect, and fill the views: corners c0..c3 and the desired d0*..d3*.
   auto observe = [&](tasks::Views& views) {
     renderer.render(scene.camera, arm.wMe(), {}, {scene.tag}, scene.wall, I);
-    const perception::TagResult r = detector.detect(I, cam);
+    perception::TagResult r = detector.detect(I, cam);
     if (r.status != perception::DetectStatus::Ok || r.tags.size() != 1) return false;
+    corner_noise.apply(r.tags[0], cam, scene.tag.size_m);
     cMt = r.tags[0].cMt;
     detected = r.tags[0].corners_px;
     history.push_back(detected);
@@ -193,11 +264,11 @@ Outcome run(const std::string& law, double noise, const std::string& report) {
   vs::Trace trace;
   if (law == "pbvs") {
     // vpServo: c*Mc from the detected cMt and the desired c*Mt (same tag frame).
-    const vpHomogeneousMatrix cdMt = scene.wMc_desired.inverse() * scene.tag.pose * robots::visp_tag_frame();
+    const vpHomogeneousMatrix& cdMt = scene.cdMt;
     vpServo servo;
     servo.setServo(vpServo::EYEINHAND_L_cVe_eJe);
     servo.setInteractionMatrixType(vpServo::CURRENT);
-    servo.setLambda(1.0);
+    servo.setLambda(2.0);
     servo.set_cVe(cVe);
     vpFeatureTranslation t(vpFeatureTranslation::cdMc);
     vpFeatureThetaU tu(vpFeatureThetaU::cdRc);
@@ -228,7 +299,7 @@ Outcome run(const std::string& law, double noise, const std::string& report) {
       row.norm_e = row.e.frobeniusNorm();
       row.rms_px = row.norm_e;
       trace.push_back(row);
-      if (servo.getError().frobeniusNorm() < 1e-3) {
+      if (servo.getError().frobeniusNorm() < 3e-4) {
         arm.setVelocity(vpRobot::JOINT_STATE, vpColVector(6, 0.0));
         out.status = "Converged";
         break;
@@ -255,7 +326,7 @@ Outcome run(const std::string& law, double noise, const std::string& report) {
   out.dt_mm = pose_errors(arm.wMe() * scene.camera.pose, scene.wMc_desired, out.dr_deg);
 
   // Report: trace, error plot, last image with the corner trajectories and the goal.
-  const std::string dir = report + "/" + law;
+  const std::string dir = o.report + "/" + law;
   examples::make_directory(dir);
   trace.write_csv(dir + "/trace.csv");
   examples::write_error_plot(trace, dir, "tag servo, " + law);
@@ -272,20 +343,31 @@ Outcome run(const std::string& law, double noise, const std::string& report) {
 
 int main(int argc, char** argv) {
   CLI::App app{"Eye-in-hand servoing to a desired view of a rendered AprilTag"};
-  std::string law = "all", report = "report_03_eye_in_hand_tag_servo";
-  double noise = 2.0;
+  std::string law = "all";
+  Options o;
+  std::vector<double> bar;
   app.add_option("--law", law, "ibvs, uvs, pbvs or all")->check(CLI::IsMember({"ibvs", "uvs", "pbvs", "all"}));
-  app.add_option("--noise", noise, "image noise sigma [grey levels]")->check(CLI::NonNegativeNumber);
-  app.add_option("--report", report, "report folder");
+  app.add_option("--goal", o.goal, "taught (detected in a view from the desired pose) or model (exact projection)")
+      ->check(CLI::IsMember({"taught", "model"}));
+  app.add_option("--noise", o.grey_noise, "image noise sigma [grey levels]")->check(CLI::NonNegativeNumber);
+  app.add_option("--blur", o.blur, "Gaussian blur sigma [px]")->check(CLI::NonNegativeNumber);
+  app.add_option("--corner-noise", o.corner_noise, "noise sigma added to the detected corners [px]")
+      ->check(CLI::NonNegativeNumber);
+  app.add_option("--report", o.report, "report folder");
+  app.add_option("--check", bar, "PX MM DEG: exit 1 unless every law converges with the true corners within PX "
+                 "and the camera within MM and DEG of the desired pose")->expected(3);
   CLI11_PARSE(app, argc, argv);
+  bool ok = true;
   for (const std::string l : {"ibvs", "uvs", "pbvs"}) {
     if (law != "all" && law != l) continue;
-    const Outcome o = run(l, noise, report);
+    const Outcome r = run(l, o);
     std::printf("%-4s %-14s %3zu iterations | corners rms %.3f px detected, %.3f px true | "
                 "camera pose error %.2f mm, %.3f deg\n",
-                l.c_str(), o.status.c_str(), o.iterations, o.rms_detected_px, o.rms_true_px, o.dt_mm,
-                o.dr_deg);
+                l.c_str(), r.status.c_str(), r.iterations, r.rms_detected_px, r.rms_true_px, r.dt_mm, r.dr_deg);
+    if (bar.size() == 3)
+      ok = ok && r.status == "Converged" && r.rms_true_px < bar[0] && r.dt_mm < bar[1] && r.dr_deg < bar[2];
   }
-  std::printf("report in %s/\n", report.c_str());
-  return 0;
+  std::printf("report in %s/\n", o.report.c_str());
+  if (bar.size() == 3) std::printf("check: %s\n", ok ? "passed" : "FAILED");
+  return ok ? 0 : 1;
 }

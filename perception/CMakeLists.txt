@@ -5,6 +5,7 @@
 vistask_add_module(perception
   SOURCES
     src/tag_pose_choice.cpp
+    src/quad_refinement.cpp
     src/tag_detector.cpp
     src/image_io.cpp
     src/hand_eye.cpp

@@ -7,6 +7,9 @@
 
 #include <visp3/core/vpConfig.h>
 #include <visp3/core/vpException.h>
+#include <visp3/core/vpPoint.h>
+#include <visp3/core/vpThetaUVector.h>
+#include <visp3/vision/vpPose.h>
 
 #include <vistask/tasks/error.hpp>
 
@@ -149,6 +152,7 @@ void TagDetectorParams::validate() const {
   if (!(flip_ratio >= 1.0) || !std::isfinite(flip_ratio)) {
     throw Error("TagDetectorParams: flip_ratio = " + str(flip_ratio) + " is not a number >= 1");
   }
+  refinement.validate();
 }
 
 namespace {
@@ -193,13 +197,28 @@ TagResult TagDetector::detect(const vpImage<unsigned char>& I, const vpCameraPar
                              &residual2)) {
         continue;
       }
-      std::optional<PoseCandidate> second;
-      if (std::isfinite(cMt2[0][3])) second = PoseCandidate{cMt2, residual2};
-
       TagDetection tag;
       tag.id = ids[k];
       for (size_t c = 0; c < 4; ++c)
         tag.corners_px[c] = vpImagePoint(corners[k][c].get_i() - 0.5, corners[k][c].get_j() - 0.5);
+      if (params_.refine_corners) {
+        tag.refinement = refine_quad_corners(I, tag.corners_px, params_.refinement);
+        if (*tag.refinement == QuadRefinement::Refined) {
+          // (Not a comma expression: vpHomogeneousMatrix overloads operator, to fill itself.)
+          if (const auto p = tag_pose_from_corners(tag.corners_px, cam, params_.tag_size, cMt)) {
+            cMt = p->cMt;
+            residual = p->residual;
+          }
+          if (std::isfinite(cMt2[0][3])) {
+            if (const auto p = tag_pose_from_corners(tag.corners_px, cam, params_.tag_size, cMt2)) {
+              cMt2 = p->cMt;
+              residual2 = p->residual;
+            }
+          }
+        }
+      }
+      std::optional<PoseCandidate> second;
+      if (std::isfinite(cMt2[0][3])) second = PoseCandidate{cMt2, residual2};
       const PoseChoice choice = choose_tag_pose(PoseCandidate{cMt, residual}, second,
                                                 previous_pose(tag.id), params_.flip_ratio);
       tag.cMt = choice.cMt;
@@ -216,6 +235,32 @@ TagResult TagDetector::detect(const vpImage<unsigned char>& I, const vpCameraPar
   for (const TagDetection& tag : result.tags) previous_[tag.id] = tag.cMt;
   result.status = result.tags.empty() ? DetectStatus::NoTag : DetectStatus::Ok;
   return result;
+}
+
+std::optional<PoseCandidate> tag_pose_from_corners(const std::array<vpImagePoint, 4>& corners_px,
+                                                   const vpCameraParameters& cam, double tag_size,
+                                                   const vpHomogeneousMatrix& cMt_guess) {
+  const double h = tag_size / 2, xy[4][2] = {{-h, -h}, {h, -h}, {h, h}, {-h, h}};
+  vpPose pose;
+  for (int i = 0; i < 4; ++i) {
+    vpPoint P(xy[i][0], xy[i][1], 0.0);
+    P.set_x((corners_px[i].get_u() - cam.get_u0()) / cam.get_px());
+    P.set_y((corners_px[i].get_v() - cam.get_v0()) / cam.get_py());
+    pose.addPoint(P);
+  }
+  vpHomogeneousMatrix cMt = cMt_guess;
+  try {
+    if (!pose.computePose(vpPose::VIRTUAL_VS, cMt)) return std::nullopt;
+  } catch (const vpException&) {
+    return std::nullopt;
+  }
+  for (unsigned i = 0; i < 3; ++i)
+    for (unsigned j = 0; j < 4; ++j)
+      if (!std::isfinite(cMt[i][j])) return std::nullopt;
+  // VVS composes exponential maps and leaves rotations orthonormal to about 1e-5 only;
+  // the theta-u round trip gives the nearby rotation.
+  cMt.buildFrom(cMt.getTranslationVector(), vpThetaUVector(cMt.getRotationMatrix()));
+  return PoseCandidate{cMt, pose.computeResidual(cMt)};
 }
 
 void TagDetector::set_previous_pose(int id, const vpHomogeneousMatrix& cMt) {

@@ -15,6 +15,40 @@
 namespace vistask::robots {
 namespace {
 
+// Sample positions inside a pixel for N x N supersampling, as offsets from its centre. A
+// regular N x N grid sees an edge parallel to an image axis at N positions only, so the
+// edge's grey value, and any sub-pixel edge or corner measured from it, moves in steps of
+// 1/N px (a bias of up to 1/(2N) px that depends on the edge's phase); shifted ("N-rooks")
+// grids fix the axes but bunch the samples along a diagonal. This pattern is a ranked
+// Hammersley set: sample k of n = N^2 sits at abscissa (k + 1/2) / n and at ordinate
+// (r_k + 1/2) / n, r_k being the rank of the base-2 radical inverse of k among those of
+// 0..n-1. Every abscissa and ordinate is distinct, and projections on any direction stay
+// evenly spread (low discrepancy), so edges of any orientation are drawn to about 1/n px.
+class SamplePattern {
+ public:
+  explicit SamplePattern(int n_side) : n_(n_side) {
+    const int n = n_side * n_side;
+    std::array<std::pair<double, int>, 256> inverse{};
+    for (int k = 0; k < n; ++k) {
+      double r = 0.0, f = 0.5;
+      for (unsigned b = static_cast<unsigned>(k); b != 0; b >>= 1, f *= 0.5) r += (b & 1u) * f;
+      inverse[k] = {r, k};
+    }
+    std::sort(inverse.begin(), inverse.begin() + n);
+    for (int rank = 0; rank < n; ++rank) {
+      const int k = inverse[rank].second;
+      du_[k] = (k + 0.5) / n - 0.5;
+      dv_[k] = (rank + 0.5) / n - 0.5;
+    }
+  }
+  double du(int si, int sj) const { return du_[si * n_ + sj]; }
+  double dv(int si, int sj) const { return dv_[si * n_ + sj]; }
+
+ private:
+  int n_;
+  std::array<double, 256> du_{}, dv_{};
+};
+
 struct Vec3 {
   double x, y, z;
 };
@@ -378,8 +412,7 @@ bool ImageRenderer::draw_dot(const Camera& camera, const vpHomogeneousMatrix& cM
 
   // Each sample: intersect the ray (x, y, 1) with the disc's plane, test the radius.
   const int N = params_.supersampling;
-  std::array<double, 16> offset{};
-  for (int k = 0; k < N; ++k) offset[k] = (k + 0.5) / N - 0.5;
+  const SamplePattern pattern(N);
   const double nc = dot(n, c), r2 = r * r;
   const float grey = dot_marker.grey;
   const float inv_samples = 1.0f / static_cast<float>(N * N);
@@ -389,9 +422,9 @@ bool ImageRenderer::draw_dot(const Camera& camera, const vpHomogeneousMatrix& cM
     for (int j = box.j0; j < box.j1; ++j) {
       int inside = 0;
       for (int si = 0; si < N; ++si) {
-        const double y = (i + offset[si] - v0) / py;
         for (int sj = 0; sj < N; ++sj) {
-          const double x = (j + offset[sj] - u0) / px;
+          const double y = (i + pattern.dv(si, sj) - v0) / py;
+          const double x = (j + pattern.du(si, sj) - u0) / px;
           const double den = n.x * x + n.y * y + n.z;
           if (den == 0.0) continue;
           const double t = nc / den;
@@ -540,8 +573,7 @@ bool ImageRenderer::draw_tag_homography(const Camera& camera, const vpHomogeneou
   }
 
   const int N = params_.supersampling;
-  std::array<double, 16> offset{};
-  for (int k = 0; k < N; ++k) offset[k] = (k + 0.5) / N - 0.5;
+  const SamplePattern pattern(N);
   const double Wd = W;
   const float inv_samples = 1.0f / static_cast<float>(N * N);
   bool drawn = false;
@@ -551,11 +583,10 @@ bool ImageRenderer::draw_tag_homography(const Camera& camera, const vpHomogeneou
       int covered = 0;
       int sum = 0;
       for (int si = 0; si < N; ++si) {
-        const double v = i + offset[si];
-        const double g0 = G[0][1] * v + G[0][2], g1 = G[1][1] * v + G[1][2],
-                     g2 = G[2][1] * v + G[2][2];
         for (int sj = 0; sj < N; ++sj) {
-          const double u = j + offset[sj];
+          const double v = i + pattern.dv(si, sj), u = j + pattern.du(si, sj);
+          const double g0 = G[0][1] * v + G[0][2], g1 = G[1][1] * v + G[1][2],
+                       g2 = G[2][1] * v + G[2][2];
           const double w = G[2][0] * u + g2;
           if (!(w > 0.0)) continue;
           const double inv = 1.0 / w;

@@ -1,7 +1,7 @@
 //! \file bench_render.cpp
 //! One 640x480 grey frame from ImageRenderer: a checkerboard background plane 1.2 m away
 //! filling the view, one 36h11 tag (6 cm) at 0.5 m and 8 dots (1 cm radius) around it,
-//! supersampling 4, without and with pixel noise (sigma 3) and blur (sigma 1 px); each
+//! supersampling 4 (and 8 once), without and with pixel noise (sigma 3) and blur (sigma 1 px); each
 //! with the default homography tag raster and with vpImageSimulator (*_ImageSimulator), the
 //! library reference, side by side. Goal: <= 5 ms per frame. Run:
 //!   ./bench_render --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
@@ -72,6 +72,14 @@ void BM_RenderGreyNoiseBlur(benchmark::State& state) {
   render_frames(state, p);
 }
 
+// Supersampling 8 (edges drawn to 1/64 px, as in 03_eye_in_hand_tag_servo), with noise.
+void BM_RenderGreyNoise_Supersampling8(benchmark::State& state) {
+  RenderParams p;
+  p.noise_sigma = 3.0;
+  p.supersampling = 8;
+  render_frames(state, p);
+}
+
 // The same frames with the tag drawn by vpImageSimulator (the reference raster).
 void BM_RenderGrey_ImageSimulator(benchmark::State& state) {
   RenderParams p;
@@ -99,6 +107,7 @@ void BM_RenderGreyNoiseBlur_ImageSimulator(benchmark::State& state) {
 BENCHMARK(BM_RenderGrey)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_RenderGreyNoise)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_RenderGreyNoiseBlur)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_RenderGreyNoise_Supersampling8)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_RenderGrey_ImageSimulator)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_RenderGreyNoise_ImageSimulator)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_RenderGreyNoiseBlur_ImageSimulator)->Unit(benchmark::kMillisecond);

@@ -8,3 +8,13 @@ if(TARGET vistask_example_support)
     SOURCES test_hand_eye_rendered.cpp
     LIBS vistask_example_support)
 endif()
+
+# Issue bar of the tag servo: every law converges on rendered images (2 grey levels of
+# noise) with the true corners within 0.5 px and the camera within 1 mm and 0.1 deg of
+# the desired pose; the example's --check makes the run fail otherwise.
+if(TARGET 03_eye_in_hand_tag_servo)
+  add_test(NAME example_03_tag_servo_accuracy
+           COMMAND 03_eye_in_hand_tag_servo --law all --check 0.5 1.0 0.1
+                   --report ${CMAKE_CURRENT_BINARY_DIR}/report_03)
+  set_tests_properties(example_03_tag_servo_accuracy PROPERTIES PASS_REGULAR_EXPRESSION "check: passed")
+endif()

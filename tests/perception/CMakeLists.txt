@@ -11,6 +11,7 @@ vistask_add_test(test_perception
     tag_render.cpp
     test_tag_pose_choice.cpp
     test_tag_detector.cpp
+    test_quad_refinement.cpp
     test_image_io.cpp
     test_hand_eye.cpp
     test_dot_tracker.cpp

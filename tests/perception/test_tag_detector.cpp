@@ -288,8 +288,11 @@ TEST(TagDetector, RecoversThePoseOfRenderedTags) {
     EXPECT_EQ(tag.id, id);
     ++detected;
     const double dt = translation_error(tag.cMt, cMt), dr = rotation_angle(tag.cMt, cMt);
-    EXPECT_LT(dt, 0.002) << "trial " << trial;
-    EXPECT_LT(dr, vpMath::rad(1.0)) << "trial " << trial;
+    ASSERT_TRUE(tag.refinement.has_value());
+    EXPECT_EQ(*tag.refinement, QuadRefinement::Refined) << "trial " << trial;
+    // Refined corners (libapriltag's alone: up to 1.25 px, 2 mm and 1 deg here).
+    EXPECT_LT(dt, 0.001) << "trial " << trial;
+    EXPECT_LT(dr, vpMath::rad(0.4)) << "trial " << trial;
     const double corners_t[4][2] = {
         {-s / 2, -s / 2}, {s / 2, -s / 2}, {s / 2, s / 2}, {-s / 2, s / 2}};
     for (int k = 0; k < 4; ++k) {
@@ -299,15 +302,15 @@ TEST(TagDetector, RecoversThePoseOfRenderedTags) {
       const vpImagePoint q = project(kCam, cMt, corners_t[k][0], corners_t[k][1]);
       du_sum += tag.corners_px[k].get_u() - q.get_u();
       dv_sum += tag.corners_px[k].get_v() - q.get_v();
-      EXPECT_LT(d, 1.25) << "trial " << trial << " corner " << k;
+      EXPECT_LT(d, 0.1) << "trial " << trial << " corner " << k;
     }
     worst_m = std::max(worst_m, dt);
     worst_rad = std::max(worst_rad, dr);
   }
   // libapriltag's pixel centres sit at +0.5; the detector corrects for it, so the corners
   // carry no mean offset against the projections under vistask's (ViSP's) convention.
-  EXPECT_NEAR(du_sum / 80, 0.0, 0.1);
-  EXPECT_NEAR(dv_sum / 80, 0.0, 0.1);
+  EXPECT_NEAR(du_sum / 80, 0.0, 0.02);
+  EXPECT_NEAR(dv_sum / 80, 0.0, 0.02);
   std::printf("mean corner offset (%.3f, %.3f) px\n", du_sum / 80, dv_sum / 80);
   std::printf("rendered tags: %d/20, largest errors %.3g mm, %.3g deg, corners %.3g px\n", detected,
               1e3 * worst_m, vpMath::deg(worst_rad), worst_px);

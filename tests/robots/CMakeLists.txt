@@ -9,4 +9,5 @@ vistask_add_test(test_robots
     test_pixel_noise.cpp
     test_camera_rig.cpp
     test_image_renderer.cpp
-  LIBS vistask::robots visp_detection)
+  # perception's corner refinement measures the rendered tags' edges.
+  LIBS vistask::robots vistask::perception visp_detection)

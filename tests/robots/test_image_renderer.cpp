@@ -2,6 +2,7 @@
 #include <vistask/robots/render_scene.hpp>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <functional>
@@ -12,9 +13,12 @@
 #include <visp3/core/vpThetaUVector.h>
 #include <visp3/detection/vpDetectorAprilTag.h>
 
+#include <vistask/perception/quad_refinement.hpp>
+#include <vistask/perception/tag_detector.hpp>
 #include <vistask/tasks/error.hpp>
 
 using namespace vistask::robots;
+namespace perception = vistask::perception;
 using ::testing::HasSubstr;
 
 namespace {
@@ -326,7 +330,7 @@ TEST(ImageRenderer, AprilTagIsDetectedAtItsTrueCornersAndPose) {
       vpHomogeneousMatrix(0.01, 0.03, 0.5, vpMath::rad(15), vpMath::rad(15), vpMath::rad(30)),
       vpHomogeneousMatrix(0.04, 0.0, 0.5, vpMath::rad(-30), vpMath::rad(10), vpMath::rad(-80)),
   };
-  double worst_corner = 0, worst_t = 0, worst_r = 0, worst_r_oblique = 0;
+  double worst_corner = 0, worst_t = 0, worst_r = 0, worst_r_oblique = 0, worst_r_fine = 0;
   for (const auto& family :
        {std::make_pair(TagFamily::Tag36h11, vpDetectorAprilTag::TAG_36h11),
         std::make_pair(TagFamily::Tag25h9, vpDetectorAprilTag::TAG_25h9),
@@ -357,11 +361,19 @@ TEST(ImageRenderer, AprilTagIsDetectedAtItsTrueCornersAndPose) {
       ASSERT_TRUE(truth.has_value());
       const std::vector<vpImagePoint>& found = detector.getPolygon(0);
       ASSERT_EQ(found.size(), 4u);
+      std::array<vpImagePoint, 4> refined;
       for (std::size_t c = 0; c < 4; ++c) {
-        const vpImagePoint found_c(found[c].get_i() - 0.5, found[c].get_j() - 0.5);
-        const double e = vpImagePoint::distance(found_c, (*truth)[c]);
-        worst_corner = std::max(worst_corner, e);
+        refined[c] = vpImagePoint(found[c].get_i() - 0.5, found[c].get_j() - 0.5);
+        const double e = vpImagePoint::distance(refined[c], (*truth)[c]);
         EXPECT_LT(e, 0.5) << to_string(tag.family) << " pose " << k << " corner " << c;
+      }
+      // libapriltag's corners carry 0.1-0.25 px of error from its quad fit; the edges of the
+      // rendered tag are where the camera model puts them, to the refinement's precision.
+      ASSERT_EQ(perception::refine_quad_corners(I, refined), perception::QuadRefinement::Refined);
+      for (std::size_t c = 0; c < 4; ++c) {
+        const double e = vpImagePoint::distance(refined[c], (*truth)[c]);
+        worst_corner = std::max(worst_corner, e);
+        EXPECT_LT(e, 0.05) << to_string(tag.family) << " pose " << k << " corner " << c;
       }
       // The detector's default tag frame is visp_tag_frame() in ours.
       ASSERT_EQ(cMo.size(), 1u);
@@ -375,14 +387,25 @@ TEST(ImageRenderer, AprilTagIsDetectedAtItsTrueCornersAndPose) {
       EXPECT_LT(dt, 1e-3) << to_string(tag.family) << " pose " << k;
       // Rotation is what four corners known to ~0.2 px constrain least: 0.1° of tilt moves
       // the corners of a 120 px tag at 0.5 m by ~0.04 px, and a frontal tag (pose 0) is the
-      // ill-conditioned case of planar pose.
-      EXPECT_LT(vpMath::deg(dr), k == 0 ? 2.0 : 0.3) << to_string(tag.family) << " pose " << k;
+      // ill-conditioned case of planar pose. The detector's own pose pins its frame...
+      EXPECT_LT(vpMath::deg(dr), k == 0 ? 2.0 : 0.5) << to_string(tag.family) << " pose " << k;
+      // ... and the pose of the refined corners, started from it, is the rendered one.
+      const auto fine = perception::tag_pose_from_corners(refined, K, tag.size_m, cMo[0]);
+      ASSERT_TRUE(fine.has_value());
+      const vpHomogeneousMatrix fine_delta = expected.inverse() * fine->cMt;
+      const double fine_dr = vpThetaUVector(fine_delta.getRotationMatrix()).getTheta();
+      EXPECT_LT(fine_delta.getTranslationVector().frobeniusNorm(), 2e-4)
+          << to_string(tag.family) << " pose " << k;
+      EXPECT_LT(vpMath::deg(fine_dr), k == 0 ? 0.5 : 0.1) << to_string(tag.family) << " pose " << k;
+      worst_r_fine = std::max(worst_r_fine, fine_dr);
       if (k > 0) worst_r_oblique = std::max(worst_r_oblique, dr);
     }
   }
-  std::printf("tags at 0.5 m: worst corner %.3f px, position %.3f mm, rotation %.3f deg "
-              "(%.3f deg without the frontal pose)\n",
-              worst_corner, 1e3 * worst_t, vpMath::deg(worst_r), vpMath::deg(worst_r_oblique));
+  std::printf("tags at 0.5 m: worst refined corner %.3f px; detector's pose: position %.3f mm, "
+              "rotation %.3f deg (%.3f deg without the frontal pose); refined pose: rotation "
+              "%.3f deg\n",
+              worst_corner, 1e3 * worst_t, vpMath::deg(worst_r), vpMath::deg(worst_r_oblique),
+              vpMath::deg(worst_r_fine));
 }
 
 // Independent of any detector: along a row through the top black band of a frontal tag,
@@ -445,7 +468,8 @@ TEST(ImageRenderer, DetectorFrameAlignedWithTheCameraIsTheTagFrame) {
 }
 
 // The homography raster (default) against vpImageSimulator (the reference): the same
-// frames to within rounding at cell edges, and the same detected corners.
+// frames to within a grey level on average (their supersampling patterns differ), and the
+// same refined corners.
 TEST(ImageRenderer, HomographyTagRasterMatchesTheImageSimulator) {
   RenderParams fast_params, ref_params;
   ref_params.tag_raster = TagRaster::ImageSimulator;
@@ -513,10 +537,22 @@ TEST(ImageRenderer, HomographyTagRasterMatchesTheImageSimulator) {
     const std::vector<vpImagePoint> found_ref = detector.getPolygon(0);
     ASSERT_EQ(found_fast.size(), 4u);
     ASSERT_EQ(found_ref.size(), 4u);
+    // libapriltag's quad fit moves by up to ~0.4 px between two rasters one grey level
+    // apart; the refined corners measure the edges themselves. vpImageSimulator's path
+    // samples a regular N x N grid per pixel, which draws an axis-aligned edge to 1/N px (up
+    // to 1/(2N) px off), so a corner of the reference may be sqrt(2)/(2N) px off.
+    std::array<vpImagePoint, 4> fast_c, ref_c;
     for (std::size_t q = 0; q < 4; ++q) {
-      const double e = vpImagePoint::distance(found_fast[q], found_ref[q]);
+      EXPECT_LT(vpImagePoint::distance(found_fast[q], found_ref[q]), 0.5) << "case " << k;
+      fast_c[q] = found_fast[q];
+      ref_c[q] = found_ref[q];
+    }
+    ASSERT_EQ(perception::refine_quad_corners(If, fast_c), perception::QuadRefinement::Refined);
+    ASSERT_EQ(perception::refine_quad_corners(Ir, ref_c), perception::QuadRefinement::Refined);
+    for (std::size_t q = 0; q < 4; ++q) {
+      const double e = vpImagePoint::distance(fast_c[q], ref_c[q]);
       worst_corner = std::max(worst_corner, e);
-      EXPECT_LT(e, 0.1) << "case " << k << " corner " << q;
+      EXPECT_LT(e, std::sqrt(2.0) / (2 * ref_params.supersampling)) << "case " << k << " corner " << q;
     }
   }
   std::printf("homography vs vpImageSimulator tag raster: worst mean |diff| %.3f grey levels "

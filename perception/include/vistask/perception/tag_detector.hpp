@@ -35,6 +35,7 @@
 #include <visp3/core/vpImagePoint.h>
 #include <visp3/detection/vpDetectorAprilTag.h>
 
+#include <vistask/perception/quad_refinement.hpp>
 #include <vistask/perception/tag_pose_choice.hpp>
 
 namespace vistask::perception {
@@ -83,7 +84,12 @@ struct TagDetectorParams {
   int threads{1};
   //! Two pose solutions are ambiguous when the larger residual is at most flip_ratio times
   //! the smaller one (>= 1).
-  double flip_ratio{4.0};
+  double flip_ratio{10.0};
+  //! Refine the detector's corners from the black square's edges (quad_refinement.hpp)
+  //! and re-estimate both pose solutions from the refined corners by ViSP's virtual
+  //! visual servoing (vpPose::VIRTUAL_VS), each started from the detector's solution.
+  bool refine_corners{true};
+  QuadRefinementParams refinement;
 
   //! Throws vistask::Error naming the bad value (family not available, tag_size not
   //! positive, decimation below 1, threads below 1, flip_ratio below 1, non-finite values).
@@ -107,6 +113,8 @@ struct TagDetection {
   bool ambiguous{false};
   //! The other pose solution, when ViSP gives a distinct one.
   std::optional<PoseCandidate> alternative;
+  //! What corner refinement did (TooSmall and the like: the detector's corners are kept).
+  std::optional<QuadRefinement> refinement;
 };
 
 //! Outcome of a detection.
@@ -124,6 +132,14 @@ struct TagResult {
   //! Detected tags, in the detector's order; empty unless status is Ok.
   std::vector<TagDetection> tags;
 };
+
+//! The pose of a tag of side tag_size [m] from its corners (vistask's pixel convention,
+//! the tag frame's corner order above) by ViSP's virtual visual servoing
+//! (vpPose::VIRTUAL_VS) started from cMt_guess, with vpPose's residual; nullopt when VVS
+//! fails. Never throws.
+std::optional<PoseCandidate> tag_pose_from_corners(const std::array<vpImagePoint, 4>& corners_px,
+                                                   const vpCameraParameters& cam, double tag_size,
+                                                   const vpHomogeneousMatrix& cMt_guess);
 
 //! AprilTag detector that remembers the last pose of each tag id to resolve pose
 //! ambiguities. The state is that memory only; the configuration is fixed.
