@@ -12,5 +12,9 @@ vistask_add_module(robots
     src/hexagon_scene.cpp
     src/render_scene.cpp
     src/image_renderer.cpp
+    src/rgbd_scene.cpp
+    src/rgbd_frame.cpp
+    src/rgbd_sensor.cpp
+    src/tabletop_scene.cpp
   PUBLIC vistask::tasks visp_core visp_robot
   PRIVATE PkgConfig::APRILTAG)

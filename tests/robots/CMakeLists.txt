@@ -9,4 +9,6 @@ vistask_add_test(test_robots
     test_pixel_noise.cpp
     test_camera_rig.cpp
     test_image_renderer.cpp
+    test_rgbd_sensor.cpp
+    test_tabletop_scene.cpp
   LIBS vistask::robots visp_detection)

@@ -4,10 +4,13 @@
 //! RgbdScene, with a depth noise model that grows quadratically with depth, disparity
 //! quantisation, and missing depth at discontinuities and grazing angles. Seeded.
 
+#include <array>
 #include <cstdint>
+#include <memory>
 
 #include <visp3/core/vpCameraParameters.h>
 #include <visp3/core/vpHomogeneousMatrix.h>
+#include <visp3/core/vpRGBa.h>
 
 #include <vistask/robots/rgbd_frame.hpp>
 #include <vistask/robots/rgbd_scene.hpp>
@@ -31,7 +34,9 @@ struct DepthNoiseParams {
   //! exceeds this [deg].
   double grazing_angle_deg{78.0};
   //! Depth is missing at pixels within this distance of a depth discontinuity larger than
-  //! discontinuity_m [px].
+  //! discontinuity_m [px]: a pixel is dropped when a pixel of the (2 discontinuity_px + 1)^2
+  //! window around it has a noise-free depth differing by more than discontinuity_m, or
+  //! sees nothing. 0 disables the test.
   int discontinuity_px{1};
   double discontinuity_m{0.03};
   //! Valid depth range [m]; outside it depth is missing.
@@ -50,7 +55,15 @@ struct RgbdSensorParams {
   DepthNoiseParams noise;
   //! Seed of the depth noise; frame n of a sensor draws from (seed, n).
   std::uint64_t seed{1};
+  //! Colour shading: Lambertian, from a directional light towards light_w (in w, need not
+  //! be unit), plus an ambient fraction in [0, 1]: c = colour (ambient + (1 - ambient)
+  //! max(0, n . l)).
+  std::array<double, 3> light_w{{0.3, 0.2, 1.0}};
+  double ambient{0.35};
+  //! Colour of pixels that see nothing.
+  vpRGBa background{0, 0, 0, 255};
 
+  //! Throws vistask::Error naming the bad value.
   void validate() const;
 };
 
@@ -58,6 +71,12 @@ class RgbdSensor {
  public:
   //! Throws vistask::Error on invalid parameters.
   explicit RgbdSensor(const RgbdSensorParams& params = {});
+  ~RgbdSensor();
+  //! A copy continues from the same frame index (and so draws the same noise).
+  RgbdSensor(const RgbdSensor& other);
+  RgbdSensor& operator=(const RgbdSensor& other);
+  RgbdSensor(RgbdSensor&&) noexcept;
+  RgbdSensor& operator=(RgbdSensor&&) noexcept;
 
   //! Renders the scene seen from wMk. Deterministic: the n-th call of a sensor gives the
   //! same frame for the same seed, scene and pose. Throws vistask::Error if the scene is
@@ -68,10 +87,16 @@ class RgbdSensor {
   void render(const RgbdScene& scene, const vpHomogeneousMatrix& wMk, RgbdFrame& frame);
 
   const RgbdSensorParams& params() const { return params_; }
+  //! The index of the next frame to render (the number of frames rendered so far).
+  std::uint64_t frame_index() const { return frame_index_; }
 
  private:
+  //! Per-pixel ray tables and per-frame scratch buffers, allocated once.
+  struct Workspace;
+
   RgbdSensorParams params_;
   std::uint64_t frame_index_{0};
+  std::unique_ptr<Workspace> ws_;
 };
 
 }  // namespace vistask::robots
