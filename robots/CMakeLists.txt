@@ -18,3 +18,8 @@ vistask_add_module(robots
     src/tabletop_scene.cpp
   PUBLIC vistask::tasks visp_core visp_robot
   PRIVATE PkgConfig::APRILTAG)
+
+# The RGB-D sensor's per-pixel passes use no floating-point exceptions; without trapping math
+# the compiler may vectorise their branch-free selects.
+set_source_files_properties(src/rgbd_sensor.cpp PROPERTIES
+  COMPILE_OPTIONS "$<$<CXX_COMPILER_ID:GNU,Clang>:-fno-trapping-math>")

@@ -18,6 +18,13 @@
 // for Indoor Mapping Applications", Sensors 12(2), 2012. Depth goes missing where the
 // projected pattern is not seen back: grazing surfaces and the borders of occluding edges.
 
+// Keeps the passes apart in profiles; they are called a few times per frame.
+#if defined(__GNUC__)
+#define VISTASK_NOINLINE __attribute__((noinline))
+#else
+#define VISTASK_NOINLINE
+#endif
+
 namespace vistask::robots {
 namespace {
 
@@ -188,14 +195,6 @@ PixelBox screen_box(const Prepared& p, const vpHomogeneousMatrix& kMo, const vpC
 // Each returns true with the depth t > 0 of the nearest entry and the outward unit normal n
 // there (facing the sensor), for the ray o + t d.
 
-inline bool hit_plane(const V3& o, const V3& d, const V3& h, double& t) {
-  if (d.z == 0.0) return false;
-  t = -o.z / d.z;
-  if (!(t > 0.0)) return false;
-  const double x = o.x + t * d.x, y = o.y + t * d.y;
-  return std::abs(x) <= h.x && std::abs(y) <= h.y;
-}
-
 inline bool hit_box(const V3& o, const V3& d, const V3& h, double& t, V3& n) {
   const double ix = 1.0 / d.x, iy = 1.0 / d.y, iz = 1.0 / d.z;
   const double ax = (-h.x - o.x) * ix, bx = (h.x - o.x) * ix;
@@ -275,6 +274,228 @@ vpRGBa shade(const vpRGBa& c, double lambert, double ambient) {
     return static_cast<unsigned char>(std::min(255.0, v * s + 0.5));
   };
   return vpRGBa(ch(c.R), ch(c.G), ch(c.B), 255);
+}
+
+inline void put(vpRGBa& dst, const vpRGBa& c) {
+  // Field by field: vpRGBa's operator= is out of line in ViSP 3.5.
+  dst.R = c.R;
+  dst.G = c.G;
+  dst.B = c.B;
+  dst.A = c.A;
+}
+
+//! The per-pixel buffers of one frame, row-major, width W.
+struct Buffers {
+  unsigned W, H;
+  //! Intrinsics: u = u0 + fx x.
+  double u0, fx;
+  const double* x_col;
+  const double* y_row;
+  const float* inv_norm;
+  float* z;
+  float* cos_inc;
+  std::uint16_t* label;
+  vpRGBa* rgb;
+};
+
+VISTASK_NOINLINE void clear(const Buffers& b, const vpRGBa& background) {
+  const std::size_t n = static_cast<std::size_t>(b.W) * b.H;
+  std::fill(b.z, b.z + n, std::numeric_limits<float>::infinity());
+  std::fill(b.cos_inc, b.cos_inc + n, 0.0f);
+  std::fill(b.label, b.label + n, std::uint16_t{0});
+  for (std::size_t k = 0; k < n; ++k) put(b.rgb[k], background);
+}
+
+//! A plane, the floor or the table top, over its screen rectangle. Along an image row the
+//! pixels whose rays hit the rectangle form one interval, found from linear inequalities in
+//! the normalised coordinate x; inside it each pixel costs one division. The plane is seen
+//! from the sensor's side, so all its pixels have one shade.
+VISTASK_NOINLINE void cast_plane(const Prepared& p, const Buffers& b, double ambient) {
+  // In o the ray is o_o + t d with d = base + x c0 (base from the row); it meets z_o = 0 at
+  // t = mz / den(x), mz = -o_o.z, den = d.z. With s = sign(mz), t > 0 is s den > 0, and
+  // |o_o.x + t d.x| <= hx becomes |o_o.x den + mz d.x| <= hx s den: linear in x.
+  const double mz = -p.o_o.z;
+  if (mz == 0.0) return;  // the sensor centre is in the plane
+  const double s = mz > 0.0 ? 1.0 : -1.0;
+  const vpRGBa colour = shade(p.colour, -s * p.light_o.z, ambient);
+  const double u0 = b.u0, fx = b.fx;
+  for (int i = p.box.i0; i < p.box.i1; ++i) {
+    const V3 base = add(scaled(p.c1, b.y_row[i]), p.c2);
+    // den(x) = base.z + x c0.z; num_x(x) = o.x den + mz (base.x + x c0.x); same in y.
+    const double d0 = base.z, d1 = p.c0.z;
+    const double nx0 = p.o_o.x * d0 + mz * base.x, nx1 = p.o_o.x * d1 + mz * p.c0.x;
+    const double ny0 = p.o_o.y * d0 + mz * base.y, ny1 = p.o_o.y * d1 + mz * p.c0.y;
+    double lo = -1e300, hi = 1e300;
+    bool empty = false;
+    // A + B x >= 0 (strict when the flag says so, for t > 0).
+    auto keep = [&](double A, double B, bool strict) {
+      if (B > 0.0) {
+        lo = std::max(lo, -A / B);
+      } else if (B < 0.0) {
+        hi = std::min(hi, -A / B);
+      } else if (strict ? !(A > 0.0) : !(A >= 0.0)) {
+        empty = true;
+      }
+    };
+    keep(s * d0, s * d1, true);
+    keep(p.half.x * s * d0 - nx0, p.half.x * s * d1 - nx1, false);
+    keep(p.half.x * s * d0 + nx0, p.half.x * s * d1 + nx1, false);
+    keep(p.half.y * s * d0 - ny0, p.half.y * s * d1 - ny1, false);
+    keep(p.half.y * s * d0 + ny0, p.half.y * s * d1 + ny1, false);
+    if (empty || !(lo <= hi)) continue;
+    const int ja =
+        static_cast<int>(std::max<double>(p.box.j0, std::ceil(std::max(-1e7, u0 + fx * lo))));
+    const int jb =
+        static_cast<int>(std::min<double>(p.box.j1 - 1, std::floor(std::min(1e7, u0 + fx * hi))));
+    const std::size_t row = static_cast<std::size_t>(i) * b.W;
+    float* zr = b.z + row;
+    float* cr = b.cos_inc + row;
+    const float* nr = b.inv_norm + row;
+    std::uint16_t* lr = b.label + row;
+    vpRGBa* rgb = b.rgb + row;
+    for (int j = ja; j <= jb; ++j) {
+      const double den = d0 + b.x_col[j] * d1;
+      const float t = static_cast<float>(mz / den);
+      if (!(t < zr[j]) || !(t > 0.0f)) continue;
+      zr[j] = t;
+      cr[j] = static_cast<float>(std::abs(den)) * nr[j];
+      lr[j] = p.id;
+      put(rgb[j], colour);
+    }
+  }
+}
+
+//! A box, cylinder or sphere through its intersection function, in double.
+template <typename Hit>
+VISTASK_NOINLINE void cast_solid(const Prepared& p, const Buffers& b, double ambient, Hit hit) {
+  for (int i = p.box.i0; i < p.box.i1; ++i) {
+    const double y = b.y_row[i];
+    const V3 base = add(scaled(p.c1, y), p.c2);
+    const std::size_t row = static_cast<std::size_t>(i) * b.W;
+    float* zrow = b.z + row;
+    for (int j = p.box.j0; j < p.box.j1; ++j) {
+      const double x = b.x_col[j];
+      const V3 d{base.x + x * p.c0.x, base.y + x * p.c0.y, base.z + x * p.c0.z};
+      double t = 0.0;
+      V3 n{0, 0, 0};
+      if (!hit(p.o_o, d, p.half, t, n) || !(t < zrow[j])) continue;
+      zrow[j] = static_cast<float>(t);
+      b.cos_inc[row + j] = static_cast<float>(std::abs(dot(n, d)) * b.inv_norm[row + j]);
+      b.label[row + j] = p.id;
+      put(b.rgb[row + j], shade(p.colour, dot(n, p.light_o), ambient));
+    }
+  }
+}
+
+//! Minimum and maximum of z over [j - r, j + r] along each row (clipped to the image).
+VISTASK_NOINLINE void row_min_max(const Buffers& b, int r, float* hmin, float* hmax) {
+  const int W = static_cast<int>(b.W);
+  for (unsigned i = 0; i < b.H; ++i) {
+    const std::size_t row = static_cast<std::size_t>(i) * b.W;
+    const float* zr = b.z + row;
+    float* mn = hmin + row;
+    float* mx = hmax + row;
+    std::copy(zr, zr + W, mn);
+    std::copy(zr, zr + W, mx);
+    for (int d = 1; d <= r && d < W; ++d) {
+      // Interior: both neighbours at distance d exist; vectorised.
+      for (int j = d; j < W - d; ++j) {
+        mn[j] = std::min(mn[j], std::min(zr[j - d], zr[j + d]));
+        mx[j] = std::max(mx[j], std::max(zr[j - d], zr[j + d]));
+      }
+      // Borders: the neighbours that exist.
+      for (int j = 0; j < std::min(d, W); ++j) {
+        if (j + d < W) {
+          mn[j] = std::min(mn[j], zr[j + d]);
+          mx[j] = std::max(mx[j], zr[j + d]);
+        }
+      }
+      for (int j = std::max(W - d, d); j < W; ++j) {
+        mn[j] = std::min(mn[j], zr[j - d]);
+        mx[j] = std::max(mx[j], zr[j - d]);
+      }
+    }
+  }
+}
+
+//! Depth as the sensor measures it: missing data, axial noise, disparity quantisation, range.
+//! Every pixel draws one normal variate, in raster order, whether it has depth or not. lo, hi
+//! and g are scratch rows.
+VISTASK_NOINLINE void measure(const Buffers& b, const DepthNoiseParams& np, const float* hmin,
+                              const float* hmax, double f_px, NormalStream& normal, float* lo,
+                              float* hi, float* g, float* depth) {
+  const float inf = std::numeric_limits<float>::infinity();
+  const float nan = std::numeric_limits<float>::quiet_NaN();
+  const float cos_grazing = static_cast<float>(std::cos(np.grazing_angle_deg * M_PI / 180.0));
+  const float jump = static_cast<float>(np.discontinuity_m);
+  const int r = np.discontinuity_px;
+  const bool quantise = np.disparity_step_px > 0.0;
+  // Disparity in steps: fb_steps / z.
+  const float fb_steps =
+      quantise ? static_cast<float>(f_px * np.baseline_m / np.disparity_step_px) : 0.0f;
+  const float z_min = static_cast<float>(np.min_range_m);
+  const float z_max = static_cast<float>(np.max_range_m);
+  const float a = static_cast<float>(np.axial_a), bq = static_cast<float>(np.axial_b);
+  const float z0 = static_cast<float>(np.axial_z0);
+  // Disparities beyond this many steps are out of range anyway; it keeps the float to int
+  // conversion defined.
+  const float max_steps = 1e7f;
+  const int H = static_cast<int>(b.H);
+  const unsigned W = b.W;
+  for (int i = 0; i < H; ++i) {
+    const std::size_t row = static_cast<std::size_t>(i) * W;
+    const float* zr = b.z + row;
+    const float* cr = b.cos_inc + row;
+    float* dr = depth + row;
+    // Missing data: nothing seen, grazing, near a discontinuity.
+    if (r > 0) {
+      const int i0 = std::max(0, i - r), i1 = std::min(H - 1, i + r);
+      std::copy(hmin + static_cast<std::size_t>(i0) * W,
+                hmin + static_cast<std::size_t>(i0 + 1) * W, lo);
+      std::copy(hmax + static_cast<std::size_t>(i0) * W,
+                hmax + static_cast<std::size_t>(i0 + 1) * W, hi);
+      for (int q = i0 + 1; q <= i1; ++q) {
+        const float* mn = hmin + static_cast<std::size_t>(q) * W;
+        const float* mx = hmax + static_cast<std::size_t>(q) * W;
+        for (unsigned j = 0; j < W; ++j) {
+          lo[j] = std::min(lo[j], mn[j]);
+          hi[j] = std::max(hi[j], mx[j]);
+        }
+      }
+      for (unsigned j = 0; j < W; ++j) {
+        const float z = zr[j];
+        const bool ok =
+            (z < inf) & (cr[j] >= cos_grazing) & (hi[j] - z <= jump) & (z - lo[j] <= jump);
+        dr[j] = ok ? z : nan;
+      }
+    } else {
+      for (unsigned j = 0; j < W; ++j) {
+        const float z = zr[j];
+        dr[j] = (z < inf) & (cr[j] >= cos_grazing) ? z : nan;
+      }
+    }
+    for (unsigned j = 0; j < W; ++j) g[j] = static_cast<float>(normal.next());
+    // Noise, quantisation and range; NaN stays NaN (every comparison with it is false).
+    if (quantise) {
+      for (unsigned j = 0; j < W; ++j) {
+        const float z = dr[j], dz = z - z0;
+        const float zn = z + (a + bq * dz * dz) * g[j];
+        const float steps = fb_steps / zn + 0.5f;
+        // Disparity below half a step (or a negative depth): no measurement.
+        bool ok = (zn > 0.0f) & (steps >= 1.0f) & (steps < max_steps);
+        const float k = static_cast<float>(static_cast<int>(ok ? steps : 1.0f));
+        const float zq = fb_steps / k;
+        ok = ok & (zq >= z_min) & (zq <= z_max);
+        dr[j] = ok ? zq : nan;
+      }
+    } else {
+      for (unsigned j = 0; j < W; ++j) {
+        const float z = dr[j], dz = z - z0;
+        const float zn = z + (a + bq * dz * dz) * g[j];
+        dr[j] = (zn >= z_min) & (zn <= z_max) ? zn : nan;
+      }
+    }
+  }
 }
 
 std::string num(double v) {
@@ -365,6 +586,8 @@ struct RgbdSensor::Workspace {
   std::vector<float> z, cos_inc;
   //! Discontinuity filter: horizontal running min and max of z.
   std::vector<float> hmin, hmax;
+  //! Scratch rows: the discontinuity window's min and max, normal variates.
+  std::vector<float> row_lo, row_hi, row_g;
   std::vector<Prepared> solids;
 
   explicit Workspace(const RgbdSensorParams& p) {
@@ -385,6 +608,9 @@ struct RgbdSensor::Workspace {
     cos_inc.resize(n);
     hmin.resize(n);
     hmax.resize(n);
+    row_lo.resize(p.width);
+    row_hi.resize(p.width);
+    row_g.resize(p.width);
   }
 };
 
@@ -421,7 +647,7 @@ void RgbdSensor::render(const RgbdScene& scene, const vpHomogeneousMatrix& wMk, 
   scene.validate();
   Workspace& ws = *ws_;
   const unsigned W = params_.width, H = params_.height;
-  const std::size_t n = static_cast<std::size_t>(W) * H;
+  const std::size_t n_px = static_cast<std::size_t>(W) * H;
   const DepthNoiseParams& np = params_.noise;
 
   if (frame.depth.getWidth() != W || frame.depth.getHeight() != H) frame.depth.resize(H, W);
@@ -429,12 +655,6 @@ void RgbdSensor::render(const RgbdScene& scene, const vpHomogeneousMatrix& wMk, 
   if (frame.label.getWidth() != W || frame.label.getHeight() != H) frame.label.resize(H, W);
   frame.intrinsics = params_.intrinsics;
   frame.wMk = wMk;
-
-  const float inf = std::numeric_limits<float>::infinity();
-  std::fill(ws.z.begin(), ws.z.end(), inf);
-  std::fill(ws.cos_inc.begin(), ws.cos_inc.end(), 0.0f);
-  std::fill(frame.label.bitmap, frame.label.bitmap + n, std::uint16_t{0});
-  std::fill(frame.colour.bitmap, frame.colour.bitmap + n, params_.background);
 
   // Prepare the solids: poses, light and screen rectangles.
   const vpHomogeneousMatrix kMw = wMk.inverse();
@@ -482,120 +702,55 @@ void RgbdSensor::render(const RgbdScene& scene, const vpHomogeneousMatrix& wMk, 
     if (!p.box.empty()) ws.solids.push_back(p);
   }
 
+  const Buffers b{W,
+                  H,
+                  params_.intrinsics.get_u0(),
+                  params_.intrinsics.get_px(),
+                  ws.x_col.data(),
+                  ws.y_row.data(),
+                  ws.inv_norm.data(),
+                  ws.z.data(),
+                  ws.cos_inc.data(),
+                  frame.label.bitmap,
+                  frame.colour.bitmap};
+  clear(b, params_.background);
+
   // Ray casting: each solid over its screen rectangle, the nearest hit wins.
   const double ambient = params_.ambient;
   for (const Prepared& p : ws.solids) {
-    const bool plane = p.shape == Shape::Plane;
-    // A plane is seen from the side of the sensor: one shade for all its pixels.
-    const vpRGBa plane_colour =
-        shade(p.colour, (p.o_o.z >= 0.0 ? 1.0 : -1.0) * p.light_o.z, ambient);
-    for (int i = p.box.i0; i < p.box.i1; ++i) {
-      const double y = ws.y_row[static_cast<std::size_t>(i)];
-      const V3 base = add(scaled(p.c1, y), p.c2);
-      const std::size_t row = static_cast<std::size_t>(i) * W;
-      float* zrow = ws.z.data() + row;
-      float* crow = ws.cos_inc.data() + row;
-      const float* inrow = ws.inv_norm.data() + row;
-      std::uint16_t* lrow = frame.label.bitmap + row;
-      vpRGBa* rgb = frame.colour.bitmap + row;
-      for (int j = p.box.j0; j < p.box.j1; ++j) {
-        const double x = ws.x_col[static_cast<std::size_t>(j)];
-        const V3 d{base.x + x * p.c0.x, base.y + x * p.c0.y, base.z + x * p.c0.z};
-        double t = 0.0;
-        if (plane) {
-          if (!hit_plane(p.o_o, d, p.half, t) || !(t < zrow[j])) continue;
-          zrow[j] = static_cast<float>(t);
-          crow[j] = static_cast<float>(std::abs(d.z) * inrow[j]);
-          lrow[j] = p.id;
-          rgb[j] = plane_colour;
-          continue;
-        }
-        V3 nrm{0, 0, 0};
-        bool hit = false;
-        switch (p.shape) {
-          case Shape::Box:
-            hit = hit_box(p.o_o, d, p.half, t, nrm);
-            break;
-          case Shape::Cylinder:
-            hit = hit_cylinder(p.o_o, d, p.half, t, nrm);
-            break;
-          case Shape::Sphere:
-            hit = hit_sphere(p.o_o, d, p.half, t, nrm);
-            break;
-          case Shape::Plane:
-            break;
-        }
-        if (!hit || !(t < zrow[j])) continue;
-        zrow[j] = static_cast<float>(t);
-        crow[j] = static_cast<float>(std::abs(dot(nrm, d)) * inrow[j]);
-        lrow[j] = p.id;
-        rgb[j] = shade(p.colour, dot(nrm, p.light_o), ambient);
-      }
+    switch (p.shape) {
+      case Shape::Plane:
+        cast_plane(p, b, ambient);
+        break;
+      case Shape::Box:
+        cast_solid(p, b, ambient, [](const V3& o, const V3& d, const V3& h, double& t, V3& n) {
+          return hit_box(o, d, h, t, n);
+        });
+        break;
+      case Shape::Cylinder:
+        cast_solid(p, b, ambient, [](const V3& o, const V3& d, const V3& h, double& t, V3& n) {
+          return hit_cylinder(o, d, h, t, n);
+        });
+        break;
+      case Shape::Sphere:
+        cast_solid(p, b, ambient, [](const V3& o, const V3& d, const V3& h, double& t, V3& n) {
+          return hit_sphere(o, d, h, t, n);
+        });
+        break;
     }
   }
 
-  float* depth = frame.depth.bitmap;
-  const float nan = std::numeric_limits<float>::quiet_NaN();
-  if (!np.enabled) {
-    for (std::size_t k = 0; k < n; ++k) depth[k] = ws.z[k] < inf ? ws.z[k] : nan;
-    ++frame_index_;
-    return;
-  }
-
-  // Discontinuities: a pixel is dropped when its (2r+1)^2 window holds a noise-free depth
-  // more than discontinuity_m away from its own (nothing seen counts as +inf).
-  const int r = np.discontinuity_px;
-  if (r > 0) {
-    for (unsigned i = 0; i < H; ++i) {
-      const float* zr = ws.z.data() + static_cast<std::size_t>(i) * W;
-      float* mn = ws.hmin.data() + static_cast<std::size_t>(i) * W;
-      float* mx = ws.hmax.data() + static_cast<std::size_t>(i) * W;
-      for (int j = 0; j < static_cast<int>(W); ++j) {
-        const int a = std::max(0, j - r), b = std::min(static_cast<int>(W) - 1, j + r);
-        float lo = zr[a], hi = zr[a];
-        for (int q = a + 1; q <= b; ++q) {
-          lo = std::min(lo, zr[q]);
-          hi = std::max(hi, zr[q]);
-        }
-        mn[j] = lo;
-        mx[j] = hi;
-      }
+  if (np.enabled) {
+    if (np.discontinuity_px > 0) {
+      row_min_max(b, np.discontinuity_px, ws.hmin.data(), ws.hmax.data());
     }
-  }
-
-  NormalStream normal(frame_stream_state(params_.seed, frame_index_));
-  const float cos_grazing = static_cast<float>(std::cos(np.grazing_angle_deg * M_PI / 180.0));
-  const float jump = static_cast<float>(np.discontinuity_m);
-  const double fb = params_.intrinsics.get_px() * np.baseline_m;
-  const double step = np.disparity_step_px;
-  for (unsigned i = 0; i < H; ++i) {
-    const int i0 = std::max(0, static_cast<int>(i) - r);
-    const int i1 = std::min(static_cast<int>(H) - 1, static_cast<int>(i) + r);
-    for (unsigned j = 0; j < W; ++j) {
-      const std::size_t k = static_cast<std::size_t>(i) * W + j;
-      const float z = ws.z[k];
-      depth[k] = nan;
-      if (!(z < inf) || ws.cos_inc[k] < cos_grazing) continue;
-      if (r > 0) {
-        float lo = z, hi = z;
-        for (int q = i0; q <= i1; ++q) {
-          const std::size_t kq = static_cast<std::size_t>(q) * W + j;
-          lo = std::min(lo, ws.hmin[kq]);
-          hi = std::max(hi, ws.hmax[kq]);
-        }
-        if (hi - z > jump || z - lo > jump) continue;
-      }
-      const double dz = z - np.axial_z0;
-      double zn = z + (np.axial_a + np.axial_b * dz * dz) * normal.next();
-      if (step > 0.0) {
-        if (!(zn > 0.0)) continue;
-        const double dq = std::round(fb / zn / step) * step;
-        if (!(dq > 0.0)) continue;
-        zn = fb / dq;
-      }
-      if (zn < np.min_range_m || zn > np.max_range_m) continue;
-      depth[k] = static_cast<float>(zn);
-    }
+    NormalStream normal(frame_stream_state(params_.seed, frame_index_));
+    measure(b, np, ws.hmin.data(), ws.hmax.data(), params_.intrinsics.get_px(), normal,
+            ws.row_lo.data(), ws.row_hi.data(), ws.row_g.data(), frame.depth.bitmap);
+  } else {
+    const float inf = std::numeric_limits<float>::infinity();
+    const float nan = std::numeric_limits<float>::quiet_NaN();
+    for (std::size_t k = 0; k < n_px; ++k) frame.depth.bitmap[k] = b.z[k] < inf ? b.z[k] : nan;
   }
   ++frame_index_;
 }
