@@ -54,19 +54,20 @@ inline std::uint64_t splitmix64(std::uint64_t& state) {
 }
 
 //! Tables of the 128-layer ziggurat for the standard normal: G. Marsaglia, W. W. Tsang,
-//! "The Ziggurat Method for Generating Random Variables", J. Stat. Softw. 5(8), 2000.
+//! "The Ziggurat Method for Generating Random Variables", J. Stat. Softw. 5(8), 2000, for
+//! 24-bit signed abscissae (m1 = 2^23) so that one 32-bit word makes one draw.
 struct ZigguratTables {
   static constexpr double r = 3.442619855899;
-  std::int64_t kn[128];
+  static constexpr double m1 = 8388608.0;
+  std::int32_t kn[128];
   double wn[128];
   double fn[128];
 
   ZigguratTables() {
-    const double m1 = 2147483648.0;
     const double vn = 9.91256303526217e-3;
     double dn = r, tn = r;
     const double q = vn / std::exp(-0.5 * dn * dn);
-    kn[0] = static_cast<std::int64_t>((dn / q) * m1);
+    kn[0] = static_cast<std::int32_t>((dn / q) * m1);
     kn[1] = 0;
     wn[0] = q / m1;
     wn[127] = dn / m1;
@@ -74,7 +75,7 @@ struct ZigguratTables {
     fn[127] = std::exp(-0.5 * dn * dn);
     for (int i = 126; i >= 1; --i) {
       dn = std::sqrt(-2.0 * std::log(vn / dn + std::exp(-0.5 * dn * dn)));
-      kn[i + 1] = static_cast<std::int64_t>((dn / tn) * m1);
+      kn[i + 1] = static_cast<std::int32_t>((dn / tn) * m1);
       tn = dn;
       fn[i] = std::exp(-0.5 * dn * dn);
       wn[i] = dn / m1;
@@ -87,20 +88,38 @@ const ZigguratTables& ziggurat_tables() {
   return tables;
 }
 
-//! Standard normal draws from a seeded SplitMix64 stream by the ziggurat method. The layer
-//! index and the 32-bit abscissa come from disjoint bits of one 64-bit draw (the fix of
-//! Doornik 2005 for the correlation in the original).
+//! Standard normal draws from a seeded SplitMix64 stream by the ziggurat method. Each 64-bit
+//! output gives two 32-bit words; in each, the layer index (bits 0-6) and the signed 24-bit
+//! abscissa (bits 8-31) are disjoint, which avoids the correlation between them that Doornik
+//! (2005) found in the original.
 class NormalStream {
  public:
   explicit NormalStream(std::uint64_t state) : state_(state), t_(ziggurat_tables()) {}
 
-  double next() {
-    for (;;) {
+  //! n draws into g, in order.
+  void fill(float* g, unsigned n) {
+    unsigned j = 0;
+    while (j + 1 < n) {
       const std::uint64_t bits = splitmix64(state_);
-      const auto hz = static_cast<std::int32_t>(static_cast<std::uint32_t>(bits >> 32));
-      const unsigned iz = static_cast<unsigned>(bits & 127u);
-      const std::int64_t abs_hz = hz < 0 ? -static_cast<std::int64_t>(hz) : hz;
-      if (abs_hz < t_.kn[iz]) return hz * t_.wn[iz];
+      g[j++] = static_cast<float>(from_word(static_cast<std::uint32_t>(bits)));
+      g[j++] = static_cast<float>(from_word(static_cast<std::uint32_t>(bits >> 32)));
+    }
+    if (j < n) g[j] = static_cast<float>(next());
+  }
+
+  double next() { return from_word(static_cast<std::uint32_t>(splitmix64(state_))); }
+
+ private:
+  double from_word(std::uint32_t w) {
+    const std::int32_t hz = static_cast<std::int32_t>(w >> 8) - 8388608;
+    const unsigned iz = w & 127u;
+    if ((hz < 0 ? -hz : hz) < t_.kn[iz]) return hz * t_.wn[iz];
+    return slow(hz, iz);
+  }
+
+  //! The wedges and the tail (about 1.2% of the draws).
+  double slow(std::int32_t hz, unsigned iz) {
+    for (;;) {
       if (iz == 0) {
         double x, y;
         do {
@@ -111,10 +130,13 @@ class NormalStream {
       }
       const double x = hz * t_.wn[iz];
       if (t_.fn[iz] + uniform() * (t_.fn[iz - 1] - t_.fn[iz]) < std::exp(-0.5 * x * x)) return x;
+      const std::uint32_t w = static_cast<std::uint32_t>(splitmix64(state_));
+      hz = static_cast<std::int32_t>(w >> 8) - 8388608;
+      iz = w & 127u;
+      if ((hz < 0 ? -hz : hz) < t_.kn[iz]) return hz * t_.wn[iz];
     }
   }
 
- private:
   //! Uniform in (0, 1).
   double uniform() { return (static_cast<double>(splitmix64(state_) >> 11) + 0.5) * 0x1.0p-53; }
 
@@ -301,7 +323,6 @@ struct Buffers {
 VISTASK_NOINLINE void clear(const Buffers& b, const vpRGBa& background) {
   const std::size_t n = static_cast<std::size_t>(b.W) * b.H;
   std::fill(b.z, b.z + n, std::numeric_limits<float>::infinity());
-  std::fill(b.cos_inc, b.cos_inc + n, 0.0f);
   std::fill(b.label, b.label + n, std::uint16_t{0});
   for (std::size_t k = 0; k < n; ++k) put(b.rgb[k], background);
 }
@@ -474,7 +495,7 @@ VISTASK_NOINLINE void measure(const Buffers& b, const DepthNoiseParams& np, cons
         dr[j] = (z < inf) & (cr[j] >= cos_grazing) ? z : nan;
       }
     }
-    for (unsigned j = 0; j < W; ++j) g[j] = static_cast<float>(normal.next());
+    normal.fill(g, W);
     // Noise, quantisation and range; NaN stays NaN (every comparison with it is false).
     if (quantise) {
       for (unsigned j = 0; j < W; ++j) {
@@ -582,7 +603,8 @@ struct RgbdSensor::Workspace {
   std::vector<double> x_col, y_row;
   //! 1 / |(x, y, 1)| per pixel.
   std::vector<float> inv_norm;
-  //! Noise-free depth of the nearest hit (+inf: nothing), |cos| of its incidence angle.
+  //! Noise-free depth of the nearest hit (+inf: nothing), |cos| of its incidence angle
+  //! (stale where nothing is hit: not cleared between frames).
   std::vector<float> z, cos_inc;
   //! Discontinuity filter: horizontal running min and max of z.
   std::vector<float> hmin, hmax;
