@@ -18,11 +18,15 @@
 namespace vistask::robots {
 
 //! Depth noise and missing data. The defaults are those of a Kinect v1 (the sources are
-//! cited in rgbd_sensor.cpp).
+//! cited in rgbd_sensor.cpp). Per pixel, in this order: missing where nothing is hit, at
+//! grazing incidence or near a discontinuity (all judged on the noise-free depth); Gaussian
+//! axial noise; disparity quantisation; missing outside the range (judged on the measured
+//! depth).
 struct DepthNoiseParams {
   //! Off: exact depth, no quantisation, no missing data except where nothing is hit.
   bool enabled{true};
-  //! Axial noise sigma_z(z) = axial_a + axial_b (z - axial_z0)^2 [m].
+  //! Axial noise sigma_z(z) = axial_a + axial_b (z - axial_z0)^2 [m] (axial_b in [1/m]).
+  //! Measured for incidence angles below about 60-70 deg, used here up to the grazing limit.
   double axial_a{0.0012};
   double axial_b{0.0019};
   double axial_z0{0.4};
@@ -53,7 +57,8 @@ struct RgbdSensorParams {
   //! Kinect-like: f = 525 px, principal point at the image centre.
   vpCameraParameters intrinsics{525.0, 525.0, 319.5, 239.5};
   DepthNoiseParams noise;
-  //! Seed of the depth noise; frame n of a sensor draws from (seed, n).
+  //! Seed of the depth noise; frame n of a sensor draws from (seed, n): one normal variate
+  //! per pixel, in raster order, whether the pixel has depth or not.
   std::uint64_t seed{1};
   //! Colour shading: Lambertian, from a directional light towards light_w (in w, need not
   //! be unit), plus an ambient fraction in [0, 1]: c = colour (ambient + (1 - ambient)
@@ -78,9 +83,9 @@ class RgbdSensor {
   RgbdSensor(RgbdSensor&&) noexcept;
   RgbdSensor& operator=(RgbdSensor&&) noexcept;
 
-  //! Renders the scene seen from wMk. Deterministic: the n-th call of a sensor gives the
-  //! same frame for the same seed, scene and pose. Throws vistask::Error if the scene is
-  //! invalid (RgbdScene::validate).
+  //! Renders the scene seen from wMk (the pose of the sensor frame k in w). Deterministic:
+  //! the n-th call of a sensor gives the same frame for the same seed, scene and pose. Throws
+  //! vistask::Error if the scene is invalid (RgbdScene::validate).
   RgbdFrame render(const RgbdScene& scene, const vpHomogeneousMatrix& wMk);
 
   //! Renders into an existing frame, reusing its buffers (the per-cycle form).

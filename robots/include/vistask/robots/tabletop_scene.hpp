@@ -46,6 +46,12 @@ struct TabletopScene {
 //! A random scene: objects do not overlap each other, stand on the table (a face or a cap
 //! on it, rotated about the vertical) and lie inside it; the world frame's z is up, the
 //! floor is z = 0. Deterministic in seed.
+//!
+//! The floor (id 1) is a 12 m square plane at z = 0, the table top (id 2) a plane centred
+//! on (0, 0, table_height) with its length along x_w. Objects get ids 3, 4, ... and distinct
+//! colours; their footprints keep 2 cm from each other and from the table's edges. The
+//! sensor's optical axis passes within 5 cm of the table centre. Throws vistask::Error on
+//! invalid parameters, or when min_objects do not fit on the table.
 TabletopScene random_tabletop(std::uint64_t seed, const TabletopSceneParams& params = {});
 
 }  // namespace vistask::robots
