@@ -153,6 +153,42 @@ std::uint64_t frame_stream_state(std::uint64_t seed, std::uint64_t frame) {
 
 // --- scene preparation -----------------------------------------------------------------------
 
+//! A rigid transform as plain numbers (vpHomogeneousMatrix arithmetic allocates).
+struct Rigid {
+  double m[3][4];
+  const double* operator[](int r) const { return m[r]; }
+};
+
+Rigid rigid(const vpHomogeneousMatrix& M) {
+  Rigid a;
+  for (unsigned r = 0; r < 3; ++r) {
+    for (unsigned c = 0; c < 4; ++c) a.m[r][c] = M[r][c];
+  }
+  return a;
+}
+
+//! bMa from aMb.
+Rigid inverse(const Rigid& a) {
+  Rigid b;
+  for (int r = 0; r < 3; ++r) {
+    for (int c = 0; c < 3; ++c) b.m[r][c] = a.m[c][r];
+    b.m[r][3] = -(a.m[0][r] * a.m[0][3] + a.m[1][r] * a.m[1][3] + a.m[2][r] * a.m[2][3]);
+  }
+  return b;
+}
+
+//! aMc = aMb bMc.
+Rigid compose(const Rigid& aMb, const vpHomogeneousMatrix& bMc) {
+  Rigid aMc;
+  for (int r = 0; r < 3; ++r) {
+    for (unsigned c = 0; c < 4; ++c) {
+      aMc.m[r][c] = aMb.m[r][0] * bMc[0][c] + aMb.m[r][1] * bMc[1][c] + aMb.m[r][2] * bMc[2][c];
+    }
+    aMc.m[r][3] += aMb.m[r][3];
+  }
+  return aMc;
+}
+
 //! A pixel rectangle [i0, i1) x [j0, j1).
 struct PixelBox {
   int i0{0}, i1{0}, j0{0}, j1{0};
@@ -175,7 +211,7 @@ struct Prepared {
 //! The screen rectangle covering the solid: the projection of the 8 corners of its bounding
 //! box in o (a convex solid lies in their convex hull). Full image when a corner is behind or
 //! on the sensor plane, empty when all are.
-PixelBox screen_box(const Prepared& p, const vpHomogeneousMatrix& kMo, const vpCameraParameters& K,
+PixelBox screen_box(const Prepared& p, const Rigid& kMo, const vpCameraParameters& K,
                     unsigned width, unsigned height) {
   double umin = 1e300, umax = -1e300, vmin = 1e300, vmax = -1e300;
   int behind = 0;
@@ -679,7 +715,7 @@ void RgbdSensor::render(const RgbdScene& scene, const vpHomogeneousMatrix& wMk, 
   frame.wMk = wMk;
 
   // Prepare the solids: poses, light and screen rectangles.
-  const vpHomogeneousMatrix kMw = wMk.inverse();
+  const Rigid kMw = inverse(rigid(wMk));
   const double l_norm =
       std::sqrt(params_.light_w[0] * params_.light_w[0] + params_.light_w[1] * params_.light_w[1] +
                 params_.light_w[2] * params_.light_w[2]);
@@ -691,7 +727,7 @@ void RgbdSensor::render(const RgbdScene& scene, const vpHomogeneousMatrix& wMk, 
     p.shape = s.shape;
     p.id = s.id;
     p.colour = s.colour;
-    const vpHomogeneousMatrix kMo = kMw * s.wMo;
+    const Rigid kMo = compose(kMw, s.wMo);
     // oRk = kRo^T: its columns are the rows of kRo.
     p.c0 = {kMo[0][0], kMo[0][1], kMo[0][2]};
     p.c1 = {kMo[1][0], kMo[1][1], kMo[1][2]};

@@ -1,7 +1,10 @@
 #include <vistask/robots/rgbd_sensor.hpp>
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
+#include <cstdlib>
+#include <new>
 #include <string>
 #include <vector>
 
@@ -13,6 +16,42 @@
 #include <vistask/tasks/error.hpp>
 
 using namespace vistask::robots;
+
+// Counts heap allocations, to check that the per-cycle render reuses its buffers.
+namespace {
+std::atomic<long> g_allocations{0};
+}  // namespace
+
+// GCC flags free() in a replaced operator delete as mismatched with new (a false positive).
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
+#endif
+void* operator new(std::size_t size) {
+  ++g_allocations;
+  if (void* p = std::malloc(size == 0 ? 1 : size)) return p;
+  throw std::bad_alloc();
+}
+void* operator new[](std::size_t size) {
+  ++g_allocations;
+  if (void* p = std::malloc(size == 0 ? 1 : size)) return p;
+  throw std::bad_alloc();
+}
+void operator delete(void* p) noexcept {
+  std::free(p);
+}
+void operator delete[](void* p) noexcept {
+  std::free(p);
+}
+void operator delete(void* p, std::size_t) noexcept {
+  std::free(p);
+}
+void operator delete[](void* p, std::size_t) noexcept {
+  std::free(p);
+}
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC diagnostic pop
+#endif
 
 namespace {
 
@@ -583,6 +622,22 @@ TEST(RgbdSensor, RenderingIntoAFrameReusesItAndMatchesAFreshOne) {
   }
 }
 
+TEST(RgbdSensor, RenderingIntoAFrameDoesNotAllocate) {
+  const TabletopScene t = random_tabletop(21);
+  for (bool noise : {true, false}) {
+    RgbdSensorParams params;
+    params.noise.enabled = noise;
+    RgbdSensor sensor(params);
+    RgbdFrame frame;
+    sensor.render(t.scene, t.wMk, frame);  // sizes the frame
+    const long before = g_allocations.load();
+    sensor.render(t.scene, t.wMk, frame);
+    sensor.render(t.scene, t.wMk * vpHomogeneousMatrix(0.01, 0, 0, 0, 0.02, 0), frame);
+    const long after = g_allocations.load();
+    EXPECT_EQ(after - before, 0) << "noise " << noise;
+  }
+}
+
 TEST(RgbdSensor, OtherImageSizesAndIntrinsics) {
   RgbdSensorParams params = exact_params();
   params.width = 160;
@@ -705,6 +760,18 @@ TEST(RgbdScene, InvalidScenesAreNamed) {
   s.id = 4;
   s.wMo[1][3] = NAN;
   expect_throw_naming([&] { scene_with(s).validate(); }, "wMo");
+  s = good;
+  s.id = 4;
+  s.wMo[0][0] = -1.0;  // a reflection
+  expect_throw_naming([&] { scene_with(s).validate(); }, "wMo is not a rigid transform");
+  s = good;
+  s.id = 4;
+  s.wMo[3][0] = 0.5;
+  expect_throw_naming([&] { scene_with(s).validate(); }, "wMo is not a rigid transform");
+  s = good;
+  s.id = 4;
+  s.wMo = vpHomogeneousMatrix(0.1, 0.2, 0.3, 0.4, -0.5, 0.6);
+  EXPECT_NO_THROW(scene_with(s).validate());
   // Rendering checks the scene.
   s = good;
   RgbdSensor sensor;
