@@ -186,7 +186,8 @@ TabletopScene random_tabletop(std::uint64_t seed, const TabletopSceneParams& par
   for (int k = 0; k < count; ++k) {
     for (int attempt = 0; attempt < kAttempts; ++attempt) {
       SceneSolid s;
-      s.shape = static_cast<Shape>(std::uniform_int_distribution<int>(1, 3)(rng));
+      const Shape shapes[3] = {Shape::Box, Shape::Cylinder, Shape::Sphere};
+      s.shape = shapes[std::uniform_int_distribution<int>(0, 2)(rng)];
       Footprint f;
       double height = 0.0;
       switch (s.shape) {

@@ -511,6 +511,30 @@ TEST(RgbdSensor, NoiseIsReproducibleFromSeedAndFrameIndex) {
   EXPECT_GT(diff_seed, valid / 4);
 }
 
+TEST(RgbdSensor, AssignedAndMovedSensorsContinueTheSameStream) {
+  const TabletopScene t = random_tabletop(12);
+  RgbdSensorParams other;
+  other.seed = 99;
+  other.width = 64;
+  other.height = 48;
+  RgbdSensor a;
+  a.render(t.scene, t.wMk);
+  RgbdSensor assigned(other);
+  assigned = a;
+  RgbdSensor moved = RgbdSensor(a);
+  const RgbdFrame fa = a.render(t.scene, t.wMk);
+  const RgbdFrame fb = assigned.render(t.scene, t.wMk);
+  const RgbdFrame fc = moved.render(t.scene, t.wMk);
+  ASSERT_EQ(fb.width(), 640u);
+  ASSERT_EQ(fc.width(), 640u);
+  for (unsigned k = 0; k < fa.depth.getSize(); ++k) {
+    const float x = fa.depth.bitmap[k];
+    ASSERT_TRUE(x == fb.depth.bitmap[k] || (std::isnan(x) && std::isnan(fb.depth.bitmap[k])));
+    ASSERT_TRUE(x == fc.depth.bitmap[k] || (std::isnan(x) && std::isnan(fc.depth.bitmap[k])));
+  }
+  EXPECT_EQ(assigned.frame_index(), 2u);
+}
+
 TEST(RgbdSensor, LabelsStayNoiseFreeWhereDepthIsMissing) {
   const TabletopScene t = random_tabletop(5);
   const RgbdFrame noisy = RgbdSensor().render(t.scene, t.wMk);
