@@ -17,7 +17,8 @@
 
 using namespace vistask::robots;
 
-// Counts heap allocations, to check that the per-cycle render reuses its buffers.
+// Counts heap allocations, to check that the per-cycle render reuses its buffers. All the
+// unaligned forms are replaced together, so that every new has its matching delete.
 namespace {
 std::atomic<long> g_allocations{0};
 }  // namespace
@@ -36,6 +37,20 @@ void* operator new[](std::size_t size) {
   ++g_allocations;
   if (void* p = std::malloc(size == 0 ? 1 : size)) return p;
   throw std::bad_alloc();
+}
+void* operator new(std::size_t size, const std::nothrow_t&) noexcept {
+  ++g_allocations;
+  return std::malloc(size == 0 ? 1 : size);
+}
+void* operator new[](std::size_t size, const std::nothrow_t&) noexcept {
+  ++g_allocations;
+  return std::malloc(size == 0 ? 1 : size);
+}
+void operator delete(void* p, const std::nothrow_t&) noexcept {
+  std::free(p);
+}
+void operator delete[](void* p, const std::nothrow_t&) noexcept {
+  std::free(p);
 }
 void operator delete(void* p) noexcept {
   std::free(p);
