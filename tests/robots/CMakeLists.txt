@@ -11,3 +11,11 @@ vistask_add_test(test_robots
     test_image_renderer.cpp
   # perception's corner refinement measures the rendered tags' edges.
   LIBS vistask::robots vistask::perception visp_detection)
+
+# Its own binary: test_rgbd_sensor.cpp replaces the global operator new to count the
+# allocations of a frame.
+vistask_add_test(test_rgbd
+  SOURCES
+    test_rgbd_sensor.cpp
+    test_tabletop_scene.cpp
+  LIBS vistask::robots)
