@@ -150,6 +150,10 @@ void OctreeMapParams::validate() const {
     os << "OctreeMapParams: resolution = " << resolution << " must be in [1e-4, 10] m";
     fail(os.str());
   }
+  if (min_points_per_cell < 1 || min_points_per_cell > 4) {
+    fail("OctreeMapParams: min_points_per_cell = " + std::to_string(min_points_per_cell) +
+         " must be in [1, 4]");
+  }
   if (!std::isfinite(max_insert_range)) {
     std::ostringstream os;
     os << "OctreeMapParams: max_insert_range = " << max_insert_range << " must be finite";
@@ -195,9 +199,20 @@ std::string to_string(RayStatus s) {
 }
 
 struct OctreeMap::Impl {
-  explicit Impl(double resolution) : tree(resolution) {}
+  explicit Impl(const OctreeMapParams& params)
+      : tree(params.resolution), min_points(unsigned(params.min_points_per_cell)) {
+    // OctoMap's own reading of "m points": a cell is occupied once m hits have raised its
+    // log-odds above the threshold (for OccupiedPerPoint, and net of misses for
+    // FreeSpaceRays); OccupiedKeys counts the points itself and sets the clamping maximum,
+    // which is above the threshold for m <= 4.
+    if (min_points > 1) {
+      const double hit = octomap::logodds(tree.getProbHit());
+      tree.setOccupancyThres(octomap::probability((double(min_points) - 0.5) * hit));
+    }
+  }
 
   octomap::OcTree tree;
+  unsigned min_points;
   //! Bounds of the inserted points [m]: rays are clipped to it before traversal.
   Box bounds;
   //! OccupiedKeys: the keys of the last build, sorted and unique, which are exactly the
@@ -242,11 +257,20 @@ std::size_t OctreeMap::Impl::collect(const OrganisedCloud& cloud, const vpHomoge
   std::size_t inserted = 0, u = 0;
   std::uint64_t left = none;
   unsigned kmin[3] = {~0u, ~0u, ~0u}, kmax[3] = {0u, 0u, 0u};
+  // min_points > 1: runs of equal keys along a row are pushed once with their point count
+  // in the top 16 bits (the key takes 48).
+  std::uint64_t run_key = none, run_count = 0;
+  auto flush_run = [&] {
+    if (run_key != none)
+      keys.push_back(run_key | (std::min<std::uint64_t>(run_count, 0xffff) << 48));
+    run_key = none;
+  };
   for (const CloudPoint& p : cloud.points) {
     const std::size_t col = u;
     if (++u == width) u = 0;
     if (!p.valid() || !std::isfinite(p.x) || !std::isfinite(p.y)) {
       row[col] = left = none;
+      flush_run();
       continue;
     }
     const double x = R[0][0] * p.x + R[0][1] * p.y + R[0][2] * p.z + t[0];
@@ -255,6 +279,7 @@ std::size_t OctreeMap::Impl::collect(const OrganisedCloud& cloud, const vpHomoge
     octomap::OcTreeKey key;
     if (!to_key(x, factor, key[0]) || !to_key(y, factor, key[1]) || !to_key(z, factor, key[2])) {
       row[col] = left = none;  // outside the key range
+      flush_run();
       continue;
     }
     ++inserted;
@@ -267,7 +292,15 @@ std::size_t OctreeMap::Impl::collect(const OrganisedCloud& cloud, const vpHomoge
     }
     switch (mode) {
       case OctreeInsertion::OccupiedKeys:
-        if (k != left && k != row[col]) keys.push_back(k);
+        if (min_points == 1) {
+          if (k != left && k != row[col]) keys.push_back(k);
+        } else if (k == run_key) {
+          ++run_count;
+        } else {
+          flush_run();
+          run_key = k;
+          run_count = 1;
+        }
         break;
       case OctreeInsertion::OccupiedPerPoint:
         tree.updateNode(key, true, true);
@@ -278,6 +311,7 @@ std::size_t OctreeMap::Impl::collect(const OrganisedCloud& cloud, const vpHomoge
     }
     row[col] = left = k;
   }
+  flush_run();
   if (inserted > 0) {
     // The cells' outer faces (the points are inside them).
     const double res = tree.getResolution();
@@ -309,12 +343,26 @@ void OctreeMap::Impl::sort_unique_keys() {
     for (std::uint64_t k : keys) sort_buffer[counts[(k >> shift) & 0xffff]++] = k;
     keys.swap(sort_buffer);
   }
-  keys.erase(std::unique(keys.begin(), keys.end()), keys.end());
+  if (min_points == 1) {
+    keys.erase(std::unique(keys.begin(), keys.end()), keys.end());
+    return;
+  }
+  // Sum the counts of each key (sorted on its 48 bits, the counts ride along) and keep the
+  // keys with enough points.
+  const std::uint64_t key_mask = (std::uint64_t(1) << 48) - 1;
+  std::size_t out = 0;
+  for (std::size_t i = 0; i < keys.size();) {
+    const std::uint64_t k = keys[i] & key_mask;
+    std::uint64_t n = 0;
+    for (; i < keys.size() && (keys[i] & key_mask) == k; ++i) n += keys[i] >> 48;
+    if (n >= min_points) keys[out++] = k;
+  }
+  keys.resize(out);
 }
 
 OctreeMap::OctreeMap(const OctreeMapParams& params) : params_(params) {
   params_.validate();
-  impl_ = std::make_unique<Impl>(params_.resolution);
+  impl_ = std::make_unique<Impl>(params_);
 }
 
 OctreeMap::~OctreeMap() = default;

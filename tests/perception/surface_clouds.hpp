@@ -19,6 +19,7 @@
 
 #include <vistask/perception/cloud.hpp>
 #include <vistask/perception/tabletop.hpp>
+#include <vistask/robots/rgbd_frame.hpp>
 #include <vistask/robots/rgbd_scene.hpp>
 
 namespace vistask::test {
@@ -337,6 +338,27 @@ inline vpColVector top_of(const robots::SceneSolid& s) {
   vpColVector p(3);
   for (int i = 0; i < 3; ++i) p[i] = s.wMo[i][3] + s.wMo[i][2] * h;
   return p;
+}
+
+//! The organised cloud of a simulated RGB-D frame, through robots::point_at (the frame's
+//! own pixel <-> 3D convention), for tests that do not go through cloud_from_depth.
+inline perception::OrganisedCloud cloud_of(const robots::RgbdFrame& frame) {
+  perception::OrganisedCloud c;
+  c.width = frame.width();
+  c.height = frame.height();
+  c.intrinsics = frame.intrinsics;
+  c.points.assign(std::size_t(c.width) * c.height,
+                  perception::CloudPoint{std::nanf(""), std::nanf(""), std::nanf(""), 0, 0, 0});
+  for (unsigned v = 0; v < c.height; ++v) {
+    for (unsigned u = 0; u < c.width; ++u) {
+      const auto p = robots::point_at(frame, int(u), int(v));
+      if (!p) continue;
+      const vpRGBa& rgb = frame.colour[v][u];
+      c.at(u, v) = perception::CloudPoint{float((*p)[0]), float((*p)[1]), float((*p)[2]),
+                                          rgb.R,          rgb.G,          rgb.B};
+    }
+  }
+  return c;
 }
 
 }  // namespace vistask::test

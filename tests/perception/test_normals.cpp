@@ -10,6 +10,7 @@
 
 #include <visp3/core/vpMath.h>
 
+#include <vistask/robots/rgbd_sensor.hpp>
 #include <vistask/tasks/error.hpp>
 
 #include "surface_clouds.hpp"
@@ -143,6 +144,27 @@ AnalyticFrame box_frame(std::uint64_t seed) {
   vistask::test::AnalyticSensor sensor;
   sensor.seed = seed;
   return render_analytic(s.scene, s.wMk, sensor);
+}
+
+//! The scene as the simulated Kinect (robots::RgbdSensor: axial noise, disparity
+//! quantisation, missing depth) sees it; the labels and normals
+//! are the ground truth of the noise-free analytic rendering of the same scene and pose.
+AnalyticFrame sensor_frame(const SceneView& s, std::uint64_t seed) {
+  vistask::robots::RgbdSensorParams params;
+  params.seed = seed;
+  vistask::robots::RgbdSensor sensor(params);
+  const vistask::robots::RgbdFrame frame = sensor.render(s.scene, s.wMk);
+  vistask::test::AnalyticSensor exact;
+  exact.noise = false;
+  AnalyticFrame f = render_analytic(s.scene, s.wMk, exact);
+  f.cloud = vistask::test::cloud_of(frame);
+  // The two renderings must agree on what each pixel sees for the ground truth to hold.
+  std::size_t same = 0;
+  for (unsigned v = 0; v < frame.height(); ++v)
+    for (unsigned u = 0; u < frame.width(); ++u)
+      same += frame.label[v][u] == f.label[std::size_t(v) * frame.width() + u];
+  EXPECT_GT(same, f.label.size() * 995 / 1000) << "label images differ";
+  return f;
 }
 
 OrganisedCloud nan_cloud_for_test(unsigned w, unsigned h) {
@@ -570,4 +592,41 @@ TEST(LocalNormals, EveryValidPixelGetsANormalAndACurvature) {
     EXPECT_GE(r.neighbours, params.min_neighbours);
   }
   EXPECT_EQ(ok, pixels.size());
+}
+
+// Acceptance (issue 4, item 2) on the simulated Kinect with its noise model on. Measured
+// (seed 3), median / p95 [deg]: see the printed lines.
+TEST(IntegralNormals, SimulatedKinectPlaneAndBoxFacesAreWithinFiveDegrees) {
+  const IntegralNormalParams params;
+  const LocalNormalParams local;
+  auto check = [&](const AnalyticFrame& f, std::uint16_t id, double depth, double tol,
+                   const std::string& what) {
+    const std::vector<bool> interior = interior_mask(f, 12);
+    const NormalImage normals = integral_image_normals(f.cloud, params);
+    Errors integral, fitted;
+    std::vector<Pixel> pixels;
+    for (std::size_t i = 0; i < normals.normals.size(); ++i) {
+      if (!interior[i] || f.label[i] != id || !near_depth(f.cloud.points[i], depth, tol)) continue;
+      ASSERT_TRUE(normals.normals[i].valid()) << what << ", pixel " << i;
+      integral.deg.push_back(angle_to_truth(normals.normals[i], f.normal_k[i]) / deg);
+      if (i % 7 == 0) pixels.push_back({int(i % f.cloud.width), int(i / f.cloud.width)});
+    }
+    std::vector<LocalNormal> fits;
+    local_normals(f.cloud, pixels, local, fits);
+    for (std::size_t k = 0; k < fits.size(); ++k) {
+      ASSERT_TRUE(fits[k].ok()) << to_string(fits[k].status);
+      const std::size_t i = std::size_t(pixels[k].v) * f.cloud.width + pixels[k].u;
+      fitted.deg.push_back(angle_to_truth(fits[k].normal, f.normal_k[i]) / deg);
+    }
+    integral.print(("Kinect, integral, " + what).c_str());
+    fitted.print(("Kinect, local, " + what).c_str());
+    ASSERT_GT(integral.deg.size(), 500u) << what;
+    EXPECT_LT(percentile(integral.deg, 0.95), 5.0) << what;
+    EXPECT_LT(percentile(fitted.deg, 0.95), 5.0) << what;
+  };
+  for (const double elevation : {90.0, 60.0, 40.0}) {
+    check(sensor_frame(plane_scene(elevation), 3), 1, 1.0, 0.1,
+          "plane, elevation " + std::to_string(int(elevation)));
+  }
+  check(sensor_frame(box_scene(), 3), 2, 1.0, 0.2, "box faces");
 }

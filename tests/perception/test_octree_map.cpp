@@ -157,6 +157,40 @@ TEST(OctreeMap, InsertionModesAgreeOnOccupiedCells) {
   EXPECT_GT(nodes[2], 2 * nodes[0]);
 }
 
+// With a minimum number of points per cell, OccupiedKeys counts the points and
+// OccupiedPerPoint relies on OctoMap's log-odds and occupancy threshold: the same cells.
+TEST(OctreeMap, MinimumPointsPerCellAgreesWithOctoMapsLogOdds) {
+  const AnalyticFrame& f = tabletop_frame();
+  std::size_t previous = 0;
+  for (const int m : {1, 2, 3, 4}) {
+    OctreeMapParams keys_p, point_p;
+    keys_p.min_points_per_cell = point_p.min_points_per_cell = m;
+    point_p.insertion = OctreeInsertion::OccupiedPerPoint;
+    OctreeMap keys(keys_p), per_point(point_p);
+    keys.build(f.cloud, f.wMk);
+    per_point.build(f.cloud, f.wMk);
+    EXPECT_EQ(keys.occupied_cells(), per_point.occupied_cells()) << "m = " << m;
+    for (std::size_t i = 0; i < f.cloud.points.size(); i += 31) {
+      if (!f.cloud.points[i].valid()) continue;
+      const vpColVector p = world_point(f, i);
+      ASSERT_EQ(keys.occupied(p), per_point.occupied(p)) << "m = " << m << ", pixel " << i;
+    }
+    if (m > 1) EXPECT_LT(keys.occupied_cells(), previous);
+    previous = keys.occupied_cells();
+    // Rebuilding with the same frame changes nothing.
+    keys.build(f.cloud, f.wMk);
+    EXPECT_EQ(keys.occupied_cells(), previous);
+  }
+  OctreeMapParams bad;
+  bad.min_points_per_cell = 5;
+  try {
+    OctreeMap map(bad);
+    FAIL() << "no error";
+  } catch (const vistask::Error& e) {
+    EXPECT_NE(std::string(e.what()).find("min_points_per_cell = 5"), std::string::npos);
+  }
+}
+
 // build() keeps the tree between frames (OccupiedKeys): cells gone since the last frame are
 // set free rather than deleted, until they outnumber the live ones. Whatever the sequence,
 // the occupied cells and every ray are those of a map built fresh from the same frame, and

@@ -2,11 +2,15 @@
 
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <string>
 
 #include <gtest/gtest.h>
 
+#include <vistask/perception/cloud.hpp>
 #include <vistask/perception/octree_map.hpp>
+#include <vistask/robots/rgbd_sensor.hpp>
+#include <vistask/robots/tabletop_scene.hpp>
 #include <vistask/tasks/error.hpp>
 
 #include "surface_clouds.hpp"
@@ -185,4 +189,88 @@ TEST(Snapping, RayAtTheTopPointFromOnePointFiveMetresHitsAndSnapsToTheObject) {
       "ray at top points: hit to top face <= %.4f m, to the aimed point <= %.4f m, "
       "sphere search cell to the aimed point <= %.4f m\n",
       worst_surface, worst_point, worst_sphere);
+}
+
+// The same acceptance on the simulated Kinect (robots::RgbdSensor, noise on) over seeded
+// random tabletops (robots::random_tabletop): every object whose top point the sensor sees
+// and the user's ray reaches (checked on the analytic scene) is pointed at from 1.5 m, the
+// hand 35 deg above it, from three directions on the far side of the table.
+TEST(Snapping, SimulatedKinectRayAtEachVisibleTopPointSnapsToItsObject) {
+  using namespace vistask::robots;
+  RgbdSensor sensor;
+  // Two points per cell at least: single points of the noise's tail 5 mm above a top face
+  // 1.5 m from the sensor otherwise make the hit cell's centre up to 1.1 cm from it.
+  OctreeMapParams params;
+  params.min_points_per_cell = 2;
+  OctreeMap map(params);
+  const double res = map.params().resolution;
+  int cases = 0, sphere_cases = 0;
+  double worst_surface = 0.0, worst_entry = 0.0;
+  for (std::uint64_t seed = 1; seed <= 12; ++seed) {
+    const TabletopScene t = random_tabletop(seed);
+    const RgbdFrame frame = sensor.render(t.scene, t.wMk);
+    const OrganisedCloud cloud = vistask::test::cloud_of(frame);
+    map.build(cloud, t.wMk);
+    std::vector<TabletopObject> objects;
+    for (const std::uint16_t id : t.object_ids)
+      objects.push_back(vistask::test::object_from_solid(*t.scene.find(id), t.wMk));
+    // The user faces the sensor across the table.
+    const double away = std::atan2(t.wMk[1][2], t.wMk[0][2]);
+    for (std::size_t k = 0; k < t.object_ids.size(); ++k) {
+      const SceneSolid& solid = *t.scene.find(t.object_ids[k]);
+      const vpColVector top = vistask::test::top_of(solid);
+      const vpColVector top_k = t.wMk.inverse() * vpColVector({top[0], top[1], top[2], 1.0});
+      const auto px = pixel_of(frame, vpColVector({top_k[0], top_k[1], top_k[2]}));
+      if (!px || (*px)[0] < 0 || (*px)[1] < 0 || (*px)[0] > frame.width() - 1 ||
+          (*px)[1] > frame.height() - 1)
+        continue;
+      const unsigned u = unsigned(std::lround((*px)[0])), v = unsigned(std::lround((*px)[1]));
+      if (frame.label[v][u] != solid.id || !std::isfinite(frame.depth[v][u])) continue;
+      for (const double da : {-0.4, 0.0, 0.4}) {
+        const double a = away + da, e = 35.0 * M_PI / 180.0;
+        const vpColVector origin =
+            top + 1.5 * v3(std::cos(a) * std::cos(e), std::sin(a) * std::cos(e), std::sin(e));
+        const vpColVector d = (top - origin).normalize();
+        double t_true = 0.0;
+        if (vistask::test::first_hit(t.scene, origin, d, t_true) != solid.id) continue;
+        // Cells reach up to a cell's half-diagonal (and the noise) beyond a surface: rays
+        // that graze another solid within 2 cm are not a test of aiming.
+        double clearance = std::numeric_limits<double>::infinity();
+        for (double s = 0.0; s < t_true - 0.03; s += 0.005) {
+          for (const SceneSolid& other : t.scene.solids) {
+            if (other.id != solid.id)
+              clearance =
+                  std::min(clearance, vistask::test::surface_distance(other, origin + s * d));
+          }
+        }
+        if (clearance < 0.02) continue;
+        ++cases;
+        const RayHit hit = map.cast_ray(origin, top - origin, 3.0);
+        ASSERT_TRUE(hit.hit()) << "seed " << seed << ", object " << k;
+        // The hit is the cell centre; where the ray enters the cell can be a cell's
+        // half-diagonal farther, with points of the noise tail 5 mm above the surface.
+        const double to_surface = vistask::test::surface_distance(solid, hit.cell_w);
+        worst_surface = std::max(worst_surface, to_surface);
+        worst_entry = std::max(worst_entry, vistask::test::surface_distance(solid, hit.point_w));
+        EXPECT_LE(to_surface, res)
+            << "seed " << seed << ", object " << k << ", range " << hit.range;
+        const auto ranked = rank_objects(hit.point_w, t.wMk, objects);
+        ASSERT_FALSE(ranked.empty());
+        EXPECT_EQ(ranked[0].index, k) << "seed " << seed;
+        // The sphere search takes whatever comes within its radius of the ray first.
+        const SphereSearchParams sp;
+        if (clearance < sp.radius + res) continue;
+        ++sphere_cases;
+        const RayHit s = map.sphere_search(origin, top - origin, sp);
+        ASSERT_TRUE(s.hit());
+        EXPECT_EQ(rank_objects(s.point_w, t.wMk, objects)[0].index, k) << "seed " << seed;
+      }
+    }
+  }
+  std::printf(
+      "Kinect tabletops: %d rays (%d also by sphere search), hit cell centre to the "
+      "object's surface <= %.4f m, the ray's entry into it <= %.4f m\n",
+      cases, sphere_cases, worst_surface, worst_entry);
+  EXPECT_GE(cases, 100);
+  EXPECT_GE(sphere_cases, 80);
 }

@@ -43,6 +43,12 @@ struct OctreeMapParams {
   //! Edge of the finest cells [m].
   double resolution{0.01};
   OctreeInsertion insertion{OctreeInsertion::OccupiedKeys};
+  //! A cell is occupied when at least this many points of a frame fall in it, in [1, 4].
+  //! 2 drops the cells that hold only the noise's tail: with Kinect noise at 1.5 m (sigma
+  //! 3.5 mm) and 1 cm cells, single points 5 mm off a surface make cells whose centres are
+  //! more than a cell from it, which a ray then hits first (test_snapping.cpp). Thin or far
+  //! surfaces with fewer points per cell vanish with it.
+  int min_points_per_cell{1};
   //! FreeSpaceRays only: rays are cut at this range, end points beyond it are left out
   //! [m, <= 0: no limit].
   double max_insert_range{-1.0};
