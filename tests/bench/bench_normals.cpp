@@ -1,9 +1,9 @@
 //! \file bench_normals.cpp
 //! Surface normals on one 640x480 organised cloud: the fixed tabletop of the surface tests
-//! (tests/perception/surface_clouds.hpp: a table with four boxes seen from 1.25 m, Kinect
-//! axial noise). PCL's integral-image normals for the whole frame (Average 3D Gradient,
-//! thesis §5.2.2.3, and the covariance variant) against PCA local fits at 100 pixels (path
-//! points). Run:
+//! (tests/perception/surface_clouds.hpp: a table with four boxes seen from 1.25 m) seen by
+//! the simulated Kinect (robots::RgbdSensor, noise on). PCL's integral-image normals for the whole
+//! frame (Average 3D Gradient, thesis §5.2.2.3, and the covariance variant) against PCA local fits
+//! at 100 pixels (path points). Run:
 //!   ./bench_normals --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
 
 #include <vector>
@@ -11,6 +11,7 @@
 #include <benchmark/benchmark.h>
 
 #include <vistask/perception/normals.hpp>
+#include <vistask/robots/rgbd_sensor.hpp>
 
 #include "../perception/surface_clouds.hpp"
 
@@ -21,7 +22,8 @@ using namespace vistask::perception;
 const OrganisedCloud& frame() {
   static const OrganisedCloud cloud = [] {
     const vistask::test::Tabletop t = vistask::test::fixed_tabletop();
-    return vistask::test::render_analytic(t.scene, t.wMk).cloud;
+    vistask::robots::RgbdSensor sensor;
+    return vistask::test::cloud_of(sensor.render(t.scene, t.wMk));
   }();
   return cloud;
 }

@@ -1,9 +1,10 @@
 //! \file bench_octree.cpp
-//! The octree map on one 640x480 frame (the fixed tabletop of the surface tests, Kinect
-//! noise, 1 cm cells): building it from the occupied cells only (keys deduplicated then
-//! set, the default; OctoMap's per-point updateNode; the full free-space ray insertion),
-//! then one pointing ray from 1.5 m at an object's top point, cast voxel by voxel and
-//! snapped to the four objects, against the thesis's sphere search (eq 4.2). Goals: build
+//! The octree map on one 640x480 frame of the simulated Kinect (robots::RgbdSensor, noise
+//! on) of the fixed tabletop of the surface tests, 1 cm cells: building it from the occupied cells
+//! only (keys deduplicated then set, the default; OctoMap's per-point updateNode; the full
+//! free-space ray insertion), then one pointing ray from 1.5 m at an object's top point, cast voxel
+//! by voxel and snapped to the four objects, against the thesis's sphere search (eq 4.2). Goals:
+//! build
 //! <= 10 ms, ray + snap <= 20 us. Run:
 //!   ./bench_octree --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
 
@@ -14,6 +15,7 @@
 
 #include <vistask/perception/octree_map.hpp>
 #include <vistask/perception/snapping.hpp>
+#include <vistask/robots/rgbd_sensor.hpp>
 
 #include "../perception/surface_clouds.hpp"
 
@@ -21,42 +23,47 @@ namespace {
 
 using namespace vistask::perception;
 
-const vistask::test::AnalyticFrame& frame() {
-  static const vistask::test::AnalyticFrame f = [] {
-    const vistask::test::Tabletop t = vistask::test::fixed_tabletop();
-    return vistask::test::render_analytic(t.scene, t.wMk);
-  }();
+//! A frame of the simulated Kinect (robots::RgbdSensor, noise on) from `wMk`; the n-th
+//! frame of the sensor has the n-th noise draw.
+vistask::test::AnalyticFrame kinect_frame(const vpHomogeneousMatrix& wMk, int n) {
+  const vistask::test::Tabletop t = vistask::test::fixed_tabletop();
+  vistask::robots::RgbdSensor sensor;
+  vistask::robots::RgbdFrame frame;
+  for (int k = 0; k <= n; ++k) sensor.render(t.scene, wMk, frame);
+  vistask::test::AnalyticFrame f;
+  f.cloud = vistask::test::cloud_of(frame);
+  f.wMk = wMk;
   return f;
 }
 
-//! Another frame from the same pose (noise seed 2): what a fixed sensor sees next.
+const vistask::test::AnalyticFrame& frame() {
+  static const vistask::test::AnalyticFrame f =
+      kinect_frame(vistask::test::fixed_tabletop().wMk, 0);
+  return f;
+}
+
+//! The sensor's next frame from the same pose: what a fixed sensor sees next.
 const vistask::test::AnalyticFrame& next_frame() {
-  static const vistask::test::AnalyticFrame f = [] {
-    const vistask::test::Tabletop t = vistask::test::fixed_tabletop();
-    vistask::test::AnalyticSensor sensor;
-    sensor.seed = 2;
-    return vistask::test::render_analytic(t.scene, t.wMk, sensor);
-  }();
+  static const vistask::test::AnalyticFrame f =
+      kinect_frame(vistask::test::fixed_tabletop().wMk, 1);
   return f;
 }
 
 //! A frame from another pose, 25 cm to the side.
 const vistask::test::AnalyticFrame& moved_frame() {
-  static const vistask::test::AnalyticFrame f = [] {
-    const vistask::test::Tabletop t = vistask::test::fixed_tabletop();
-    return vistask::test::render_analytic(
-        t.scene, vistask::test::look_at({-1.0, 0.25, 1.5}, {0.0, 0.0, 0.75}));
-  }();
+  static const vistask::test::AnalyticFrame f =
+      kinect_frame(vistask::test::look_at({-1.0, 0.25, 1.5}, {0.0, 0.0, 0.75}), 0);
   return f;
 }
 
 //! Builds alternately from two frames (each iteration is one build); `fresh` empties the
 //! map before each build, as a map that cannot keep its tree would.
 void build(benchmark::State& state, OctreeInsertion insertion,
-           const vistask::test::AnalyticFrame& second, bool fresh) {
+           const vistask::test::AnalyticFrame& second, bool fresh, int min_points = 1) {
   const auto& first = frame();
   OctreeMapParams params;
   params.insertion = insertion;
+  params.min_points_per_cell = min_points;
   OctreeMap map(params);
   map.build(second.cloud, second.wMk);
   bool odd = false;
@@ -75,6 +82,12 @@ void BM_OctreeBuildOccupied(benchmark::State& state) {
   build(state, OctreeInsertion::OccupiedKeys, next_frame(), false);
 }
 BENCHMARK(BM_OctreeBuildOccupied)->Unit(benchmark::kMillisecond);
+
+//! Cells with 2 points or more (the acceptance tests' setting on the Kinect).
+void BM_OctreeBuildOccupiedMin2(benchmark::State& state) {
+  build(state, OctreeInsertion::OccupiedKeys, next_frame(), false, 2);
+}
+BENCHMARK(BM_OctreeBuildOccupiedMin2)->Unit(benchmark::kMillisecond);
 
 //! The sensor moves 25 cm between frames.
 void BM_OctreeBuildOccupiedMoving(benchmark::State& state) {

@@ -175,7 +175,9 @@ TEST(OctreeMap, MinimumPointsPerCellAgreesWithOctoMapsLogOdds) {
       const vpColVector p = world_point(f, i);
       ASSERT_EQ(keys.occupied(p), per_point.occupied(p)) << "m = " << m << ", pixel " << i;
     }
-    if (m > 1) EXPECT_LT(keys.occupied_cells(), previous);
+    if (m > 1) {
+      EXPECT_LT(keys.occupied_cells(), previous);
+    }
     previous = keys.occupied_cells();
     // Rebuilding with the same frame changes nothing.
     keys.build(f.cloud, f.wMk);
