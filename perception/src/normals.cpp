@@ -69,6 +69,8 @@ std::string to_string(LocalNormalStatus s) {
       return "TooFewNeighbours";
     case LocalNormalStatus::Degenerate:
       return "Degenerate";
+    case LocalNormalStatus::NotOrganised:
+      return "NotOrganised";
   }
   return "Unknown";
 }
@@ -174,6 +176,12 @@ void fit_local_normal(const OrganisedCloud& cloud, int u, int v, const LocalNorm
   if (u < 0 || v < 0 || u >= int(cloud.width) || v >= int(cloud.height) ||
       cloud.points.size() != std::size_t(cloud.width) * cloud.height) {
     r.status = LocalNormalStatus::OutsideImage;
+    r.point.resize(0);
+    r.normal.resize(0);
+    return;
+  }
+  if (!cloud.organised()) {
+    r.status = LocalNormalStatus::NotOrganised;
     r.point.resize(0);
     r.normal.resize(0);
     return;

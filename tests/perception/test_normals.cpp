@@ -424,6 +424,12 @@ TEST(LocalNormals, StatusAtInvalidPixels) {
   EXPECT_EQ(r.neighbours, 15);
   // An empty cloud: every pixel is outside it.
   EXPECT_EQ(local_normal(OrganisedCloud{}, 0, 0, params).status, LocalNormalStatus::OutsideImage);
+  // An unorganised cloud (a PCD file without its grid): no pixel neighbourhood.
+  OrganisedCloud row;
+  row.width = 100;
+  row.height = 1;
+  for (int i = 0; i < 100; ++i) row.points.push_back(CloudPoint{0.01f * i, 0.0f, 1.0f, 0, 0, 0});
+  EXPECT_EQ(local_normal(row, 50, 0, params).status, LocalNormalStatus::NotOrganised);
   EXPECT_EQ(to_string(LocalNormalStatus::TooFewNeighbours), "TooFewNeighbours");
 }
 
@@ -594,8 +600,13 @@ TEST(LocalNormals, EveryValidPixelGetsANormalAndACurvature) {
   EXPECT_EQ(ok, pixels.size());
 }
 
-// Acceptance (issue 4, item 2) on the simulated Kinect with its noise model on. Measured
-// (seed 3), median / p95 [deg]: see the printed lines.
+// Acceptance (issue 4, item 2) on the simulated Kinect with its noise model on (axial noise,
+// disparity quantisation, missing depth). Measured (seed 3, default params), median / p95
+// [deg], integral-image then local fits:
+//   plane head-on           0.84 / 1.72,  1.86 / 3.54
+//   plane, 60 deg elevation 0.67 / 1.44,  1.61 / 2.75
+//   plane, 40 deg elevation 0.44 / 1.00,  0.98 / 1.70
+//   box faces               0.37 / 0.87,  0.75 / 1.47
 TEST(IntegralNormals, SimulatedKinectPlaneAndBoxFacesAreWithinFiveDegrees) {
   const IntegralNormalParams params;
   const LocalNormalParams local;

@@ -327,3 +327,19 @@ TEST(OctreeMap, SphereSearchStopsWithinARadiusOfTheSurface) {
     EXPECT_LE((s.cell_w - centre).frobeniusNorm(), sp.radius + 1e-9) << trial;
   }
 }
+
+// An unorganised cloud (a PCD file without its grid) gives the same map as its grid.
+TEST(OctreeMap, AnUnorganisedCloudGivesTheSameCells) {
+  const AnalyticFrame& f = tabletop_frame();
+  OrganisedCloud flat = f.cloud;
+  flat.width = unsigned(flat.points.size());
+  flat.height = 1;
+  for (const int m : {1, 2}) {
+    OctreeMapParams p;
+    p.min_points_per_cell = m;
+    OctreeMap a(p), b(p);
+    EXPECT_EQ(a.build(f.cloud, f.wMk), b.build(flat, f.wMk));
+    EXPECT_EQ(a.occupied_cells(), b.occupied_cells()) << "m = " << m;
+    EXPECT_EQ(a.size(), b.size());
+  }
+}

@@ -126,6 +126,7 @@ enum class LocalNormalStatus {
   InvalidPixel,      //!< the pixel has no depth
   TooFewNeighbours,  //!< fewer than min_neighbours usable points (an isolated pixel)
   Degenerate,        //!< the neighbours are collinear: no unique plane
+  NotOrganised,      //!< the cloud has no pixel grid (height 1): no pixel neighbours
 };
 std::string to_string(LocalNormalStatus s);
 
