@@ -7,9 +7,10 @@
 //! is in the sensor frame k and is placed with the sensor pose wMk.
 //!
 //! The pointing line of eq 4.1, I = J_upper + t (J_hand - J_upper) with J_upper the head
-//! (LHH) or the elbow (LEH), is the ray origin_w = J_upper, direction_w = J_hand - J_upper;
-//! a start range (SphereSearchParams::start_range, or casting from J_hand) beyond the hand
-//! keeps the user's own arm, which is in the cloud too, out of the search.
+//! (LHH) or the elbow (LEH), is the ray origin_w = J_upper, direction_w = J_hand - J_upper.
+//! The user's arm is in the cloud too: start the search past the hand
+//! (SphereSearchParams::start_range, or cast_ray from a point a few centimetres beyond
+//! J_hand along the line; from inside the hand's cells it returns OriginOccupied).
 
 #include <cstddef>
 #include <memory>
