@@ -63,12 +63,27 @@ struct RunResult {
   Errors eye_to_hand_eMt;
 };
 
-RunResult run(double noise_px, unsigned poses, unsigned seed, bool verbose) {
+// The closed forms (vpHandEyeCalibration, Shah), then, with `refine`, the reprojection
+// refinement started from them.
+RunResult run(double noise_px, unsigned poses, unsigned seed, bool verbose, bool refine = true) {
   RunResult out;
   {
     Bench bench(robots::Mount::EyeInHand, noise_px, seed);
     const auto data = collect(bench, poses, seed);
-    const vpHomogeneousMatrix eMc = perception::calibrate_eye_in_hand(data.samples);
+    vpHomogeneousMatrix eMc = perception::calibrate_eye_in_hand(data.samples);
+    if (verbose) {
+      const Errors e = compare(eMc, bench.eMc());
+      std::printf("eye-in-hand, vpHandEyeCalibration: error %.3f mm, %.4f deg\n", e.translation_m * 1e3,
+                  vpMath::deg(e.rotation_rad));
+    }
+    if (refine) {
+      const perception::EyeInHandRefined fine = perception::refine_eye_in_hand(data.samples, eMc);
+      eMc = fine.eMc;
+      if (verbose)
+        std::printf("eye-in-hand, refined on %zu corners: reprojection rms %.3f -> %.3f px in %u iterations\n",
+                    fine.report.observations, fine.report.rms_before * examples::intrinsics.get_px(),
+                    fine.report.rms_after * examples::intrinsics.get_px(), fine.report.iterations);
+    }
     out.eye_in_hand_eMc = compare(eMc, bench.eMc());
     out.eye_in_hand_eMc.kept = static_cast<unsigned>(data.samples.size());
     if (verbose) {
@@ -85,7 +100,20 @@ RunResult run(double noise_px, unsigned poses, unsigned seed, bool verbose) {
   {
     Bench bench(robots::Mount::EyeToHand, noise_px, seed);
     const auto data = collect(bench, poses, seed);
-    const perception::EyeToHandResult r = perception::calibrate_eye_to_hand(data.samples);
+    perception::EyeToHandResult r = perception::calibrate_eye_to_hand(data.samples);
+    if (verbose) {
+      const Errors e = compare(r.wMc, bench.wMc());
+      std::printf("eye-to-hand, Shah: wMc error %.3f mm, %.4f deg\n", e.translation_m * 1e3,
+                  vpMath::deg(e.rotation_rad));
+    }
+    if (refine) {
+      const perception::EyeToHandRefined fine = perception::refine_eye_to_hand(data.samples, r);
+      r = fine.calibration;
+      if (verbose)
+        std::printf("eye-to-hand, refined on %zu corners: reprojection rms %.3f -> %.3f px in %u iterations\n",
+                    fine.report.observations, fine.report.rms_before * examples::intrinsics.get_px(),
+                    fine.report.rms_after * examples::intrinsics.get_px(), fine.report.iterations);
+    }
     out.eye_to_hand_wMc = compare(r.wMc, bench.wMc());
     out.eye_to_hand_eMt = compare(r.eMt, bench.eMt());
     out.eye_to_hand_wMc.kept = out.eye_to_hand_eMt.kept = static_cast<unsigned>(data.samples.size());
@@ -104,13 +132,13 @@ RunResult run(double noise_px, unsigned poses, unsigned seed, bool verbose) {
 }
 
 // Mean and maximum over seeds 1..trials of one table row.
-void table_row(const char* label, double noise_px, unsigned poses, unsigned trials) {
+void table_row(const char* label, double noise_px, unsigned poses, unsigned trials, bool refine = true) {
   double s[6] = {0}, m[6] = {0};
   unsigned refused = 0;
   for (unsigned seed = 1; seed <= trials; ++seed) {
     RunResult r;
     try {
-      r = run(noise_px, poses, seed, false);
+      r = run(noise_px, poses, seed, false, refine);
     } catch (const vistask::Error&) {  // too few poses kept
       ++refused;
       continue;
@@ -154,7 +182,7 @@ int main(int argc, char** argv) {
     const char* header =
         "| %s | eye-in-hand eMc [mm] | eMc [deg] | eye-to-hand wMc [mm] | wMc [deg] | eMt [mm] | eMt [deg] |\n"
         "|---|---|---|---|---|---|---|\n";
-    std::printf("Error versus corner noise, 12 poses (mean / max over seeds 1..%u)\n\n", trials);
+    std::printf("Error versus corner noise, 12 poses, refined (mean / max over seeds 1..%u)\n\n", trials);
     std::printf(header, "noise [px]");
     for (double n : {0.0, 0.3, 1.0}) {
       char label[32];
@@ -164,6 +192,13 @@ int main(int argc, char** argv) {
     std::printf("\nError versus number of poses, 0.3 px (mean / max over seeds 1..%u)\n\n", trials);
     std::printf(header, "poses");
     for (unsigned k : {5u, 8u, 12u, 15u}) table_row(std::to_string(k).c_str(), 0.3, k, trials);
+    std::printf("\nThe closed forms alone (no refinement), 12 poses (mean / max over seeds 1..%u)\n\n", trials);
+    std::printf(header, "noise [px]");
+    for (double n : {0.0, 0.3, 1.0}) {
+      char label[32];
+      std::snprintf(label, sizeof label, "%.1f", n);
+      table_row(label, n, 12, trials, false);
+    }
   } catch (const vistask::Error& e) {
     std::fprintf(stderr, "error: %s\n", e.what());
     return 1;

@@ -8,6 +8,7 @@
 
 #include <array>
 #include <cmath>
+#include <functional>
 #include <optional>
 #include <random>
 #include <vector>
@@ -141,12 +142,13 @@ class Bench {
 
   std::optional<vpHomogeneousMatrix> read_wMe() const { return arm_.wMe(); }
 
-  std::optional<vpHomogeneousMatrix> measure_cMt() {
+  // The board's pose and the corners it was estimated from.
+  std::optional<perception::TargetView> measure() {
     vpImage<unsigned char> I;
     renderer_.render(camera_, arm_.wMe(), {}, board_, std::nullopt, I);
     const perception::TagResult r = detector_.detect(I, intrinsics);
     if (r.tags.size() < 3) return std::nullopt;
-    return board_pose(r.tags);
+    return board_view(r.tags);
   }
 
   // Ground truth in the detector's tag frame.
@@ -170,7 +172,8 @@ class Bench {
 
   // Board pose from all detected corners plus N(0, sigma^2) px, by virtual visual
   // servoing from the first detected tag's pose.
-  vpHomogeneousMatrix board_pose(const std::vector<perception::TagDetection>& tags) {
+  perception::TargetView board_view(const std::vector<perception::TagDetection>& tags) {
+    perception::TargetView view;
     const double h = tag_size / 2.0;
     const double X[4][2] = {{-h, -h}, {h, -h}, {h, h}, {-h, h}};  // tag_detector.hpp order
     std::normal_distribution<double> n(0.0, 1.0);
@@ -189,13 +192,14 @@ class Bench {
         P.set_x(x);
         P.set_y(y);
         pose.addPoint(P);
+        view.points.push_back({P.get_oX(), P.get_oY(), P.get_oZ(), x, y});
       }
     }
     // From all points (Lagrange, then VVS): a flipped single-tag pose as the
     // start would converge to the wrong board pose.
-    vpHomogeneousMatrix cMt = *cMb;
-    pose.computePose(vpPose::LAGRANGE_VIRTUAL_VS, cMt);
-    return cMt;
+    view.cMt = *cMb;
+    pose.computePose(vpPose::LAGRANGE_VIRTUAL_VS, view.cMt);
+    return view;
   }
 
   robots::SimulatedArm arm_;
@@ -214,7 +218,8 @@ class Bench {
 inline perception::HandEyeCollection collect(Bench& bench, unsigned poses, unsigned seed) {
   return perception::collect_hand_eye_samples(
       bench.targets(poses, seed), [&](const vpHomogeneousMatrix& T) { return bench.move_to(T); },
-      [&] { return bench.read_wMe(); }, [&] { return bench.measure_cMt(); });
+      [&] { return bench.read_wMe(); },
+      std::function<std::optional<perception::TargetView>()>([&] { return bench.measure(); }));
 }
 
 }  // namespace vistask::examples

@@ -6,8 +6,10 @@
 #include <sstream>
 #include <string>
 
+#include <Eigen/Dense>
 #include <opencv2/calib3d.hpp>
 #include <opencv2/core.hpp>
+#include <visp3/core/vpExponentialMap.h>
 #include <visp3/core/vpMath.h>
 #include <visp3/core/vpRotationMatrix.h>
 #include <visp3/core/vpThetaUVector.h>
@@ -218,9 +220,24 @@ HandEyeCollection collect_hand_eye_samples(
     const std::function<bool(const vpHomogeneousMatrix& target)>& move_to,
     const std::function<std::optional<vpHomogeneousMatrix>()>& read_wMe,
     const std::function<std::optional<vpHomogeneousMatrix>()>& measure_cMt) {
+  if (!measure_cMt) throw Error("collect_hand_eye_samples: measure_cMt is empty");
+  return collect_hand_eye_samples(targets, move_to, read_wMe,
+                                  std::function<std::optional<TargetView>()>(
+                                      [&]() -> std::optional<TargetView> {
+                                        const auto cMt = measure_cMt();
+                                        if (!cMt) return std::nullopt;
+                                        return TargetView{*cMt, {}};
+                                      }));
+}
+
+HandEyeCollection collect_hand_eye_samples(
+    const std::vector<vpHomogeneousMatrix>& targets,
+    const std::function<bool(const vpHomogeneousMatrix& target)>& move_to,
+    const std::function<std::optional<vpHomogeneousMatrix>()>& read_wMe,
+    const std::function<std::optional<TargetView>()>& measure_view) {
   if (!move_to) throw Error("collect_hand_eye_samples: move_to is empty");
   if (!read_wMe) throw Error("collect_hand_eye_samples: read_wMe is empty");
-  if (!measure_cMt) throw Error("collect_hand_eye_samples: measure_cMt is empty");
+  if (!measure_view) throw Error("collect_hand_eye_samples: measure_cMt is empty");
   HandEyeCollection out;
   for (const auto& target : targets) {
     ++out.attempted;
@@ -233,13 +250,180 @@ HandEyeCollection collect_hand_eye_samples(
       ++out.move_failures;
       continue;
     }
-    const std::optional<vpHomogeneousMatrix> cMt = measure_cMt();
-    if (!cMt) {
+    std::optional<TargetView> view = measure_view();
+    if (!view) {
       ++out.not_detected;
       continue;
     }
-    out.samples.push_back({*wMe, *cMt});
+    out.samples.push_back({*wMe, view->cMt, std::move(view->points)});
   }
+  return out;
+}
+
+namespace {
+
+// Levenberg-Marquardt over two poses A and B (twists composed on the right, A <- A
+// exp(dA)), for residuals of target points projected through cMt_i = chain(i, A, B).
+struct TwoPoseProblem {
+  const std::vector<HandEyeSample>* samples;
+  std::function<vpHomogeneousMatrix(std::size_t, const vpHomogeneousMatrix&, const vpHomogeneousMatrix&)> chain;
+};
+
+std::size_t residual_count(const std::vector<HandEyeSample>& samples) {
+  std::size_t n = 0;
+  for (const auto& s : samples) n += 2 * s.points.size();
+  return n;
+}
+
+// Fills r with (x_pred - x, y_pred - y) for every point; false if a point is behind the
+// camera.
+bool residuals(const TwoPoseProblem& p, const vpHomogeneousMatrix& A, const vpHomogeneousMatrix& B,
+               Eigen::VectorXd& r) {
+  std::size_t k = 0;
+  for (std::size_t i = 0; i < p.samples->size(); ++i) {
+    const vpHomogeneousMatrix cMt = p.chain(i, A, B);
+    for (const auto& o : (*p.samples)[i].points) {
+      const double X = cMt[0][0] * o.X + cMt[0][1] * o.Y + cMt[0][2] * o.Z + cMt[0][3];
+      const double Y = cMt[1][0] * o.X + cMt[1][1] * o.Y + cMt[1][2] * o.Z + cMt[1][3];
+      const double Z = cMt[2][0] * o.X + cMt[2][1] * o.Y + cMt[2][2] * o.Z + cMt[2][3];
+      if (!(Z > 0.0)) return false;
+      r[static_cast<Eigen::Index>(k++)] = X / Z - o.x;
+      r[static_cast<Eigen::Index>(k++)] = Y / Z - o.y;
+    }
+  }
+  return true;
+}
+
+vpHomogeneousMatrix compose(const vpHomogeneousMatrix& M, const Eigen::VectorXd& d, int offset) {
+  vpColVector v(6);
+  for (int j = 0; j < 6; ++j) v[static_cast<unsigned>(j)] = d[offset + j];
+  return M * vpExponentialMap::direct(v);
+}
+
+HandEyeRefinement levenberg_marquardt(const TwoPoseProblem& p, vpHomogeneousMatrix& A,
+                                      vpHomogeneousMatrix& B) {
+  const auto n = static_cast<Eigen::Index>(residual_count(*p.samples));
+  Eigen::VectorXd r(n), r_try(n), r_plus(n);
+  Eigen::MatrixXd J(n, 12);
+  HandEyeRefinement rep;
+  rep.observations = static_cast<std::size_t>(n / 2);
+  if (!residuals(p, A, B, r)) throw Error("refine hand-eye: a target point is behind the camera at the initial guess");
+  double cost = r.squaredNorm();
+  rep.rms_before = std::sqrt(cost / static_cast<double>(n));
+  double mu = 1e-3;
+  const double h = 1e-7;
+  for (rep.iterations = 0; rep.iterations < 100; ++rep.iterations) {
+    // Forward differences on the 12 twist parameters.
+    for (int j = 0; j < 12; ++j) {
+      Eigen::VectorXd d = Eigen::VectorXd::Zero(12);
+      d[j] = h;
+      const vpHomogeneousMatrix Aj = j < 6 ? compose(A, d, 0) : A;
+      const vpHomogeneousMatrix Bj = j < 6 ? B : compose(B, d, 6);
+      if (!residuals(p, Aj, Bj, r_plus)) throw Error("refine hand-eye: a target point is behind the camera");
+      J.col(j) = (r_plus - r) / h;
+    }
+    const Eigen::MatrixXd H = J.transpose() * J;
+    const Eigen::VectorXd g = J.transpose() * r;
+    bool improved = false;
+    for (int attempt = 0; attempt < 10 && !improved; ++attempt) {
+      Eigen::MatrixXd Hd = H;
+      Hd.diagonal() += mu * H.diagonal().cwiseMax(1e-12);
+      const Eigen::VectorXd d = -Hd.ldlt().solve(g);
+      const vpHomogeneousMatrix A2 = compose(A, d, 0), B2 = compose(B, d, 6);
+      if (d.allFinite() && residuals(p, A2, B2, r_try) && r_try.squaredNorm() < cost) {
+        const double gain = cost - r_try.squaredNorm();
+        A = A2;
+        B = B2;
+        r = r_try;
+        cost = r.squaredNorm();
+        mu = std::max(mu / 10.0, 1e-12);
+        improved = true;
+        if (gain < 1e-14 * std::max(cost, 1e-300) || d.norm() < 1e-12) {
+          rep.rms_after = std::sqrt(cost / static_cast<double>(n));
+          ++rep.iterations;
+          return rep;
+        }
+      } else {
+        mu *= 10.0;
+      }
+    }
+    if (!improved) break;  // no step lowers the cost: a minimum
+  }
+  rep.rms_after = std::sqrt(cost / static_cast<double>(n));
+  return rep;
+}
+
+void check_points(const std::vector<HandEyeSample>& samples, const char* who) {
+  for (std::size_t i = 0; i < samples.size(); ++i) {
+    if (samples[i].points.size() < 4) {
+      throw Error(std::string(who) + ": sample " + std::to_string(i) + " has " +
+                  std::to_string(samples[i].points.size()) +
+                  " target points; the refinement needs at least 4 per sample");
+    }
+    for (const auto& o : samples[i].points) {
+      if (!std::isfinite(o.X) || !std::isfinite(o.Y) || !std::isfinite(o.Z) || !std::isfinite(o.x) ||
+          !std::isfinite(o.y))
+        throw Error(std::string(who) + ": sample " + std::to_string(i) + " has a non-finite target point");
+    }
+  }
+}
+
+// The mean of rigid transforms: translations averaged, rotation the chordal mean
+// (projection of the summed matrices onto SO(3)).
+vpHomogeneousMatrix mean_pose(const std::vector<vpHomogeneousMatrix>& M) {
+  Eigen::Matrix3d S = Eigen::Matrix3d::Zero();
+  Eigen::Vector3d t = Eigen::Vector3d::Zero();
+  for (const auto& m : M) {
+    for (int i = 0; i < 3; ++i) {
+      t[i] += m[static_cast<unsigned>(i)][3];
+      for (int j = 0; j < 3; ++j) S(i, j) += m[static_cast<unsigned>(i)][static_cast<unsigned>(j)];
+    }
+  }
+  Eigen::JacobiSVD<Eigen::Matrix3d> svd(S, Eigen::ComputeFullU | Eigen::ComputeFullV);
+  Eigen::Matrix3d D = Eigen::Matrix3d::Identity();
+  D(2, 2) = (svd.matrixU() * svd.matrixV().transpose()).determinant() < 0 ? -1.0 : 1.0;
+  const Eigen::Matrix3d R = svd.matrixU() * D * svd.matrixV().transpose();
+  vpHomogeneousMatrix out;
+  for (int i = 0; i < 3; ++i) {
+    out[static_cast<unsigned>(i)][3] = t[i] / static_cast<double>(M.size());
+    for (int j = 0; j < 3; ++j) out[static_cast<unsigned>(i)][static_cast<unsigned>(j)] = R(i, j);
+  }
+  return out;
+}
+
+}  // namespace
+
+EyeInHandRefined refine_eye_in_hand(const std::vector<HandEyeSample>& samples,
+                                    const vpHomogeneousMatrix& eMc, const HandEyeDataCheck& check) {
+  check_hand_eye_data(samples, check);
+  check_points(samples, "refine_eye_in_hand");
+  if (!eMc.isAnHomogeneousMatrix(1e-4)) throw Error("refine_eye_in_hand: the initial eMc is not a rigid transform");
+  std::vector<vpHomogeneousMatrix> wMt;
+  for (const auto& s : samples) wMt.push_back(s.wMe * eMc * s.cMt);
+  EyeInHandRefined out;
+  out.eMc = eMc;
+  out.wMt = mean_pose(wMt);
+  const TwoPoseProblem problem{&samples, [&samples](std::size_t i, const vpHomogeneousMatrix& eMc_,
+                                                    const vpHomogeneousMatrix& wMt_) {
+                                 return (samples[i].wMe * eMc_).inverse() * wMt_;
+                               }};
+  out.report = levenberg_marquardt(problem, out.eMc, out.wMt);
+  return out;
+}
+
+EyeToHandRefined refine_eye_to_hand(const std::vector<HandEyeSample>& samples,
+                                    const EyeToHandResult& initial, const HandEyeDataCheck& check) {
+  check_hand_eye_data(samples, check);
+  check_points(samples, "refine_eye_to_hand");
+  if (!initial.wMc.isAnHomogeneousMatrix(1e-4) || !initial.eMt.isAnHomogeneousMatrix(1e-4))
+    throw Error("refine_eye_to_hand: the initial wMc or eMt is not a rigid transform");
+  EyeToHandRefined out;
+  out.calibration = initial;
+  const TwoPoseProblem problem{&samples, [&samples](std::size_t i, const vpHomogeneousMatrix& wMc,
+                                                    const vpHomogeneousMatrix& eMt) {
+                                 return wMc.inverse() * samples[i].wMe * eMt;
+                               }};
+  out.report = levenberg_marquardt(problem, out.calibration.wMc, out.calibration.eMt);
   return out;
 }
 

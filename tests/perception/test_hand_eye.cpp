@@ -3,12 +3,17 @@
 // tests/integration/test_hand_eye_rendered.cpp.
 
 #include <cmath>
+#include <cstdio>
+#include <functional>
+#include <random>
 #include <optional>
 #include <string>
 #include <vector>
 
 #include <gtest/gtest.h>
 #include <visp3/core/vpMath.h>
+#include <visp3/core/vpPoint.h>
+#include <visp3/vision/vpPose.h>
 
 #include <vistask/perception/calibration_poses.hpp>
 #include <vistask/perception/hand_eye.hpp>
@@ -64,6 +69,43 @@ std::string message_of(const std::function<void()>& f) {
     return e.what();
   }
   return "(no vistask::Error)";
+}
+
+// A 5 x 5 grid of target points (10 cm square) seen at cMt, with N(0, sigma^2) noise on
+// the normalised coordinates.
+std::vector<perception::TargetObservation> observe(const vpHomogeneousMatrix& cMt, double sigma,
+                                                   std::mt19937& rng) {
+  std::normal_distribution<double> n(0.0, sigma);
+  std::vector<perception::TargetObservation> out;
+  for (int i = 0; i < 5; ++i) {
+    for (int j = 0; j < 5; ++j) {
+      const double X = 0.025 * (i - 2), Y = 0.025 * (j - 2);
+      vpColVector p(4);
+      p[0] = X, p[1] = Y, p[2] = 0.0, p[3] = 1.0;
+      const vpColVector c = cMt * p;
+      out.push_back({X, Y, 0.0, c[0] / c[2] + n(rng), c[1] / c[2] + n(rng)});
+    }
+  }
+  return out;
+}
+
+// Eye-in-hand samples: the camera looks at a target 0.4 m below poses spread around it.
+std::vector<perception::HandEyeSample> eye_in_hand_views(const vpHomogeneousMatrix& wMt, double sigma,
+                                                         unsigned seed) {
+  perception::CalibrationPoseParams p;
+  p.count = 12;
+  p.seed = seed;
+  p.radius = 0.4;
+  p.max_tilt_rad = vpMath::rad(35.0);
+  p.max_roll_rad = vpMath::rad(40.0);
+  std::mt19937 rng(seed);
+  std::vector<perception::HandEyeSample> samples;
+  for (const auto& wMc : perception::calibration_poses(wMt, p)) {
+    const vpHomogeneousMatrix wMe = wMc * eMc_true.inverse();
+    const vpHomogeneousMatrix cMt = wMc.inverse() * wMt;
+    samples.push_back({wMe, cMt, observe(cMt, sigma, rng)});
+  }
+  return samples;
 }
 
 }  // namespace
@@ -175,5 +217,109 @@ TEST(CollectHandEyeSamples, SkipsUndetectedAndUnreachable) {
   expect_near(data.samples[0].wMe, targets[0], 1e-15);
   expect_near(data.samples[1].wMe, targets[2], 1e-15);
   expect_near(data.samples[2].wMe, targets[5], 1e-15);
-  EXPECT_THROW(perception::collect_hand_eye_samples(targets, {}, {}, {}), vistask::Error);
+  EXPECT_THROW(perception::collect_hand_eye_samples(targets, {}, {},
+                                                    std::function<std::optional<vpHomogeneousMatrix>()>{}),
+               vistask::Error);
+  EXPECT_THROW(perception::collect_hand_eye_samples(
+                   targets, [](const vpHomogeneousMatrix&) { return true; },
+                   [] { return std::optional<vpHomogeneousMatrix>(); },
+                   std::function<std::optional<perception::TargetView>()>{}),
+               vistask::Error);
+}
+
+// ---- reprojection refinement ----------------------------------------------------------
+
+TEST(HandEyeRefinement, ExactDataAndAPerturbedStartGiveTheTruth) {
+  const vpHomogeneousMatrix wMt(0.6, 0.1, 0.0, M_PI, 0.0, 0.3);
+  const auto samples = eye_in_hand_views(wMt, 0.0, 4);
+  const vpHomogeneousMatrix start = eMc_true * vpHomogeneousMatrix(0.004, -0.003, 0.005, 0.01, -0.02, 0.015);
+  const perception::EyeInHandRefined r = perception::refine_eye_in_hand(samples, start);
+  expect_near(r.eMc, eMc_true, 1e-7);
+  expect_near(r.wMt, wMt, 1e-7);
+  EXPECT_GT(r.report.rms_before, 1e-3);
+  EXPECT_LT(r.report.rms_after, 1e-9);
+  EXPECT_EQ(r.report.observations, samples.size() * 25);
+}
+
+TEST(HandEyeRefinement, BeatsTheClosedFormOnNoisyImages) {
+  // 0.3 px at f = 800 px: the refinement uses every point, the closed form the poses.
+  const vpHomogeneousMatrix wMt(0.6, 0.1, 0.0, M_PI, 0.0, 0.3);
+  const double sigma = 0.3 / 800.0;
+  double closed_t = 0, closed_r = 0, fine_t = 0, fine_r = 0;
+  for (unsigned seed = 1; seed <= 5; ++seed) {
+    auto samples = eye_in_hand_views(wMt, sigma, seed);
+    // The measured poses come from the noisy points (as a detector's would).
+    for (auto& s : samples) {
+      vpPose pose;
+      for (const auto& o : s.points) {
+        vpPoint P(o.X, o.Y, o.Z);
+        P.set_x(o.x);
+        P.set_y(o.y);
+        pose.addPoint(P);
+      }
+      pose.computePose(vpPose::VIRTUAL_VS, s.cMt);
+    }
+    const vpHomogeneousMatrix eMc0 = perception::calibrate_eye_in_hand(samples);
+    const perception::EyeInHandRefined r = perception::refine_eye_in_hand(samples, eMc0);
+    const Errors e0 = compare(eMc0, eMc_true), e1 = compare(r.eMc, eMc_true);
+    closed_t += e0.translation_m / 5, closed_r += e0.rotation_rad / 5;
+    fine_t += e1.translation_m / 5, fine_r += e1.rotation_rad / 5;
+    // The residual is the image noise: rms of the normalised error ~ sigma.
+    EXPECT_NEAR(r.report.rms_after, sigma, 0.2 * sigma) << "seed " << seed;
+    EXPECT_LE(r.report.rms_after, r.report.rms_before);
+  }
+  std::printf("eye-in-hand, 12 poses, 0.3 px: closed form %.3f mm %.4f deg, refined %.3f mm %.4f deg\n",
+              1e3 * closed_t, vpMath::deg(closed_r), 1e3 * fine_t, vpMath::deg(fine_r));
+  EXPECT_LT(fine_t, closed_t);
+  EXPECT_LT(fine_r, closed_r);
+  EXPECT_LT(fine_t, 1e-3);
+  EXPECT_LT(fine_r, vpMath::rad(0.1));
+}
+
+TEST(HandEyeRefinement, EyeToHandRecoversWMcAndEMt) {
+  const vpHomogeneousMatrix wMc = robots::look_at(eye_w, target_w);
+  const vpHomogeneousMatrix eMt = eMt_doc_true * robots::visp_tag_frame();
+  std::mt19937 rng(9);
+  std::vector<perception::HandEyeSample> samples;
+  perception::CalibrationPoseParams p;
+  p.count = 10;
+  p.seed = 5;
+  p.radius = 0.5;
+  p.max_tilt_rad = vpMath::rad(30.0);
+  // Tag orientations facing the camera, spread around the direction towards it.
+  const vpHomogeneousMatrix wMo = robots::look_at(target_w, eye_w);
+  for (const auto& wMv : perception::calibration_poses(wMo, p)) {
+    const vpHomogeneousMatrix wMt(target_w, wMv.getRotationMatrix());
+    const vpHomogeneousMatrix wMe = wMt * eMt.inverse();
+    const vpHomogeneousMatrix cMt = wMc.inverse() * wMt;
+    samples.push_back({wMe, cMt, observe(cMt, 0.0, rng)});
+  }
+  perception::EyeToHandResult start{wMc * vpHomogeneousMatrix(0.005, 0.002, -0.004, 0.01, 0.01, -0.02),
+                                    eMt * vpHomogeneousMatrix(-0.003, 0.001, 0.002, -0.02, 0.01, 0.0)};
+  const perception::EyeToHandRefined r = perception::refine_eye_to_hand(samples, start);
+  expect_near(r.calibration.wMc, wMc, 1e-7);
+  expect_near(r.calibration.eMt, eMt, 1e-7);
+  EXPECT_LT(r.report.rms_after, 1e-9);
+}
+
+TEST(HandEyeRefinement, RefusesSamplesWithoutPointsAndNonRigidStarts) {
+  const vpHomogeneousMatrix wMt(0.6, 0.1, 0.0, M_PI, 0.0, 0.3);
+  auto samples = eye_in_hand_views(wMt, 0.0, 4);
+  auto without = samples;
+  without[3].points.resize(2);
+  EXPECT_NE(message_of([&] { perception::refine_eye_in_hand(without, eMc_true); })
+                .find("sample 3 has 2 target points"),
+            std::string::npos);
+  vpHomogeneousMatrix bad = eMc_true;
+  bad[0][0] = 2.0;
+  EXPECT_NE(message_of([&] { perception::refine_eye_in_hand(samples, bad); }).find("not a rigid transform"),
+            std::string::npos);
+  auto nan = samples;
+  nan[0].points[0].x = std::nan("");
+  EXPECT_NE(message_of([&] { perception::refine_eye_in_hand(nan, eMc_true); }).find("non-finite"),
+            std::string::npos);
+  // Degenerate poses are refused as by the closed form.
+  samples.resize(2);
+  EXPECT_NE(message_of([&] { perception::refine_eye_in_hand(samples, eMc_true); }).find("at least 3 poses"),
+            std::string::npos);
 }

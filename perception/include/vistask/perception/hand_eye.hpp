@@ -25,12 +25,29 @@
 
 namespace vistask::perception {
 
+//! A point of the calibration target seen in one image: its coordinates in the target
+//! frame t [m] and where it was measured, in normalised image coordinates
+//! x = (u - u0) / px, y = (v - v0) / py (undistorted).
+struct TargetObservation {
+  double X{0}, Y{0}, Z{0};
+  double x{0}, y{0};
+};
+
+//! What the camera measured of the target in one image: its pose and, for the
+//! reprojection refinement, the points it was estimated from.
+struct TargetView {
+  vpHomogeneousMatrix cMt;
+  std::vector<TargetObservation> points;
+};
+
 //! One observation: the robot's end-effector pose and the tag pose seen by the camera.
 struct HandEyeSample {
   //! Pose of the end-effector in the world (robot base), from the robot's kinematics.
   vpHomogeneousMatrix wMe;
   //! Pose of the tag in the camera frame, from the tag detector.
   vpHomogeneousMatrix cMt;
+  //! The target points behind cMt (empty when only the pose is known).
+  std::vector<TargetObservation> points;
 };
 
 //! Thresholds of check_hand_eye_data().
@@ -75,6 +92,47 @@ struct EyeToHandResult {
 EyeToHandResult calibrate_eye_to_hand(const std::vector<HandEyeSample>& samples,
                                       const HandEyeDataCheck& check = {});
 
+//! Outcome of a reprojection refinement.
+struct HandEyeRefinement {
+  //! RMS reprojection error over all observations before and after, in normalised image
+  //! units (multiply by the focal length for pixels).
+  double rms_before{0.0};
+  double rms_after{0.0};
+  unsigned iterations{0};
+  std::size_t observations{0};
+};
+
+//! An eye-in-hand calibration refined on the images: eMc and the target's world pose wMt
+//! that minimise the reprojection error of every observed target point,
+//! p_c = (wMe_i eMc)^-1 wMt p_t, over all samples (Levenberg-Marquardt on the 12 pose
+//! parameters, twists composed on the right). This is the maximum-likelihood estimate
+//! for Gaussian image noise and exact robot poses, where the closed forms
+//! (vpHandEyeCalibration, Shah) weigh each sample's pose error, whose rotation is poorly
+//! seen for a small target, as much as the rest.
+struct EyeInHandRefined {
+  vpHomogeneousMatrix eMc;
+  vpHomogeneousMatrix wMt;
+  HandEyeRefinement report;
+};
+
+//! Refines eMc from an initial calibration (calibrate_eye_in_hand), wMt starting at the
+//! mean of wMe_i eMc cMt_i. Throws vistask::Error when a sample has no points or fewer
+//! than 4, or when the initial eMc is not a rigid transform; checks the data like
+//! calibrate_eye_in_hand.
+EyeInHandRefined refine_eye_in_hand(const std::vector<HandEyeSample>& samples,
+                                    const vpHomogeneousMatrix& eMc,
+                                    const HandEyeDataCheck& check = {});
+
+//! The same for eye-to-hand: wMc and eMt minimise the reprojection error of
+//! p_c = wMc^-1 wMe_i eMt p_t, starting from calibrate_eye_to_hand's result.
+struct EyeToHandRefined {
+  EyeToHandResult calibration;
+  HandEyeRefinement report;
+};
+EyeToHandRefined refine_eye_to_hand(const std::vector<HandEyeSample>& samples,
+                                    const EyeToHandResult& initial,
+                                    const HandEyeDataCheck& check = {});
+
 //! Consistency of a calibration with its samples.
 struct HandEyeReport {
   //! RMS distance of the per-sample estimates of the fixed transform from their mean [m].
@@ -117,5 +175,13 @@ HandEyeCollection collect_hand_eye_samples(
     const std::function<bool(const vpHomogeneousMatrix& target)>& move_to,
     const std::function<std::optional<vpHomogeneousMatrix>()>& read_wMe,
     const std::function<std::optional<vpHomogeneousMatrix>()>& measure_cMt);
+
+//! The same with a measurement that also gives the target points (TargetView), kept in
+//! the samples for refine_eye_in_hand / refine_eye_to_hand.
+HandEyeCollection collect_hand_eye_samples(
+    const std::vector<vpHomogeneousMatrix>& targets,
+    const std::function<bool(const vpHomogeneousMatrix& target)>& move_to,
+    const std::function<std::optional<vpHomogeneousMatrix>()>& read_wMe,
+    const std::function<std::optional<TargetView>()>& measure_view);
 
 }  // namespace vistask::perception
