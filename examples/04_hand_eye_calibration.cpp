@@ -80,8 +80,8 @@ RunResult run(double noise_px, unsigned poses, unsigned seed, bool verbose, bool
       const perception::EyeInHandRefined fine = perception::refine_eye_in_hand(data.samples, eMc);
       eMc = fine.eMc;
       if (verbose)
-        std::printf("eye-in-hand, refined on %zu corners: reprojection rms %.3f -> %.3f px in %u iterations\n",
-                    fine.report.observations, fine.report.rms_before * examples::intrinsics.get_px(),
+        std::printf("eye-in-hand, refined on %zu corners (%zu outliers): reprojection rms %.3f -> %.3f px in %u iterations\n",
+                    fine.report.observations, fine.report.rejected, fine.report.rms_before * examples::intrinsics.get_px(),
                     fine.report.rms_after * examples::intrinsics.get_px(), fine.report.iterations);
     }
     out.eye_in_hand_eMc = compare(eMc, bench.eMc());
@@ -110,8 +110,8 @@ RunResult run(double noise_px, unsigned poses, unsigned seed, bool verbose, bool
       const perception::EyeToHandRefined fine = perception::refine_eye_to_hand(data.samples, r);
       r = fine.calibration;
       if (verbose)
-        std::printf("eye-to-hand, refined on %zu corners: reprojection rms %.3f -> %.3f px in %u iterations\n",
-                    fine.report.observations, fine.report.rms_before * examples::intrinsics.get_px(),
+        std::printf("eye-to-hand, refined on %zu corners (%zu outliers): reprojection rms %.3f -> %.3f px in %u iterations\n",
+                    fine.report.observations, fine.report.rejected, fine.report.rms_before * examples::intrinsics.get_px(),
                     fine.report.rms_after * examples::intrinsics.get_px(), fine.report.iterations);
     }
     out.eye_to_hand_wMc = compare(r.wMc, bench.wMc());

@@ -181,6 +181,9 @@ class Bench {
     std::optional<vpHomogeneousMatrix> cMb;
     for (const auto& d : tags) {
       if (d.id < 0 || d.id > 8) continue;
+      // A quad whose refined edges are far from libapriltag's corners (a tag cut by the
+      // image border, typically) is not measured.
+      if (d.refinement && *d.refinement == perception::QuadRefinement::Rejected) continue;
       const auto& o = board_offset_[static_cast<std::size_t>(d.id)];
       if (!cMb) cMb = d.cMt * vpHomogeneousMatrix(-o[0], -o[1], 0.0, 0.0, 0.0, 0.0);
       for (int k = 0; k < 4; ++k) {

@@ -265,8 +265,10 @@ namespace {
 // Levenberg-Marquardt over two poses A and B (twists composed on the right, A <- A
 // exp(dA)), for residuals of target points projected through cMt_i = chain(i, A, B).
 struct TwoPoseProblem {
+  using Chain = std::function<vpHomogeneousMatrix(std::size_t, const vpHomogeneousMatrix&,
+                                                  const vpHomogeneousMatrix&)>;
   const std::vector<HandEyeSample>* samples;
-  std::function<vpHomogeneousMatrix(std::size_t, const vpHomogeneousMatrix&, const vpHomogeneousMatrix&)> chain;
+  Chain chain;
 };
 
 std::size_t residual_count(const std::vector<HandEyeSample>& samples) {
@@ -353,6 +355,48 @@ HandEyeRefinement levenberg_marquardt(const TwoPoseProblem& p, vpHomogeneousMatr
   return rep;
 }
 
+// Levenberg-Marquardt, then once more without the observations farther than 5 robust
+// sigmas from their prediction (a corner detected on the image border, a wrong quad):
+// for Gaussian noise the error norm is Rayleigh, median 1.1774 sigma, and 5 sigma is
+// passed once in 270000 points.
+HandEyeRefinement refine_robust(const std::vector<HandEyeSample>& samples,
+                                const TwoPoseProblem::Chain& chain, vpHomogeneousMatrix& A,
+                                vpHomogeneousMatrix& B) {
+  HandEyeRefinement first = levenberg_marquardt({&samples, chain}, A, B);
+  std::vector<double> norms;
+  for (std::size_t i = 0; i < samples.size(); ++i) {
+    const vpHomogeneousMatrix cMt = chain(i, A, B);
+    for (const auto& o : samples[i].points) {
+      const double X = cMt[0][0] * o.X + cMt[0][1] * o.Y + cMt[0][2] * o.Z + cMt[0][3];
+      const double Y = cMt[1][0] * o.X + cMt[1][1] * o.Y + cMt[1][2] * o.Z + cMt[1][3];
+      const double Z = cMt[2][0] * o.X + cMt[2][1] * o.Y + cMt[2][2] * o.Z + cMt[2][3];
+      norms.push_back(std::hypot(X / Z - o.x, Y / Z - o.y));
+    }
+  }
+  std::vector<double> sorted = norms;
+  std::nth_element(sorted.begin(), sorted.begin() + sorted.size() / 2, sorted.end());
+  const double limit = 5.0 * sorted[sorted.size() / 2] / 1.1774;
+  std::vector<HandEyeSample> kept = samples;
+  std::size_t k = 0, rejected = 0;
+  for (auto& s : kept) {
+    std::vector<TargetObservation> points;
+    for (const auto& o : s.points) {
+      if (norms[k++] <= limit) {
+        points.push_back(o);
+      } else {
+        ++rejected;
+      }
+    }
+    s.points = std::move(points);
+  }
+  if (rejected == 0) return first;
+  HandEyeRefinement second = levenberg_marquardt({&kept, chain}, A, B);
+  second.rms_before = first.rms_before;
+  second.iterations += first.iterations;
+  second.rejected = rejected;
+  return second;
+}
+
 void check_points(const std::vector<HandEyeSample>& samples, const char* who) {
   for (std::size_t i = 0; i < samples.size(); ++i) {
     if (samples[i].points.size() < 4) {
@@ -403,11 +447,11 @@ EyeInHandRefined refine_eye_in_hand(const std::vector<HandEyeSample>& samples,
   EyeInHandRefined out;
   out.eMc = eMc;
   out.wMt = mean_pose(wMt);
-  const TwoPoseProblem problem{&samples, [&samples](std::size_t i, const vpHomogeneousMatrix& eMc_,
-                                                    const vpHomogeneousMatrix& wMt_) {
-                                 return (samples[i].wMe * eMc_).inverse() * wMt_;
-                               }};
-  out.report = levenberg_marquardt(problem, out.eMc, out.wMt);
+  const TwoPoseProblem::Chain chain = [&samples](std::size_t i, const vpHomogeneousMatrix& eMc_,
+                                                 const vpHomogeneousMatrix& wMt_) {
+    return (samples[i].wMe * eMc_).inverse() * wMt_;
+  };
+  out.report = refine_robust(samples, chain, out.eMc, out.wMt);
   return out;
 }
 
@@ -419,11 +463,11 @@ EyeToHandRefined refine_eye_to_hand(const std::vector<HandEyeSample>& samples,
     throw Error("refine_eye_to_hand: the initial wMc or eMt is not a rigid transform");
   EyeToHandRefined out;
   out.calibration = initial;
-  const TwoPoseProblem problem{&samples, [&samples](std::size_t i, const vpHomogeneousMatrix& wMc,
-                                                    const vpHomogeneousMatrix& eMt) {
-                                 return wMc.inverse() * samples[i].wMe * eMt;
-                               }};
-  out.report = levenberg_marquardt(problem, out.calibration.wMc, out.calibration.eMt);
+  const TwoPoseProblem::Chain chain = [&samples](std::size_t i, const vpHomogeneousMatrix& wMc,
+                                                 const vpHomogeneousMatrix& eMt) {
+    return wMc.inverse() * samples[i].wMe * eMt;
+  };
+  out.report = refine_robust(samples, chain, out.calibration.wMc, out.calibration.eMt);
   return out;
 }
 

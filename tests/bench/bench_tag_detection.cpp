@@ -1,6 +1,7 @@
 // AprilTag detection time and corner accuracy: one 36h11 tag and 8 dots in a rendered
 // 640x480 frame with 1 grey level of noise, through perception::TagDetector, with ViSP's
-// defaults (decimation 1, 1 thread, HOMOGRAPHY_VIRTUAL_VS) against faster configurations.
+// defaults (decimation 1, 1 thread, HOMOGRAPHY_VIRTUAL_VS, no refinement) against faster
+// configurations, and with vistask's corner refinement.
 // Counters: ms per frame (the benchmark's time) and the largest corner error [px] against
 // robots::project_tag_corners (TagDetector already removes libapriltag's +0.5 px offset).
 //
@@ -84,10 +85,12 @@ void detect(benchmark::State& state, perception::TagDetectorParams params) {
   state.counters["missed_frames"] = static_cast<double>(misses);
 }
 
-perception::TagDetectorParams config(double decimation, perception::TagPoseMethod method) {
+perception::TagDetectorParams config(double decimation, perception::TagPoseMethod method,
+                                     bool refine = false) {
   perception::TagDetectorParams p;
   p.decimation = decimation;
   p.pose_method = method;
+  p.refine_corners = refine;
   return p;
 }
 
@@ -102,4 +105,10 @@ BENCHMARK_CAPTURE(detect, dec2_orthogonal_iteration, config(2.0, TagPoseMethod::
     ->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(detect, dec3_vvs, config(3.0, TagPoseMethod::HomographyVirtualVs))->Unit(benchmark::kMillisecond);
 
+// vistask's default: corners refined from the tag's edges (quad_refinement.hpp) and both
+// poses re-estimated from them; decimation 2 is the recommended configuration.
+BENCHMARK_CAPTURE(detect, dec1_vvs_refined, config(1.0, TagPoseMethod::HomographyVirtualVs, true))
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(detect, dec2_vvs_refined, config(2.0, TagPoseMethod::HomographyVirtualVs, true))
+    ->Unit(benchmark::kMillisecond);
 BENCHMARK_MAIN();

@@ -37,7 +37,7 @@ struct TargetObservation {
 //! reprojection refinement, the points it was estimated from.
 struct TargetView {
   vpHomogeneousMatrix cMt;
-  std::vector<TargetObservation> points;
+  std::vector<TargetObservation> points{};
 };
 
 //! One observation: the robot's end-effector pose and the tag pose seen by the camera.
@@ -47,7 +47,7 @@ struct HandEyeSample {
   //! Pose of the tag in the camera frame, from the tag detector.
   vpHomogeneousMatrix cMt;
   //! The target points behind cMt (empty when only the pose is known).
-  std::vector<TargetObservation> points;
+  std::vector<TargetObservation> points{};
 };
 
 //! Thresholds of check_hand_eye_data().
@@ -100,12 +100,16 @@ struct HandEyeRefinement {
   double rms_after{0.0};
   unsigned iterations{0};
   std::size_t observations{0};
+  //! Observations dropped as outliers (farther than 5 robust sigmas from the first
+  //! solution's prediction) before the final solution; rms_after is over the others.
+  std::size_t rejected{0};
 };
 
 //! An eye-in-hand calibration refined on the images: eMc and the target's world pose wMt
 //! that minimise the reprojection error of every observed target point,
 //! p_c = (wMe_i eMc)^-1 wMt p_t, over all samples (Levenberg-Marquardt on the 12 pose
-//! parameters, twists composed on the right). This is the maximum-likelihood estimate
+//! parameters, twists composed on the right), solved again without the outliers (see
+//! HandEyeRefinement::rejected). This is the maximum-likelihood estimate
 //! for Gaussian image noise and exact robot poses, where the closed forms
 //! (vpHandEyeCalibration, Shah) weigh each sample's pose error, whose rotation is poorly
 //! seen for a small target, as much as the rest.
