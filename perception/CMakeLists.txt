@@ -9,6 +9,7 @@ vistask_add_module(perception
     src/tag_detector.cpp
     src/image_io.cpp
     src/hand_eye.cpp
+    src/registration.cpp
     src/calibration_poses.cpp
     src/dot_tracker.cpp
   PUBLIC vistask::tasks visp_core visp_detection visp_blob

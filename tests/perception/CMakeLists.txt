@@ -14,6 +14,7 @@ vistask_add_test(test_perception
     test_quad_refinement.cpp
     test_image_io.cpp
     test_hand_eye.cpp
+    test_registration.cpp
     test_dot_tracker.cpp
   # image_u8_destroy() is in apriltag-utils.
   LIBS vistask::perception vistask::robots vistask::vs visp_robot visp_io apriltag::apriltag apriltag::apriltag-utils)
