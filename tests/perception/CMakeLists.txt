@@ -40,8 +40,8 @@ if(TARGET vistask_detect_tags)
   set_tests_properties(tool_detect_tags_missing_file PROPERTIES WILL_FAIL TRUE)
 endif()
 
-# Surface normals, the octree map with ray casting, snapping to objects (analytic clouds from
-# surface_clouds.hpp).
+# Surface normals, the octree map with ray casting, snapping to objects: on analytic clouds
+# with ground truth (surface_clouds.hpp) and on the simulated Kinect (vistask::robots).
 vistask_add_test(test_surface
   SOURCES
     test_normals.cpp
