@@ -10,7 +10,13 @@ vistask_add_module(perception
     src/hand_eye.cpp
     src/calibration_poses.cpp
     src/dot_tracker.cpp
+    src/cloud.cpp
+    src/pcl_cloud.cpp
+    src/pcd_io.cpp
+    src/tabletop_common.cpp
+    src/tabletop_pcl.cpp
+    src/tabletop_fast.cpp
   PUBLIC vistask::tasks visp_core visp_detection visp_blob
-  PRIVATE visp_io visp_vision opencv_core opencv_calib3d ${PCL_LIBRARIES} ${OCTOMAP_LIBRARIES})
+  PRIVATE visp_io visp_vision opencv_core opencv_imgproc opencv_calib3d ${PCL_LIBRARIES} ${OCTOMAP_LIBRARIES})
 target_include_directories(vistask_perception SYSTEM PRIVATE ${PCL_INCLUDE_DIRS} ${OCTOMAP_INCLUDE_DIRS})
 target_compile_definitions(vistask_perception PRIVATE ${PCL_DEFINITIONS})

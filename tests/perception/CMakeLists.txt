@@ -37,3 +37,14 @@ if(TARGET vistask_detect_tags)
   add_test(NAME tool_detect_tags_missing_file COMMAND vistask_detect_tags /nonexistent/image.pgm)
   set_tests_properties(tool_detect_tags_missing_file PROPERTIES WILL_FAIL TRUE)
 endif()
+
+# Organised clouds, PCD files and tabletop objects (a separate executable: PCL headers are
+# slow to compile and only test_cloud.cpp includes them, through pcl_cloud.hpp).
+vistask_add_test(test_tabletop
+  SOURCES
+    test_cloud.cpp
+    test_pcd_io.cpp
+    test_tabletop.cpp
+  LIBS vistask::perception vistask::robots ${PCL_LIBRARIES})
+target_include_directories(test_tabletop SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
+target_compile_definitions(test_tabletop PRIVATE ${PCL_DEFINITIONS})

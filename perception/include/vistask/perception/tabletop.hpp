@@ -10,6 +10,7 @@
 //!   TabletopSegmenter      the fast path for organised clouds, on the image grid.
 //! All geometry is in the cloud's frame (the sensor frame k).
 
+#include <array>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -41,18 +42,33 @@ struct TabletopParams {
   int max_cluster_points{500000};
   //! Voxel size of the reference pipeline's downsampling [m].
   double voxel_size{0.01};
-  //! Seed of the random plane hypotheses.
+  //! Seed of the fast path's random plane hypotheses (each segment() call starts from it;
+  //! PCL's RANSAC in the reference uses its own fixed seed).
   std::uint64_t seed{1};
+  //! A plane is accepted as a table only with at least this many full-resolution points
+  //! within plane_threshold of it...
+  int min_plane_points{1000};
+  //! ... whose largest connected patch (inlier points linked when closer than
+  //! plane_patch_link) is at least this wide in its narrowest in-plane direction [m],
+  //! measured as sqrt(12 lambda_min) of its in-plane covariance (the width of a uniform
+  //! strip). Wider than any object top: the top faces of objects, alone or coplanar, and
+  //! the thin band where a near-horizontal plane cuts a wall, are not tables.
+  double min_plane_width{0.25};
+  double plane_patch_link{0.05};
+  //! The table is the highest accepted plane: after a plane is accepted, the points above
+  //! it are searched again (the floor is found first when it has more support), at most
+  //! this many searches in all.
+  int max_plane_searches{4};
 
   //! Throws vistask::Error naming the bad value.
   void validate() const;
 };
 
 enum class TabletopStatus {
-  Ok,         //!< plane found, at least one object
-  EmptyCloud, //!< no valid point
-  NoPlane,    //!< no plane near up_k with enough support
-  NoObjects,  //!< a plane, nothing on it
+  Ok,          //!< plane found, at least one object
+  EmptyCloud,  //!< no valid point
+  NoPlane,     //!< no plane near up_k with enough support
+  NoObjects,   //!< a plane, nothing on it
 };
 std::string to_string(TabletopStatus s);
 
@@ -60,6 +76,7 @@ struct TablePlane {
   //! n . p + d = 0 with n unit, pointing like up_k.
   vpColVector normal{0.0, 0.0, 0.0};
   double d{0.0};
+  //! Full-resolution points within plane_threshold of the plane (both paths).
   std::size_t inliers{0};
   //! The 2D convex hull of the inliers, as 3D points on the plane, in order.
   std::vector<vpColVector> hull;
@@ -69,8 +86,10 @@ struct TabletopObject {
   //! Centroid of the object's points [m] (full-resolution points for both paths).
   vpColVector centroid;
   //! Oriented bounding box: kMb places the box frame b (centre, z_b along the plane
-  //! normal, x_b and y_b the principal axes in the plane); extents are full lengths along
-  //! x_b, y_b, z_b [m]. The box spans from the plane to the highest point.
+  //! normal, x_b and y_b the principal axes in the plane: those of the smallest-area
+  //! rectangle enclosing the points projected on the plane, x_b along its longer side);
+  //! extents are full lengths along x_b, y_b, z_b [m]. The box spans from the plane to the
+  //! highest point.
   vpHomogeneousMatrix kMb;
   vpColVector extents{0.0, 0.0, 0.0};
   //! The point on the box's top face straight above the centroid (thesis Fig. 4.7).
@@ -100,9 +119,24 @@ class TabletopSegmenter {
 
  private:
   TabletopParams params_;
+  //! Per pixel: signed height above the plane [m], NaN where missing.
   std::vector<float> distance_;
+  //! Per pixel: component label, or kNotCandidate / kUnlabelled.
   std::vector<std::int32_t> component_;
   std::vector<std::uint32_t> queue_;
+  //! The plane search's sample grid (every step-th pixel of every step-th row): the pixel
+  //! of each cell or -1, a label per cell for the inlier patches, the samples still
+  //! searched, and the largest patch's points.
+  std::vector<std::int32_t> grid_, grid_label_;
+  std::vector<std::uint32_t> active_, next_active_, grid_queue_;
+  std::vector<std::array<float, 3>> patch_;
+  //! Per row and per column, the first and last plane inlier (table hull candidates).
+  std::vector<std::int32_t> row_first_, row_last_, col_first_, col_last_;
+  std::vector<std::uint32_t> component_size_;
+  std::vector<std::int32_t> slot_;
+  //! Table hull in plane coordinates (x, y along the plane basis), and its candidates.
+  std::vector<std::array<float, 2>> hull_candidates_, hull_;
+  std::vector<int> hull_index_;
 };
 
 }  // namespace vistask::perception

@@ -1,0 +1,25 @@
+#pragma once
+//! \file pcl_cloud.hpp
+//! Conversions between vistask's OrganisedCloud and pcl::PointCloud<pcl::PointXYZRGB>.
+//! This header includes PCL: include it only where you use PCL yourself (and add PCL's
+//! include directories and libraries to your target); the rest of vistask's headers do not
+//! need PCL.
+
+#include <pcl/point_cloud.h>
+#include <pcl/point_types.h>
+
+#include <vistask/perception/cloud.hpp>
+
+namespace vistask::perception {
+
+//! The PCL cloud of an organised cloud: same width, height and point order, NaN x, y, z
+//! where depth is missing (is_dense is false then). The intrinsics are not carried.
+pcl::PointCloud<pcl::PointXYZRGB> to_pcl(const OrganisedCloud& cloud);
+//! The same into an existing PCL cloud, reusing its storage.
+void to_pcl(const OrganisedCloud& cloud, pcl::PointCloud<pcl::PointXYZRGB>& out);
+
+//! The organised cloud of a PCL cloud: same width, height (1 for an unorganised cloud) and
+//! point order; a point with any non-finite coordinate becomes missing (all NaN).
+OrganisedCloud from_pcl(const pcl::PointCloud<pcl::PointXYZRGB>& cloud);
+
+}  // namespace vistask::perception

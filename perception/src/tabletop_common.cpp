@@ -1,0 +1,244 @@
+#include "tabletop_common.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <sstream>
+#include <string>
+
+#include <Eigen/Eigenvalues>
+#include <opencv2/imgproc.hpp>
+
+#include <visp3/core/vpRotationMatrix.h>
+#include <visp3/core/vpTranslationVector.h>
+
+#include <vistask/tasks/error.hpp>
+
+namespace vistask::perception {
+
+namespace {
+template <class T>
+std::string str(T value) {
+  std::ostringstream s;
+  s << value;
+  return s.str();
+}
+
+void require(bool ok, const std::string& what, const std::string& value) {
+  if (!ok) throw Error("TabletopParams: " + what + " (got " + value + ")");
+}
+}  // namespace
+
+void TabletopParams::validate() const {
+  require(up_k.size() == 3, "up_k must have 3 components", str(up_k.size()));
+  require(std::isfinite(up_k.sumSquare()) && up_k.sumSquare() > 1e-12,
+          "up_k must be a finite non-zero vector",
+          str(up_k[0]) + ", " + str(up_k[1]) + ", " + str(up_k[2]));
+  require(std::isfinite(max_normal_angle_deg) && max_normal_angle_deg > 0.0 &&
+              max_normal_angle_deg < 90.0,
+          "max_normal_angle_deg must be in (0, 90)", str(max_normal_angle_deg));
+  require(std::isfinite(plane_threshold) && plane_threshold > 0.0, "plane_threshold must be > 0",
+          str(plane_threshold));
+  require(ransac_iterations >= 1, "ransac_iterations must be >= 1", str(ransac_iterations));
+  require(std::isfinite(min_height) && min_height >= 0.0, "min_height must be >= 0",
+          str(min_height));
+  require(std::isfinite(max_height) && max_height > min_height,
+          "max_height must be finite and > min_height " + str(min_height), str(max_height));
+  require(std::isfinite(cluster_tolerance) && cluster_tolerance > 0.0,
+          "cluster_tolerance must be > 0", str(cluster_tolerance));
+  require(min_cluster_points >= 1, "min_cluster_points must be >= 1", str(min_cluster_points));
+  require(max_cluster_points >= min_cluster_points,
+          "max_cluster_points must be >= min_cluster_points " + str(min_cluster_points),
+          str(max_cluster_points));
+  require(std::isfinite(voxel_size) && voxel_size > 0.0, "voxel_size must be > 0", str(voxel_size));
+  require(min_plane_points >= 3, "min_plane_points must be >= 3", str(min_plane_points));
+  require(std::isfinite(min_plane_width) && min_plane_width >= 0.0, "min_plane_width must be >= 0",
+          str(min_plane_width));
+  require(std::isfinite(plane_patch_link) && plane_patch_link > 0.0, "plane_patch_link must be > 0",
+          str(plane_patch_link));
+  require(max_plane_searches >= 1, "max_plane_searches must be >= 1", str(max_plane_searches));
+}
+
+std::string to_string(TabletopStatus s) {
+  switch (s) {
+    case TabletopStatus::Ok:
+      return "Ok";
+    case TabletopStatus::EmptyCloud:
+      return "EmptyCloud";
+    case TabletopStatus::NoPlane:
+      return "NoPlane";
+    case TabletopStatus::NoObjects:
+      return "NoObjects";
+  }
+  return "unknown";
+}
+
+namespace detail {
+
+Eigen::Vector3d unit_up(const TabletopParams& params) {
+  return Eigen::Vector3d(params.up_k[0], params.up_k[1], params.up_k[2]).normalized();
+}
+
+Plane oriented_like(Plane plane, const Eigen::Vector3d& up) {
+  if (plane.n.dot(up) < 0.0) {
+    plane.n = -plane.n;
+    plane.d = -plane.d;
+  }
+  return plane;
+}
+
+void plane_basis(const Eigen::Vector3d& n, Eigen::Vector3d& e1, Eigen::Vector3d& e2) {
+  // The axis least aligned with n, so that the cross product is well conditioned.
+  Eigen::Index k = 0;
+  n.cwiseAbs().minCoeff(&k);
+  e1 = n.cross(Eigen::Vector3d::Unit(k)).normalized();
+  e2 = n.cross(e1);
+}
+
+std::size_t count_inliers(const OrganisedCloud& cloud, const Plane& plane, double threshold) {
+  const Eigen::Vector3f n = plane.n.cast<float>();
+  const float d = static_cast<float>(plane.d), thr = static_cast<float>(threshold);
+  std::size_t count = 0;
+  for (const CloudPoint& p : cloud.points)
+    count += p.valid() && std::abs(n.x() * p.x + n.y() * p.y + n.z() * p.z + d) <= thr ? 1 : 0;
+  return count;
+}
+
+double in_plane_width(const std::vector<std::array<float, 3>>& points, const Plane& plane) {
+  if (points.size() < 2) return 0.0;
+  Eigen::Vector3d e1, e2;
+  plane_basis(plane.n, e1, e2);
+  // Moments relative to the first point, in double.
+  const Eigen::Vector3d origin(points[0][0], points[0][1], points[0][2]);
+  double sa = 0, sb = 0, saa = 0, sbb = 0, sab = 0;
+  for (const std::array<float, 3>& p : points) {
+    const Eigen::Vector3d q = Eigen::Vector3d(p[0], p[1], p[2]) - origin;
+    const double a = e1.dot(q), b = e2.dot(q);
+    sa += a;
+    sb += b;
+    saa += a * a;
+    sbb += b * b;
+    sab += a * b;
+  }
+  const double m = static_cast<double>(points.size());
+  const double caa = saa / m - (sa / m) * (sa / m), cbb = sbb / m - (sb / m) * (sb / m);
+  const double cab = sab / m - (sa / m) * (sb / m);
+  // Smallest eigenvalue of [[caa, cab], [cab, cbb]].
+  const double half_trace = 0.5 * (caa + cbb);
+  const double disc = std::sqrt(std::max(0.0, 0.25 * (caa - cbb) * (caa - cbb) + cab * cab));
+  return std::sqrt(12.0 * std::max(0.0, half_trace - disc));
+}
+
+bool accepted(std::size_t inliers, double patch_width, const TabletopParams& params) {
+  return inliers >= static_cast<std::size_t>(params.min_plane_points) &&
+         patch_width >= params.min_plane_width;
+}
+
+TablePlane table_plane(const Plane& plane, std::size_t inliers, std::vector<vpColVector> hull) {
+  TablePlane t;
+  t.normal = vpColVector{plane.n.x(), plane.n.y(), plane.n.z()};
+  t.d = plane.d;
+  t.inliers = inliers;
+  t.hull = std::move(hull);
+  return t;
+}
+
+TabletopObject describe_object(const OrganisedCloud& cloud, std::vector<std::uint32_t> pixels,
+                               const Plane& plane) {
+  TabletopObject obj;
+  const Eigen::Vector3d& n = plane.n;
+  Eigen::Vector3d e1, e2;
+  plane_basis(n, e1, e2);
+
+  Eigen::Vector3d c = Eigen::Vector3d::Zero();
+  for (std::uint32_t i : pixels) {
+    const CloudPoint& p = cloud.points[i];
+    c += Eigen::Vector3d(p.x, p.y, p.z);
+  }
+  c /= static_cast<double>(std::max<std::size_t>(1, pixels.size()));
+
+  // In-plane coordinates relative to the centroid, and the highest point above the plane.
+  double amin = std::numeric_limits<double>::infinity(), amax = -amin, hmax = 0.0;
+  for (std::uint32_t i : pixels) {
+    const CloudPoint& p = cloud.points[i];
+    const Eigen::Vector3d q(p.x, p.y, p.z);
+    const double a = e1.dot(q - c);
+    amin = std::min(amin, a);
+    amax = std::max(amax, a);
+    hmax = std::max(hmax, n.dot(q) + plane.d);
+  }
+  // The smallest rectangle only depends on the points' convex hull: keep, per 1 mm wide
+  // slice along e1 (at most 4096 slices), the lowest and highest point along e2. The hull
+  // of those differs from the full one by less than a slice width, and cv::minAreaRect
+  // then sorts a few hundred points instead of every pixel of the object.
+  std::vector<cv::Point2f> extremes;
+  if (!pixels.empty()) {
+    const double width = std::max(1e-3, (amax - amin) / 4095.0);
+    const std::size_t slices = static_cast<std::size_t>((amax - amin) / width) + 1;
+    std::vector<cv::Point2f> lo(slices, cv::Point2f(0.f, std::numeric_limits<float>::max()));
+    std::vector<cv::Point2f> hi(slices, cv::Point2f(0.f, -std::numeric_limits<float>::max()));
+    for (std::uint32_t i : pixels) {
+      const CloudPoint& p = cloud.points[i];
+      const Eigen::Vector3d q = Eigen::Vector3d(p.x, p.y, p.z) - c;
+      const float a = static_cast<float>(e1.dot(q)), b = static_cast<float>(e2.dot(q));
+      const std::size_t k = std::min(slices - 1, static_cast<std::size_t>((a - amin) / width));
+      if (b < lo[k].y) lo[k] = cv::Point2f(a, b);
+      if (b > hi[k].y) hi[k] = cv::Point2f(a, b);
+    }
+    for (std::size_t k = 0; k < slices; ++k) {
+      if (lo[k].y > hi[k].y) continue;  // empty slice
+      extremes.push_back(lo[k]);
+      if (hi[k] != lo[k]) extremes.push_back(hi[k]);
+    }
+  }
+  double length = 0.0, breadth = 0.0;
+  Eigen::Vector2d axis(1.0, 0.0), centre(0.0, 0.0);
+  if (extremes.size() >= 2) {
+    const cv::RotatedRect rect = cv::minAreaRect(extremes);
+    cv::Point2f corner[4];
+    rect.points(corner);
+    const Eigen::Vector2d s0(corner[1].x - corner[0].x, corner[1].y - corner[0].y);
+    const Eigen::Vector2d s1(corner[2].x - corner[1].x, corner[2].y - corner[1].y);
+    const bool first_longer = s0.norm() >= s1.norm();
+    length = std::max(s0.norm(), s1.norm());
+    breadth = std::min(s0.norm(), s1.norm());
+    const Eigen::Vector2d& along = first_longer ? s0 : s1;
+    if (along.norm() > 0.0) axis = along.normalized();
+    centre = Eigen::Vector2d(rect.center.x, rect.center.y);
+  }
+  // x_b's sign is free: take it towards +e1 (or +e2 if x_b is along e2), for both paths.
+  if (axis.x() < -1e-9 || (std::abs(axis.x()) <= 1e-9 && axis.y() < 0.0)) axis = -axis;
+  const Eigen::Vector3d xb = (axis.x() * e1 + axis.y() * e2).normalized();
+  const Eigen::Vector3d zb = n;
+  const Eigen::Vector3d yb = zb.cross(xb);
+
+  const double hc = n.dot(c) + plane.d;  // the centroid's height above the plane
+  const Eigen::Vector3d foot = c - hc * n;
+  const Eigen::Vector3d box_centre = foot + centre.x() * e1 + centre.y() * e2 + 0.5 * hmax * n;
+  const Eigen::Vector3d top = foot + hmax * n;
+
+  vpRotationMatrix R;
+  for (unsigned r = 0; r < 3; ++r) {
+    R[r][0] = xb[r];
+    R[r][1] = yb[r];
+    R[r][2] = zb[r];
+  }
+  obj.kMb.buildFrom(vpTranslationVector(box_centre.x(), box_centre.y(), box_centre.z()), R);
+  obj.centroid = vpColVector{c.x(), c.y(), c.z()};
+  obj.extents = vpColVector{length, breadth, hmax};
+  obj.top_point = vpColVector{top.x(), top.y(), top.z()};
+  obj.pixels = std::move(pixels);
+  return obj;
+}
+
+void finish(TabletopResult& result) {
+  std::sort(result.objects.begin(), result.objects.end(),
+            [](const TabletopObject& a, const TabletopObject& b) {
+              if (a.pixels.size() != b.pixels.size()) return a.pixels.size() > b.pixels.size();
+              return a.pixels.front() < b.pixels.front();
+            });
+  result.status = result.objects.empty() ? TabletopStatus::NoObjects : TabletopStatus::Ok;
+}
+
+}  // namespace detail
+}  // namespace vistask::perception

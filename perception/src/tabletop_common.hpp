@@ -1,0 +1,56 @@
+#pragma once
+//! \file tabletop_common.hpp
+//! What the reference and the fast tabletop paths share, so that their results differ only
+//! in which points they select: the plane's acceptance test, and the description of an
+//! object from its pixels. Internal to vistask::perception.
+
+#include <array>
+#include <cstdint>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include <vistask/perception/cloud.hpp>
+#include <vistask/perception/tabletop.hpp>
+
+namespace vistask::perception::detail {
+
+//! n . p + d = 0, n unit.
+struct Plane {
+  Eigen::Vector3d n{0.0, 0.0, 1.0};
+  double d{0.0};
+};
+
+//! params.up_k as a unit vector (validate() has checked it).
+Eigen::Vector3d unit_up(const TabletopParams& params);
+
+//! The plane with its normal turned to point like up (n . up >= 0).
+Plane oriented_like(Plane plane, const Eigen::Vector3d& up);
+
+//! An orthonormal basis (e1, e2) of the plane's directions, e1 x e2 = n; a function of n
+//! only, so that both paths describe objects in the same axes.
+void plane_basis(const Eigen::Vector3d& n, Eigen::Vector3d& e1, Eigen::Vector3d& e2);
+
+//! The number of valid points of the cloud within threshold of the plane.
+std::size_t count_inliers(const OrganisedCloud& cloud, const Plane& plane, double threshold);
+
+//! The width of a set of points in its narrowest direction in the plane: sqrt(12 lambda_min)
+//! of the in-plane covariance (the width of a uniform strip with that variance) [m].
+double in_plane_width(const std::vector<std::array<float, 3>>& points, const Plane& plane);
+
+//! Whether a plane near up_k is a table: inliers full-resolution points within
+//! plane_threshold, patch_width the width of its largest connected patch.
+bool accepted(std::size_t inliers, double patch_width, const TabletopParams& params);
+
+//! The TablePlane of the result (hull given as 3D points on the plane).
+TablePlane table_plane(const Plane& plane, std::size_t inliers, std::vector<vpColVector> hull);
+
+//! The object made of these pixels of the cloud (valid points, sorted indices): centroid,
+//! box on the plane, top point.
+TabletopObject describe_object(const OrganisedCloud& cloud, std::vector<std::uint32_t> pixels,
+                               const Plane& plane);
+
+//! Sorts by decreasing pixel count (ties: by first pixel), and sets the status.
+void finish(TabletopResult& result);
+
+}  // namespace vistask::perception::detail

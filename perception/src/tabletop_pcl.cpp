@@ -1,0 +1,223 @@
+// The reference tabletop pipeline: PCL's textbook sequence (thesis §4.3.1.3), written the
+// way a PCL user would, then each cluster mapped back to the full-resolution pixels.
+#include <vistask/perception/tabletop.hpp>
+
+#include <cmath>
+#include <map>
+
+#include <pcl/ModelCoefficients.h>
+#include <pcl/PointIndices.h>
+#include <pcl/filters/project_inliers.h>
+#include <pcl/filters/voxel_grid.h>
+#include <pcl/kdtree/kdtree_flann.h>
+#include <pcl/sample_consensus/method_types.h>
+#include <pcl/sample_consensus/model_types.h>
+#include <pcl/search/kdtree.h>
+#include <pcl/segmentation/extract_clusters.h>
+#include <pcl/segmentation/extract_polygonal_prism_data.h>
+#include <pcl/segmentation/sac_segmentation.h>
+#include <pcl/surface/convex_hull.h>
+
+#include <vistask/perception/pcl_cloud.hpp>
+
+#include "tabletop_common.hpp"
+
+namespace vistask::perception {
+
+using Point = pcl::PointXYZRGB;
+using Cloud = pcl::PointCloud<Point>;
+
+TabletopResult segment_tabletop_pcl(const OrganisedCloud& cloud, const TabletopParams& params) {
+  params.validate();
+  TabletopResult result;
+  result.status = TabletopStatus::EmptyCloud;
+  if (cloud.valid_count() == 0) return result;
+  const Eigen::Vector3d up = detail::unit_up(params);
+
+  // Downsampling (NaN points are dropped by the filter).
+  Cloud::Ptr full(new Cloud(to_pcl(cloud)));
+  Cloud::Ptr down(new Cloud);
+  pcl::VoxelGrid<Point> grid;
+  grid.setInputCloud(full);
+  const float leaf = static_cast<float>(params.voxel_size);
+  grid.setLeafSize(leaf, leaf, leaf);
+  grid.filter(*down);
+
+  // The table: the highest accepted plane near up_k, by RANSAC refined by least squares.
+  result.status = TabletopStatus::NoPlane;
+  if (down->size() < 3) return result;
+  const double cos_max = std::cos(params.max_normal_angle_deg * M_PI / 180.0);
+  pcl::SACSegmentation<Point> seg;
+  seg.setOptimizeCoefficients(true);
+  seg.setModelType(pcl::SACMODEL_PERPENDICULAR_PLANE);
+  seg.setMethodType(pcl::SAC_RANSAC);
+  seg.setAxis(up.cast<float>());
+  seg.setEpsAngle(params.max_normal_angle_deg * M_PI / 180.0);
+  seg.setDistanceThreshold(params.plane_threshold);
+  seg.setMaxIterations(params.ransac_iterations);
+  seg.setInputCloud(down);
+  pcl::IndicesPtr active(new pcl::Indices(down->size()));
+  for (std::size_t i = 0; i < down->size(); ++i) (*active)[i] = static_cast<int>(i);
+  bool found = false;
+  detail::Plane plane;
+  std::size_t plane_inliers = 0;
+  pcl::PointIndices::Ptr inliers;
+  pcl::ModelCoefficients::Ptr coefficients;
+  for (int search = 0; search < params.max_plane_searches && active->size() >= 3; ++search) {
+    pcl::PointIndices::Ptr in(new pcl::PointIndices);
+    pcl::ModelCoefficients::Ptr co(new pcl::ModelCoefficients);
+    seg.setIndices(active);
+    seg.segment(*in, *co);
+    if (in->indices.size() < 3 || co->values.size() != 4) break;
+    detail::Plane candidate;
+    candidate.n = Eigen::Vector3d(co->values[0], co->values[1], co->values[2]);
+    const double norm = candidate.n.norm();
+    if (!(norm > 0.0)) break;
+    candidate.n /= norm;
+    candidate.d = co->values[3] / norm;
+    candidate = detail::oriented_like(candidate, up);
+    // The least-squares refinement may leave the cone the model was sampled in.
+    bool ok = candidate.n.dot(up) >= cos_max;
+    std::size_t count = 0;
+    if (ok) {
+      // The largest connected patch of the inliers must be wider than any object top.
+      std::vector<pcl::PointIndices> patches;
+      pcl::EuclideanClusterExtraction<Point> ec;
+      pcl::search::KdTree<Point>::Ptr patch_tree(new pcl::search::KdTree<Point>);
+      ec.setClusterTolerance(params.plane_patch_link);
+      ec.setMinClusterSize(1);
+      ec.setMaxClusterSize(std::numeric_limits<int>::max());
+      ec.setSearchMethod(patch_tree);
+      ec.setInputCloud(down);
+      ec.setIndices(in);
+      ec.extract(patches);  // sorted by decreasing size
+      std::vector<std::array<float, 3>> patch;
+      if (!patches.empty())
+        for (int i : patches.front().indices) {
+          const Point& q = (*down)[i];
+          patch.push_back({q.x, q.y, q.z});
+        }
+      count = detail::count_inliers(cloud, candidate, params.plane_threshold);
+      ok = detail::accepted(count, detail::in_plane_width(patch, candidate), params);
+    }
+    pcl::IndicesPtr next(new pcl::Indices);
+    if (ok) {
+      found = true;
+      plane = candidate;
+      plane_inliers = count;
+      inliers = in;
+      coefficients = co;
+      // A table may stand on this plane: search above it.
+      for (int i : *active) {
+        const Point& q = (*down)[i];
+        if (plane.n.dot(Eigen::Vector3d(q.x, q.y, q.z)) + plane.d > params.plane_threshold)
+          next->push_back(i);
+      }
+    } else if (found) {
+      break;
+    } else {
+      // Not a table: search the other points.
+      std::vector<bool> taken(down->size(), false);
+      for (int i : in->indices) taken[i] = true;
+      for (int i : *active)
+        if (!taken[i]) next->push_back(i);
+    }
+    active = next;
+  }
+  if (!found) return result;
+
+  // 2D convex hull of the inliers projected on the plane.
+  Cloud::Ptr projected(new Cloud);
+  pcl::ProjectInliers<Point> project;
+  project.setModelType(pcl::SACMODEL_PLANE);
+  project.setInputCloud(down);
+  project.setIndices(inliers);
+  project.setModelCoefficients(coefficients);
+  project.filter(*projected);
+  Cloud::Ptr hull(new Cloud);
+  pcl::ConvexHull<Point> chull;
+  chull.setDimension(2);
+  chull.setInputCloud(projected);
+  chull.reconstruct(*hull);
+  if (hull->size() < 3) return result;
+  std::vector<vpColVector> hull_k;
+  for (const Point& p : *hull) hull_k.push_back(vpColVector{p.x, p.y, p.z});
+  result.plane = detail::table_plane(plane, plane_inliers, std::move(hull_k));
+
+  // The prism above the hull, between min_height and max_height; PCL orients the hull's
+  // normal towards the view point, so it is put far along up_k.
+  Eigen::Vector3d above = Eigen::Vector3d::Zero();
+  for (const Point& p : *hull) above += Eigen::Vector3d(p.x, p.y, p.z);
+  above = above / static_cast<double>(hull->size()) + 100.0 * up;
+  pcl::ExtractPolygonalPrismData<Point> prism;
+  prism.setInputPlanarHull(hull);
+  prism.setHeightLimits(params.min_height, params.max_height);
+  prism.setViewPoint(static_cast<float>(above.x()), static_cast<float>(above.y()),
+                     static_cast<float>(above.z()));
+  prism.setInputCloud(down);
+  pcl::PointIndices::Ptr in_prism(new pcl::PointIndices);
+  prism.segment(*in_prism);
+  result.status = TabletopStatus::NoObjects;
+  if (in_prism->indices.empty()) return result;
+
+  // Euclidean clusters of the downsampled points in the prism; their size limits apply
+  // to full-resolution points below, so none is dropped here.
+  pcl::search::KdTree<Point>::Ptr tree(new pcl::search::KdTree<Point>);
+  std::vector<pcl::PointIndices> clusters;
+  pcl::EuclideanClusterExtraction<Point> ec;
+  ec.setClusterTolerance(params.cluster_tolerance);
+  ec.setMinClusterSize(1);
+  ec.setMaxClusterSize(std::numeric_limits<int>::max());
+  ec.setSearchMethod(tree);
+  ec.setInputCloud(down);
+  ec.setIndices(in_prism);
+  ec.extract(clusters);
+  if (clusters.empty()) return result;
+
+  // Full resolution: the valid pixels in the same prism, each given the cluster of the
+  // nearest clustered voxel point within cluster_tolerance.
+  pcl::PointIndices::Ptr candidates(new pcl::PointIndices);
+  for (std::size_t i = 0; i < cloud.points.size(); ++i) {
+    const CloudPoint& p = cloud.points[i];
+    if (!p.valid()) continue;
+    const double h = plane.n.dot(Eigen::Vector3d(p.x, p.y, p.z)) + plane.d;
+    // A margin: the prism's plane is PCL's refit of the hull, close to but not this one.
+    if (h >= params.min_height - params.plane_threshold &&
+        h <= params.max_height + params.plane_threshold)
+      candidates->indices.push_back(static_cast<int>(i));
+  }
+  pcl::PointIndices full_in_prism;
+  if (!candidates->indices.empty()) {
+    prism.setInputCloud(full);
+    prism.setIndices(candidates);
+    prism.segment(full_in_prism);
+  }
+  Cloud::Ptr clustered(new Cloud);
+  std::vector<int> label;
+  for (std::size_t k = 0; k < clusters.size(); ++k)
+    for (int i : clusters[k].indices) {
+      clustered->push_back((*down)[i]);
+      label.push_back(static_cast<int>(k));
+    }
+  pcl::KdTreeFLANN<Point> nearest;
+  nearest.setInputCloud(clustered);
+  std::vector<std::vector<std::uint32_t>> members(clusters.size());
+  std::vector<int> k_index(1);
+  std::vector<float> k_sqr(1);
+  const float max_sqr = static_cast<float>(params.cluster_tolerance * params.cluster_tolerance);
+  for (int i : full_in_prism.indices) {
+    if (nearest.nearestKSearch((*full)[i], 1, k_index, k_sqr) < 1 || k_sqr[0] > max_sqr) continue;
+    members[label[k_index[0]]].push_back(static_cast<std::uint32_t>(i));
+  }
+  for (std::vector<std::uint32_t>& m : members) {
+    if (m.size() < static_cast<std::size_t>(params.min_cluster_points) ||
+        m.size() > static_cast<std::size_t>(params.max_cluster_points))
+      continue;
+    std::sort(m.begin(), m.end());
+    result.objects.push_back(detail::describe_object(cloud, std::move(m), plane));
+  }
+  detail::finish(result);
+  return result;
+}
+
+}  // namespace vistask::perception

@@ -1,0 +1,450 @@
+#include <vistask/perception/tabletop.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <limits>
+#include <map>
+#include <random>
+#include <string>
+#include <vector>
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <visp3/core/vpRotationMatrix.h>
+#include <visp3/core/vpTranslationVector.h>
+
+#include <vistask/tasks/error.hpp>
+
+using namespace vistask::perception;
+using ::testing::HasSubstr;
+
+namespace {
+
+// ---- A small analytic ray caster: rectangles and boxes, exact depth plus seeded noise ----
+
+struct Solid {
+  enum Kind { Rect, Box } kind;
+  std::uint16_t id;
+  vpHomogeneousMatrix wMo;
+  double sx, sy, sz;  // full sizes [m]; a Rect lies in o's x-y plane
+};
+
+struct Synthetic {
+  OrganisedCloud cloud;
+  vpImage<std::uint16_t> label;
+  vpHomogeneousMatrix wMk;
+};
+
+// The sensor pose at eye looking at target, x_k horizontal (z_w up).
+vpHomogeneousMatrix look_at(const vpColVector& eye, const vpColVector& target) {
+  vpColVector z = target - eye;
+  z.normalize();
+  vpColVector x = vpColVector::crossProd(z, vpColVector{0.0, 0.0, 1.0});
+  x.normalize();
+  const vpColVector y = vpColVector::crossProd(z, x);
+  vpRotationMatrix R;
+  for (unsigned r = 0; r < 3; ++r) {
+    R[r][0] = x[r];
+    R[r][1] = y[r];
+    R[r][2] = z[r];
+  }
+  return vpHomogeneousMatrix(vpTranslationVector(eye[0], eye[1], eye[2]), R);
+}
+
+// Ray parameter of the first hit of o + t d (in the solid's frame), or +inf.
+double hit(const Solid& s, const double o[3], const double d[3]) {
+  const double inf = std::numeric_limits<double>::infinity();
+  if (s.kind == Solid::Rect) {
+    if (std::abs(d[2]) < 1e-12) return inf;
+    const double t = -o[2] / d[2];
+    if (t <= 0) return inf;
+    const double x = o[0] + t * d[0], y = o[1] + t * d[1];
+    return std::abs(x) <= s.sx / 2 && std::abs(y) <= s.sy / 2 ? t : inf;
+  }
+  const double half[3] = {s.sx / 2, s.sy / 2, s.sz / 2};
+  double t0 = 0.0, t1 = inf;
+  for (int a = 0; a < 3; ++a) {
+    if (std::abs(d[a]) < 1e-12) {
+      if (std::abs(o[a]) > half[a]) return inf;
+      continue;
+    }
+    double ta = (-half[a] - o[a]) / d[a], tb = (half[a] - o[a]) / d[a];
+    if (ta > tb) std::swap(ta, tb);
+    t0 = std::max(t0, ta);
+    t1 = std::min(t1, tb);
+  }
+  return t0 <= t1 && t0 > 0 ? t0 : inf;
+}
+
+Synthetic cast(const std::vector<Solid>& solids, const vpHomogeneousMatrix& wMk,
+               double noise_sigma = 0.0, unsigned W = 320, unsigned H = 240,
+               std::uint32_t seed = 7) {
+  const vpCameraParameters cam(262.5, 262.5, (W - 1) / 2.0, (H - 1) / 2.0);
+  vpImage<float> depth(H, W, std::numeric_limits<float>::quiet_NaN());
+  vpImage<vpRGBa> colour(H, W, vpRGBa(128, 128, 128, 255));
+  Synthetic out;
+  out.label.resize(H, W, 0);
+  out.wMk = wMk;
+  std::mt19937 rng(seed);
+  std::normal_distribution<double> noise(0.0, 1.0);
+  std::vector<vpHomogeneousMatrix> oMk;
+  for (const Solid& s : solids) oMk.push_back(s.wMo.inverse() * wMk);
+  for (unsigned v = 0; v < H; ++v)
+    for (unsigned u = 0; u < W; ++u) {
+      const double dk[3] = {(u - cam.get_u0()) / cam.get_px(), (v - cam.get_v0()) / cam.get_py(),
+                            1.0};
+      double best = std::numeric_limits<double>::infinity();
+      std::uint16_t id = 0;
+      for (std::size_t k = 0; k < solids.size(); ++k) {
+        const vpHomogeneousMatrix& M = oMk[k];
+        double o[3], d[3];
+        for (int r = 0; r < 3; ++r) {
+          o[r] = M[r][3];
+          d[r] = M[r][0] * dk[0] + M[r][1] * dk[1] + M[r][2] * dk[2];
+        }
+        const double t = hit(solids[k], o, d);  // = depth along z_k, since dk[2] = 1
+        if (t < best) {
+          best = t;
+          id = solids[k].id;
+        }
+      }
+      if (std::isfinite(best)) {
+        depth[v][u] = static_cast<float>(best + noise_sigma * best * best * noise(rng));
+        out.label[v][u] = id;
+      }
+    }
+  out.cloud = cloud_from_depth(depth, colour, cam);
+  return out;
+}
+
+vpHomogeneousMatrix place(double x, double y, double z, double yaw = 0.0) {
+  return vpHomogeneousMatrix(x, y, z, 0.0, 0.0, yaw);
+}
+
+constexpr double kTableTop = 0.75;
+constexpr std::uint16_t kFloor = 1, kTable = 2;
+
+// A 1.2 x 0.8 m table on a floor, seen from 1 m at 45 degrees, with boxes (id >= 10) on it.
+std::vector<Solid> table_scene(const std::vector<Solid>& boxes) {
+  std::vector<Solid> s{{Solid::Rect, kFloor, place(0, 0, 0), 8.0, 8.0, 0.0},
+                       {Solid::Rect, kTable, place(0, 0, kTableTop), 1.2, 0.8, 0.0}};
+  s.insert(s.end(), boxes.begin(), boxes.end());
+  return s;
+}
+
+Solid box_on_table(std::uint16_t id, double x, double y, double sx, double sy, double sz,
+                   double yaw = 0.0) {
+  return {Solid::Box, id, place(x, y, kTableTop + sz / 2, yaw), sx, sy, sz};
+}
+
+vpHomogeneousMatrix default_view() {
+  return look_at(vpColVector{0.0, -0.7, kTableTop + 0.7}, vpColVector{0.0, 0.0, kTableTop});
+}
+
+// The expected normal in k: z_w expressed in k.
+vpColVector up_in(const vpHomogeneousMatrix& wMk) {
+  const vpRotationMatrix kRw = wMk.getRotationMatrix().inverse();
+  return vpColVector{kRw[0][2], kRw[1][2], kRw[2][2]};
+}
+
+TabletopParams params_for(const Synthetic& s) {
+  TabletopParams p;
+  p.up_k = up_in(s.wMk);
+  p.min_cluster_points = 30;
+  return p;
+}
+
+// The centroid of the cloud's points with this label.
+vpColVector label_centroid(const Synthetic& s, std::uint16_t id, std::size_t* count = nullptr) {
+  vpColVector c(3, 0.0);
+  std::size_t n = 0;
+  for (std::size_t i = 0; i < s.cloud.points.size(); ++i) {
+    const CloudPoint& p = s.cloud.points[i];
+    if (s.label.bitmap[i] != id || !p.valid()) continue;
+    c += vpColVector{p.x, p.y, p.z};
+    ++n;
+  }
+  if (count) *count = n;
+  return n ? c / static_cast<double>(n) : c;
+}
+
+// The label most of the object's pixels carry.
+std::uint16_t majority_label(const Synthetic& s, const TabletopObject& o) {
+  std::map<std::uint16_t, std::size_t> votes;
+  for (std::uint32_t i : o.pixels) ++votes[s.label.bitmap[i]];
+  return std::max_element(votes.begin(), votes.end(),
+                          [](const auto& a, const auto& b) { return a.second < b.second; })
+      ->first;
+}
+
+}  // namespace
+namespace vistask::perception {
+void PrintTo(TabletopStatus s, std::ostream* os) {
+  *os << to_string(s);
+}
+}  // namespace vistask::perception
+namespace {
+
+double dist(const vpColVector& a, const vpColVector& b) {
+  return (a - b).frobeniusNorm();
+}
+
+// What every result must satisfy, whatever the scene: finite geometry consistent with the
+// plane, pixels valid, sorted and in the cloud.
+void expect_well_formed(const TabletopResult& r, const OrganisedCloud& cloud,
+                        const TabletopParams& p) {
+  if (r.status == TabletopStatus::EmptyCloud || r.status == TabletopStatus::NoPlane) {
+    EXPECT_TRUE(r.objects.empty());
+    return;
+  }
+  vpColVector up = p.up_k;
+  up.normalize();
+  ASSERT_EQ(r.plane.normal.size(), 3u);
+  EXPECT_NEAR(r.plane.normal.frobeniusNorm(), 1.0, 1e-9);
+  EXPECT_GE(vpColVector::dotProd(r.plane.normal, up),
+            std::cos(p.max_normal_angle_deg * M_PI / 180.0) - 1e-9);
+  EXPECT_GE(r.plane.hull.size(), 3u);
+  for (const vpColVector& h : r.plane.hull)
+    EXPECT_NEAR(vpColVector::dotProd(r.plane.normal, h) + r.plane.d, 0.0, 1e-4);
+  EXPECT_EQ(r.status == TabletopStatus::Ok, !r.objects.empty());
+  for (std::size_t k = 0; k < r.objects.size(); ++k) {
+    const TabletopObject& o = r.objects[k];
+    if (k > 0) {
+      EXPECT_GE(r.objects[k - 1].pixels.size(), o.pixels.size());
+    }
+    ASSERT_GE(o.pixels.size(), static_cast<std::size_t>(p.min_cluster_points));
+    EXPECT_TRUE(std::is_sorted(o.pixels.begin(), o.pixels.end()));
+    for (std::uint32_t i : o.pixels) {
+      ASSERT_LT(i, cloud.points.size());
+      ASSERT_TRUE(cloud.points[i].valid());
+    }
+    for (unsigned a = 0; a < 3; ++a) {
+      EXPECT_TRUE(std::isfinite(o.centroid[a]));
+      EXPECT_TRUE(std::isfinite(o.extents[a]));
+      EXPECT_GE(o.extents[a], 0.0);
+    }
+    EXPECT_GE(o.extents[0], o.extents[1]);
+    // Box frame: z_b is the plane normal, the box sits on the plane; the top point is the
+    // centroid's foot raised to the box top.
+    for (unsigned a = 0; a < 3; ++a) EXPECT_NEAR(o.kMb[a][2], r.plane.normal[a], 1e-9);
+    const vpColVector centre{o.kMb[0][3], o.kMb[1][3], o.kMb[2][3]};
+    EXPECT_NEAR(vpColVector::dotProd(r.plane.normal, centre) + r.plane.d, o.extents[2] / 2, 1e-9);
+    EXPECT_NEAR(vpColVector::dotProd(r.plane.normal, o.top_point) + r.plane.d, o.extents[2], 1e-9);
+    const vpColVector up_shift = o.top_point - o.centroid;
+    EXPECT_NEAR(vpColVector::crossProd(up_shift, r.plane.normal).frobeniusNorm(), 0.0, 1e-9);
+  }
+}
+
+template <class F>
+std::string error_of(F&& f) {
+  try {
+    f();
+  } catch (const vistask::Error& e) {
+    return e.what();
+  }
+  return "";
+}
+
+}  // namespace
+
+// ---- Parameters ----
+
+TEST(TabletopParams, DefaultsAreValid) {
+  EXPECT_NO_THROW(TabletopParams{}.validate());
+}
+
+TEST(TabletopParams, ErrorsNameTheValue) {
+  const struct {
+    const char* field;
+    void (*set)(TabletopParams&);
+    const char* value;
+  } cases[] = {
+      {"up_k",
+       [](TabletopParams& p) {
+         p.up_k = vpColVector{0.0, 0.0, 0.0};
+       },
+       "0, 0, 0"},
+      {"up_k", [](TabletopParams& p) { p.up_k = vpColVector(2, 1.0); }, "2"},
+      {"max_normal_angle_deg", [](TabletopParams& p) { p.max_normal_angle_deg = 95; }, "95"},
+      {"plane_threshold", [](TabletopParams& p) { p.plane_threshold = -0.01; }, "-0.01"},
+      {"ransac_iterations", [](TabletopParams& p) { p.ransac_iterations = 0; }, "0"},
+      {"min_height", [](TabletopParams& p) { p.min_height = -0.5; }, "-0.5"},
+      {"max_height", [](TabletopParams& p) { p.max_height = 0.005; }, "0.005"},
+      {"cluster_tolerance", [](TabletopParams& p) { p.cluster_tolerance = 0; }, "0"},
+      {"min_cluster_points", [](TabletopParams& p) { p.min_cluster_points = 0; }, "0"},
+      {"max_cluster_points", [](TabletopParams& p) { p.max_cluster_points = 10; }, "10"},
+      {"voxel_size", [](TabletopParams& p) { p.voxel_size = std::nan(""); }, "nan"},
+      {"min_plane_points", [](TabletopParams& p) { p.min_plane_points = 2; }, "2"},
+      {"min_plane_width", [](TabletopParams& p) { p.min_plane_width = -1; }, "-1"},
+      {"plane_patch_link", [](TabletopParams& p) { p.plane_patch_link = 0; }, "0"},
+      {"max_plane_searches", [](TabletopParams& p) { p.max_plane_searches = 0; }, "0"},
+  };
+  for (const auto& c : cases) {
+    TabletopParams p;
+    c.set(p);
+    const std::string what = error_of([&] { p.validate(); });
+    EXPECT_THAT(what, HasSubstr(c.field)) << c.field;
+    EXPECT_THAT(what, HasSubstr(std::string("got ") + c.value)) << c.field;
+    // Both entry points validate.
+    EXPECT_THAT(error_of([&] { TabletopSegmenter s(p); }), HasSubstr(c.field));
+    EXPECT_THAT(error_of([&] { segment_tabletop_pcl(OrganisedCloud{}, p); }), HasSubstr(c.field));
+  }
+}
+
+TEST(TabletopParams, StatusNames) {
+  EXPECT_EQ(to_string(TabletopStatus::Ok), "Ok");
+  EXPECT_EQ(to_string(TabletopStatus::EmptyCloud), "EmptyCloud");
+  EXPECT_EQ(to_string(TabletopStatus::NoPlane), "NoPlane");
+  EXPECT_EQ(to_string(TabletopStatus::NoObjects), "NoObjects");
+}
+
+// ---- Analytic scenes ----
+
+TEST(TabletopSynthetic, BothPathsFindTheBoxesAndDescribeThem) {
+  const std::vector<Solid> boxes{box_on_table(10, -0.25, 0.05, 0.10, 0.06, 0.08),
+                                 box_on_table(11, 0.15, -0.12, 0.15, 0.12, 0.05, 0.5),
+                                 box_on_table(12, 0.05, 0.22, 0.05, 0.05, 0.20)};
+  const Synthetic s = cast(table_scene(boxes), default_view(), 0.0015);
+  const TabletopParams p = params_for(s);
+  TabletopSegmenter fast(p);
+  const TabletopResult results[2] = {fast.segment(s.cloud), segment_tabletop_pcl(s.cloud, p)};
+  const vpColVector up = up_in(s.wMk);
+  const vpColVector table_point =
+      (s.wMk.inverse() * vpColVector{0.0, 0.0, kTableTop, 1.0}).extract(0, 3);
+  for (const TabletopResult& r : results) {
+    ASSERT_EQ(r.status, TabletopStatus::Ok);
+    expect_well_formed(r, s.cloud, p);
+    EXPECT_GT(vpColVector::dotProd(r.plane.normal, up), std::cos(0.5 * M_PI / 180.0));
+    EXPECT_NEAR(vpColVector::dotProd(r.plane.normal, table_point) + r.plane.d, 0.0, 0.002);
+    ASSERT_EQ(r.objects.size(), boxes.size());
+    std::vector<bool> seen(boxes.size(), false);
+    for (const TabletopObject& o : r.objects) {
+      const std::uint16_t id = majority_label(s, o);
+      ASSERT_GE(id, 10);
+      ASSERT_LT(id, 10 + boxes.size());
+      EXPECT_FALSE(seen[id - 10]);
+      seen[id - 10] = true;
+      const Solid& b = boxes[id - 10];
+      EXPECT_LT(dist(o.centroid, label_centroid(s, id)), 0.005) << id;
+      EXPECT_NEAR(o.extents[2], b.sz, 0.008) << id;
+      EXPECT_NEAR(o.extents[0], std::max(b.sx, b.sy), 0.015) << id;
+      EXPECT_NEAR(o.extents[1], std::min(b.sx, b.sy), 0.015) << id;
+      // The box's centre is above the true footprint's centre.
+      const vpColVector centre_w =
+          (s.wMk * vpColVector{o.kMb[0][3], o.kMb[1][3], o.kMb[2][3], 1.0}).extract(0, 3);
+      EXPECT_NEAR(centre_w[0], b.wMo[0][3], 0.01) << id;
+      EXPECT_NEAR(centre_w[1], b.wMo[1][3], 0.01) << id;
+    }
+  }
+  // The two paths agree.
+  for (std::size_t k = 0; k < boxes.size(); ++k) {
+    EXPECT_LT(dist(results[0].objects[k].centroid, results[1].objects[k].centroid), 0.01);
+    EXPECT_EQ(majority_label(s, results[0].objects[k]), majority_label(s, results[1].objects[k]));
+  }
+}
+
+TEST(TabletopSynthetic, FastPathIsDeterministicAndReusable) {
+  const Synthetic a =
+      cast(table_scene({box_on_table(10, 0.0, 0.0, 0.1, 0.1, 0.1)}), default_view(), 0.0015);
+  const Synthetic b = cast(table_scene({box_on_table(10, 0.2, 0.1, 0.08, 0.05, 0.12)}),
+                           default_view(), 0.0015, 160, 120);
+  TabletopParams p = params_for(a);
+  p.min_plane_points = 200;
+  TabletopSegmenter seg(p);
+  const TabletopResult r1 = seg.segment(a.cloud);
+  const TabletopResult small = seg.segment(b.cloud);  // another size in between
+  const TabletopResult r2 = seg.segment(a.cloud);
+  ASSERT_EQ(r1.status, TabletopStatus::Ok);
+  ASSERT_EQ(small.status, TabletopStatus::Ok);
+  EXPECT_EQ(small.objects.size(), 1u);
+  ASSERT_EQ(r1.objects.size(), r2.objects.size());
+  EXPECT_EQ(r1.plane.d, r2.plane.d);
+  for (std::size_t k = 0; k < r1.objects.size(); ++k) {
+    EXPECT_EQ(r1.objects[k].pixels, r2.objects[k].pixels);
+    EXPECT_EQ(r1.objects[k].centroid, r2.objects[k].centroid);
+  }
+}
+
+TEST(TabletopSynthetic, ReferenceAcceptsAnUnorganisedCloud) {
+  const Synthetic s =
+      cast(table_scene({box_on_table(10, 0.0, 0.0, 0.1, 0.1, 0.1)}), default_view(), 0.0015);
+  OrganisedCloud flat = s.cloud;
+  flat.width = static_cast<unsigned>(flat.points.size());
+  flat.height = 1;
+  const TabletopParams p = params_for(s);
+  const TabletopResult r = segment_tabletop_pcl(flat, p);
+  ASSERT_EQ(r.status, TabletopStatus::Ok);
+  ASSERT_EQ(r.objects.size(), 1u);
+  EXPECT_LT(dist(r.objects[0].centroid, label_centroid(s, 10)), 0.005);
+  // The fast path needs the grid.
+  TabletopSegmenter fast(p);
+  EXPECT_EQ(fast.segment(flat).status, TabletopStatus::EmptyCloud);
+}
+
+// ---- Bad input: a status and an empty result, never garbage ----
+
+TEST(TabletopBadInput, EmptyAndAllNaNCloudsAreEmptyCloud) {
+  const Synthetic s = cast(table_scene({}), default_view());
+  OrganisedCloud nan_cloud = s.cloud;
+  for (CloudPoint& q : nan_cloud.points) q.x = q.y = q.z = std::numeric_limits<float>::quiet_NaN();
+  const TabletopParams p = params_for(s);
+  TabletopSegmenter fast(p);
+  for (const OrganisedCloud* c : {&nan_cloud, new OrganisedCloud()}) {
+    const TabletopResult rf = fast.segment(*c), rp = segment_tabletop_pcl(*c, p);
+    EXPECT_EQ(rf.status, TabletopStatus::EmptyCloud);
+    EXPECT_EQ(rp.status, TabletopStatus::EmptyCloud);
+    EXPECT_TRUE(rf.objects.empty());
+    EXPECT_TRUE(rp.objects.empty());
+    if (c != &nan_cloud) delete c;
+  }
+}
+
+TEST(TabletopBadInput, AWallOnlyIsNoPlane) {
+  // A wall 1.5 m ahead, seen from a sensor looking 20 degrees down: no horizontal plane.
+  const std::vector<Solid> wall{
+      {Solid::Box, 3, vpHomogeneousMatrix(0.0, 1.5, 1.0, 0.0, 0.0, 0.0), 6.0, 0.02, 6.0}};
+  const vpHomogeneousMatrix wMk = look_at(vpColVector{0, 0, 1.2}, vpColVector{0, 1.5, 0.65});
+  const Synthetic s = cast(wall, wMk, 0.0015);
+  ASSERT_GT(s.cloud.valid_count(), s.cloud.points.size() * 9 / 10);
+  const TabletopParams p = params_for(s);
+  TabletopSegmenter fast(p);
+  for (const TabletopResult& r : {fast.segment(s.cloud), segment_tabletop_pcl(s.cloud, p)}) {
+    EXPECT_EQ(r.status, TabletopStatus::NoPlane);
+    EXPECT_TRUE(r.objects.empty());
+  }
+}
+
+TEST(TabletopBadInput, AnEmptyTableIsNoObjects) {
+  const Synthetic s = cast(table_scene({}), default_view(), 0.0015);
+  const TabletopParams p = params_for(s);
+  TabletopSegmenter fast(p);
+  for (const TabletopResult& r : {fast.segment(s.cloud), segment_tabletop_pcl(s.cloud, p)}) {
+    EXPECT_EQ(r.status, TabletopStatus::NoObjects);
+    EXPECT_TRUE(r.objects.empty());
+    expect_well_formed(r, s.cloud, p);
+    EXPECT_GT(r.plane.inliers, s.cloud.valid_count() / 4);
+  }
+}
+
+TEST(TabletopBadInput, ObjectsWiderThanTheTable) {
+  // A board larger than the table in both directions, then a long bar across it that sticks
+  // out on both sides: results stay well formed and the two paths agree on the status.
+  const std::vector<std::vector<Solid>> scenes{
+      {box_on_table(10, 0.0, 0.0, 1.6, 1.2, 0.05)},
+      {box_on_table(10, 0.0, 0.0, 2.0, 0.1, 0.08), box_on_table(11, 0.2, -0.2, 0.1, 0.1, 0.1)}};
+  for (const auto& boxes : scenes) {
+    const Synthetic s = cast(table_scene(boxes), default_view(), 0.0015);
+    const TabletopParams p = params_for(s);
+    TabletopSegmenter fast(p);
+    const TabletopResult rf = fast.segment(s.cloud), rp = segment_tabletop_pcl(s.cloud, p);
+    expect_well_formed(rf, s.cloud, p);
+    expect_well_formed(rp, s.cloud, p);
+    EXPECT_EQ(rf.status, rp.status);
+    EXPECT_EQ(rf.objects.size(), rp.objects.size());
+    // Every object lies above the plane and inside the prism's height.
+    for (const TabletopResult* r : {&rf, &rp})
+      for (const TabletopObject& o : r->objects) EXPECT_LE(o.extents[2], p.max_height + 1e-9);
+  }
+}
