@@ -48,3 +48,36 @@ vistask_add_test(test_tabletop
   LIBS vistask::perception vistask::robots ${PCL_LIBRARIES})
 target_include_directories(test_tabletop SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
 target_compile_definitions(test_tabletop PRIVATE ${PCL_DEFINITIONS})
+
+# The PCD tool (examples/tools/vistask_tabletop_pcd.cpp) on a cloud written by the test
+# above: three boxes on a table seen from 45 degrees above (up_k = (0, -0.7071, -0.7071)).
+if(TARGET vistask_tabletop_pcd)
+  set(tabletop_pcd ${CMAKE_CURRENT_BINARY_DIR}/tabletop_fixture.pcd)
+  add_test(NAME tool_tabletop_pcd_fixture
+           COMMAND test_tabletop --gtest_filter=TabletopPcd.ARecordedSceneSegmentsLikeTheLiveCloud)
+  set_tests_properties(tool_tabletop_pcd_fixture PROPERTIES
+    ENVIRONMENT VISTASK_TABLETOP_PCD=${tabletop_pcd} FIXTURES_SETUP tabletop_pcd)
+  foreach(path fast reference)
+    set(extra "")
+    if(path STREQUAL reference)
+      set(extra --reference)
+    endif()
+    add_test(NAME tool_tabletop_pcd_${path}
+             COMMAND vistask_tabletop_pcd ${tabletop_pcd} --up 0,-0.70710678,-0.70710678 ${extra})
+    set_tests_properties(tool_tabletop_pcd_${path} PROPERTIES FIXTURES_REQUIRED tabletop_pcd
+      PASS_REGULAR_EXPRESSION "status Ok\nplane: normal \\(-?0\\.000[0-9], -0\\.70[0-9]+, -0\\.70[0-9]+\\)[^\n]*\n3 objects\n")
+  endforeach()
+  # The default up (0, -1, 0) is 45 degrees off this table: no plane, still a success.
+  add_test(NAME tool_tabletop_pcd_wrong_up COMMAND vistask_tabletop_pcd ${tabletop_pcd})
+  set_tests_properties(tool_tabletop_pcd_wrong_up PROPERTIES FIXTURES_REQUIRED tabletop_pcd
+    PASS_REGULAR_EXPRESSION "status NoPlane\n")
+  add_test(NAME tool_tabletop_pcd_missing_file COMMAND vistask_tabletop_pcd /nonexistent/cloud.pcd)
+  set_tests_properties(tool_tabletop_pcd_missing_file PROPERTIES WILL_FAIL TRUE)
+  add_test(NAME tool_tabletop_pcd_missing_file_named COMMAND vistask_tabletop_pcd /nonexistent/cloud.pcd)
+  set_tests_properties(tool_tabletop_pcd_missing_file_named PROPERTIES
+    PASS_REGULAR_EXPRESSION "/nonexistent/cloud.pcd")
+  add_test(NAME tool_tabletop_pcd_bad_option
+           COMMAND vistask_tabletop_pcd ${tabletop_pcd} --threshold -1)
+  set_tests_properties(tool_tabletop_pcd_bad_option PROPERTIES FIXTURES_REQUIRED tabletop_pcd
+    WILL_FAIL TRUE)
+endif()

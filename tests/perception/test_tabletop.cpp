@@ -1,8 +1,11 @@
+#include <vistask/perception/pcd_io.hpp>
 #include <vistask/perception/tabletop.hpp>
 
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <cstdio>
+#include <cstdlib>
 #include <limits>
 #include <map>
 #include <random>
@@ -447,4 +450,32 @@ TEST(TabletopBadInput, ObjectsWiderThanTheTable) {
     for (const TabletopResult* r : {&rf, &rp})
       for (const TabletopObject& o : r->objects) EXPECT_LE(o.extents[2], p.max_height + 1e-9);
   }
+}
+
+// ---- Recorded clouds ----
+
+// Written where VISTASK_TABLETOP_PCD says (the ctest fixture of the vistask_tabletop_pcd
+// tool's tests), else in the test's scratch folder.
+TEST(TabletopPcd, ARecordedSceneSegmentsLikeTheLiveCloud) {
+  const std::vector<Solid> boxes{box_on_table(10, -0.25, 0.05, 0.10, 0.06, 0.08),
+                                 box_on_table(11, 0.15, -0.12, 0.15, 0.12, 0.05, 0.5),
+                                 box_on_table(12, 0.05, 0.22, 0.05, 0.05, 0.20)};
+  const Synthetic s = cast(table_scene(boxes), default_view(), 0.0015, 640, 480);
+  const char* env = std::getenv("VISTASK_TABLETOP_PCD");
+  const std::string path =
+      env ? std::string(env) : ::testing::TempDir() + "vistask_tabletop_recorded.pcd";
+  write_pcd(path, s.cloud, PcdFormat::BinaryCompressed);
+  const OrganisedCloud recorded = read_pcd(path);
+  TabletopParams p = params_for(s);
+  p.min_cluster_points = 50;
+  TabletopSegmenter fast(p);
+  const TabletopResult live = fast.segment(s.cloud), back = fast.segment(recorded);
+  ASSERT_EQ(live.status, TabletopStatus::Ok);
+  ASSERT_EQ(back.objects.size(), boxes.size());
+  ASSERT_EQ(live.objects.size(), back.objects.size());
+  for (std::size_t k = 0; k < live.objects.size(); ++k) {
+    EXPECT_EQ(live.objects[k].pixels, back.objects[k].pixels);
+    EXPECT_EQ(live.objects[k].centroid, back.objects[k].centroid);
+  }
+  if (!env) std::remove(path.c_str());
 }

@@ -1,0 +1,89 @@
+// vistask_tabletop_pcd: reads a PCD file and prints the table plane and the objects on it
+// (thesis §4.3.1.3): per object its centroid, the size of its bounding box on the plane and
+// the point on its top face above the centroid (thesis Fig. 4.7).
+//
+//   vistask_tabletop_pcd FILE.pcd [--up x,y,z] [--voxel M] [--threshold M] [--min-height M]
+//                        [--max-height M] [--tolerance M] [--min-points N] [--reference]
+//
+// Frames: everything is in the cloud's frame k (the sensor frame for a recorded cloud).
+// --up is the expected table normal in k, pointing away from the table (default 0,-1,0: a
+// sensor with y down, looking horizontally). The fast path needs an organised cloud;
+// --reference runs PCL's textbook pipeline instead (also used, with a note, for an
+// unorganised file). Lengths in metres.
+//
+// Exit code 0 when the segmentation ran (whatever it found: the status is printed), 1 on a
+// bad file or option value, CLI11's code on a bad command line.
+#include <cstdio>
+#include <string>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+
+#include <vistask/perception/pcd_io.hpp>
+#include <vistask/perception/tabletop.hpp>
+#include <vistask/tasks/error.hpp>
+
+using namespace vistask;
+
+int main(int argc, char** argv) {
+  CLI::App app{"Segment the table plane and the objects on it in a PCD file"};
+  std::string path;
+  app.add_option("FILE", path, "PCD file (organised for the fast path)")->required();
+  perception::TabletopParams params;
+  std::vector<double> up{params.up_k[0], params.up_k[1], params.up_k[2]};
+  app.add_option("--up", up, "expected table normal in the cloud's frame")
+      ->delimiter(',')
+      ->expected(3)
+      ->default_str("0,-1,0");
+  app.add_option("--voxel", params.voxel_size, "voxel size of the reference [m]")
+      ->capture_default_str();
+  app.add_option("--threshold", params.plane_threshold, "plane inlier distance [m]")
+      ->capture_default_str();
+  app.add_option("--min-height", params.min_height, "lowest object point above the plane [m]")
+      ->capture_default_str();
+  app.add_option("--max-height", params.max_height, "highest object point above the plane [m]")
+      ->capture_default_str();
+  app.add_option("--tolerance", params.cluster_tolerance, "cluster neighbour distance [m]")
+      ->capture_default_str();
+  app.add_option("--min-points", params.min_cluster_points, "smallest object [points]")
+      ->capture_default_str();
+  bool reference = false;
+  app.add_flag("--reference", reference, "run PCL's pipeline instead of the fast path");
+  CLI11_PARSE(app, argc, argv);
+
+  try {
+    params.up_k = vpColVector{up[0], up[1], up[2]};
+    params.validate();
+    const perception::OrganisedCloud cloud = perception::read_pcd(path);
+    std::printf("cloud %s (%ux%u, %zu valid points)\n", path.c_str(), cloud.width, cloud.height,
+                cloud.valid_count());
+    if (!reference && !cloud.organised()) {
+      std::printf("unorganised cloud: PCL's pipeline instead of the fast path\n");
+      reference = true;
+    }
+    std::printf("%s\n", reference ? "PCL reference pipeline" : "fast path");
+    const perception::TabletopResult result =
+        reference ? perception::segment_tabletop_pcl(cloud, params)
+                  : perception::TabletopSegmenter(params).segment(cloud);
+    std::printf("status %s\n", perception::to_string(result.status).c_str());
+    if (result.status == perception::TabletopStatus::EmptyCloud ||
+        result.status == perception::TabletopStatus::NoPlane)
+      return 0;
+    const perception::TablePlane& p = result.plane;
+    std::printf("plane: normal (%.4f, %.4f, %.4f), d %.4f m, %zu inliers, hull of %zu points\n",
+                p.normal[0], p.normal[1], p.normal[2], p.d, p.inliers, p.hull.size());
+    std::printf("%zu objects\n", result.objects.size());
+    for (std::size_t k = 0; k < result.objects.size(); ++k) {
+      const perception::TabletopObject& o = result.objects[k];
+      std::printf("object %zu: %zu points\n", k + 1, o.pixels.size());
+      std::printf("  centroid (%.4f, %.4f, %.4f) m\n", o.centroid[0], o.centroid[1], o.centroid[2]);
+      std::printf("  size %.3f x %.3f x %.3f m\n", o.extents[0], o.extents[1], o.extents[2]);
+      std::printf("  top point (%.4f, %.4f, %.4f) m\n", o.top_point[0], o.top_point[1],
+                  o.top_point[2]);
+    }
+  } catch (const vistask::Error& e) {
+    std::fprintf(stderr, "vistask_tabletop_pcd: %s\n", e.what());
+    return 1;
+  }
+  return 0;
+}
