@@ -62,8 +62,8 @@ bool inside_convex(const std::vector<Point2>& h, float x, float y) {
 //! Least-squares plane of the points within threshold of `plane`, oriented like up; false
 //! with fewer than 3 points.
 bool refit(const OrganisedCloud& cloud, const std::vector<std::uint32_t>& pixels,
-           const detail::Plane& plane, double threshold, const Eigen::Vector3d& up,
-           detail::Plane& out) {
+           std::size_t stride, const detail::Plane& plane, double threshold,
+           const Eigen::Vector3d& up, detail::Plane& out) {
   const Eigen::Vector3f n = plane.n.cast<float>();
   const float d = static_cast<float>(plane.d), thr = static_cast<float>(threshold);
   // Moments relative to a point of the plane, in double.
@@ -71,8 +71,8 @@ bool refit(const OrganisedCloud& cloud, const std::vector<std::uint32_t>& pixels
   Eigen::Vector3d s = Eigen::Vector3d::Zero();
   Eigen::Matrix3d ss = Eigen::Matrix3d::Zero();
   std::size_t count = 0;
-  for (std::uint32_t i : pixels) {
-    const CloudPoint& p = cloud.points[i];
+  for (std::size_t k = 0; k < pixels.size(); k += stride) {
+    const CloudPoint& p = cloud.points[pixels[k]];
     const Eigen::Vector3f q(p.x, p.y, p.z);
     if (std::abs(n.dot(q) + d) > thr) continue;
     const Eigen::Vector3d r = q.cast<double>() - origin;
@@ -135,7 +135,9 @@ TabletopResult TabletopSegmenter::segment(const OrganisedCloud& cloud) {
   for (int search = 0; search < params_.max_plane_searches && active_.size() >= 3; ++search) {
     // RANSAC on the active samples, scored on about 4000 of them.
     const std::uint32_t n_active = static_cast<std::uint32_t>(active_.size());
-    const std::size_t stride = std::max<std::size_t>(1, active_.size() / 4000);
+    const std::size_t stride = std::max<std::size_t>(1, active_.size() / 3000);
+    const std::size_t n_scored = (active_.size() + stride - 1) / stride;
+    double needed = std::numeric_limits<double>::infinity();
     std::size_t best_score = 0;
     detail::Plane best;
     for (int it = 0; it < params_.ransac_iterations; ++it) {
@@ -161,13 +163,21 @@ TabletopResult TabletopSegmenter::segment(const OrganisedCloud& cloud) {
         best_score = score;
         best.n = n.cast<double>();
         best.d = d;
+        // Adaptive stop (as PCL's RANSAC, probability 0.99): enough draws to have found an
+        // all-inlier triple of a plane with this inlier ratio.
+        const double w = static_cast<double>(score) / static_cast<double>(n_scored);
+        const double p_fail = 1.0 - w * w * w;
+        if (p_fail <= 0.0) break;
+        needed = std::min(needed, std::log(0.01) / std::log(p_fail));
       }
+      if (static_cast<double>(it + 1) >= needed) break;
     }
     if (best_score < 3) break;
     detail::Plane candidate = best;
     bool ok = true;
-    for (int k = 0; k < 3 && ok; ++k)
-      ok = refit(cloud, active_, candidate, params_.plane_threshold, up, candidate);
+    for (int k = 0; k < 2 && ok; ++k)
+      ok = refit(cloud, active_, std::max<std::size_t>(1, active_.size() / 8000), candidate,
+                 params_.plane_threshold, up, candidate);
     if (!ok) candidate = best;
     ok = ok && candidate.n.dot(up) >= static_cast<double>(cos_max);
     const Eigen::Vector3f cn = candidate.n.cast<float>();
@@ -218,7 +228,10 @@ TabletopResult TabletopSegmenter::segment(const OrganisedCloud& cloud) {
         const CloudPoint& p = cloud.points[grid_[grid_queue_[k]]];
         patch_.push_back({p.x, p.y, p.z});
       }
-      count = detail::count_inliers(cloud, candidate, params_.plane_threshold);
+      // Full-resolution inliers, estimated from the sample grid (counted exactly below).
+      std::size_t sampled = 0;
+      for (std::int32_t label : grid_label_) sampled += label == 0 ? 1 : 0;
+      count = sampled * step * step;
       ok = detail::accepted(count, detail::in_plane_width(patch_, candidate), params_);
     }
     next_active_.clear();
@@ -246,6 +259,7 @@ TabletopResult TabletopSegmenter::segment(const OrganisedCloud& cloud) {
   const float nan = std::numeric_limits<float>::quiet_NaN();
   distance_.resize(N);
   component_.resize(N);
+  plane_inliers = 0;
   row_first_.assign(H, -1);
   row_last_.assign(H, -1);
   col_first_.assign(W, -1);
@@ -262,6 +276,7 @@ TabletopResult TabletopSegmenter::segment(const OrganisedCloud& cloud) {
       const float h = n.x() * p.x + n.y() * p.y + n.z() * p.z + d;
       dist[u] = h;
       if (std::abs(h) <= thr) {
+        ++plane_inliers;
         const std::int32_t ui = static_cast<std::int32_t>(u), vi = static_cast<std::int32_t>(v);
         if (row_first_[v] < 0) row_first_[v] = ui;
         row_last_[v] = ui;
