@@ -56,6 +56,9 @@ void TabletopParams::validate() const {
           str(min_plane_width));
   require(std::isfinite(plane_patch_link) && plane_patch_link > 0.0, "plane_patch_link must be > 0",
           str(plane_patch_link));
+  require(std::isfinite(plane_separation) && plane_separation >= plane_threshold,
+          "plane_separation must be >= plane_threshold " + str(plane_threshold),
+          str(plane_separation));
   require(max_plane_searches >= 1, "max_plane_searches must be >= 1", str(max_plane_searches));
 }
 
@@ -132,6 +135,19 @@ double in_plane_width(const std::vector<std::array<float, 3>>& points, const Pla
 bool accepted(std::size_t inliers, double patch_width, const TabletopParams& params) {
   return inliers >= static_cast<std::size_t>(params.min_plane_points) &&
          patch_width >= params.min_plane_width;
+}
+
+bool foot_unseen(const OrganisedCloud& cloud, const Eigen::Vector3f& p, float height,
+                 const Eigen::Vector3f& n, float margin) {
+  if (!cloud.intrinsics || !cloud.organised()) return false;
+  const Eigen::Vector3f f = p - height * n;
+  if (!(f.z() > 0.0f)) return true;
+  const vpCameraParameters& cam = *cloud.intrinsics;
+  const double u = std::round(cam.get_u0() + cam.get_px() * f.x() / f.z());
+  const double v = std::round(cam.get_v0() + cam.get_py() * f.y() / f.z());
+  if (!(u >= 0.0 && v >= 0.0 && u < cloud.width && v < cloud.height)) return true;
+  const CloudPoint& seen = cloud.at(static_cast<unsigned>(u), static_cast<unsigned>(v));
+  return !seen.valid() || seen.z < f.z() - margin;
 }
 
 TablePlane table_plane(const Plane& plane, std::size_t inliers, std::vector<vpColVector> hull) {

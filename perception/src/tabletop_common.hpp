@@ -42,6 +42,12 @@ double in_plane_width(const std::vector<std::array<float, 3>>& points, const Pla
 //! plane_threshold, patch_width the width of its largest connected patch.
 bool accepted(std::size_t inliers, double patch_width, const TabletopParams& params);
 
+//! Whether the sensor cannot see the plane at the foot of p (p - h n): the foot projects
+//! outside the image (or behind the sensor), or its pixel has no depth or sees something
+//! more than `margin` in front of it. False when the intrinsics are unknown.
+bool foot_unseen(const OrganisedCloud& cloud, const Eigen::Vector3f& p, float height,
+                 const Eigen::Vector3f& n, float margin);
+
 //! The TablePlane of the result (hull given as 3D points on the plane).
 TablePlane table_plane(const Plane& plane, std::size_t inliers, std::vector<vpColVector> hull);
 

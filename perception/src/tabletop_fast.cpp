@@ -9,6 +9,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
 #include <limits>
 
 #include <Eigen/Eigenvalues>
@@ -234,15 +236,20 @@ TabletopResult TabletopSegmenter::segment(const OrganisedCloud& cloud) {
       count = sampled * step * step;
       ok = detail::accepted(count, detail::in_plane_width(patch_, candidate), params_);
     }
+    if (getenv("TT_DEBUG"))
+      fprintf(stderr,
+              "DBG search %d active %zu best %zu n %.3f %.3f %.3f d %.3f ok %d count %zu patch %zu "
+              "width %.3f\n",
+              search, active_.size(), best_score, candidate.n.x(), candidate.n.y(), candidate.n.z(),
+              candidate.d, ok, count, patch_.size(), detail::in_plane_width(patch_, candidate));
     next_active_.clear();
     if (ok) {
       found = true;
       plane = candidate;
       plane_inliers = count;
+      const float above = static_cast<float>(params_.plane_separation);
       for (std::uint32_t i : active_)  // a table may stand on this plane: search above it
-        if (height(i) > thr) next_active_.push_back(i);
-    } else if (found) {
-      break;
+        if (height(i) > above) next_active_.push_back(i);
     } else {
       for (std::uint32_t i : active_)  // not a table: search the other points
         if (std::abs(height(i)) > thr) next_active_.push_back(i);
@@ -334,7 +341,9 @@ TabletopResult TabletopSegmenter::segment(const OrganisedCloud& cloud) {
     if (!(h >= hmin && h <= hmax)) continue;
     const CloudPoint& p = cloud.points[i];
     const Eigen::Vector3f q(p.x, p.y, p.z);
-    if (!inside_convex(hull_, e1.dot(q), e2.dot(q))) continue;
+    if (!inside_convex(hull_, e1.dot(q), e2.dot(q)) &&
+        !detail::foot_unseen(cloud, q, h, n, 2.0f * thr))
+      continue;
     component_[i] = kUnlabelled;
     ++n_candidates;
   }

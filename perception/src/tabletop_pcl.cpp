@@ -80,7 +80,15 @@ TabletopResult segment_tabletop_pcl(const OrganisedCloud& cloud, const TabletopP
     bool ok = candidate.n.dot(up) >= cos_max;
     std::size_t count = 0;
     if (ok) {
-      // The largest connected patch of the inliers must be wider than any object top.
+      // The largest connected patch of the inliers must be wider than any object top:
+      // Euclidean clusters of the inliers, on a coarser grid of half the link distance.
+      Cloud::Ptr coarse(new Cloud);
+      pcl::VoxelGrid<Point> coarse_grid;
+      coarse_grid.setInputCloud(down);
+      coarse_grid.setIndices(in);
+      const float coarse_leaf = static_cast<float>(0.5 * params.plane_patch_link);
+      coarse_grid.setLeafSize(coarse_leaf, coarse_leaf, coarse_leaf);
+      coarse_grid.filter(*coarse);
       std::vector<pcl::PointIndices> patches;
       pcl::EuclideanClusterExtraction<Point> ec;
       pcl::search::KdTree<Point>::Ptr patch_tree(new pcl::search::KdTree<Point>);
@@ -88,13 +96,12 @@ TabletopResult segment_tabletop_pcl(const OrganisedCloud& cloud, const TabletopP
       ec.setMinClusterSize(1);
       ec.setMaxClusterSize(std::numeric_limits<int>::max());
       ec.setSearchMethod(patch_tree);
-      ec.setInputCloud(down);
-      ec.setIndices(in);
+      ec.setInputCloud(coarse);
       ec.extract(patches);  // sorted by decreasing size
       std::vector<std::array<float, 3>> patch;
       if (!patches.empty())
         for (int i : patches.front().indices) {
-          const Point& q = (*down)[i];
+          const Point& q = (*coarse)[i];
           patch.push_back({q.x, q.y, q.z});
         }
       count = detail::count_inliers(cloud, candidate, params.plane_threshold);
@@ -110,11 +117,9 @@ TabletopResult segment_tabletop_pcl(const OrganisedCloud& cloud, const TabletopP
       // A table may stand on this plane: search above it.
       for (int i : *active) {
         const Point& q = (*down)[i];
-        if (plane.n.dot(Eigen::Vector3d(q.x, q.y, q.z)) + plane.d > params.plane_threshold)
+        if (plane.n.dot(Eigen::Vector3d(q.x, q.y, q.z)) + plane.d > params.plane_separation)
           next->push_back(i);
       }
-    } else if (found) {
-      break;
     } else {
       // Not a table: search the other points.
       std::vector<bool> taken(down->size(), false);
@@ -157,6 +162,23 @@ TabletopResult segment_tabletop_pcl(const OrganisedCloud& cloud, const TabletopP
   prism.setInputCloud(down);
   pcl::PointIndices::Ptr in_prism(new pcl::PointIndices);
   prism.segment(*in_prism);
+  // Object points whose foot on the plane the sensor cannot see (out of view, occluded or
+  // without depth): the table may continue there.
+  const Eigen::Vector3f nf = plane.n.cast<float>();
+  const float df = static_cast<float>(plane.d);
+  auto out_of_view = [&](const Point& q, pcl::Indices& indices, int i) {
+    const Eigen::Vector3f p = q.getVector3fMap();
+    const float h = nf.dot(p) + df;
+    if (h >= params.min_height && h <= params.max_height &&
+        detail::foot_unseen(cloud, p, h, nf, 2.0f * static_cast<float>(params.plane_threshold)))
+      indices.push_back(i);
+  };
+  {
+    std::vector<bool> taken(down->size(), false);
+    for (int i : in_prism->indices) taken[i] = true;
+    for (std::size_t i = 0; i < down->size(); ++i)
+      if (!taken[i]) out_of_view((*down)[i], in_prism->indices, static_cast<int>(i));
+  }
   result.status = TabletopStatus::NoObjects;
   if (in_prism->indices.empty()) return result;
 
@@ -191,6 +213,10 @@ TabletopResult segment_tabletop_pcl(const OrganisedCloud& cloud, const TabletopP
     prism.setInputCloud(full);
     prism.setIndices(candidates);
     prism.segment(full_in_prism);
+    std::vector<bool> taken(full->size(), false);
+    for (int i : full_in_prism.indices) taken[i] = true;
+    for (int i : candidates->indices)
+      if (!taken[i]) out_of_view((*full)[i], full_in_prism.indices, i);
   }
   Cloud::Ptr clustered(new Cloud);
   std::vector<int> label;

@@ -283,6 +283,7 @@ TEST(TabletopParams, ErrorsNameTheValue) {
       {"min_plane_width", [](TabletopParams& p) { p.min_plane_width = -1; }, "-1"},
       {"plane_patch_link", [](TabletopParams& p) { p.plane_patch_link = 0; }, "0"},
       {"max_plane_searches", [](TabletopParams& p) { p.max_plane_searches = 0; }, "0"},
+      {"plane_separation", [](TabletopParams& p) { p.plane_separation = 0.001; }, "0.001"},
   };
   for (const auto& c : cases) {
     TabletopParams p;

@@ -31,8 +31,11 @@ struct TabletopParams {
   //! RANSAC inlier distance to the plane [m].
   double plane_threshold{0.01};
   int ransac_iterations{200};
-  //! Points between min_height and max_height above the plane, inside its hull, belong to
-  //! objects [m].
+  //! Points between min_height and max_height above the plane belong to objects [m] if
+  //! they are inside the prism over the table's hull, or if the sensor cannot see the plane
+  //! at their foot (out of view, occluded, no depth: the table may continue there; only
+  //! when the cloud's intrinsics are known): an object cut by the image border or hiding
+  //! the table's edge keeps its visible part.
   double min_height{0.01};
   double max_height{0.5};
   //! Euclidean clustering: neighbour distance [m] and cluster size limits [points of the
@@ -55,10 +58,12 @@ struct TabletopParams {
   //! the thin band where a near-horizontal plane cuts a wall, are not tables.
   double min_plane_width{0.25};
   double plane_patch_link{0.05};
-  //! The table is the highest accepted plane: after a plane is accepted, the points above
-  //! it are searched again (the floor is found first when it has more support), at most
-  //! this many searches in all.
-  int max_plane_searches{4};
+  //! The table is the highest accepted plane: after a plane is accepted, the points more
+  //! than plane_separation above it are searched again (the floor is found first when it
+  //! has more support); a rejected plane's inliers are left out of the next search; at
+  //! most max_plane_searches searches in all.
+  double plane_separation{0.1};
+  int max_plane_searches{6};
 
   //! Throws vistask::Error naming the bad value.
   void validate() const;
