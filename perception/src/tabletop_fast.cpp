@@ -9,8 +9,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
-#include <cstdlib>
 #include <limits>
 
 #include <Eigen/Eigenvalues>
@@ -236,12 +234,6 @@ TabletopResult TabletopSegmenter::segment(const OrganisedCloud& cloud) {
       count = sampled * step * step;
       ok = detail::accepted(count, detail::in_plane_width(patch_, candidate), params_);
     }
-    if (getenv("TT_DEBUG"))
-      fprintf(stderr,
-              "DBG search %d active %zu best %zu n %.3f %.3f %.3f d %.3f ok %d count %zu patch %zu "
-              "width %.3f\n",
-              search, active_.size(), best_score, candidate.n.x(), candidate.n.y(), candidate.n.z(),
-              candidate.d, ok, count, patch_.size(), detail::in_plane_width(patch_, candidate));
     next_active_.clear();
     if (ok) {
       found = true;
