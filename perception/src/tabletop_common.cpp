@@ -44,6 +44,8 @@ void TabletopParams::validate() const {
           str(min_height));
   require(std::isfinite(max_height) && max_height > min_height,
           "max_height must be finite and > min_height " + str(min_height), str(max_height));
+  require(std::isfinite(base_height) && base_height >= 0.0 && base_height <= min_height,
+          "base_height must be in [0, min_height " + str(min_height) + "]", str(base_height));
   require(std::isfinite(cluster_tolerance) && cluster_tolerance > 0.0,
           "cluster_tolerance must be > 0", str(cluster_tolerance));
   require(min_cluster_points >= 1, "min_cluster_points must be >= 1", str(min_cluster_points));

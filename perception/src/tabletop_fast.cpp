@@ -22,6 +22,7 @@ namespace {
 
 constexpr std::int32_t kNotCandidate = -2;
 constexpr std::int32_t kUnlabelled = -1;
+constexpr std::int32_t kLow = -3;  //!< between base_height and min_height
 
 //! SplitMix64 (Steele, Lea, Flood 2014): a small, fast, seedable generator.
 struct SplitMix64 {
@@ -242,6 +243,8 @@ TabletopResult TabletopSegmenter::segment(const OrganisedCloud& cloud) {
       const float above = static_cast<float>(params_.plane_separation);
       for (std::uint32_t i : active_)  // a table may stand on this plane: search above it
         if (height(i) > above) next_active_.push_back(i);
+    } else if (found) {
+      break;  // what stands on the table is not a table
     } else {
       for (std::uint32_t i : active_)  // not a table: search the other points
         if (std::abs(height(i)) > thr) next_active_.push_back(i);
@@ -326,10 +329,12 @@ TabletopResult TabletopSegmenter::segment(const OrganisedCloud& cloud) {
   // Candidates: in the prism above the hull.
   const float hmin = static_cast<float>(params_.min_height);
   const float hmax = static_cast<float>(params_.max_height);
+  const float hbase = static_cast<float>(params_.base_height);
   std::size_t n_candidates = 0;
   for (std::size_t i = 0; i < N; ++i) {
     const float h = distance_[i];
     component_[i] = kNotCandidate;
+    if (h >= hbase && h < hmin) component_[i] = kLow;
     if (!(h >= hmin && h <= hmax)) continue;
     const CloudPoint& p = cloud.points[i];
     const Eigen::Vector3f q(p.x, p.y, p.z);
@@ -383,6 +388,29 @@ TabletopResult TabletopSegmenter::segment(const OrganisedCloud& cloud) {
       members.back().reserve(component_size_[k]);
     }
   if (members.empty()) return result;
+  // The objects take in the low points next to them (8-neighbours within the tolerance).
+  std::size_t tail = 0;
+  for (std::size_t i = 0; i < N; ++i) {
+    const std::int32_t c = component_[i];
+    if (c >= 0 && slot[c] >= 0) queue_[tail++] = static_cast<std::uint32_t>(i);
+  }
+  for (std::size_t head = 0; head < tail; ++head) {
+    const std::uint32_t i = queue_[head];
+    const unsigned u = i % W, v = i / W;
+    const CloudPoint& p = cloud.points[i];
+    const unsigned u0 = u > 0 ? u - 1 : 0, u1 = u + 1 < W ? u + 1 : u;
+    const unsigned v0 = v > 0 ? v - 1 : 0, v1 = v + 1 < H ? v + 1 : v;
+    for (unsigned vv = v0; vv <= v1; ++vv)
+      for (unsigned uu = u0; uu <= u1; ++uu) {
+        const std::uint32_t j = vv * W + uu;
+        if (component_[j] != kLow) continue;
+        const CloudPoint& q = cloud.points[j];
+        const float dx = q.x - p.x, dy = q.y - p.y, dz = q.z - p.z;
+        if (dx * dx + dy * dy + dz * dz > tol2) continue;
+        component_[j] = component_[i];
+        queue_[tail++] = j;
+      }
+  }
   for (std::size_t i = 0; i < N; ++i) {
     const std::int32_t c = component_[i];
     if (c >= 0 && slot[c] >= 0) members[slot[c]].push_back(static_cast<std::uint32_t>(i));

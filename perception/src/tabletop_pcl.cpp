@@ -2,8 +2,9 @@
 // way a PCL user would, then each cluster mapped back to the full-resolution pixels.
 #include <vistask/perception/tabletop.hpp>
 
+#include <algorithm>
 #include <cmath>
-#include <map>
+#include <limits>
 
 #include <pcl/ModelCoefficients.h>
 #include <pcl/PointIndices.h>
@@ -120,6 +121,8 @@ TabletopResult segment_tabletop_pcl(const OrganisedCloud& cloud, const TabletopP
         if (plane.n.dot(Eigen::Vector3d(q.x, q.y, q.z)) + plane.d > params.plane_separation)
           next->push_back(i);
       }
+    } else if (found) {
+      break;  // what stands on the table is not a table
     } else {
       // Not a table: search the other points.
       std::vector<bool> taken(down->size(), false);
@@ -235,11 +238,38 @@ TabletopResult segment_tabletop_pcl(const OrganisedCloud& cloud, const TabletopP
     if (nearest.nearestKSearch((*full)[i], 1, k_index, k_sqr) < 1 || k_sqr[0] > max_sqr) continue;
     members[label[k_index[0]]].push_back(static_cast<std::uint32_t>(i));
   }
-  for (std::vector<std::uint32_t>& m : members) {
-    if (m.size() < static_cast<std::size_t>(params.min_cluster_points) ||
-        m.size() > static_cast<std::size_t>(params.max_cluster_points))
+  // Objects within the size limits; then each takes in the low points (between
+  // base_height and min_height) within cluster_tolerance of its nearest point.
+  Cloud::Ptr kept(new Cloud);
+  std::vector<std::size_t> kept_label;
+  std::vector<std::size_t> objects;
+  for (std::size_t k = 0; k < members.size(); ++k) {
+    if (members[k].size() < static_cast<std::size_t>(params.min_cluster_points) ||
+        members[k].size() > static_cast<std::size_t>(params.max_cluster_points))
       continue;
+    for (std::uint32_t i : members[k]) {
+      kept->push_back((*full)[i]);
+      kept_label.push_back(k);
+    }
+    objects.push_back(k);
+  }
+  if (!kept->empty() && params.base_height < params.min_height) {
+    pcl::KdTreeFLANN<Point> near_object;
+    near_object.setInputCloud(kept);
+    for (std::size_t i = 0; i < cloud.points.size(); ++i) {
+      const CloudPoint& p = cloud.points[i];
+      if (!p.valid()) continue;
+      const double h = plane.n.dot(Eigen::Vector3d(p.x, p.y, p.z)) + plane.d;
+      if (!(h >= params.base_height && h < params.min_height)) continue;
+      if (near_object.nearestKSearch((*full)[i], 1, k_index, k_sqr) < 1 || k_sqr[0] > max_sqr)
+        continue;
+      members[kept_label[k_index[0]]].push_back(static_cast<std::uint32_t>(i));
+    }
+  }
+  for (std::size_t k : objects) {
+    std::vector<std::uint32_t>& m = members[k];
     std::sort(m.begin(), m.end());
+    m.erase(std::unique(m.begin(), m.end()), m.end());
     result.objects.push_back(detail::describe_object(cloud, std::move(m), plane));
   }
   detail::finish(result);

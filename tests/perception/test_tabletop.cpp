@@ -276,6 +276,7 @@ TEST(TabletopParams, ErrorsNameTheValue) {
       {"min_height", [](TabletopParams& p) { p.min_height = -0.5; }, "-0.5"},
       {"max_height", [](TabletopParams& p) { p.max_height = 0.005; }, "0.005"},
       {"cluster_tolerance", [](TabletopParams& p) { p.cluster_tolerance = 0; }, "0"},
+      {"base_height", [](TabletopParams& p) { p.base_height = 0.02; }, "0.02"},
       {"min_cluster_points", [](TabletopParams& p) { p.min_cluster_points = 0; }, "0"},
       {"max_cluster_points", [](TabletopParams& p) { p.max_cluster_points = 10; }, "10"},
       {"voxel_size", [](TabletopParams& p) { p.voxel_size = std::nan(""); }, "nan"},

@@ -38,6 +38,10 @@ struct TabletopParams {
   //! the table's edge keeps its visible part.
   double min_height{0.01};
   double max_height{0.5};
+  //! Objects then take in the points next to them (within cluster_tolerance) between
+  //! base_height and min_height: the bottom of their sides, which min_height keeps out of
+  //! the prism only so that the table's noise stays out [m].
+  double base_height{0.005};
   //! Euclidean clustering: neighbour distance [m] and cluster size limits [points of the
   //! full-resolution cloud].
   double cluster_tolerance{0.02};
@@ -60,8 +64,9 @@ struct TabletopParams {
   double plane_patch_link{0.05};
   //! The table is the highest accepted plane: after a plane is accepted, the points more
   //! than plane_separation above it are searched again (the floor is found first when it
-  //! has more support); a rejected plane's inliers are left out of the next search; at
-  //! most max_plane_searches searches in all.
+  //! has more support), until a search above an accepted plane finds no table; before one
+  //! is accepted, a rejected plane's inliers are left out of the next search (a wall cut in
+  //! bands); at most max_plane_searches searches in all.
   double plane_separation{0.1};
   int max_plane_searches{6};
 
