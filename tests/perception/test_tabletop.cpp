@@ -481,3 +481,38 @@ TEST(TabletopPcd, ARecordedSceneSegmentsLikeTheLiveCloud) {
   }
   if (!env) std::remove(path.c_str());
 }
+
+TEST(TabletopSynthetic, AnObjectCutByTheImageBorderKeepsItsVisiblePart) {
+  // A tall box close to the sensor, its base below the image's bottom edge: the table under
+  // its top face is out of view, so the prism over the visible table's hull alone would cut
+  // it; with the intrinsics, points over unseen table are kept.
+  const vpHomogeneousMatrix wMk =
+      look_at(vpColVector{0.0, -0.45, kTableTop + 0.45}, vpColVector{0.0, 0.05, kTableTop});
+  const std::vector<Solid> boxes{box_on_table(10, 0.0, -0.22, 0.12, 0.08, 0.18),
+                                 box_on_table(11, 0.15, 0.15, 0.08, 0.08, 0.08)};
+  const Synthetic s = cast(table_scene(boxes), wMk, 0.0015);
+  std::size_t visible = 0, bottom_row = 0;
+  for (unsigned u = 0; u < s.label.getWidth(); ++u)
+    bottom_row += s.label[s.label.getHeight() - 1][u] == 10 ? 1 : 0;
+  label_centroid(s, 10, &visible);
+  ASSERT_GT(bottom_row, 0u) << "the box must be cut by the border";
+  ASSERT_GE(visible, 200u);
+  const TabletopParams p = params_for(s);
+  TabletopSegmenter fast(p);
+  OrganisedCloud no_intrinsics = s.cloud;
+  no_intrinsics.intrinsics.reset();
+  for (const bool with_intrinsics : {true, false}) {
+    const OrganisedCloud& c = with_intrinsics ? s.cloud : no_intrinsics;
+    for (const TabletopResult& r : {fast.segment(c), segment_tabletop_pcl(c, p)}) {
+      ASSERT_EQ(r.status, TabletopStatus::Ok);
+      expect_well_formed(r, c, p);
+      std::size_t kept = 0;
+      for (const TabletopObject& o : r.objects)
+        for (std::uint32_t i : o.pixels) kept += s.label.bitmap[i] == 10 ? 1 : 0;
+      if (with_intrinsics)
+        EXPECT_GT(kept, visible * 9 / 10);
+      else
+        EXPECT_LT(kept, visible * 9 / 10);  // what the prism alone keeps
+    }
+  }
+}
