@@ -61,6 +61,7 @@ struct TabletopParams {
   //! strip). Wider than any object top: the top faces of objects, alone or coplanar, and
   //! the thin band where a near-horizontal plane cuts a wall, are not tables.
   double min_plane_width{0.25};
+  //! Inlier points closer than this are in the same patch [m].
   double plane_patch_link{0.05};
   //! The table is the highest accepted plane: after a plane is accepted, the points more
   //! than plane_separation above it are searched again (the floor is found first when it
