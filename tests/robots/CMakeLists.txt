@@ -9,4 +9,13 @@ vistask_add_test(test_robots
     test_pixel_noise.cpp
     test_camera_rig.cpp
     test_image_renderer.cpp
-  LIBS vistask::robots visp_detection)
+  # perception's corner refinement measures the rendered tags' edges.
+  LIBS vistask::robots vistask::perception visp_detection)
+
+# Its own binary: test_rgbd_sensor.cpp replaces the global operator new to count the
+# allocations of a frame.
+vistask_add_test(test_rgbd
+  SOURCES
+    test_rgbd_sensor.cpp
+    test_tabletop_scene.cpp
+  LIBS vistask::robots)
