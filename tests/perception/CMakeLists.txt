@@ -82,3 +82,11 @@ if(TARGET vistask_tabletop_pcd)
   set_tests_properties(tool_tabletop_pcd_bad_option PROPERTIES FIXTURES_REQUIRED tabletop_pcd
     WILL_FAIL TRUE)
 endif()
+
+# All 200 scenes through the PCL reference (test_tabletop's unit test runs a seeded
+# subset of 25); one thread, as the benchmark.
+add_test(NAME TabletopReference200Scenes
+         COMMAND test_tabletop
+                 --gtest_filter=TabletopAcceptance.ReferenceMeetsTheBarAndAgreesWithTheFastPath)
+set_tests_properties(TabletopReference200Scenes PROPERTIES
+  ENVIRONMENT "VISTASK_TABLETOP_REFERENCE_SCENES=200;OMP_NUM_THREADS=1" TIMEOUT 1500)

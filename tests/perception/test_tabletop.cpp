@@ -18,9 +18,12 @@
 #include <visp3/core/vpRotationMatrix.h>
 #include <visp3/core/vpTranslationVector.h>
 
+#include <vistask/robots/rgbd_sensor.hpp>
+#include <vistask/robots/tabletop_scene.hpp>
 #include <vistask/tasks/error.hpp>
 
 using namespace vistask::perception;
+namespace robots = vistask::robots;
 using ::testing::HasSubstr;
 
 namespace {
@@ -515,4 +518,263 @@ TEST(TabletopSynthetic, AnObjectCutByTheImageBorderKeepsItsVisiblePart) {
         EXPECT_LT(kept, visible * 9 / 10);  // what the prism alone keeps
     }
   }
+}
+
+// ---- Acceptance on the simulated RGB-D sensor (issue 4, acceptance 1) ----
+//
+// Scenes: robots::random_tabletop(seed), rendered by an RgbdSensor with its noise model on
+// (sensor seed = scene seed), cloud_from_depth, up_k = z_w seen from k.
+// Ground truth of an object: its visible valid pixels (label == id and depth valid), and
+// the centroid of the cloud's points there (the measured points, so that the comparison
+// is about which pixels are selected, not about the sensor's noise).
+// Required: objects (all at least 4 cm along every dimension) with at least 200 visible
+// valid pixels that show as one region (the exclusions are printed: an object whose visible
+// pixels are split in pieces by missing depth, the largest under 80% of them; or a sliver
+// under 1 cm along one of its horizontal axes, cut by the image border or one side face
+// only). Found: a detection with IoU
+// |det & gt| / |det | gt| >= 0.8 with it. Spurious: a detection that no single object
+// explains (no object holds half of its pixels).
+
+namespace {
+
+struct SensorScene {
+  robots::TabletopScene scene;
+  robots::RgbdFrame frame;
+  OrganisedCloud cloud;
+  TabletopParams params;
+};
+
+SensorScene sensor_scene(std::uint64_t seed) {
+  SensorScene s;
+  s.scene = robots::random_tabletop(seed);
+  robots::RgbdSensorParams sp;
+  sp.seed = seed;
+  robots::RgbdSensor sensor(sp);
+  s.frame = sensor.render(s.scene.scene, s.scene.wMk);
+  s.cloud = cloud_from_depth(s.frame.depth, s.frame.colour, s.frame.intrinsics);
+  s.params.up_k = up_in(s.scene.wMk);
+  // Below the generator's 2 cm between footprints (the default 2 cm merges neighbours).
+  s.params.cluster_tolerance = 0.015;
+  return s;
+}
+
+struct GroundTruth {
+  std::uint16_t id;
+  std::size_t pixels{0};
+  vpColVector centroid{0.0, 0.0, 0.0};
+  //! The largest 8-connected piece of the visible valid pixels, over all of them.
+  double largest_piece{0.0};
+  //! Extents of the visible points along the object's horizontal axes x_o, y_o [m].
+  double span_x{0.0}, span_y{0.0};
+};
+
+std::vector<GroundTruth> ground_truth(const SensorScene& s) {
+  const unsigned W = s.cloud.width, H = s.cloud.height;
+  std::vector<GroundTruth> gt;
+  for (std::uint16_t id : s.scene.object_ids) {
+    GroundTruth g;
+    g.id = id;
+    const vpHomogeneousMatrix oMk = s.scene.scene.find(id)->wMo.inverse() * s.scene.wMk;
+    double xmin = 1e9, xmax = -1e9, ymin = 1e9, ymax = -1e9;
+    std::vector<char> mask(s.cloud.points.size(), 0);
+    for (std::size_t i = 0; i < s.cloud.points.size(); ++i) {
+      const CloudPoint& p = s.cloud.points[i];
+      if (s.frame.label.bitmap[i] != id || !p.valid()) continue;
+      mask[i] = 1;
+      g.centroid += vpColVector{p.x, p.y, p.z};
+      ++g.pixels;
+      const vpColVector q = oMk * vpColVector{p.x, p.y, p.z, 1.0};
+      xmin = std::min(xmin, q[0]);
+      xmax = std::max(xmax, q[0]);
+      ymin = std::min(ymin, q[1]);
+      ymax = std::max(ymax, q[1]);
+    }
+    if (g.pixels) {
+      g.centroid /= static_cast<double>(g.pixels);
+      g.span_x = xmax - xmin;
+      g.span_y = ymax - ymin;
+    }
+    std::size_t largest = 0;
+    std::vector<std::uint32_t> queue;
+    for (std::size_t seed = 0; seed < mask.size(); ++seed) {
+      if (mask[seed] != 1) continue;
+      queue.assign(1, static_cast<std::uint32_t>(seed));
+      mask[seed] = 2;
+      for (std::size_t head = 0; head < queue.size(); ++head) {
+        const unsigned u = queue[head] % W, v = queue[head] / W;
+        for (int dv = -1; dv <= 1; ++dv)
+          for (int du = -1; du <= 1; ++du) {
+            const int uu = static_cast<int>(u) + du, vv = static_cast<int>(v) + dv;
+            if (uu < 0 || vv < 0 || uu >= static_cast<int>(W) || vv >= static_cast<int>(H))
+              continue;
+            const std::size_t j = static_cast<std::size_t>(vv) * W + static_cast<std::size_t>(uu);
+            if (mask[j] != 1) continue;
+            mask[j] = 2;
+            queue.push_back(static_cast<std::uint32_t>(j));
+          }
+      }
+      largest = std::max(largest, queue.size());
+    }
+    g.largest_piece = g.pixels ? static_cast<double>(largest) / static_cast<double>(g.pixels) : 0.0;
+    gt.push_back(g);
+  }
+  return gt;
+}
+
+struct Tally {
+  std::size_t scenes{0}, required{0}, found{0}, detections{0}, spurious{0};
+  double max_centroid_error{0.0}, sum_centroid_error{0.0}, min_iou{1.0};
+  std::size_t excluded{0}, excluded_found{0};
+  std::vector<std::string> failures, exclusions;
+
+  void print(const char* name) const {
+    std::printf(
+        "%s: %zu scenes, %zu/%zu required objects found (%zu not required, %zu of them found), "
+        "%zu/%zu "
+        "detections spurious, centroid error mean %.2f mm max %.2f mm, min IoU of found "
+        "%.3f\n",
+        name, scenes, found, required, excluded, excluded_found, spurious, detections,
+        found ? 1e3 * sum_centroid_error / static_cast<double>(found) : 0.0,
+        1e3 * max_centroid_error, min_iou);
+  }
+};
+
+void evaluate(const SensorScene& s, const TabletopResult& r, std::uint64_t seed, Tally& t) {
+  ++t.scenes;
+  const std::vector<GroundTruth> gt = ground_truth(s);
+  // Overlap of each detection with each object.
+  std::vector<std::map<std::uint16_t, std::size_t>> inter(r.objects.size());
+  for (std::size_t k = 0; k < r.objects.size(); ++k)
+    for (std::uint32_t i : r.objects[k].pixels) ++inter[k][s.frame.label.bitmap[i]];
+  t.detections += r.objects.size();
+  for (std::size_t k = 0; k < r.objects.size(); ++k) {
+    bool explained = false;
+    for (const GroundTruth& g : gt)
+      explained = explained || 2 * inter[k][g.id] >= r.objects[k].pixels.size();
+    if (!explained) {
+      ++t.spurious;
+      t.failures.push_back("seed " + std::to_string(seed) + ": spurious detection of " +
+                           std::to_string(r.objects[k].pixels.size()) + " pixels");
+    }
+  }
+  for (const GroundTruth& g : gt) {
+    if (g.pixels < 200) continue;
+    double best_iou = 0.0;
+    std::size_t best = 0;
+    for (std::size_t k = 0; k < r.objects.size(); ++k) {
+      const double in = static_cast<double>(inter[k][g.id]);
+      const double iou = in / (static_cast<double>(r.objects[k].pixels.size() + g.pixels) - in);
+      if (iou > best_iou) {
+        best_iou = iou;
+        best = k;
+      }
+    }
+    // What the sensor shows of the object must be findable as one region: not split in
+    // pieces by missing depth (inside the minimum range), not a sliver under 1 cm (cut by
+    // the image border, or one side face only).
+    if (g.largest_piece < 0.8 || std::min(g.span_x, g.span_y) < 0.01) {
+      ++t.excluded;
+      t.excluded_found += best_iou >= 0.8 ? 1 : 0;
+      t.exclusions.push_back(
+          "seed " + std::to_string(seed) + ": object " + std::to_string(g.id) + " (" +
+          std::to_string(g.pixels) + " pixels) shows a largest piece of " +
+          std::to_string(g.largest_piece) + " and spans " + std::to_string(100 * g.span_x) + " x " +
+          std::to_string(100 * g.span_y) + " cm: not required");
+      continue;
+    }
+    ++t.required;
+    if (best_iou < 0.8) {
+      t.failures.push_back("seed " + std::to_string(seed) + ": object " + std::to_string(g.id) +
+                           " (" + std::to_string(g.pixels) + " pixels) missed, best IoU " +
+                           std::to_string(best_iou));
+      continue;
+    }
+    ++t.found;
+    t.min_iou = std::min(t.min_iou, best_iou);
+    const double e = dist(r.objects[best].centroid, g.centroid);
+    t.sum_centroid_error += e;
+    t.max_centroid_error = std::max(t.max_centroid_error, e);
+    if (e > 0.005)
+      t.failures.push_back("seed " + std::to_string(seed) + ": object " + std::to_string(g.id) +
+                           " centroid off by " + std::to_string(1e3 * e) + " mm");
+  }
+}
+
+// Every required object found, no more than 1% spurious detections, every found centroid
+// within 5 mm.
+void expect_meets_the_bar(const Tally& t) {
+  for (const std::string& f : t.failures) ADD_FAILURE() << f;
+  for (const std::string& m : t.exclusions) std::printf("  %s\n", m.c_str());
+  EXPECT_EQ(t.found, t.required);
+  EXPECT_LE(t.spurious * 100, t.detections);
+  EXPECT_LE(t.max_centroid_error, 0.005);
+}
+
+// The number of scenes the reference runs on: a seeded subset in the unit test, all 200 in
+// the TabletopReference200 ctest test (VISTASK_TABLETOP_REFERENCE_SCENES=200).
+int reference_scenes() {
+  const char* env = std::getenv("VISTASK_TABLETOP_REFERENCE_SCENES");
+  return env ? std::max(1, std::atoi(env)) : 25;
+}
+
+}  // namespace
+
+TEST(TabletopAcceptance, FastPathOn200Scenes) {
+  TabletopSegmenter fast;
+  Tally t;
+  for (std::uint64_t seed = 1; seed <= 200; ++seed) {
+    const SensorScene s = sensor_scene(seed);
+    TabletopParams p = s.params;
+    fast = TabletopSegmenter(p);
+    const TabletopResult r = fast.segment(s.cloud);
+    EXPECT_EQ(r.status, TabletopStatus::Ok) << "seed " << seed;
+    expect_well_formed(r, s.cloud, p);
+    evaluate(s, r, seed, t);
+  }
+  t.print("fast path");
+  expect_meets_the_bar(t);
+}
+
+// The reference meets the same bar, and on every scene the two paths agree on the object
+// count and on each centroid within 1 cm. Seeds 1, 9, 17, ... (every 8th) by default.
+TEST(TabletopAcceptance, ReferenceMeetsTheBarAndAgreesWithTheFastPath) {
+  const int n = reference_scenes();
+  const int stride = n >= 200 ? 1 : std::max(1, 200 / n);
+  Tally t;
+  std::size_t agreeing = 0, compared = 0;
+  double max_gap = 0.0;
+  for (int k = 0; k < n && 1 + k * stride <= 200; ++k) {
+    const std::uint64_t seed = 1 + static_cast<std::uint64_t>(k * stride);
+    const SensorScene s = sensor_scene(seed);
+    TabletopSegmenter fast(s.params);
+    const TabletopResult rf = fast.segment(s.cloud);
+    const TabletopResult rp = segment_tabletop_pcl(s.cloud, s.params);
+    EXPECT_EQ(rp.status, TabletopStatus::Ok) << "seed " << seed;
+    expect_well_formed(rp, s.cloud, s.params);
+    evaluate(s, rp, seed, t);
+    ++compared;
+    bool agree = rf.objects.size() == rp.objects.size();
+    EXPECT_EQ(rf.objects.size(), rp.objects.size()) << "seed " << seed;
+    std::vector<bool> used(rp.objects.size(), false);
+    for (const TabletopObject& o : rf.objects) {
+      double best = std::numeric_limits<double>::infinity();
+      std::size_t j_best = 0;
+      for (std::size_t j = 0; j < rp.objects.size(); ++j)
+        if (!used[j] && dist(o.centroid, rp.objects[j].centroid) < best) {
+          best = dist(o.centroid, rp.objects[j].centroid);
+          j_best = j;
+        }
+      if (std::isfinite(best)) {
+        used[j_best] = true;
+        max_gap = std::max(max_gap, best);
+      }
+      agree = agree && best <= 0.01;
+      EXPECT_LE(best, 0.01) << "seed " << seed;
+    }
+    agreeing += agree ? 1 : 0;
+  }
+  t.print("PCL reference");
+  std::printf("fast vs reference: %zu/%zu scenes agree, largest centroid gap %.2f mm\n", agreeing,
+              compared, 1e3 * max_gap);
+  expect_meets_the_bar(t);
 }
