@@ -13,3 +13,4 @@ vistask_add_benchmark(bench_hexagon_montecarlo SOURCES bench_hexagon_montecarlo.
 vistask_add_benchmark(bench_render SOURCES bench_render.cpp LIBS vistask::robots)
 vistask_add_benchmark(bench_tag_detection SOURCES bench_tag_detection.cpp LIBS vistask::perception vistask::robots)
 vistask_add_benchmark(bench_rgbd_render SOURCES bench_rgbd_render.cpp LIBS vistask::robots)
+vistask_add_benchmark(bench_tabletop SOURCES bench_tabletop.cpp LIBS vistask::perception vistask::robots)
