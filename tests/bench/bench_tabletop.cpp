@@ -6,8 +6,8 @@
 //! fast path. Each iteration segments one frame, cycling through the 8, so the time is per
 //! frame [ms]. Goal: fast <= 8 ms per frame and >= 5x faster than the reference, on one core
 //! (PCL's FLANN searches go through OpenMP):
-//!   OMP_NUM_THREADS=1 taskset -c 0 ./bench_tabletop --benchmark_repetitions=3 \
-//!     --benchmark_report_aggregates_only=true
+//!   OMP_NUM_THREADS=1 taskset -c 0 ./bench_tabletop --benchmark_repetitions=3
+//!   --benchmark_report_aggregates_only=true   (one command line)
 
 #include <vector>
 
