@@ -778,3 +778,52 @@ TEST(TabletopAcceptance, ReferenceMeetsTheBarAndAgreesWithTheFastPath) {
               compared, 1e3 * max_gap);
   expect_meets_the_bar(t);
 }
+
+// ---- Bad input on the simulated RGB-D sensor ----
+
+TEST(TabletopBadInput, SensorTableWithNothingOnItIsNoObjects) {
+  robots::TabletopSceneParams sp;
+  sp.min_objects = sp.max_objects = 0;
+  for (std::uint64_t seed : {3u, 4u, 5u}) {
+    const robots::TabletopScene scene = robots::random_tabletop(seed, sp);
+    ASSERT_TRUE(scene.object_ids.empty());
+    robots::RgbdSensorParams rp;
+    rp.seed = seed;
+    robots::RgbdSensor sensor(rp);
+    const robots::RgbdFrame frame = sensor.render(scene.scene, scene.wMk);
+    const OrganisedCloud cloud = cloud_from_depth(frame.depth, frame.colour, frame.intrinsics);
+    TabletopParams p;
+    p.up_k = up_in(scene.wMk);
+    TabletopSegmenter fast(p);
+    for (const TabletopResult& r : {fast.segment(cloud), segment_tabletop_pcl(cloud, p)}) {
+      EXPECT_EQ(r.status, TabletopStatus::NoObjects) << "seed " << seed;
+      EXPECT_TRUE(r.objects.empty());
+      expect_well_formed(r, cloud, p);
+      // The plane is the table's, not the floor's: d is the sensor's height above the table.
+      EXPECT_NEAR(r.plane.d, scene.wMk[2][3] - sp.table_height, 0.01) << "seed " << seed;
+    }
+  }
+}
+
+TEST(TabletopBadInput, SensorWallOnlyIsNoPlane) {
+  // A 4 x 3 m wall 1.2 m ahead of a sensor looking 20 degrees down at it.
+  robots::RgbdScene scene;
+  robots::SceneSolid wall;
+  wall.id = 1;
+  wall.shape = robots::Shape::Plane;
+  wall.wMo = vpHomogeneousMatrix(0.0, 1.2, 1.0, M_PI / 2, 0.0, 0.0);  // the x-z plane of w
+  wall.size = {{4.0, 3.0, 0.0}};
+  scene.solids.push_back(wall);
+  const vpHomogeneousMatrix wMk = look_at(vpColVector{0, 0, 1.2}, vpColVector{0, 1.2, 0.76});
+  robots::RgbdSensor sensor;
+  const robots::RgbdFrame frame = sensor.render(scene, wMk);
+  const OrganisedCloud cloud = cloud_from_depth(frame.depth, frame.colour, frame.intrinsics);
+  ASSERT_GT(cloud.valid_count(), cloud.points.size() / 2);
+  TabletopParams p;
+  p.up_k = up_in(wMk);
+  TabletopSegmenter fast(p);
+  for (const TabletopResult& r : {fast.segment(cloud), segment_tabletop_pcl(cloud, p)}) {
+    EXPECT_EQ(r.status, TabletopStatus::NoPlane);
+    EXPECT_TRUE(r.objects.empty());
+  }
+}
