@@ -20,3 +20,4 @@ target_link_libraries(04_hand_eye_calibration PRIVATE vistask::perception visp_v
 add_subdirectory(tools)
 vistask_add_example(05_uvs_eye_in_hand_dots)
 target_link_libraries(05_uvs_eye_in_hand_dots PRIVATE vistask::perception)
+vistask_add_example(06_tabletop_objects)
