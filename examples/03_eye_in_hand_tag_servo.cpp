@@ -101,6 +101,22 @@ Scene make_scene() {
   return s;
 }
 
+// The images: grey-level noise and blur of the options, edges drawn to 1/64 px.
+robots::RenderParams render_params(const Options& o, unsigned seed) {
+  robots::RenderParams rp;
+  rp.noise_sigma = o.grey_noise;
+  rp.blur_sigma_px = o.blur;
+  rp.seed = seed;
+  rp.supersampling = kSupersampling;
+  return rp;
+}
+
+perception::TagDetectorParams detector_params(const Scene& s) {
+  perception::TagDetectorParams tp;
+  tp.tag_size = s.tag.size_m;
+  return tp;
+}
+
 // Gaussian noise of sigma [px] on the detected corners, and the tag pose re-estimated from
 // the noisy corners (sigma = 0: the detection as it is).
 class CornerNoise {
@@ -123,15 +139,8 @@ class CornerNoise {
 // corners are the mean of the detected ones, the desired tag pose is estimated from them.
 // Throws if the tag is not seen.
 void teach_goal(Scene& s, const Options& o, int frames) {
-  robots::RenderParams rp;
-  rp.noise_sigma = o.grey_noise;
-  rp.blur_sigma_px = o.blur;
-  rp.seed = 101;  // not the servo's noise
-  rp.supersampling = kSupersampling;
-  robots::ImageRenderer renderer(rp);
-  perception::TagDetectorParams tp;
-  tp.tag_size = s.tag.size_m;
-  perception::TagDetector detector(tp);
+  robots::ImageRenderer renderer(render_params(o, 101));  // not the servo's noise
+  perception::TagDetector detector(detector_params(s));
   CornerNoise corner_noise(o.corner_noise, 102);
   vpImage<unsigned char> I;
   const vpHomogeneousMatrix wMe = s.wMc_desired * s.camera.pose.inverse();
@@ -189,14 +198,8 @@ Outcome run(const std::string& law, const Options& o) {
   if (!q0) throw vistask::Error("03_eye_in_hand_tag_servo: the start pose is out of reach");
   arm.setPosition(vpRobot::JOINT_STATE, *q0);
 
-  robots::RenderParams rp;
-  rp.seed = 3;
-  rp.supersampling = kSupersampling;
-  rp.seed = 3;
-  robots::ImageRenderer renderer(rp);
-  perception::TagDetectorParams tp;
-  tp.tag_size = scene.tag.size_m;
-  perception::TagDetector detector(tp);
+  robots::ImageRenderer renderer(render_params(o, 3));
+  perception::TagDetector detector(detector_params(scene));
   CornerNoise corner_noise(o.corner_noise, 4);
   vpImage<unsigned char> I;
   vpHomogeneousMatrix cMt;  // last detected pose (detector's tag frame)
