@@ -6,12 +6,12 @@
 #include <sstream>
 #include <string>
 
+#include <opencv2/calib3d.hpp>
+#include <opencv2/core.hpp>
 #include <visp3/core/vpMath.h>
 #include <visp3/core/vpRotationMatrix.h>
 #include <visp3/core/vpThetaUVector.h>
 #include <visp3/vision/vpHandEyeCalibration.h>
-#include <opencv2/calib3d.hpp>
-#include <opencv2/core.hpp>
 
 #include <vistask/tasks/error.hpp>
 
@@ -49,8 +49,7 @@ cv::Mat to_cv_translation(const vpHomogeneousMatrix& M) {
 vpHomogeneousMatrix from_cv(const cv::Mat& R, const cv::Mat& t) {
   vpRotationMatrix Rv;
   for (unsigned i = 0; i < 3; ++i)
-    for (unsigned j = 0; j < 3; ++j)
-      Rv[i][j] = R.at<double>(static_cast<int>(i), static_cast<int>(j));
+    for (unsigned j = 0; j < 3; ++j) Rv[i][j] = R.at<double>(static_cast<int>(i), static_cast<int>(j));
   // Re-orthonormalise: OpenCV's least-squares rotation is orthonormal to ~1e-12 only.
   Rv = vpRotationMatrix(vpThetaUVector(Rv));
   const vpTranslationVector tv(t.at<double>(0), t.at<double>(1), t.at<double>(2));
@@ -133,11 +132,9 @@ void check_hand_eye_data(const std::vector<HandEyeSample>& samples, const HandEy
       widest = std::max(widest, std::acos(c));
     }
   if (widest <= check.axis_tolerance_rad)
-    throw Error(
-        "hand-eye calibration: rotations about one axis only (relative rotation axes "
-        "within " +
-        deg(widest) + " of each other, need more than " + deg(check.axis_tolerance_rad) +
-        "); rotate about a second axis");
+    throw Error("hand-eye calibration: rotations about one axis only (relative rotation axes "
+                "within " + deg(widest) + " of each other, need more than " +
+                deg(check.axis_tolerance_rad) + "); rotate about a second axis");
 }
 
 vpHomogeneousMatrix calibrate_eye_in_hand(const std::vector<HandEyeSample>& samples,
