@@ -399,13 +399,14 @@ TEST(TabletopBadInput, EmptyAndAllNaNCloudsAreEmptyCloud) {
   for (CloudPoint& q : nan_cloud.points) q.x = q.y = q.z = std::numeric_limits<float>::quiet_NaN();
   const TabletopParams p = params_for(s);
   TabletopSegmenter fast(p);
-  for (const OrganisedCloud* c : {&nan_cloud, new OrganisedCloud()}) {
+  const OrganisedCloud empty;
+  const OrganisedCloud* clouds[] = {&nan_cloud, &empty};
+  for (const OrganisedCloud* c : clouds) {
     const TabletopResult rf = fast.segment(*c), rp = segment_tabletop_pcl(*c, p);
     EXPECT_EQ(rf.status, TabletopStatus::EmptyCloud);
     EXPECT_EQ(rp.status, TabletopStatus::EmptyCloud);
     EXPECT_TRUE(rf.objects.empty());
     EXPECT_TRUE(rp.objects.empty());
-    if (c != &nan_cloud) delete c;
   }
 }
 
@@ -720,12 +721,11 @@ int reference_scenes() {
 }  // namespace
 
 TEST(TabletopAcceptance, FastPathOn200Scenes) {
-  TabletopSegmenter fast;
   Tally t;
   for (std::uint64_t seed = 1; seed <= 200; ++seed) {
     const SensorScene s = sensor_scene(seed);
-    TabletopParams p = s.params;
-    fast = TabletopSegmenter(p);
+    const TabletopParams& p = s.params;  // up_k differs per scene
+    TabletopSegmenter fast(p);
     const TabletopResult r = fast.segment(s.cloud);
     EXPECT_EQ(r.status, TabletopStatus::Ok) << "seed " << seed;
     expect_well_formed(r, s.cloud, p);
