@@ -147,7 +147,7 @@ AnalyticFrame box_frame(std::uint64_t seed) {
 }
 
 //! The scene as the simulated Kinect (robots::RgbdSensor: axial noise, disparity
-//! quantisation, missing depth) sees it; the labels and normals
+//! quantisation, missing depth) sees it, through cloud_from_depth; the labels and normals
 //! are the ground truth of the noise-free analytic rendering of the same scene and pose.
 AnalyticFrame sensor_frame(const SceneView& s, std::uint64_t seed) {
   vistask::robots::RgbdSensorParams params;
@@ -157,7 +157,7 @@ AnalyticFrame sensor_frame(const SceneView& s, std::uint64_t seed) {
   vistask::test::AnalyticSensor exact;
   exact.noise = false;
   AnalyticFrame f = render_analytic(s.scene, s.wMk, exact);
-  f.cloud = vistask::test::cloud_of(frame);
+  f.cloud = cloud_from_depth(frame.depth, frame.colour, frame.intrinsics);
   // The two renderings must agree on what each pixel sees for the ground truth to hold.
   std::size_t same = 0;
   for (unsigned v = 0; v < frame.height(); ++v)

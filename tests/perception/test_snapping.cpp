@@ -1,14 +1,17 @@
 #include <vistask/perception/snapping.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <limits>
+#include <map>
 #include <string>
 
 #include <gtest/gtest.h>
 
 #include <vistask/perception/cloud.hpp>
 #include <vistask/perception/octree_map.hpp>
+#include <vistask/perception/tabletop.hpp>
 #include <vistask/robots/rgbd_sensor.hpp>
 #include <vistask/robots/tabletop_scene.hpp>
 #include <vistask/tasks/error.hpp>
@@ -194,7 +197,12 @@ TEST(Snapping, RayAtTheTopPointFromOnePointFiveMetresHitsAndSnapsToTheObject) {
 // The same acceptance on the simulated Kinect (robots::RgbdSensor, noise on) over seeded
 // random tabletops (robots::random_tabletop): every object whose top point the sensor sees
 // and the user's ray reaches (checked on the analytic scene) is pointed at from 1.5 m, the
-// hand 35 deg above it, from three directions on the far side of the table.
+// hand 35 deg above it, from three directions on the far side of the table. The cloud goes
+// through cloud_from_depth; snapping ranks both the ground-truth boxes and the objects of
+// TabletopSegmenter. Measured (12 scenes, 2 points per cell): 178 rays, all hit cell centres
+// <= 7.7 mm from the object's surface (entry points <= 12.1 mm), all snapped to the aimed
+// object, by the sphere search too (176 rays with 3 cm clearance) and among the segmented
+// objects (175 rays whose object was segmented).
 TEST(Snapping, SimulatedKinectRayAtEachVisibleTopPointSnapsToItsObject) {
   using namespace vistask::robots;
   RgbdSensor sensor;
@@ -204,16 +212,33 @@ TEST(Snapping, SimulatedKinectRayAtEachVisibleTopPointSnapsToItsObject) {
   params.min_points_per_cell = 2;
   OctreeMap map(params);
   const double res = map.params().resolution;
-  int cases = 0, sphere_cases = 0;
+  int cases = 0, sphere_cases = 0, segmented_cases = 0;
   double worst_surface = 0.0, worst_entry = 0.0;
   for (std::uint64_t seed = 1; seed <= 12; ++seed) {
     const TabletopScene t = random_tabletop(seed);
     const RgbdFrame frame = sensor.render(t.scene, t.wMk);
-    const OrganisedCloud cloud = vistask::test::cloud_of(frame);
+    const OrganisedCloud cloud = cloud_from_depth(frame.depth, frame.colour, frame.intrinsics);
     map.build(cloud, t.wMk);
     std::vector<TabletopObject> objects;
     for (const std::uint16_t id : t.object_ids)
       objects.push_back(vistask::test::object_from_solid(*t.scene.find(id), t.wMk));
+    // End to end: the objects as the fast tabletop segmentation finds them, each matched to
+    // the solid that most of its pixels show.
+    TabletopParams tp;
+    const vpColVector up_w({0.0, 0.0, 1.0});
+    tp.up_k = t.wMk.getRotationMatrix().t() * up_w;
+    TabletopSegmenter segmenter(tp);
+    const TabletopResult found = segmenter.segment(cloud);
+    std::vector<std::uint16_t> found_id;
+    for (const TabletopObject& o : found.objects) {
+      std::map<std::uint16_t, std::size_t> votes;
+      for (const std::uint32_t i : o.pixels) ++votes[frame.label.bitmap[i]];
+      std::uint16_t best = 0;
+      std::size_t n = 0;
+      for (const auto& [id, c] : votes)
+        if (c > n) best = id, n = c;
+      found_id.push_back(2 * n > o.pixels.size() ? best : 0);
+    }
     // The user faces the sensor across the table.
     const double away = std::atan2(t.wMk[1][2], t.wMk[0][2]);
     for (std::size_t k = 0; k < t.object_ids.size(); ++k) {
@@ -257,6 +282,12 @@ TEST(Snapping, SimulatedKinectRayAtEachVisibleTopPointSnapsToItsObject) {
         const auto ranked = rank_objects(hit.point_w, t.wMk, objects);
         ASSERT_FALSE(ranked.empty());
         EXPECT_EQ(ranked[0].index, k) << "seed " << seed;
+        if (std::count(found_id.begin(), found_id.end(), solid.id) == 1) {
+          ++segmented_cases;
+          const auto segmented = rank_objects(hit.point_w, t.wMk, found.objects);
+          ASSERT_FALSE(segmented.empty());
+          EXPECT_EQ(found_id[segmented[0].index], solid.id) << "seed " << seed << ", object " << k;
+        }
         // The sphere search takes whatever comes within its radius of the ray first.
         const SphereSearchParams sp;
         if (clearance < sp.radius + res) continue;
@@ -268,9 +299,10 @@ TEST(Snapping, SimulatedKinectRayAtEachVisibleTopPointSnapsToItsObject) {
     }
   }
   std::printf(
-      "Kinect tabletops: %d rays (%d also by sphere search), hit cell centre to the "
-      "object's surface <= %.4f m, the ray's entry into it <= %.4f m\n",
-      cases, sphere_cases, worst_surface, worst_entry);
+      "Kinect tabletops: %d rays (%d also by sphere search, %d on segmented objects), hit cell "
+      "centre to the object's surface <= %.4f m, the ray's entry into it <= %.4f m\n",
+      cases, sphere_cases, segmented_cases, worst_surface, worst_entry);
   EXPECT_GE(cases, 100);
   EXPECT_GE(sphere_cases, 80);
+  EXPECT_GE(segmented_cases, 80);
 }
