@@ -5,6 +5,8 @@
 //! frame (Average 3D Gradient, thesis §5.2.2.3, and the covariance variant) against PCA local fits
 //! at 100 pixels (path points). Run:
 //!   ./bench_normals --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
+//! Measured (2 shared cores, load about 2.5; medians, wall / CPU): IntegralImageNormals
+//! 39 / 34 ms, Covariance 62 / 61 ms, OneShot 204 / 201 ms; LocalNormals100 122 / 120 us.
 
 #include <vector>
 
@@ -23,7 +25,8 @@ const OrganisedCloud& frame() {
   static const OrganisedCloud cloud = [] {
     const vistask::test::Tabletop t = vistask::test::fixed_tabletop();
     vistask::robots::RgbdSensor sensor;
-    return vistask::test::cloud_of(sensor.render(t.scene, t.wMk));
+    const vistask::robots::RgbdFrame f = sensor.render(t.scene, t.wMk);
+    return cloud_from_depth(f.depth, f.colour, f.intrinsics);
   }();
   return cloud;
 }

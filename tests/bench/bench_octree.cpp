@@ -7,6 +7,9 @@
 //! build
 //! <= 10 ms, ray + snap <= 20 us. Run:
 //!   ./bench_octree --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
+//! Measured (2 shared cores, load about 2.5; medians, wall / CPU): Occupied 9.2 / 8.6 ms,
+//! Min2 8.7 / 7.8 ms, Moving 10.6 / 9.7 ms, Fresh 37 / 34 ms, PerPoint 82 / 79 ms,
+//! FreeSpaceRays 4.8 s; RayCastAndSnap 0.96 us, RayCast 1.1 us, SphereSearch 8.9 us.
 
 #include <cmath>
 #include <vector>
@@ -31,7 +34,7 @@ vistask::test::AnalyticFrame kinect_frame(const vpHomogeneousMatrix& wMk, int n)
   vistask::robots::RgbdFrame frame;
   for (int k = 0; k <= n; ++k) sensor.render(t.scene, wMk, frame);
   vistask::test::AnalyticFrame f;
-  f.cloud = vistask::test::cloud_of(frame);
+  f.cloud = cloud_from_depth(frame.depth, frame.colour, frame.intrinsics);
   f.wMk = wMk;
   return f;
 }
