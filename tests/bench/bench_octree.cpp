@@ -132,7 +132,7 @@ Pointing& pointing() {
     q.map.build(f.cloud, f.wMk);
     for (std::size_t i : t.boxes)
       q.objects.push_back(vistask::test::object_from_box(t.scene.solids[i], t.wMk));
-    const vpColVector top = vistask::test::top_point_w(t.scene.solids[t.boxes[1]]);
+    const vpColVector top = vistask::test::top_of(t.scene.solids[t.boxes[1]]);
     const double e = 35.0 * M_PI / 180.0, a = 20.0 * M_PI / 180.0;
     q.origin_w = top + 1.5 * vpColVector({std::cos(a) * std::cos(e), std::sin(a) * std::cos(e),
                                           std::sin(e)});

@@ -19,7 +19,6 @@
 
 #include <vistask/perception/cloud.hpp>
 #include <vistask/perception/tabletop.hpp>
-#include <vistask/robots/rgbd_frame.hpp>
 #include <vistask/robots/rgbd_scene.hpp>
 
 namespace vistask::test {
@@ -237,13 +236,6 @@ inline Tabletop fixed_tabletop() {
   return t;
 }
 
-//! The top point of an upright box, in w.
-inline vpColVector top_point_w(const robots::SceneSolid& box) {
-  vpColVector p(3);
-  for (int i = 0; i < 3; ++i) p[i] = box.wMo[i][3] + box.wMo[i][2] * 0.5 * box.size[2];
-  return p;
-}
-
 //! The first solid the ray o + t d (t > 0, in w) meets: its id (0 for none) and t.
 inline std::uint16_t first_hit(const robots::RgbdScene& scene, const vpColVector& o_w,
                                const vpColVector& d_w, double& t_hit) {
@@ -338,27 +330,6 @@ inline vpColVector top_of(const robots::SceneSolid& s) {
   vpColVector p(3);
   for (int i = 0; i < 3; ++i) p[i] = s.wMo[i][3] + s.wMo[i][2] * h;
   return p;
-}
-
-//! The organised cloud of a simulated RGB-D frame, through robots::point_at (the frame's
-//! own pixel <-> 3D convention), for tests that do not go through cloud_from_depth.
-inline perception::OrganisedCloud cloud_of(const robots::RgbdFrame& frame) {
-  perception::OrganisedCloud c;
-  c.width = frame.width();
-  c.height = frame.height();
-  c.intrinsics = frame.intrinsics;
-  c.points.assign(std::size_t(c.width) * c.height,
-                  perception::CloudPoint{std::nanf(""), std::nanf(""), std::nanf(""), 0, 0, 0});
-  for (unsigned v = 0; v < c.height; ++v) {
-    for (unsigned u = 0; u < c.width; ++u) {
-      const auto p = robots::point_at(frame, int(u), int(v));
-      if (!p) continue;
-      const vpRGBa& rgb = frame.colour[v][u];
-      c.at(u, v) = perception::CloudPoint{float((*p)[0]), float((*p)[1]), float((*p)[2]),
-                                          rgb.R,          rgb.G,          rgb.B};
-    }
-  }
-  return c;
 }
 
 }  // namespace vistask::test

@@ -153,7 +153,7 @@ TEST(Snapping, RayAtTheTopPointFromOnePointFiveMetresHitsAndSnapsToTheObject) {
   double worst_surface = 0.0, worst_point = 0.0, worst_sphere = 0.0;
   for (std::size_t k = 0; k < t.boxes.size(); ++k) {
     const auto& solid = t.scene.solids[t.boxes[k]];
-    const vpColVector top = vistask::test::top_point_w(solid);
+    const vpColVector top = vistask::test::top_of(solid);
     // The user stands across the table from the sensor, the hand 35 deg above the object.
     for (const double azimuth_deg : {-40.0, -20.0, 0.0, 20.0, 40.0}) {
       const double a = azimuth_deg * M_PI / 180.0, e = 35.0 * M_PI / 180.0;
