@@ -179,8 +179,8 @@ int main(int argc, char** argv) {
   perception::TabletopParams params;
   const vpColVector z_w{0.0, 0.0, 1.0};
   params.up_k = scene.wMk.getRotationMatrix().t() * z_w;  // kRw z_w
-  // The generator leaves 2 cm between objects; the default tolerance (2 cm) would merge
-  // such neighbours. Below 1.5 cm the reference's 1 cm voxels stop linking up.
+  // The generator leaves 2 cm between objects, which the default tolerance (2 cm) can merge;
+  // 1.5 cm is what the acceptance test (tests/perception/test_tabletop.cpp) uses.
   params.cluster_tolerance = 0.015;
   const auto truth = ground_truth(frame, cloud);
 
