@@ -24,6 +24,33 @@ constexpr std::int32_t kNotCandidate = -2;
 constexpr std::int32_t kUnlabelled = -1;
 constexpr std::int32_t kLow = -3;  //!< between base_height and min_height
 
+// Breadth-first growth on the grid from queue[head, tail): every 8-neighbour of a queued
+// pixel whose label is `from` and whose point is within sqrt(tol2) of it takes that
+// pixel's label and is queued. Returns the new tail.
+std::size_t grow(const OrganisedCloud& cloud, std::vector<std::int32_t>& component,
+                 std::vector<std::uint32_t>& queue, std::size_t head, std::size_t tail,
+                 std::int32_t from, float tol2) {
+  const unsigned W = cloud.width, H = cloud.height;
+  for (; head < tail; ++head) {
+    const std::uint32_t i = queue[head];
+    const unsigned u = i % W, v = i / W;
+    const CloudPoint& p = cloud.points[i];
+    const unsigned u0 = u > 0 ? u - 1 : 0, u1 = u + 1 < W ? u + 1 : u;
+    const unsigned v0 = v > 0 ? v - 1 : 0, v1 = v + 1 < H ? v + 1 : v;
+    for (unsigned vv = v0; vv <= v1; ++vv)
+      for (unsigned uu = u0; uu <= u1; ++uu) {
+        const std::uint32_t j = vv * W + uu;
+        if (component[j] != from) continue;
+        const CloudPoint& q = cloud.points[j];
+        const float dx = q.x - p.x, dy = q.y - p.y, dz = q.z - p.z;
+        if (dx * dx + dy * dy + dz * dz > tol2) continue;
+        component[j] = component[i];
+        queue[tail++] = j;
+      }
+  }
+  return tail;
+}
+
 //! SplitMix64 (Steele, Lea, Flood 2014): a small, fast, seedable generator.
 struct SplitMix64 {
   std::uint64_t state;
@@ -356,23 +383,7 @@ TabletopResult TabletopSegmenter::segment(const OrganisedCloud& cloud) {
     std::size_t head = 0, tail = 0;
     queue_[tail++] = static_cast<std::uint32_t>(seed);
     component_[seed] = label;
-    while (head < tail) {
-      const std::uint32_t i = queue_[head++];
-      const unsigned u = i % W, v = i / W;
-      const CloudPoint& p = cloud.points[i];
-      const unsigned u0 = u > 0 ? u - 1 : 0, u1 = u + 1 < W ? u + 1 : u;
-      const unsigned v0 = v > 0 ? v - 1 : 0, v1 = v + 1 < H ? v + 1 : v;
-      for (unsigned vv = v0; vv <= v1; ++vv)
-        for (unsigned uu = u0; uu <= u1; ++uu) {
-          const std::uint32_t j = vv * W + uu;
-          if (component_[j] != kUnlabelled) continue;
-          const CloudPoint& q = cloud.points[j];
-          const float dx = q.x - p.x, dy = q.y - p.y, dz = q.z - p.z;
-          if (dx * dx + dy * dy + dz * dz > tol2) continue;
-          component_[j] = label;
-          queue_[tail++] = j;
-        }
-    }
+    tail = grow(cloud, component_, queue_, head, tail, kUnlabelled, tol2);
     component_size_.push_back(static_cast<std::uint32_t>(tail));
   }
 
@@ -394,23 +405,7 @@ TabletopResult TabletopSegmenter::segment(const OrganisedCloud& cloud) {
     const std::int32_t c = component_[i];
     if (c >= 0 && slot[c] >= 0) queue_[tail++] = static_cast<std::uint32_t>(i);
   }
-  for (std::size_t head = 0; head < tail; ++head) {
-    const std::uint32_t i = queue_[head];
-    const unsigned u = i % W, v = i / W;
-    const CloudPoint& p = cloud.points[i];
-    const unsigned u0 = u > 0 ? u - 1 : 0, u1 = u + 1 < W ? u + 1 : u;
-    const unsigned v0 = v > 0 ? v - 1 : 0, v1 = v + 1 < H ? v + 1 : v;
-    for (unsigned vv = v0; vv <= v1; ++vv)
-      for (unsigned uu = u0; uu <= u1; ++uu) {
-        const std::uint32_t j = vv * W + uu;
-        if (component_[j] != kLow) continue;
-        const CloudPoint& q = cloud.points[j];
-        const float dx = q.x - p.x, dy = q.y - p.y, dz = q.z - p.z;
-        if (dx * dx + dy * dy + dz * dz > tol2) continue;
-        component_[j] = component_[i];
-        queue_[tail++] = j;
-      }
-  }
+  grow(cloud, component_, queue_, 0, tail, kLow, tol2);
   for (std::size_t i = 0; i < N; ++i) {
     const std::int32_t c = component_[i];
     if (c >= 0 && slot[c] >= 0) members[slot[c]].push_back(static_cast<std::uint32_t>(i));
