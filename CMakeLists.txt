@@ -36,6 +36,11 @@ if(VISTASK_SANITIZE)
   target_compile_options(vistask_warnings INTERFACE ${VISTASK_SANITIZE_FLAGS}
                          -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   target_link_options(vistask_warnings INTERFACE ${VISTASK_SANITIZE_FLAGS})
+  # Under ASan, Eigen 3.4 stops trusting malloc's 16-byte alignment (it tests
+  # __SANITIZE_ADDRESS__) and offsets its blocks, while PCL's libraries, built without
+  # ASan, free the point vectors they resize with plain free(): a bad free in
+  # pcl::ConvexHull. Keep Eigen's allocation ABI the same as PCL's.
+  target_compile_definitions(vistask_warnings INTERFACE EIGEN_MALLOC_ALREADY_ALIGNED=1)
 endif()
 
 add_subdirectory(tasks)
