@@ -271,6 +271,19 @@ struct TwoPoseProblem {
   Chain chain;
 };
 
+// The predicted minus the measured normalised coordinates of a target point seen at cMt;
+// false when the point is not in front of the camera.
+bool reprojection_error(const vpHomogeneousMatrix& cMt, const TargetObservation& o, double& ex,
+                        double& ey) {
+  const double X = cMt[0][0] * o.X + cMt[0][1] * o.Y + cMt[0][2] * o.Z + cMt[0][3];
+  const double Y = cMt[1][0] * o.X + cMt[1][1] * o.Y + cMt[1][2] * o.Z + cMt[1][3];
+  const double Z = cMt[2][0] * o.X + cMt[2][1] * o.Y + cMt[2][2] * o.Z + cMt[2][3];
+  if (!(Z > 0.0)) return false;
+  ex = X / Z - o.x;
+  ey = Y / Z - o.y;
+  return true;
+}
+
 std::size_t residual_count(const std::vector<HandEyeSample>& samples) {
   std::size_t n = 0;
   for (const auto& s : samples) n += 2 * s.points.size();
@@ -285,12 +298,10 @@ bool residuals(const TwoPoseProblem& p, const vpHomogeneousMatrix& A, const vpHo
   for (std::size_t i = 0; i < p.samples->size(); ++i) {
     const vpHomogeneousMatrix cMt = p.chain(i, A, B);
     for (const auto& o : (*p.samples)[i].points) {
-      const double X = cMt[0][0] * o.X + cMt[0][1] * o.Y + cMt[0][2] * o.Z + cMt[0][3];
-      const double Y = cMt[1][0] * o.X + cMt[1][1] * o.Y + cMt[1][2] * o.Z + cMt[1][3];
-      const double Z = cMt[2][0] * o.X + cMt[2][1] * o.Y + cMt[2][2] * o.Z + cMt[2][3];
-      if (!(Z > 0.0)) return false;
-      r[static_cast<Eigen::Index>(k++)] = X / Z - o.x;
-      r[static_cast<Eigen::Index>(k++)] = Y / Z - o.y;
+      double ex = 0.0, ey = 0.0;
+      if (!reprojection_error(cMt, o, ex, ey)) return false;
+      r[static_cast<Eigen::Index>(k++)] = ex;
+      r[static_cast<Eigen::Index>(k++)] = ey;
     }
   }
   return true;
@@ -367,10 +378,9 @@ HandEyeRefinement refine_robust(const std::vector<HandEyeSample>& samples,
   for (std::size_t i = 0; i < samples.size(); ++i) {
     const vpHomogeneousMatrix cMt = chain(i, A, B);
     for (const auto& o : samples[i].points) {
-      const double X = cMt[0][0] * o.X + cMt[0][1] * o.Y + cMt[0][2] * o.Z + cMt[0][3];
-      const double Y = cMt[1][0] * o.X + cMt[1][1] * o.Y + cMt[1][2] * o.Z + cMt[1][3];
-      const double Z = cMt[2][0] * o.X + cMt[2][1] * o.Y + cMt[2][2] * o.Z + cMt[2][3];
-      norms.push_back(std::hypot(X / Z - o.x, Y / Z - o.y));
+      double ex = 0.0, ey = 0.0;
+      reprojection_error(cMt, o, ex, ey);  // in front: the solution's residuals exist
+      norms.push_back(std::hypot(ex, ey));
     }
   }
   std::vector<double> sorted = norms;

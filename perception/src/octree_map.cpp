@@ -211,6 +211,23 @@ struct OctreeMap::Impl {
     }
   }
 
+  //! The common start of ray queries: the ray read and checked (InvalidRay), its origin's
+  //! key (OutsideMap), and whether there is anything to hit (Miss otherwise). False with
+  //! hit.status set when the query ends there.
+  bool start_ray(const vpColVector& origin_w, const vpColVector& direction_w, double o[3],
+                 double d[3], octomap::OcTreeKey& origin_key, RayHit& hit) const {
+    if (!read_ray(origin_w, direction_w, o, d)) {
+      hit.status = RayStatus::InvalidRay;
+      return false;
+    }
+    if (!tree.coordToKeyChecked(o[0], o[1], o[2], origin_key)) {
+      hit.status = RayStatus::OutsideMap;
+      return false;
+    }
+    hit.status = RayStatus::Miss;
+    return !(bounds.empty() || tree.size() == 0);
+  }
+
   octomap::OcTree tree;
   unsigned min_points;
   //! Bounds of the inserted points [m]: rays are clipped to it before traversal.
@@ -460,18 +477,13 @@ RayHit OctreeMap::cast_ray(const vpColVector& origin_w, const vpColVector& direc
                            double max_range) const {
   RayHit hit;
   double o[3], d[3];
-  if (!read_ray(origin_w, direction_w, o, d) || !(std::isfinite(max_range) && max_range > 0.0)) {
+  octomap::OcTreeKey origin_key;
+  if (!(std::isfinite(max_range) && max_range > 0.0)) {
     hit.status = RayStatus::InvalidRay;
     return hit;
   }
+  if (!impl_->start_ray(origin_w, direction_w, o, d, origin_key, hit)) return hit;
   const octomap::OcTree& tree = impl_->tree;
-  octomap::OcTreeKey origin_key;
-  if (!tree.coordToKeyChecked(o[0], o[1], o[2], origin_key)) {
-    hit.status = RayStatus::OutsideMap;
-    return hit;
-  }
-  hit.status = RayStatus::Miss;
-  if (impl_->bounds.empty() || tree.size() == 0) return hit;
   if (const octomap::OcTreeNode* node = tree.search(origin_key);
       node && tree.isNodeOccupied(node)) {
     const octomap::point3d c = tree.keyToCoord(origin_key);
@@ -517,18 +529,9 @@ RayHit OctreeMap::sphere_search(const vpColVector& origin_w, const vpColVector& 
   params.validate();
   RayHit hit;
   double o[3], d[3];
-  if (!read_ray(origin_w, direction_w, o, d)) {
-    hit.status = RayStatus::InvalidRay;
-    return hit;
-  }
-  const octomap::OcTree& tree = impl_->tree;
   octomap::OcTreeKey origin_key;
-  if (!tree.coordToKeyChecked(o[0], o[1], o[2], origin_key)) {
-    hit.status = RayStatus::OutsideMap;
-    return hit;
-  }
-  hit.status = RayStatus::Miss;
-  if (impl_->bounds.empty() || tree.size() == 0) return hit;
+  if (!impl_->start_ray(origin_w, direction_w, o, d, origin_key, hit)) return hit;
+  const octomap::OcTree& tree = impl_->tree;
 
   // Spheres that cannot reach the occupied bounds are skipped without a tree query.
   const double res = tree.getResolution();

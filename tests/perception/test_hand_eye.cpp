@@ -21,6 +21,9 @@
 #include <vistask/robots/render_scene.hpp>
 #include <vistask/tasks/error.hpp>
 
+#include "test_helpers.hpp"
+
+using vistask::perception::testing::error_of;
 using namespace vistask;
 
 namespace {
@@ -62,14 +65,6 @@ void expect_near(const vpHomogeneousMatrix& a, const vpHomogeneousMatrix& b, dou
   EXPECT_LT(e.rotation_rad, tol);
 }
 
-std::string message_of(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const vistask::Error& e) {
-    return e.what();
-  }
-  return "(no vistask::Error)";
-}
 
 // A 5 x 5 grid of target points (10 cm square) seen at cMt, with N(0, sigma^2) noise on
 // the normalised coordinates.
@@ -137,7 +132,7 @@ TEST(HandEye, ExactEyeToHandRecoversWMcAndEMt) {
 TEST(HandEye, RefusesTwoPoses) {
   std::vector<perception::HandEyeSample> samples;
   for (const auto& wMe : synthetic_wMe(2)) samples.push_back({wMe, vpHomogeneousMatrix()});
-  EXPECT_NE(message_of([&] { perception::calibrate_eye_in_hand(samples); })
+  EXPECT_NE(error_of([&] { perception::calibrate_eye_in_hand(samples); })
                 .find("needs at least 3 poses, got 2"),
             std::string::npos);
   EXPECT_THROW(perception::calibrate_eye_to_hand(samples), vistask::Error);
@@ -150,7 +145,7 @@ TEST(HandEye, RefusesRotationsAboutOneAxis) {
                                     vpHomogeneousMatrix(0.01 * k, 0.0, 0.0, 0.0, 0.0, 0.3 * k);
     samples.push_back({wMe, vpHomogeneousMatrix(0.0, 0.0, 0.5, 0.0, 0.0, 0.0)});
   }
-  const std::string m = message_of([&] { perception::calibrate_eye_in_hand(samples); });
+  const std::string m = error_of([&] { perception::calibrate_eye_in_hand(samples); });
   EXPECT_NE(m.find("rotations about one axis only"), std::string::npos) << m;
 }
 
@@ -159,7 +154,7 @@ TEST(HandEye, RefusesPureTranslations) {
   for (int k = 0; k < 6; ++k)
     samples.push_back({vpHomogeneousMatrix(0.5 + 0.02 * k, 0.01 * k, 0.3, 0.0, 0.0, 0.0),
                        vpHomogeneousMatrix()});
-  const std::string m = message_of([&] { perception::calibrate_eye_to_hand(samples); });
+  const std::string m = error_of([&] { perception::calibrate_eye_to_hand(samples); });
   EXPECT_NE(m.find("rotations too small"), std::string::npos) << m;
   EXPECT_NE(m.find("pure translations"), std::string::npos) << m;
 }
@@ -167,7 +162,7 @@ TEST(HandEye, RefusesPureTranslations) {
 TEST(HandEye, CheckParamsValidate) {
   perception::HandEyeDataCheck c;
   c.min_samples = 2;
-  EXPECT_NE(message_of([&] { c.validate(); }).find("min_samples"), std::string::npos);
+  EXPECT_NE(error_of([&] { c.validate(); }).find("min_samples"), std::string::npos);
 }
 
 TEST(CalibrationPoses, DeterministicAndLookingAtTarget) {
@@ -190,7 +185,7 @@ TEST(CalibrationPoses, DeterministicAndLookingAtTarget) {
   for (const auto& wMv : a) samples.push_back({wMv, vpHomogeneousMatrix()});
   EXPECT_NO_THROW(perception::check_hand_eye_data(samples));
   p.max_tilt_rad = 2.0;
-  EXPECT_NE(message_of([&] { perception::calibration_poses(wMo, p); }).find("max_tilt_rad"),
+  EXPECT_NE(error_of([&] { perception::calibration_poses(wMo, p); }).find("max_tilt_rad"),
             std::string::npos);
 }
 
@@ -307,19 +302,19 @@ TEST(HandEyeRefinement, RefusesSamplesWithoutPointsAndNonRigidStarts) {
   auto samples = eye_in_hand_views(wMt, 0.0, 4);
   auto without = samples;
   without[3].points.resize(2);
-  EXPECT_NE(message_of([&] { perception::refine_eye_in_hand(without, eMc_true); })
+  EXPECT_NE(error_of([&] { perception::refine_eye_in_hand(without, eMc_true); })
                 .find("sample 3 has 2 target points"),
             std::string::npos);
   vpHomogeneousMatrix bad = eMc_true;
   bad[0][0] = 2.0;
-  EXPECT_NE(message_of([&] { perception::refine_eye_in_hand(samples, bad); }).find("not a rigid transform"),
+  EXPECT_NE(error_of([&] { perception::refine_eye_in_hand(samples, bad); }).find("not a rigid transform"),
             std::string::npos);
   auto nan = samples;
   nan[0].points[0].x = std::nan("");
-  EXPECT_NE(message_of([&] { perception::refine_eye_in_hand(nan, eMc_true); }).find("non-finite"),
+  EXPECT_NE(error_of([&] { perception::refine_eye_in_hand(nan, eMc_true); }).find("non-finite"),
             std::string::npos);
   // Degenerate poses are refused as by the closed form.
   samples.resize(2);
-  EXPECT_NE(message_of([&] { perception::refine_eye_in_hand(samples, eMc_true); }).find("at least 3 poses"),
+  EXPECT_NE(error_of([&] { perception::refine_eye_in_hand(samples, eMc_true); }).find("at least 3 poses"),
             std::string::npos);
 }

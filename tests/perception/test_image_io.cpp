@@ -12,31 +12,18 @@
 
 #include <vistask/tasks/error.hpp>
 
+#include "test_helpers.hpp"
+
+using vistask::perception::testing::scratch;
+using vistask::perception::testing::write_file;
+using vistask::perception::testing::error_of;
 using namespace vistask::perception;
 using ::testing::HasSubstr;
 
 namespace {
 
-// A path in the test's scratch folder, distinct per test so that ctest may run them at once.
-std::string scratch(const std::string& name) {
-  const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-  return ::testing::TempDir() + "vistask_" + info->name() + "_" + name;
-}
 
-std::string write_file(const std::string& path, const std::string& content) {
-  std::ofstream(path, std::ios::binary) << content;
-  return path;
-}
 
-template <class F>
-std::string error_of(F&& f) {
-  try {
-    f();
-  } catch (const vistask::Error& e) {
-    return e.what();
-  }
-  return "";
-}
 
 }  // namespace
 

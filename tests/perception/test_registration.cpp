@@ -16,6 +16,9 @@
 
 #include <vistask/tasks/error.hpp>
 
+#include "test_helpers.hpp"
+
+using vistask::perception::testing::error_of;
 using namespace vistask;
 using ::testing::HasSubstr;
 
@@ -54,14 +57,6 @@ double translation_error(const vpHomogeneousMatrix& a, const vpHomogeneousMatrix
   return (a.getTranslationVector() - b.getTranslationVector()).frobeniusNorm();
 }
 
-std::string message_of(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const Error& e) {
-    return e.what();
-  }
-  return "(no vistask::Error)";
-}
 
 }  // namespace
 
@@ -110,22 +105,22 @@ TEST(Registration, AWrongClickStandsOutInTheResiduals) {
 TEST(Registration, RefusesWhatCannotDetermineATransform) {
   const auto b = visited(5, 9);
   const auto a = seen(b, 0.0, 10);
-  EXPECT_THAT(message_of([&] { perception::register_points(a, {b.begin(), b.begin() + 4}); }),
+  EXPECT_THAT(error_of([&] { perception::register_points(a, {b.begin(), b.begin() + 4}); }),
               HasSubstr("5 points in a, 4 in b"));
-  EXPECT_THAT(message_of([&] {
+  EXPECT_THAT(error_of([&] {
                 perception::register_points({a.begin(), a.begin() + 2}, {b.begin(), b.begin() + 2});
               }),
               HasSubstr("at least 3 pairs, got 2"));
   std::vector<vpColVector> line_b, line_a;
   for (int i = 0; i < 5; ++i) line_b.push_back(vpColVector({0.3 + 0.1 * i, 0.02 * i, 0.1}));
   line_a = seen(line_b, 0.0, 11);
-  EXPECT_THAT(message_of([&] { perception::register_points(line_a, line_b); }),
+  EXPECT_THAT(error_of([&] { perception::register_points(line_a, line_b); }),
               HasSubstr("points_a are collinear"));
   auto nan = a;
   nan[2][1] = std::nan("");
-  EXPECT_THAT(message_of([&] { perception::register_points(nan, b); }), HasSubstr("points_a[2] is not finite"));
+  EXPECT_THAT(error_of([&] { perception::register_points(nan, b); }), HasSubstr("points_a[2] is not finite"));
   auto short_vector = b;
   short_vector[1] = vpColVector(2, 0.0);
-  EXPECT_THAT(message_of([&] { perception::register_points(a, short_vector); }),
+  EXPECT_THAT(error_of([&] { perception::register_points(a, short_vector); }),
               HasSubstr("points_b[1] has 2 components"));
 }

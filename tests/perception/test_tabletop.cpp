@@ -22,6 +22,9 @@
 #include <vistask/robots/tabletop_scene.hpp>
 #include <vistask/tasks/error.hpp>
 
+#include "test_helpers.hpp"
+
+using vistask::perception::testing::error_of;
 using namespace vistask::perception;
 namespace robots = vistask::robots;
 using ::testing::HasSubstr;
@@ -243,15 +246,6 @@ void expect_well_formed(const TabletopResult& r, const OrganisedCloud& cloud,
   }
 }
 
-template <class F>
-std::string error_of(F&& f) {
-  try {
-    f();
-  } catch (const vistask::Error& e) {
-    return e.what();
-  }
-  return "";
-}
 
 }  // namespace
 
