@@ -63,6 +63,12 @@ struct RunResult {
   Errors eye_to_hand_eMt;
 };
 
+void print_refinement(const char* who, const perception::HandEyeRefinement& r) {
+  const double f = examples::intrinsics.get_px();
+  std::printf("%s, refined on %zu corners (%zu outliers): reprojection rms %.3f -> %.3f px in %u iterations\n",
+              who, r.observations, r.rejected, r.rms_before * f, r.rms_after * f, r.iterations);
+}
+
 // The closed forms (vpHandEyeCalibration, Shah), then, with `refine`, the reprojection
 // refinement started from them.
 RunResult run(double noise_px, unsigned poses, unsigned seed, bool verbose, bool refine = true) {
@@ -80,9 +86,7 @@ RunResult run(double noise_px, unsigned poses, unsigned seed, bool verbose, bool
       const perception::EyeInHandRefined fine = perception::refine_eye_in_hand(data.samples, eMc);
       eMc = fine.eMc;
       if (verbose)
-        std::printf("eye-in-hand, refined on %zu corners (%zu outliers): reprojection rms %.3f -> %.3f px in %u iterations\n",
-                    fine.report.observations, fine.report.rejected, fine.report.rms_before * examples::intrinsics.get_px(),
-                    fine.report.rms_after * examples::intrinsics.get_px(), fine.report.iterations);
+        print_refinement("eye-in-hand", fine.report);
     }
     out.eye_in_hand_eMc = compare(eMc, bench.eMc());
     out.eye_in_hand_eMc.kept = static_cast<unsigned>(data.samples.size());
@@ -110,9 +114,7 @@ RunResult run(double noise_px, unsigned poses, unsigned seed, bool verbose, bool
       const perception::EyeToHandRefined fine = perception::refine_eye_to_hand(data.samples, r);
       r = fine.calibration;
       if (verbose)
-        std::printf("eye-to-hand, refined on %zu corners (%zu outliers): reprojection rms %.3f -> %.3f px in %u iterations\n",
-                    fine.report.observations, fine.report.rejected, fine.report.rms_before * examples::intrinsics.get_px(),
-                    fine.report.rms_after * examples::intrinsics.get_px(), fine.report.iterations);
+        print_refinement("eye-to-hand", fine.report);
     }
     out.eye_to_hand_wMc = compare(r.wMc, bench.wMc());
     out.eye_to_hand_eMt = compare(r.eMt, bench.eMt());
