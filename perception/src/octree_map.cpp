@@ -1,6 +1,7 @@
 #include <vistask/perception/octree_map.hpp>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdint>
 #include <iterator>
@@ -77,17 +78,36 @@ vpColVector vec3(double x, double y, double z) {
   return v;
 }
 
-std::uint64_t pack(const octomap::OcTreeKey& k) {
-  return std::uint64_t(k[0]) | (std::uint64_t(k[1]) << 16) | (std::uint64_t(k[2]) << 32);
+//! The 8 bits of b spread to every third bit of 24 (bit i to bit 3 i).
+constexpr std::array<std::uint32_t, 256> spread_table() {
+  std::array<std::uint32_t, 256> t{};
+  for (std::uint32_t b = 0; b < 256; ++b)
+    for (int i = 0; i < 8; ++i) t[b] |= ((b >> i) & 1u) << (3 * i);
+  return t;
+}
+constexpr std::array<std::uint32_t, 256> spread8 = spread_table();
+
+std::uint64_t spread16(unsigned k) {
+  return std::uint64_t(spread8[k & 0xff]) | (std::uint64_t(spread8[(k >> 8) & 0xff]) << 24);
+}
+
+//! The key's Morton code: bit b of key[j] at bit 3 b + j (48 bits). Bits 3 l .. 3 l + 2 are
+//! OcTree's child index at level l (computeChildIdx(key, l)), so sorted codes list the
+//! leaves in the tree's depth-first order and the highest bit in which two codes differ
+//! gives their deepest common ancestor.
+std::uint64_t morton(const octomap::OcTreeKey& k) {
+  return spread16(k[0]) | (spread16(k[1]) << 1) | (spread16(k[2]) << 2);
 }
 
 double t_of(const vpHomogeneousMatrix& M, int i) {
   return M[i][3];
 }
 
-octomap::OcTreeKey unpack(std::uint64_t p) {
-  return octomap::OcTreeKey(octomap::key_type(p & 0xffff), octomap::key_type((p >> 16) & 0xffff),
-                            octomap::key_type((p >> 32) & 0xffff));
+octomap::OcTreeKey from_morton(std::uint64_t code) {
+  octomap::OcTreeKey key(0, 0, 0);
+  for (int b = 0; b < 16; ++b)
+    for (int j = 0; j < 3; ++j) key[j] |= octomap::key_type(((code >> (3 * b + j)) & 1u) << b);
+  return key;
 }
 
 constexpr int tree_depth = 16;
@@ -106,38 +126,35 @@ inline bool to_key(double c, double factor, octomap::key_type& key) {
   return true;
 }
 
-//! Sets the leaves of the sorted keys [begin, end) to `value`, creating the missing nodes,
-//! as OcTree::setNodeValue(key, value, lazy_eval = true) does for each, but descending from
-//! the deepest ancestor shared with the previous key instead of from the root: consecutive
-//! sorted keys share all but their last few levels. Requires a tree that was never pruned
-//! (every node without children is a leaf at the finest depth).
+//! Sets the leaves of the sorted Morton codes [begin, end) to `value`, creating the missing
+//! nodes, as OcTree::setNodeValue(key, value, lazy_eval = true) does for each, but
+//! descending from the deepest ancestor shared with the previous code instead of from the
+//! root: in depth-first order every node on the way is visited once. Requires a tree that
+//! was never pruned (every node without children is a leaf at the finest depth).
 void set_leaves(octomap::OcTree& tree, const std::uint64_t* begin, const std::uint64_t* end,
                 float value) {
   if (begin == end) return;
-  if (!tree.getRoot()) tree.setNodeValue(unpack(*begin), value, true);  // creates the root
+  if (!tree.getRoot()) tree.setNodeValue(from_morton(*begin), value, true);  // creates the root
   octomap::OcTreeNode* path[tree_depth + 1];
   path[0] = tree.getRoot();
-  octomap::OcTreeKey previous;
+  std::uint64_t previous = 0;
   bool have_previous = false;
   for (const std::uint64_t* it = begin; it != end; ++it) {
-    const octomap::OcTreeKey key = unpack(*it);
+    const std::uint64_t code = *it;
     int depth = 0;
     if (have_previous) {
-      const unsigned diff = unsigned(key[0] ^ previous[0]) | unsigned(key[1] ^ previous[1]) |
-                            unsigned(key[2] ^ previous[2]);
+      const std::uint64_t diff = code ^ previous;
       if (diff == 0) continue;
-      // Bit b of the key picks the child at depth 15 - b: the highest differing bit gives
-      // the deepest common ancestor.
-      depth = tree_depth - 1 - (31 - __builtin_clz(diff));
+      depth = tree_depth - 1 - (63 - __builtin_clzll(diff)) / 3;
     }
     for (; depth < tree_depth; ++depth) {
       octomap::OcTreeNode* node = path[depth];
-      const unsigned pos = octomap::computeChildIdx(key, tree_depth - 1 - depth);
+      const unsigned pos = unsigned(code >> (3 * (tree_depth - 1 - depth))) & 7u;
       path[depth + 1] = tree.nodeChildExists(node, pos) ? tree.getNodeChild(node, pos)
                                                         : tree.createNodeChild(node, pos);
     }
     path[tree_depth]->setLogOdds(value);
-    previous = key;
+    previous = code;
     have_previous = true;
   }
 }
@@ -252,7 +269,8 @@ struct OctreeMap::Impl {
   //! Grows `bounds`. Returns the number of points taken.
   std::size_t collect(const OrganisedCloud& cloud, const vpHomogeneousMatrix& wMk,
                       OctreeInsertion mode);
-  //! Sorts `keys` (LSD radix sort on the three 16-bit key components) and drops repeats.
+  //! Sorts `keys` (LSD radix sort of the 48-bit Morton codes, 16 bits a pass) and drops
+  //! repeats.
   void sort_unique_keys();
 };
 
@@ -300,7 +318,7 @@ std::size_t OctreeMap::Impl::collect(const OrganisedCloud& cloud, const vpHomoge
       continue;
     }
     ++inserted;
-    const std::uint64_t k = pack(key);
+    const std::uint64_t k = morton(key);
     if (k != left) {
       for (int i = 0; i < 3; ++i) {
         kmin[i] = std::min(kmin[i], unsigned(key[i]));
