@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <random>
 #include <string>
 
@@ -100,6 +101,29 @@ vpRGBa hue_colour(double h) {
   return vpRGBa(c(r), c(g), c(b), 255);
 }
 
+//! Distance from the point e_w to the solid (0 inside) [m]: boxes and capped cylinders
+//! centred on their frame's origin, axis z_o.
+double distance_to_solid(const SceneSolid& s, const vpTranslationVector& e_w) {
+  const vpTranslationVector e = s.wMo.inverse() * e_w;
+  switch (s.shape) {
+    case Shape::Box: {
+      double d2 = 0.0;
+      for (int i = 0; i < 3; ++i) {
+        const double out = std::max(0.0, std::abs(e[i]) - 0.5 * s.size[i]);
+        d2 += out * out;
+      }
+      return std::sqrt(d2);
+    }
+    case Shape::Cylinder:
+      return std::hypot(std::max(0.0, std::hypot(e[0], e[1]) - 0.5 * s.size[0]),
+                        std::max(0.0, std::abs(e[2]) - 0.5 * s.size[2]));
+    case Shape::Sphere:
+      return std::max(0.0, e.frobeniusNorm() - 0.5 * s.size[0]);
+    default:
+      return std::numeric_limits<double>::infinity();
+  }
+}
+
 std::string num(double v) {
   return std::to_string(v);
 }
@@ -141,6 +165,10 @@ void TabletopSceneParams::validate() const {
   if (!(std::isfinite(max_distance) && max_distance >= min_distance)) {
     throw Error("TabletopSceneParams: max_distance = " + num(max_distance) +
                 " m is not >= min_distance = " + num(min_distance) + " m");
+  }
+  if (!(std::isfinite(min_object_range) && min_object_range >= 0.0)) {
+    throw Error("TabletopSceneParams: min_object_range = " + num(min_object_range) +
+                " m is not finite and >= 0");
   }
   if (!(min_tilt_deg > 0.0 && min_tilt_deg < 90.0)) {
     throw Error("TabletopSceneParams: min_tilt_deg = " + num(min_tilt_deg) + " is not in (0, 90)");
@@ -241,22 +269,37 @@ TabletopScene random_tabletop(std::uint64_t seed, const TabletopSceneParams& par
   // Sensor: aimed at a point T near the table centre C, the optical axis tilt degrees below
   // the horizontal, its centre at distance D from C: eye = T + s b with b the unit vector
   // back along the axis and |T - C + s b| = D.
-  const double distance = uniform(params.min_distance, std::nextafter(params.max_distance, 1e300));
-  const double D = std::min(distance, params.max_distance);
-  const double tilt = vpMath::rad(
-      std::min(params.max_tilt_deg,
-               uniform(params.min_tilt_deg, std::nextafter(params.max_tilt_deg, 90.0))));
-  const double azimuth = uniform(-M_PI, M_PI);
-  const double aim_r = kAimRadius * std::sqrt(uniform(0.0, 1.0)), aim_a = uniform(-M_PI, M_PI);
-  const vpTranslationVector C(0, 0, params.table_height);
-  const vpTranslationVector o(aim_r * std::cos(aim_a), aim_r * std::sin(aim_a), 0.0);
-  const vpTranslationVector b(-std::cos(tilt) * std::cos(azimuth),
-                              -std::cos(tilt) * std::sin(azimuth), std::sin(tilt));
-  const double ob = o[0] * b[0] + o[1] * b[1] + o[2] * b[2];
-  const double s = -ob + std::sqrt(ob * ob - o.sumSquare() + D * D);
-  const vpTranslationVector target = C + o;
-  const vpTranslationVector eye = target + b * s;
-  out.wMk = look_at(eye, target, vpTranslationVector(0, 0, 1));
+  for (int attempt = 0;; ++attempt) {
+    if (attempt == kAttempts) {
+      throw Error("random_tabletop: seed " + std::to_string(seed) + ": no sensor pose of " +
+                  std::to_string(kAttempts) + " keeps the objects min_object_range = " +
+                  num(params.min_object_range) + " m away");
+    }
+    const double distance =
+        uniform(params.min_distance, std::nextafter(params.max_distance, 1e300));
+    const double D = std::min(distance, params.max_distance);
+    const double tilt = vpMath::rad(
+        std::min(params.max_tilt_deg,
+                 uniform(params.min_tilt_deg, std::nextafter(params.max_tilt_deg, 90.0))));
+    const double azimuth = uniform(-M_PI, M_PI);
+    const double aim_r = kAimRadius * std::sqrt(uniform(0.0, 1.0)), aim_a = uniform(-M_PI, M_PI);
+    const vpTranslationVector C(0, 0, params.table_height);
+    const vpTranslationVector o(aim_r * std::cos(aim_a), aim_r * std::sin(aim_a), 0.0);
+    const vpTranslationVector b(-std::cos(tilt) * std::cos(azimuth),
+                                -std::cos(tilt) * std::sin(azimuth), std::sin(tilt));
+    const double ob = o[0] * b[0] + o[1] * b[1] + o[2] * b[2];
+    const double s = -ob + std::sqrt(ob * ob - o.sumSquare() + D * D);
+    const vpTranslationVector target = C + o;
+    const vpTranslationVector eye = target + b * s;
+    const bool clear = std::all_of(
+        out.scene.solids.begin(), out.scene.solids.end(), [&](const SceneSolid& solid) {
+          return solid.shape == Shape::Plane ||
+                 distance_to_solid(solid, eye) >= params.min_object_range;
+        });
+    if (!clear) continue;
+    out.wMk = look_at(eye, target, vpTranslationVector(0, 0, 1));
+    break;
+  }
   return out;
 }
 

@@ -522,11 +522,10 @@ TEST(TabletopSynthetic, AnObjectCutByTheImageBorderKeepsItsVisiblePart) {
 // Ground truth of an object: its visible valid pixels (label == id and depth valid), and
 // the centroid of the cloud's points there (the measured points, so that the comparison
 // is about which pixels are selected, not about the sensor's noise).
-// Required: objects (all at least 4 cm along every dimension) with at least 200 visible
-// valid pixels that show as one region (the exclusions are printed: an object whose visible
-// pixels are split in pieces by missing depth, the largest under 80% of them; or a sliver
-// under 1 cm along one of its horizontal axes, cut by the image border or one side face
-// only). Found: a detection with IoU
+// Required: objects (all at least 4 cm along every dimension, and beyond the sensor's
+// minimum range: robots::TabletopSceneParams::min_object_range) with at least 200 visible
+// valid pixels, except slivers: visible points spanning under 1 cm along one of the
+// object's horizontal axes (the exclusions are printed). Found: a detection with IoU
 // |det & gt| / |det | gt| >= 0.8 with it. Spurious: a detection that no single object
 // explains (no object holds half of its pixels).
 
@@ -557,25 +556,20 @@ struct GroundTruth {
   std::uint16_t id;
   std::size_t pixels{0};
   vpColVector centroid{0.0, 0.0, 0.0};
-  //! The largest 8-connected piece of the visible valid pixels, over all of them.
-  double largest_piece{0.0};
   //! Extents of the visible points along the object's horizontal axes x_o, y_o [m].
   double span_x{0.0}, span_y{0.0};
 };
 
 std::vector<GroundTruth> ground_truth(const SensorScene& s) {
-  const unsigned W = s.cloud.width, H = s.cloud.height;
   std::vector<GroundTruth> gt;
   for (std::uint16_t id : s.scene.object_ids) {
     GroundTruth g;
     g.id = id;
     const vpHomogeneousMatrix oMk = s.scene.scene.find(id)->wMo.inverse() * s.scene.wMk;
     double xmin = 1e9, xmax = -1e9, ymin = 1e9, ymax = -1e9;
-    std::vector<char> mask(s.cloud.points.size(), 0);
     for (std::size_t i = 0; i < s.cloud.points.size(); ++i) {
       const CloudPoint& p = s.cloud.points[i];
       if (s.frame.label.bitmap[i] != id || !p.valid()) continue;
-      mask[i] = 1;
       g.centroid += vpColVector{p.x, p.y, p.z};
       ++g.pixels;
       const vpColVector q = oMk * vpColVector{p.x, p.y, p.z, 1.0};
@@ -589,28 +583,6 @@ std::vector<GroundTruth> ground_truth(const SensorScene& s) {
       g.span_x = xmax - xmin;
       g.span_y = ymax - ymin;
     }
-    std::size_t largest = 0;
-    std::vector<std::uint32_t> queue;
-    for (std::size_t seed = 0; seed < mask.size(); ++seed) {
-      if (mask[seed] != 1) continue;
-      queue.assign(1, static_cast<std::uint32_t>(seed));
-      mask[seed] = 2;
-      for (std::size_t head = 0; head < queue.size(); ++head) {
-        const unsigned u = queue[head] % W, v = queue[head] / W;
-        for (int dv = -1; dv <= 1; ++dv)
-          for (int du = -1; du <= 1; ++du) {
-            const int uu = static_cast<int>(u) + du, vv = static_cast<int>(v) + dv;
-            if (uu < 0 || vv < 0 || uu >= static_cast<int>(W) || vv >= static_cast<int>(H))
-              continue;
-            const std::size_t j = static_cast<std::size_t>(vv) * W + static_cast<std::size_t>(uu);
-            if (mask[j] != 1) continue;
-            mask[j] = 2;
-            queue.push_back(static_cast<std::uint32_t>(j));
-          }
-      }
-      largest = std::max(largest, queue.size());
-    }
-    g.largest_piece = g.pixels ? static_cast<double>(largest) / static_cast<double>(g.pixels) : 0.0;
     gt.push_back(g);
   }
   return gt;
@@ -664,17 +636,13 @@ void evaluate(const SensorScene& s, const TabletopResult& r, std::uint64_t seed,
         best = k;
       }
     }
-    // What the sensor shows of the object must be findable as one region: not split in
-    // pieces by missing depth (inside the minimum range), not a sliver under 1 cm (cut by
-    // the image border, or one side face only).
-    if (g.largest_piece < 0.8 || std::min(g.span_x, g.span_y) < 0.01) {
+    if (std::min(g.span_x, g.span_y) < 0.01) {
       ++t.excluded;
       t.excluded_found += best_iou >= 0.8 ? 1 : 0;
-      t.exclusions.push_back(
-          "seed " + std::to_string(seed) + ": object " + std::to_string(g.id) + " (" +
-          std::to_string(g.pixels) + " pixels) shows a largest piece of " +
-          std::to_string(g.largest_piece) + " and spans " + std::to_string(100 * g.span_x) + " x " +
-          std::to_string(100 * g.span_y) + " cm: not required");
+      t.exclusions.push_back("seed " + std::to_string(seed) + ": object " + std::to_string(g.id) +
+                             " (" + std::to_string(g.pixels) + " pixels) shows " +
+                             std::to_string(100 * g.span_x) + " x " +
+                             std::to_string(100 * g.span_y) + " cm: not required");
       continue;
     }
     ++t.required;

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <set>
 #include <string>
 #include <vector>
@@ -116,6 +117,7 @@ TEST(TabletopScene, InvariantsHoldOverManySeeds) {
   std::set<int> counts;
   std::set<Shape> shapes;
   double min_d = 1e9, max_d = 0, min_tilt = 90, max_tilt = 0;
+  double min_range = std::numeric_limits<double>::infinity();
   for (std::uint64_t seed = 0; seed < 200; ++seed) {
     SCOPED_TRACE("seed " + std::to_string(seed));
     const TabletopScene t = random_tabletop(seed, params);
@@ -205,8 +207,21 @@ TEST(TabletopScene, InvariantsHoldOverManySeeds) {
     EXPECT_LE((*px)[0], 639.0);
     EXPECT_GE((*px)[1], 0.0);
     EXPECT_LE((*px)[1], 479.0);
+
+    // No object point the sensor sees is nearer than min_object_range (exact depth: the
+    // blind zone is not applied).
+    double nearest = std::numeric_limits<double>::infinity();
+    for (int v = 0; v < 480; ++v)
+      for (int u = 0; u < 640; ++u) {
+        const std::uint16_t id = frame.label[v][u];
+        if (id == t.table_id || id == t.floor_id || id == 0) continue;
+        if (const auto p = point_at(frame, u, v)) nearest = std::min(nearest, p->frobeniusNorm());
+      }
+    EXPECT_GE(nearest, params.min_object_range - 1e-6);
+    min_range = std::min(min_range, nearest);
   }
   // The draws cover their ranges.
+  EXPECT_LT(min_range, params.min_object_range + 0.05);
   EXPECT_GE(counts.size(), 5u);
   EXPECT_EQ(shapes.size(), 3u);
   EXPECT_LT(min_d, 0.7);
@@ -284,6 +299,13 @@ TEST(TabletopScene, InvalidParametersAreNamed) {
   expect_throw_naming(
       [&] { random_tabletop(1, with([](TabletopSceneParams& p) { p.min_tilt_deg = -5; })); },
       "min_tilt_deg = -5");
+  expect_throw_naming(
+      [&] { random_tabletop(1, with([](TabletopSceneParams& p) { p.min_object_range = -1; })); },
+      "min_object_range = -1");
+  // A range the table's own size forbids: a clear error once the poses are exhausted.
+  expect_throw_naming(
+      [&] { random_tabletop(1, with([](TabletopSceneParams& p) { p.min_object_range = 2.0; })); },
+      "keeps the objects min_object_range = 2");
   // Too many objects for the table: a clear error, not a hang or a short scene.
   expect_throw_naming(
       [&] {
@@ -293,4 +315,35 @@ TEST(TabletopScene, InvalidParametersAreNamed) {
                         }));
       },
       "could not place 60 objects");
+}
+
+// Seed 81 draws a sensor pose first that puts a cylinder inside a Kinect's blind zone; the
+// default min_object_range draws again, min_object_range = 0 keeps it.
+TEST(TabletopScene, MinObjectRangeKeepsObjectsOutOfTheSensorsBlindZone) {
+  RgbdSensorParams sensor_params;
+  sensor_params.noise.enabled = false;
+  RgbdSensor sensor(sensor_params);
+  auto nearest_object_point = [&](const TabletopScene& t) {
+    const RgbdFrame frame = sensor.render(t.scene, t.wMk);
+    double nearest = std::numeric_limits<double>::infinity();
+    for (int v = 0; v < 480; ++v)
+      for (int u = 0; u < 640; ++u) {
+        const std::uint16_t id = frame.label[v][u];
+        if (id == t.table_id || id == t.floor_id || id == 0) continue;
+        if (const auto p = point_at(frame, u, v)) nearest = std::min(nearest, p->frobeniusNorm());
+      }
+    return nearest;
+  };
+  TabletopSceneParams unlimited;
+  unlimited.min_object_range = 0.0;
+  const TabletopScene first = random_tabletop(81, unlimited), kept = random_tabletop(81);
+  EXPECT_LT(nearest_object_point(first), 0.4);
+  EXPECT_GE(nearest_object_point(kept), 0.5 - 1e-6);
+  // Only the sensor pose is drawn again: the objects are the same.
+  ASSERT_EQ(first.scene.solids.size(), kept.scene.solids.size());
+  for (std::size_t k = 0; k < first.scene.solids.size(); ++k)
+    EXPECT_EQ(first.scene.solids[k].wMo, kept.scene.solids[k].wMo);
+  EXPECT_FALSE(first.wMk == kept.wMk);
+  // A scene that never came near keeps its pose.
+  EXPECT_EQ(random_tabletop(2, unlimited).wMk, random_tabletop(2).wMk);
 }

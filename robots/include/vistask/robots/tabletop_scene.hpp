@@ -29,6 +29,12 @@ struct TabletopSceneParams {
   double max_distance{1.5};
   double min_tilt_deg{30.0};
   double max_tilt_deg{60.0};
+  //! Every object's nearest point is at least this far from the sensor's centre [m, >= 0]:
+  //! the default keeps the whole scene beyond a Kinect's 0.4 m minimum depth anywhere in
+  //! its view (0.4 m / cos 36.9 deg, the half diagonal of its 57 x 43 deg field), so that
+  //! no object is cut in pieces by the sensor's blind zone. The sensor pose is drawn again
+  //! until it holds. 0 disables the test.
+  double min_object_range{0.5};
 
   void validate() const;
 };
@@ -50,8 +56,9 @@ struct TabletopScene {
 //! The floor (id 1) is a 12 m square plane at z = 0, the table top (id 2) a plane centred
 //! on (0, 0, table_height) with its length along x_w. Objects get ids 3, 4, ... and distinct
 //! colours; their footprints keep 2 cm from each other and from the table's edges. The
-//! sensor's optical axis passes within 5 cm of the table centre. Throws vistask::Error on
-//! invalid parameters, or when min_objects do not fit on the table.
+//! sensor's optical axis passes within 5 cm of the table centre, and no object comes within
+//! min_object_range of it. Throws vistask::Error on invalid parameters, when min_objects do
+//! not fit on the table, or when no sensor pose drawn keeps min_object_range.
 TabletopScene random_tabletop(std::uint64_t seed, const TabletopSceneParams& params = {});
 
 }  // namespace vistask::robots
