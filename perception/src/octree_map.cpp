@@ -91,12 +91,18 @@ std::uint64_t spread16(unsigned k) {
   return std::uint64_t(spread8[k & 0xff]) | (std::uint64_t(spread8[(k >> 8) & 0xff]) << 24);
 }
 
-//! The key's Morton code: bit b of key[j] at bit 3 b + j (48 bits). Bits 3 l .. 3 l + 2 are
-//! OcTree's child index at level l (computeChildIdx(key, l)), so sorted codes list the
-//! leaves in the tree's depth-first order and the highest bit in which two codes differ
-//! gives their deepest common ancestor.
-std::uint64_t morton(const octomap::OcTreeKey& k) {
-  return spread16(k[0]) | (spread16(k[1]) << 1) | (spread16(k[2]) << 2);
+//! The key's three 16-bit components in one word, k[0] lowest: cheap to compare.
+std::uint64_t pack(const octomap::OcTreeKey& k) {
+  return std::uint64_t(k[0]) | (std::uint64_t(k[1]) << 16) | (std::uint64_t(k[2]) << 32);
+}
+
+//! The Morton code of a packed key: bit b of key[j] at bit 3 b + j (48 bits). Bits 3 l ..
+//! 3 l + 2 are OcTree's child index at level l (computeChildIdx(key, l)), so sorted codes
+//! list the leaves in the tree's depth-first order and the highest bit in which two codes
+//! differ gives their deepest common ancestor.
+std::uint64_t morton(std::uint64_t packed) {
+  return spread16(unsigned(packed & 0xffff)) | (spread16(unsigned((packed >> 16) & 0xffff)) << 1) |
+         (spread16(unsigned((packed >> 32) & 0xffff)) << 2);
 }
 
 double t_of(const vpHomogeneousMatrix& M, int i) {
@@ -297,7 +303,7 @@ std::size_t OctreeMap::Impl::collect(const OrganisedCloud& cloud, const vpHomoge
   std::uint64_t run_key = none, run_count = 0;
   auto flush_run = [&] {
     if (run_key != none)
-      keys.push_back(run_key | (std::min<std::uint64_t>(run_count, 0xffff) << 48));
+      keys.push_back(morton(run_key) | (std::min<std::uint64_t>(run_count, 0xffff) << 48));
     run_key = none;
   };
   for (const CloudPoint& p : cloud.points) {
@@ -318,7 +324,7 @@ std::size_t OctreeMap::Impl::collect(const OrganisedCloud& cloud, const vpHomoge
       continue;
     }
     ++inserted;
-    const std::uint64_t k = morton(key);
+    const std::uint64_t k = pack(key);
     if (k != left) {
       for (int i = 0; i < 3; ++i) {
         kmin[i] = std::min(kmin[i], unsigned(key[i]));
@@ -328,7 +334,7 @@ std::size_t OctreeMap::Impl::collect(const OrganisedCloud& cloud, const vpHomoge
     switch (mode) {
       case OctreeInsertion::OccupiedKeys:
         if (min_points == 1) {
-          if (k != left && k != row[col]) keys.push_back(k);
+          if (k != left && k != row[col]) keys.push_back(morton(k));
         } else if (k == run_key) {
           ++run_count;
         } else {
