@@ -1,16 +1,15 @@
 //! \file bench_octree.cpp
 //! The octree map on one 640x480 frame of the simulated Kinect (robots::RgbdSensor, noise
-//! on) of the fixed tabletop of the surface tests, 1 cm cells: building it from the occupied cells
-//! only (keys deduplicated then set, the default; OctoMap's per-point updateNode; the full
-//! free-space ray insertion), then one pointing ray from 1.5 m at an object's top point, cast voxel
-//! by voxel and snapped to the four objects, against the thesis's sphere search (eq 4.2). Goals:
-//! build
-//! <= 10 ms, ray + snap <= 20 us. Run:
+//! on) of the fixed tabletop of the surface tests, 1 cm cells: building it from the
+//! occupied cells only (keys deduplicated then set, the default; OctoMap's per-point
+//! updateNode; the full free-space ray insertion), then one pointing ray from 1.5 m at an
+//! object's top point, cast voxel by voxel and snapped to the four objects, against the
+//! thesis's sphere search (eq 4.2); and a whole frame of pointing: objects, map, ray, snap.
+//! Goals: build <= 10 ms, ray + snap <= 20 us. Run:
 //!   ./bench_octree --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
-//! Measured (2 shared cores, load about 2.5; medians, wall / CPU): Occupied 9.2 / 8.6 ms,
-//! Min2 8.7 / 7.8 ms, Moving 10.6 / 9.7 ms, Fresh 37 / 34 ms, PerPoint 82 / 79 ms,
-//! FreeSpaceRays 4.8 s; RayCastAndSnap 0.96 us, RayCast 1.1 us, SphereSearch 8.9 us.
+//! Figures: docs/performance.md.
 
+#include <algorithm>
 #include <cmath>
 #include <vector>
 
@@ -18,6 +17,7 @@
 
 #include <vistask/perception/octree_map.hpp>
 #include <vistask/perception/snapping.hpp>
+#include <vistask/perception/tabletop.hpp>
 #include <vistask/robots/rgbd_sensor.hpp>
 
 #include "../perception/surface_clouds.hpp"
@@ -175,6 +175,42 @@ void BM_SphereSearch(benchmark::State& state) {
   if (first != 1) state.SkipWithError("the sphere search did not snap to its object");
 }
 BENCHMARK(BM_SphereSearch)->Unit(benchmark::kMicrosecond);
+
+//! One frame of the pointing interface on one core, a fixed sensor's frames in turn: the
+//! objects on the table (TabletopSegmenter), the map (build, the tree kept), the pointing
+//! ray cast and snapped to the objects found.
+void BM_PointingFrame(benchmark::State& state) {
+  const Pointing& p = pointing();
+  const auto &first = frame(), &second = next_frame();
+  TabletopParams params;
+  params.up_k = vpColVector{p.wMk[2][0], p.wMk[2][1], p.wMk[2][2]};  // z_w seen from k
+  TabletopSegmenter segmenter(params);
+  OctreeMap map;
+  const vpColVector top = vistask::test::top_of(
+      vistask::test::fixed_tabletop().scene.solids[vistask::test::fixed_tabletop().boxes[1]]);
+  bool odd = false;
+  double outside = 0.0;
+  for (auto _ : state) {
+    const auto& f = odd ? second : first;
+    odd = !odd;
+    const TabletopResult objects = segmenter.segment(f.cloud);
+    map.build(f.cloud, f.wMk);
+    const RayHit hit = map.cast_ray(p.origin_w, p.direction_w, 3.0);
+    if (!hit.hit() || objects.objects.empty()) {
+      state.SkipWithError("the ray or the segmentation found nothing");
+      break;
+    }
+    const std::size_t k = rank_objects(hit.point_w, f.wMk, objects.objects)[0].index;
+    // How far the aimed top point is outside the snapped object's box [m].
+    const TabletopObject& o = objects.objects[k];
+    const vpColVector t_b = (f.wMk * o.kMb).inverse() * vpColVector{top[0], top[1], top[2], 1.0};
+    outside = 0.0;
+    for (int i = 0; i < 3; ++i)
+      outside = std::max(outside, std::abs(t_b[i]) - 0.5 * o.extents[i]);
+  }
+  if (outside > 0.01) state.SkipWithError("the ray snapped to another object");
+}
+BENCHMARK(BM_PointingFrame)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 
