@@ -3,10 +3,14 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstddef>
 #include <cstdint>
 #include <iterator>
 #include <limits>
+#include <memory>
+#include <new>
 #include <sstream>
+#include <string>
 #include <vector>
 
 #include <octomap/OcTree.h>
@@ -109,13 +113,6 @@ double t_of(const vpHomogeneousMatrix& M, int i) {
   return M[i][3];
 }
 
-octomap::OcTreeKey from_morton(std::uint64_t code) {
-  octomap::OcTreeKey key(0, 0, 0);
-  for (int b = 0; b < 16; ++b)
-    for (int j = 0; j < 3; ++j) key[j] |= octomap::key_type(((code >> (3 * b + j)) & 1u) << b);
-  return key;
-}
-
 constexpr int tree_depth = 16;
 constexpr int tree_max_val = 32768;
 
@@ -132,17 +129,108 @@ inline bool to_key(double c, double factor, octomap::key_type& key) {
   return true;
 }
 
+//! Bump allocation in 1 MiB blocks, released all at once: reset() keeps the blocks for the
+//! next fill, so a tree rebuilt from empty allocates nothing once it has been this large.
+class NodePool {
+ public:
+  void* allocate(std::size_t bytes) {
+    bytes = (bytes + 15) & ~std::size_t(15);
+    if (blocks_.empty() || used_ + bytes > kBlock) {
+      if (!blocks_.empty()) ++current_;
+      if (current_ == blocks_.size()) blocks_.push_back(std::make_unique<std::byte[]>(kBlock));
+      used_ = 0;
+    }
+    void* p = blocks_[current_].get() + used_;
+    used_ += bytes;
+    return p;
+  }
+  void reset() {
+    current_ = 0;
+    used_ = 0;
+  }
+  std::size_t capacity() const { return blocks_.size() * kBlock; }
+
+ private:
+  static constexpr std::size_t kBlock = std::size_t(1) << 20;
+  std::vector<std::unique_ptr<std::byte[]>> blocks_;
+  std::size_t current_{0}, used_{0};
+};
+
+//! OcTreeNode whose children can be made from a NodePool (array and node).
+class PoolNode : public octomap::OcTreeNode {
+ public:
+  PoolNode* make_child(unsigned pos, NodePool& pool) {
+    if (!children) {
+      children = static_cast<octomap::AbstractOcTreeNode**>(
+          pool.allocate(8 * sizeof(octomap::AbstractOcTreeNode*)));
+      std::fill(children, children + 8, nullptr);
+    }
+    PoolNode* child = new (pool.allocate(sizeof(PoolNode))) PoolNode();
+    children[pos] = child;
+    return child;
+  }
+};
+
+//! OctoMap's OcTree with a second way to own its nodes. Filled by OctoMap's own updates
+//! (updateNode, insertPointCloud), it is an OcTree: nodes on the heap, freed by clear().
+//! Filled by set_leaves() (OccupiedKeys), its nodes come from a NodePool and reset() drops
+//! them all at once: OctoMap allocates and frees every node on its own, which is most of
+//! the cost of building a map from empty (tests/bench/bench_octree.cpp). A pooled tree is
+//! only read by OctoMap (search, castRay, iterators), never changed by it; the two kinds
+//! are never mixed (OctreeMapParams::insertion is fixed).
+class MapTree : public octomap::OccupancyOcTreeBase<PoolNode> {
+ public:
+  explicit MapTree(double cell) : octomap::OccupancyOcTreeBase<PoolNode>(cell) {}
+  ~MapTree() override { reset(); }  // before OcTreeBaseImpl's destructor deletes the nodes
+  MapTree(const MapTree&) = delete;
+  MapTree& operator=(const MapTree&) = delete;
+  MapTree* create() const override { return new MapTree(resolution); }
+  std::string getTreeType() const override { return "OcTree"; }
+
+  //! The root, made from the pool when the tree is empty.
+  PoolNode* pooled_root() {
+    if (!root) {
+      root = new (pool_.allocate(sizeof(PoolNode))) PoolNode();
+      tree_size = 1;
+      size_changed = true;
+      pooled_ = true;
+    }
+    return root;
+  }
+  //! A new child of a pooled node.
+  PoolNode* pooled_child(PoolNode* node, unsigned pos) {
+    ++tree_size;
+    size_changed = true;
+    return node->make_child(pos, pool_);
+  }
+  //! Empties the tree: drops the pooled nodes, or clear() for OctoMap's own.
+  void reset() {
+    if (!pooled_) {
+      clear();
+      return;
+    }
+    root = nullptr;
+    tree_size = 0;
+    size_changed = true;
+    pool_.reset();
+    pooled_ = false;
+  }
+
+ private:
+  NodePool pool_;
+  bool pooled_{false};
+};
+
 //! Sets the leaves of the sorted Morton codes [begin, end) to `value`, creating the missing
 //! nodes, as OcTree::setNodeValue(key, value, lazy_eval = true) does for each, but
 //! descending from the deepest ancestor shared with the previous code instead of from the
 //! root: in depth-first order every node on the way is visited once. Requires a tree that
 //! was never pruned (every node without children is a leaf at the finest depth).
-void set_leaves(octomap::OcTree& tree, const std::uint64_t* begin, const std::uint64_t* end,
+void set_leaves(MapTree& tree, const std::uint64_t* begin, const std::uint64_t* end,
                 float value) {
   if (begin == end) return;
-  if (!tree.getRoot()) tree.setNodeValue(from_morton(*begin), value, true);  // creates the root
-  octomap::OcTreeNode* path[tree_depth + 1];
-  path[0] = tree.getRoot();
+  PoolNode* path[tree_depth + 1];
+  path[0] = tree.pooled_root();
   std::uint64_t previous = 0;
   bool have_previous = false;
   for (const std::uint64_t* it = begin; it != end; ++it) {
@@ -154,10 +242,10 @@ void set_leaves(octomap::OcTree& tree, const std::uint64_t* begin, const std::ui
       depth = tree_depth - 1 - (63 - __builtin_clzll(diff)) / 3;
     }
     for (; depth < tree_depth; ++depth) {
-      octomap::OcTreeNode* node = path[depth];
+      PoolNode* node = path[depth];
       const unsigned pos = unsigned(code >> (3 * (tree_depth - 1 - depth))) & 7u;
       path[depth + 1] = tree.nodeChildExists(node, pos) ? tree.getNodeChild(node, pos)
-                                                        : tree.createNodeChild(node, pos);
+                                                        : tree.pooled_child(node, pos);
     }
     path[tree_depth]->setLogOdds(value);
     previous = code;
@@ -251,7 +339,7 @@ struct OctreeMap::Impl {
     return !(bounds.empty() || tree.size() == 0);
   }
 
-  octomap::OcTree tree;
+  MapTree tree;
   unsigned min_points;
   //! Bounds of the inserted points [m]: rays are clipped to it before traversal.
   Box bounds;
@@ -411,7 +499,7 @@ OctreeMap::OctreeMap(OctreeMap&&) noexcept = default;
 OctreeMap& OctreeMap::operator=(OctreeMap&&) noexcept = default;
 
 void OctreeMap::clear() {
-  impl_->tree.clear();
+  impl_->tree.reset();
   impl_->bounds = Box{};
   impl_->held.clear();
   impl_->stale.clear();
@@ -424,7 +512,7 @@ std::size_t OctreeMap::build(const OrganisedCloud& cloud, const vpHomogeneousMat
     return insert(cloud, wMk);
   }
   Impl& m = *impl_;
-  octomap::OcTree& tree = m.tree;
+  MapTree& tree = m.tree;
   m.bounds = Box{};
   const std::size_t inserted = m.collect(cloud, wMk, OctreeInsertion::OccupiedKeys);
   // Leaves are set lazily and inner nodes are left as they are: the tree is never pruned,
@@ -463,7 +551,7 @@ std::size_t OctreeMap::build(const OrganisedCloud& cloud, const vpHomogeneousMat
   // A first build, or more stale cells than live ones (the scene or the sensor moved):
   // start again from an empty tree.
   if (!m.held_valid || m.stale.size() > m.keys.size()) {
-    tree.clear();
+    tree.reset();
     m.stale.clear();
     set_leaves(tree, m.keys.data(), m.keys.data() + m.keys.size(), occupied);
   }
@@ -474,7 +562,7 @@ std::size_t OctreeMap::build(const OrganisedCloud& cloud, const vpHomogeneousMat
 
 std::size_t OctreeMap::insert(const OrganisedCloud& cloud, const vpHomogeneousMatrix& wMk) {
   Impl& m = *impl_;
-  octomap::OcTree& tree = m.tree;
+  MapTree& tree = m.tree;
   const std::size_t inserted = m.collect(cloud, wMk, params_.insertion);
   switch (params_.insertion) {
     case OctreeInsertion::OccupiedKeys: {
@@ -507,7 +595,7 @@ RayHit OctreeMap::cast_ray(const vpColVector& origin_w, const vpColVector& direc
     return hit;
   }
   if (!impl_->start_ray(origin_w, direction_w, o, d, origin_key, hit)) return hit;
-  const octomap::OcTree& tree = impl_->tree;
+  const MapTree& tree = impl_->tree;
   if (const octomap::OcTreeNode* node = tree.search(origin_key);
       node && tree.isNodeOccupied(node)) {
     const octomap::point3d c = tree.keyToCoord(origin_key);
@@ -555,7 +643,7 @@ RayHit OctreeMap::sphere_search(const vpColVector& origin_w, const vpColVector& 
   double o[3], d[3];
   octomap::OcTreeKey origin_key;
   if (!impl_->start_ray(origin_w, direction_w, o, d, origin_key, hit)) return hit;
-  const octomap::OcTree& tree = impl_->tree;
+  const MapTree& tree = impl_->tree;
 
   // Spheres that cannot reach the occupied bounds are skipped without a tree query.
   const double res = tree.getResolution();
@@ -615,7 +703,7 @@ bool OctreeMap::occupied(const vpColVector& p_w) const {
 }
 
 std::size_t OctreeMap::occupied_cells() const {
-  const octomap::OcTree& tree = impl_->tree;
+  const MapTree& tree = impl_->tree;
   const unsigned max_depth = tree.getTreeDepth();
   std::size_t n = 0;
   for (auto it = tree.begin_leafs(), end = tree.end_leafs(); it != end; ++it) {

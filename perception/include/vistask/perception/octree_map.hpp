@@ -26,11 +26,13 @@ namespace vistask::perception {
 //! How the cells of a frame enter the map.
 enum class OctreeInsertion {
   //! Occupied cells only, the default and the fastest (tests/bench/bench_octree.cpp): the
-  //! keys of the points, deduplicated, set to the occupancy clamping maximum. build() keeps
-  //! the tree between frames and only changes the cells that differ from the last build
-  //! (cells gone are set free, not deleted, until they outnumber the live ones), so a fixed
-  //! sensor's next frame allocates few nodes. Inner nodes carry no occupancy (the tree is
-  //! never pruned; every query reads leaves).
+  //! keys of the points, deduplicated and sorted in the tree's depth-first (Morton) order,
+  //! set to the occupancy clamping maximum. The nodes come from a pool of the map's own,
+  //! not one heap allocation each: emptying the map keeps the pool, so a build from empty
+  //! allocates nothing once the map has been that large. build() keeps the tree between
+  //! frames and only changes the cells that differ from the last build (cells gone are set
+  //! free, not deleted, until they outnumber the live ones). Inner nodes carry no occupancy
+  //! (the tree is never pruned; every query reads leaves).
   OccupiedKeys,
   //! Occupied cells only, as OctoMap's own per-point update: OcTree::updateNode(point,
   //! true) for every point into an emptied tree, kept as the reference for OccupiedKeys.
