@@ -5,7 +5,6 @@
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
-#include <iterator>
 #include <limits>
 #include <memory>
 #include <new>
@@ -137,7 +136,7 @@ class NodePool {
     bytes = (bytes + 15) & ~std::size_t(15);
     if (blocks_.empty() || used_ + bytes > kBlock) {
       if (!blocks_.empty()) ++current_;
-      if (current_ == blocks_.size()) blocks_.push_back(std::make_unique<std::byte[]>(kBlock));
+      if (current_ == blocks_.size()) blocks_.emplace_back(new std::byte[kBlock]);  // not zeroed
       used_ = 0;
     }
     void* p = blocks_[current_].get() + used_;
@@ -343,18 +342,8 @@ struct OctreeMap::Impl {
   unsigned min_points;
   //! Bounds of the inserted points [m]: rays are clipped to it before traversal.
   Box bounds;
-  //! OccupiedKeys: the keys of the last build, sorted and unique, which are exactly the
-  //! occupied leaves of the tree while held_valid (no insert() or other mode since); the
-  //! tree's other leaves are the `stale` keys, cells of earlier frames set free. The next
-  //! build then only frees the cells that are gone and sets the new ones, most of them
-  //! already allocated: consecutive frames share most cells, and allocating and freeing
-  //! nodes is most of the cost of a full rebuild (tests/bench/bench_octree.cpp). OctoMap's
-  //! deleteNode cannot be used instead: in 1.9 it frees an inner node whose emptied child
-  //! array is still allocated (an assertion in its debug builds, a leak otherwise).
-  std::vector<std::uint64_t> held, stale;
-  bool held_valid{false};
   //! Per-frame buffers, kept between frames.
-  std::vector<std::uint64_t> keys, sort_buffer, row, gone, merged;
+  std::vector<std::uint64_t> keys, sort_buffer, row;
   std::vector<std::uint32_t> counts;
   octomap::Pointcloud scan;
 
@@ -501,63 +490,11 @@ OctreeMap& OctreeMap::operator=(OctreeMap&&) noexcept = default;
 void OctreeMap::clear() {
   impl_->tree.reset();
   impl_->bounds = Box{};
-  impl_->held.clear();
-  impl_->stale.clear();
-  impl_->held_valid = false;
 }
 
 std::size_t OctreeMap::build(const OrganisedCloud& cloud, const vpHomogeneousMatrix& wMk) {
-  if (params_.insertion != OctreeInsertion::OccupiedKeys) {
-    clear();
-    return insert(cloud, wMk);
-  }
-  Impl& m = *impl_;
-  MapTree& tree = m.tree;
-  m.bounds = Box{};
-  const std::size_t inserted = m.collect(cloud, wMk, OctreeInsertion::OccupiedKeys);
-  // Leaves are set lazily and inner nodes are left as they are: the tree is never pruned,
-  // so every inner node has children, and search(), castRay() and the leaf iterators only
-  // ever read leaves.
-  const float occupied = tree.getClampingThresMaxLog();
-  const float free = tree.getClampingThresMinLog();
-  if (m.held_valid) {
-    // One merge of the sorted lists: gone = held - keys are set free, new = keys - held
-    // set occupied (allocated unless stale).
-    m.gone.clear();
-    m.merged.clear();
-    auto a = m.held.begin(), b = m.keys.begin();
-    const auto a_end = m.held.end(), b_end = m.keys.end();
-    while (a != a_end && b != b_end) {
-      if (*a < *b) {
-        m.gone.push_back(*a++);
-      } else if (*b < *a) {
-        m.merged.push_back(*b++);
-      } else {
-        ++a, ++b;
-      }
-    }
-    m.gone.insert(m.gone.end(), a, a_end);
-    m.merged.insert(m.merged.end(), b, b_end);
-    set_leaves(tree, m.gone.data(), m.gone.data() + m.gone.size(), free);
-    set_leaves(tree, m.merged.data(), m.merged.data() + m.merged.size(), occupied);
-    // stale = (stale + gone) - keys.
-    m.merged.clear();
-    std::set_union(m.stale.begin(), m.stale.end(), m.gone.begin(), m.gone.end(),
-                   std::back_inserter(m.merged));
-    m.stale.clear();
-    std::set_difference(m.merged.begin(), m.merged.end(), m.keys.begin(), m.keys.end(),
-                        std::back_inserter(m.stale));
-  }
-  // A first build, or more stale cells than live ones (the scene or the sensor moved):
-  // start again from an empty tree.
-  if (!m.held_valid || m.stale.size() > m.keys.size()) {
-    tree.reset();
-    m.stale.clear();
-    set_leaves(tree, m.keys.data(), m.keys.data() + m.keys.size(), occupied);
-  }
-  m.held.swap(m.keys);
-  m.held_valid = true;
-  return inserted;
+  clear();
+  return insert(cloud, wMk);
 }
 
 std::size_t OctreeMap::insert(const OrganisedCloud& cloud, const vpHomogeneousMatrix& wMk) {
@@ -565,11 +502,12 @@ std::size_t OctreeMap::insert(const OrganisedCloud& cloud, const vpHomogeneousMa
   MapTree& tree = m.tree;
   const std::size_t inserted = m.collect(cloud, wMk, params_.insertion);
   switch (params_.insertion) {
-    case OctreeInsertion::OccupiedKeys: {
+    case OctreeInsertion::OccupiedKeys:
+      // Leaves are set lazily and inner nodes are left as they are: the tree is never
+      // pruned, so every inner node has children, and search(), castRay() and the leaf
+      // iterators only ever read leaves.
       set_leaves(tree, m.keys.data(), m.keys.data() + m.keys.size(), tree.getClampingThresMaxLog());
-      m.held_valid = false;  // the tree now holds more than the last build's keys
       break;
-    }
     case OctreeInsertion::OccupiedPerPoint:
       tree.updateInnerOccupancy();
       break;

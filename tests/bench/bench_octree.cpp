@@ -59,10 +59,11 @@ const vistask::test::AnalyticFrame& moved_frame() {
   return f;
 }
 
-//! Builds alternately from two frames (each iteration is one build); `fresh` empties the
-//! map before each build, as a map that cannot keep its tree would.
+//! Builds alternately from two frames (each iteration is one build), into one map kept
+//! between frames or, with `new_map`, into a new map each time (its memory allocated and
+//! freed with it).
 void build(benchmark::State& state, OctreeInsertion insertion,
-           const vistask::test::AnalyticFrame& second, bool fresh, int min_points = 1) {
+           const vistask::test::AnalyticFrame& second, bool new_map, int min_points = 1) {
   const auto& first = frame();
   OctreeMapParams params;
   params.insertion = insertion;
@@ -73,8 +74,12 @@ void build(benchmark::State& state, OctreeInsertion insertion,
   for (auto _ : state) {
     const auto& f = odd ? second : first;
     odd = !odd;
-    if (fresh) map.clear();
-    benchmark::DoNotOptimize(map.build(f.cloud, f.wMk));
+    if (new_map) {
+      OctreeMap fresh(params);
+      benchmark::DoNotOptimize(fresh.build(f.cloud, f.wMk));
+    } else {
+      benchmark::DoNotOptimize(map.build(f.cloud, f.wMk));
+    }
   }
   state.counters["cells"] = double(map.occupied_cells());
   state.counters["nodes"] = double(map.size());
@@ -98,21 +103,21 @@ void BM_OctreeBuildOccupiedMoving(benchmark::State& state) {
 }
 BENCHMARK(BM_OctreeBuildOccupiedMoving)->Unit(benchmark::kMillisecond);
 
-//! The same keys into an emptied tree each frame.
-void BM_OctreeBuildOccupiedFresh(benchmark::State& state) {
+//! A new map for every frame.
+void BM_OctreeBuildOccupiedNewMap(benchmark::State& state) {
   build(state, OctreeInsertion::OccupiedKeys, next_frame(), true);
 }
-BENCHMARK(BM_OctreeBuildOccupiedFresh)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_OctreeBuildOccupiedNewMap)->Unit(benchmark::kMillisecond);
 
 //! OctoMap's own occupied-only update: updateNode per point, into an emptied tree.
 void BM_OctreeBuildOccupiedPerPoint(benchmark::State& state) {
-  build(state, OctreeInsertion::OccupiedPerPoint, next_frame(), true);
+  build(state, OctreeInsertion::OccupiedPerPoint, next_frame(), false);
 }
 BENCHMARK(BM_OctreeBuildOccupiedPerPoint)->Unit(benchmark::kMillisecond);
 
 //! OctoMap's full sensor model: insertPointCloud with free space along every ray.
 void BM_OctreeBuildFreeSpaceRays(benchmark::State& state) {
-  build(state, OctreeInsertion::FreeSpaceRays, next_frame(), true);
+  build(state, OctreeInsertion::FreeSpaceRays, next_frame(), false);
 }
 BENCHMARK(BM_OctreeBuildFreeSpaceRays)->Unit(benchmark::kMillisecond)->Iterations(2);
 

@@ -29,9 +29,7 @@ enum class OctreeInsertion {
   //! keys of the points, deduplicated and sorted in the tree's depth-first (Morton) order,
   //! set to the occupancy clamping maximum. The nodes come from a pool of the map's own,
   //! not one heap allocation each: emptying the map keeps the pool, so a build from empty
-  //! allocates nothing once the map has been that large. build() keeps the tree between
-  //! frames and only changes the cells that differ from the last build (cells gone are set
-  //! free, not deleted, until they outnumber the live ones). Inner nodes carry no occupancy
+  //! allocates nothing once the map has been that large. Inner nodes carry no occupancy
   //! (the tree is never pruned; every query reads leaves).
   OccupiedKeys,
   //! Occupied cells only, as OctoMap's own per-point update: OcTree::updateNode(point,
@@ -99,7 +97,7 @@ struct SphereSearchParams {
 };
 
 //! The occupancy octree, kept between frames: build() replaces its content, reusing the
-//! tree's nodes where it can.
+//! memory of the last one.
 class OctreeMap {
  public:
   //! Throws vistask::Error on invalid params.
