@@ -193,11 +193,10 @@ TEST(OctreeMap, MinimumPointsPerCellAgreesWithOctoMapsLogOdds) {
   }
 }
 
-// build() keeps the tree between frames (OccupiedKeys): cells gone since the last frame are
-// set free rather than deleted, until they outnumber the live ones. Whatever the sequence,
-// the occupied cells and every ray are those of a map built fresh from the same frame, and
-// the tree stays bounded.
-TEST(OctreeMap, RebuildingEqualsAFreshBuildAndStaysBounded) {
+// build() reuses the memory of the last tree (OccupiedKeys: its node pool). Whatever the
+// sequence, the tree, the occupied cells and every ray are those of a map built fresh from
+// the same frame.
+TEST(OctreeMap, RebuildingEqualsAFreshBuild) {
   const Tabletop t = fixed_tabletop();
   std::vector<AnalyticFrame> frames;
   for (std::uint64_t seed = 1; seed <= 3; ++seed) {  // a fixed sensor, fresh noise
@@ -213,14 +212,12 @@ TEST(OctreeMap, RebuildingEqualsAFreshBuildAndStaysBounded) {
   OctreeMap map;
   std::mt19937_64 rng(3);
   std::uniform_real_distribution<double> uni(-1.0, 1.0);
-  std::size_t max_size = 0;
   for (const int k : sequence) {
     const AnalyticFrame& f = frames[std::size_t(k)];
     OctreeMap fresh;
     EXPECT_EQ(map.build(f.cloud, f.wMk), fresh.build(f.cloud, f.wMk));
     ASSERT_EQ(map.occupied_cells(), fresh.occupied_cells()) << "frame " << k;
-    EXPECT_LE(map.size(), 2 * fresh.size() + 32) << "frame " << k;
-    max_size = std::max(max_size, map.size());
+    EXPECT_EQ(map.size(), fresh.size()) << "frame " << k;
     for (int r = 0; r < 50; ++r) {
       const vpColVector o = v3(0.8 * uni(rng), 0.8 * uni(rng), 1.5);
       const vpColVector d = v3(0.4 * uni(rng), 0.6 * uni(rng), 0.75) - o;
