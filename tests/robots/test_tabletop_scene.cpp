@@ -106,6 +106,19 @@ void expect_throw_naming(F&& f, const std::string& what) {
   }
 }
 
+//! The distance from the sensor's centre to the nearest object point of the frame, the
+//! table and the floor left out [m].
+double nearest_object_point(const TabletopScene& t, const RgbdFrame& frame) {
+  double nearest = std::numeric_limits<double>::infinity();
+  for (int v = 0; v < static_cast<int>(frame.label.getHeight()); ++v)
+    for (int u = 0; u < static_cast<int>(frame.label.getWidth()); ++u) {
+      const std::uint16_t id = frame.label[v][u];
+      if (id == t.table_id || id == t.floor_id || id == 0) continue;
+      if (const auto p = point_at(frame, u, v)) nearest = std::min(nearest, p->frobeniusNorm());
+    }
+  return nearest;
+}
+
 }  // namespace
 
 TEST(TabletopScene, InvariantsHoldOverManySeeds) {
@@ -210,13 +223,7 @@ TEST(TabletopScene, InvariantsHoldOverManySeeds) {
 
     // No object point the sensor sees is nearer than min_object_range (exact depth: the
     // blind zone is not applied).
-    double nearest = std::numeric_limits<double>::infinity();
-    for (int v = 0; v < 480; ++v)
-      for (int u = 0; u < 640; ++u) {
-        const std::uint16_t id = frame.label[v][u];
-        if (id == t.table_id || id == t.floor_id || id == 0) continue;
-        if (const auto p = point_at(frame, u, v)) nearest = std::min(nearest, p->frobeniusNorm());
-      }
+    const double nearest = nearest_object_point(t, frame);
     EXPECT_GE(nearest, params.min_object_range - 1e-6);
     min_range = std::min(min_range, nearest);
   }
@@ -323,22 +330,14 @@ TEST(TabletopScene, MinObjectRangeKeepsObjectsOutOfTheSensorsBlindZone) {
   RgbdSensorParams sensor_params;
   sensor_params.noise.enabled = false;
   RgbdSensor sensor(sensor_params);
-  auto nearest_object_point = [&](const TabletopScene& t) {
-    const RgbdFrame frame = sensor.render(t.scene, t.wMk);
-    double nearest = std::numeric_limits<double>::infinity();
-    for (int v = 0; v < 480; ++v)
-      for (int u = 0; u < 640; ++u) {
-        const std::uint16_t id = frame.label[v][u];
-        if (id == t.table_id || id == t.floor_id || id == 0) continue;
-        if (const auto p = point_at(frame, u, v)) nearest = std::min(nearest, p->frobeniusNorm());
-      }
-    return nearest;
+  auto nearest = [&](const TabletopScene& t) {
+    return nearest_object_point(t, sensor.render(t.scene, t.wMk));
   };
   TabletopSceneParams unlimited;
   unlimited.min_object_range = 0.0;
   const TabletopScene first = random_tabletop(81, unlimited), kept = random_tabletop(81);
-  EXPECT_LT(nearest_object_point(first), 0.4);
-  EXPECT_GE(nearest_object_point(kept), 0.5 - 1e-6);
+  EXPECT_LT(nearest(first), 0.4);
+  EXPECT_GE(nearest(kept), 0.5 - 1e-6);
   // Only the sensor pose is drawn again: the objects are the same.
   ASSERT_EQ(first.scene.solids.size(), kept.scene.solids.size());
   for (std::size_t k = 0; k < first.scene.solids.size(); ++k)
