@@ -138,7 +138,8 @@ class OctreeMap {
   std::size_t size() const;
   //! True when no cell is occupied.
   bool empty() const { return occupied_cells() == 0; }
-  //! Bytes used by the tree (OcTree::memoryUsage).
+  //! Bytes used by the tree's nodes (OcTree::memoryUsage); with OccupiedKeys the map also
+  //! keeps the memory of the largest tree it has built, for the next build.
   std::size_t memory_usage() const;
   const OctreeMapParams& params() const { return params_; }
 
