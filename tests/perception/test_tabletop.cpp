@@ -522,10 +522,9 @@ TEST(TabletopSynthetic, AnObjectCutByTheImageBorderKeepsItsVisiblePart) {
 // Ground truth of an object: its visible valid pixels (label == id and depth valid), and
 // the centroid of the cloud's points there (the measured points, so that the comparison
 // is about which pixels are selected, not about the sensor's noise).
-// Required: objects (all at least 4 cm along every dimension, and beyond the sensor's
+// Required: every object (all at least 4 cm along every dimension, and beyond the sensor's
 // minimum range: robots::TabletopSceneParams::min_object_range) with at least 200 visible
-// valid pixels, except slivers: visible points spanning under 1 cm along one of the
-// object's horizontal axes (the exclusions are printed). Found: a detection with IoU
+// valid pixels, slivers cut by the image border included. Found: a detection with IoU
 // |det & gt| / |det | gt| >= 0.8 with it. Spurious: a detection that no single object
 // explains (no object holds half of its pixels).
 
@@ -549,6 +548,9 @@ SensorScene sensor_scene(std::uint64_t seed) {
   s.params.up_k = up_in(s.scene.wMk);
   // Below the generator's 2 cm between footprints (the default 2 cm merges neighbours).
   s.params.cluster_tolerance = 0.015;
+  // The bottom 3-5 mm of the side faces too: the seed-126 sliver is a quarter of it
+  // (TabletopParams::base_height).
+  s.params.base_height = 0.003;
   return s;
 }
 
@@ -556,8 +558,6 @@ struct GroundTruth {
   std::uint16_t id;
   std::size_t pixels{0};
   vpColVector centroid{0.0, 0.0, 0.0};
-  //! Extents of the visible points along the object's horizontal axes x_o, y_o [m].
-  double span_x{0.0}, span_y{0.0};
 };
 
 std::vector<GroundTruth> ground_truth(const SensorScene& s) {
@@ -565,24 +565,13 @@ std::vector<GroundTruth> ground_truth(const SensorScene& s) {
   for (std::uint16_t id : s.scene.object_ids) {
     GroundTruth g;
     g.id = id;
-    const vpHomogeneousMatrix oMk = s.scene.scene.find(id)->wMo.inverse() * s.scene.wMk;
-    double xmin = 1e9, xmax = -1e9, ymin = 1e9, ymax = -1e9;
     for (std::size_t i = 0; i < s.cloud.points.size(); ++i) {
       const CloudPoint& p = s.cloud.points[i];
       if (s.frame.label.bitmap[i] != id || !p.valid()) continue;
       g.centroid += vpColVector{p.x, p.y, p.z};
       ++g.pixels;
-      const vpColVector q = oMk * vpColVector{p.x, p.y, p.z, 1.0};
-      xmin = std::min(xmin, q[0]);
-      xmax = std::max(xmax, q[0]);
-      ymin = std::min(ymin, q[1]);
-      ymax = std::max(ymax, q[1]);
     }
-    if (g.pixels) {
-      g.centroid /= static_cast<double>(g.pixels);
-      g.span_x = xmax - xmin;
-      g.span_y = ymax - ymin;
-    }
+    if (g.pixels) g.centroid /= static_cast<double>(g.pixels);
     gt.push_back(g);
   }
   return gt;
@@ -591,16 +580,13 @@ std::vector<GroundTruth> ground_truth(const SensorScene& s) {
 struct Tally {
   std::size_t scenes{0}, required{0}, found{0}, detections{0}, spurious{0};
   double max_centroid_error{0.0}, sum_centroid_error{0.0}, min_iou{1.0};
-  std::size_t excluded{0}, excluded_found{0};
-  std::vector<std::string> failures, exclusions;
+  std::vector<std::string> failures;
 
   void print(const char* name) const {
     std::printf(
-        "%s: %zu scenes, %zu/%zu required objects found (%zu not required, %zu of them found), "
-        "%zu/%zu "
-        "detections spurious, centroid error mean %.2f mm max %.2f mm, min IoU of found "
-        "%.3f\n",
-        name, scenes, found, required, excluded, excluded_found, spurious, detections,
+        "%s: %zu scenes, %zu/%zu required objects found, %zu/%zu detections spurious, "
+        "centroid error mean %.2f mm max %.2f mm, min IoU of found %.3f\n",
+        name, scenes, found, required, spurious, detections,
         found ? 1e3 * sum_centroid_error / static_cast<double>(found) : 0.0,
         1e3 * max_centroid_error, min_iou);
   }
@@ -636,15 +622,6 @@ void evaluate(const SensorScene& s, const TabletopResult& r, std::uint64_t seed,
         best = k;
       }
     }
-    if (std::min(g.span_x, g.span_y) < 0.01) {
-      ++t.excluded;
-      t.excluded_found += best_iou >= 0.8 ? 1 : 0;
-      t.exclusions.push_back("seed " + std::to_string(seed) + ": object " + std::to_string(g.id) +
-                             " (" + std::to_string(g.pixels) + " pixels) shows " +
-                             std::to_string(100 * g.span_x) + " x " +
-                             std::to_string(100 * g.span_y) + " cm: not required");
-      continue;
-    }
     ++t.required;
     if (best_iou < 0.8) {
       t.failures.push_back("seed " + std::to_string(seed) + ": object " + std::to_string(g.id) +
@@ -667,7 +644,6 @@ void evaluate(const SensorScene& s, const TabletopResult& r, std::uint64_t seed,
 // within 5 mm.
 void expect_meets_the_bar(const Tally& t) {
   for (const std::string& f : t.failures) ADD_FAILURE() << f;
-  for (const std::string& m : t.exclusions) std::printf("  %s\n", m.c_str());
   EXPECT_EQ(t.found, t.required);
   EXPECT_LE(t.spurious * 100, t.detections);
   EXPECT_LE(t.max_centroid_error, 0.005);

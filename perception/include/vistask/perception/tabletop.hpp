@@ -40,7 +40,11 @@ struct TabletopParams {
   double max_height{0.5};
   //! Objects then take in the points next to them (within cluster_tolerance) between
   //! base_height and min_height: the bottom of their sides, which min_height keeps out of
-  //! the prism only so that the table's noise stays out [m].
+  //! the prism only so that the table's noise stays out [m]. Lower, more of the objects'
+  //! bottom edges and more of the table's noise tail join them: with Kinect noise at
+  //! 0.5-2 m (the acceptance test, test_tabletop.cpp) 3 mm gives the best centroids and
+  //! overlaps and finds slivers whose bottom is a quarter of them, 2 mm lets the table in
+  //! at range; the default keeps noise specks out of the boxes' extents.
   double base_height{0.005};
   //! Euclidean clustering: neighbour distance [m] and cluster size limits [points of the
   //! full-resolution cloud].
