@@ -43,6 +43,9 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   app.add_option("--max-height", params.max_height, "highest object point above the plane [m]")
       ->capture_default_str();
+  app.add_option("--base-height", params.base_height,
+                 "lowest point an object takes in beside it, above the plane [m]")
+      ->capture_default_str();
   app.add_option("--tolerance", params.cluster_tolerance, "cluster neighbour distance [m]")
       ->capture_default_str();
   app.add_option("--min-points", params.min_cluster_points, "smallest object [points]")

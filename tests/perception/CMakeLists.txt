@@ -82,6 +82,11 @@ if(TARGET vistask_tabletop_pcd)
            COMMAND vistask_tabletop_pcd ${tabletop_pcd} --threshold -1)
   set_tests_properties(tool_tabletop_pcd_bad_option PROPERTIES FIXTURES_REQUIRED tabletop_pcd
     WILL_FAIL TRUE)
+  # base_height above min_height: the error names it.
+  add_test(NAME tool_tabletop_pcd_bad_base_height
+           COMMAND vistask_tabletop_pcd ${tabletop_pcd} --base-height 0.02)
+  set_tests_properties(tool_tabletop_pcd_bad_base_height PROPERTIES
+    FIXTURES_REQUIRED tabletop_pcd PASS_REGULAR_EXPRESSION "base_height[^\n]*0\.02")
 endif()
 
 # All 200 scenes through the PCL reference (test_tabletop's unit test runs a seeded
