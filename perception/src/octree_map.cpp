@@ -147,7 +147,6 @@ class NodePool {
     current_ = 0;
     used_ = 0;
   }
-  std::size_t capacity() const { return blocks_.size() * kBlock; }
 
  private:
   static constexpr std::size_t kBlock = std::size_t(1) << 20;
