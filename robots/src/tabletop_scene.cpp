@@ -269,6 +269,7 @@ TabletopScene random_tabletop(std::uint64_t seed, const TabletopSceneParams& par
   // Sensor: aimed at a point T near the table centre C, the optical axis tilt degrees below
   // the horizontal, its centre at distance D from C: eye = T + s b with b the unit vector
   // back along the axis and |T - C + s b| = D.
+  const vpTranslationVector C(0, 0, params.table_height);
   for (int attempt = 0;; ++attempt) {
     if (attempt == kAttempts) {
       throw Error("random_tabletop: seed " + std::to_string(seed) + ": no sensor pose of " +
@@ -283,7 +284,6 @@ TabletopScene random_tabletop(std::uint64_t seed, const TabletopSceneParams& par
                  uniform(params.min_tilt_deg, std::nextafter(params.max_tilt_deg, 90.0))));
     const double azimuth = uniform(-M_PI, M_PI);
     const double aim_r = kAimRadius * std::sqrt(uniform(0.0, 1.0)), aim_a = uniform(-M_PI, M_PI);
-    const vpTranslationVector C(0, 0, params.table_height);
     const vpTranslationVector o(aim_r * std::cos(aim_a), aim_r * std::sin(aim_a), 0.0);
     const vpTranslationVector b(-std::cos(tilt) * std::cos(azimuth),
                                 -std::cos(tilt) * std::sin(azimuth), std::sin(tilt));

@@ -126,6 +126,8 @@ struct Pointing {
   OctreeMap map;
   std::vector<TabletopObject> objects;
   vpColVector origin_w, direction_w;
+  //! The aimed top point of the second box [m].
+  vpColVector top_w;
   vpHomogeneousMatrix wMk;
 };
 
@@ -137,11 +139,11 @@ Pointing& pointing() {
     q.map.build(f.cloud, f.wMk);
     for (std::size_t i : t.boxes)
       q.objects.push_back(vistask::test::object_from_box(t.scene.solids[i], t.wMk));
-    const vpColVector top = vistask::test::top_of(t.scene.solids[t.boxes[1]]);
+    q.top_w = vistask::test::top_of(t.scene.solids[t.boxes[1]]);
     const double e = 35.0 * M_PI / 180.0, a = 20.0 * M_PI / 180.0;
-    q.origin_w = top + 1.5 * vpColVector({std::cos(a) * std::cos(e), std::sin(a) * std::cos(e),
-                                          std::sin(e)});
-    q.direction_w = top - q.origin_w;
+    q.origin_w = q.top_w + 1.5 * vpColVector({std::cos(a) * std::cos(e),
+                                              std::sin(a) * std::cos(e), std::sin(e)});
+    q.direction_w = q.top_w - q.origin_w;
     q.wMk = t.wMk;
     return q;
   }();
@@ -182,8 +184,8 @@ void BM_SphereSearch(benchmark::State& state) {
 BENCHMARK(BM_SphereSearch)->Unit(benchmark::kMicrosecond);
 
 //! One frame of the pointing interface on one core, a fixed sensor's frames in turn: the
-//! objects on the table (TabletopSegmenter), the map (build, the tree kept), the pointing
-//! ray cast and snapped to the objects found.
+//! objects on the table (TabletopSegmenter), the map (one map, rebuilt), the pointing ray
+//! cast and snapped to the objects found.
 void BM_PointingFrame(benchmark::State& state) {
   const Pointing& p = pointing();
   const auto &first = frame(), &second = next_frame();
@@ -191,8 +193,6 @@ void BM_PointingFrame(benchmark::State& state) {
   params.up_k = vpColVector{p.wMk[2][0], p.wMk[2][1], p.wMk[2][2]};  // z_w seen from k
   TabletopSegmenter segmenter(params);
   OctreeMap map;
-  const vpColVector top = vistask::test::top_of(
-      vistask::test::fixed_tabletop().scene.solids[vistask::test::fixed_tabletop().boxes[1]]);
   bool odd = false;
   double outside = 0.0;
   for (auto _ : state) {
@@ -208,7 +208,8 @@ void BM_PointingFrame(benchmark::State& state) {
     const std::size_t k = rank_objects(hit.point_w, f.wMk, objects.objects)[0].index;
     // How far the aimed top point is outside the snapped object's box [m].
     const TabletopObject& o = objects.objects[k];
-    const vpColVector t_b = (f.wMk * o.kMb).inverse() * vpColVector{top[0], top[1], top[2], 1.0};
+    const vpColVector t_b =
+        (f.wMk * o.kMb).inverse() * vpColVector{p.top_w[0], p.top_w[1], p.top_w[2], 1.0};
     outside = 0.0;
     for (int i = 0; i < 3; ++i)
       outside = std::max(outside, std::abs(t_b[i]) - 0.5 * o.extents[i]);
