@@ -55,9 +55,8 @@ int main(int argc, char** argv) {
   vs::ServoParams params;
   params.dt = dt;
   params.law.lambda = 3.0;
-  // The task fixes the gripper's 6-DOF pose, so Ĵ has rank 6 even on the 7-joint WAM.
-  params.law.rank = 6;
-  params.broyden.rank = 6;
+  // The task fixes the gripper's 6-DOF pose, so Ĵ has rank 6 even on the 7-joint WAM: the
+  // loop takes that rank from the task (tasks::Task::rank).
   // Against pixel noise: Broyden secants over at least 0.02 rad of motion with forgetting
   // factor 0.25, exploratory columns averaged over 4 frames, and a fresh exploration when
   // the error stops falling for 15 steps.
@@ -69,18 +68,18 @@ int main(int argc, char** argv) {
     sim_body = std::make_unique<vpSimulatorCamera>();
     sim_body->setSamplingTime(dt);
     sim_body->setPosition(scene.arm->fMe(scene.q_pregrasp));
-    params.frame = vpRobot::CAMERA_FRAME;
+    params.mode = vs::CommandMode::CameraTwist;
     params.exploration.step = 0.005;
     params.broyden.min_step = 0.005;
-    params.law.qdot_max = vpColVector(6, 0.5);
+    params.qdot_max = vpColVector(6, 0.5);
     robot = sim_body.get();
   } else {
     sim_arm = std::make_unique<robots::SimulatedArm>(scene.arm, vpHomogeneousMatrix(), dt);
     sim_arm->setPosition(vpRobot::JOINT_STATE, scene.q_pregrasp);
-    params.law.qdot_max = scene.arm->qdot_max();
+    params.qdot_max = scene.arm->qdot_max();
     params.exploration.steps.resize(scene.arm->dof());
     for (unsigned i = 0; i < scene.arm->dof(); ++i)
-      params.exploration.steps[i] = std::min(0.03, 0.9 * params.law.qdot_max[i] * dt);
+      params.exploration.steps[i] = std::min(0.03, 0.9 * params.qdot_max[i] * dt);
     params.q_min = scene.arm->q_min();
     params.q_max = scene.arm->q_max();
     robot = sim_arm.get();
@@ -94,35 +93,36 @@ int main(int argc, char** argv) {
   }, params);
 
   // Approach to 2 px, then close the gap to 0.25 px RMS.
-  const tasks::Sequence sequence = scene.sequence(2.0, 0.25);
+  vs::Sequence sequence;
+  sequence.then({"approach", scene.approach_task(), 2.0, 300}).then({"grasp", scene.grasp_task(), 0.25, 300});
+  sequence.validate(scene.feature_names());
   std::printf("01_hexagon_grasp on %s, %zu cameras, %.2f px noise, task decidability: %s\n",
               arm.c_str(), scene.rig.size(), noise_px,
               tasks::to_string(sequence.decidability()).c_str());
   bool ok = true;
-  for (std::size_t i = 0; i < sequence.size(); ++i) {
-    loop.set_stage_index(i);
+  for (std::size_t i = 0; i < sequence.size() && ok; ++i) {
     const vs::StageResult r = loop.run(sequence[i]);
     const double err_3d = i == 0 ? scene.approach_error_m(wMe()) : scene.gripper_error_m(wMe());
     std::printf("  stage %-8s %-10s %3zu iterations, rms(e) = %.3f px, gripper points within %.2f mm of their 3D goals\n",
                 sequence[i].name.c_str(), vs::to_string(r.status).c_str(), r.iterations, r.rms_px,
                 1e3 * err_3d);
-    // The final error of each camera's rows (row labels name the camera).
-    const auto labels = sequence[i].task.row_labels(scene.rig.size());
+    // The final error of each camera's rows (the rows' metadata names the camera).
+    const std::vector<tasks::RowInfo> rows = sequence[i].task.row_info(scene.rig.size());
     for (std::size_t c = 0; c < scene.rig.size(); ++c) {
       double sum = 0.0, worst = 0.0;
-      std::size_t rows = 0;
+      std::size_t n = 0;
       for (unsigned k = 0; k < r.e.size(); ++k)
-        if (labels[k].find(" cam" + std::to_string(c) + " ") != std::string::npos) {
+        if (rows[k].camera == c) {
           sum += r.e[k] * r.e[k];
           worst = std::max(worst, std::abs(r.e[k]));
-          ++rows;
+          ++n;
         }
       std::printf("      camera %-5s rms %.3f px, largest row %.3f px\n", scene.rig.camera(c).name.c_str(),
-                  rows ? std::sqrt(sum / rows) : 0.0, worst);
+                  n ? std::sqrt(sum / n) : 0.0, worst);
     }
     if (r.status != vs::ServoStatus::Converged) {
+      std::printf("  stopped: %s\n", r.reason.c_str());
       ok = false;
-      break;
     }
   }
 

@@ -4,9 +4,10 @@
 // A free-flying camera (ViSP's vpSimulatorCamera, commanded by its twist v_c) sees four
 // points of a square of side 0.2 m in the object plane z_o = 0. The desired view is the
 // one from cdMo = (0, 0, 0.75 m, 0, 0, 0); the camera starts at
-// cMo = (0.15, -0.1, 1 m, 10 deg, -10 deg, 50 deg). The task stacks one point-to-point
-// primitive per corner, e = p* - p in pixels (thesis eq. 3.6), so de/dv_c = -K L_x with
+// cMo = (0.15, -0.1, 1 m, 10 deg, -10 deg, 50 deg). The task stacks one
+// point-to-target term per corner, e = p* - p in pixels (thesis eq. 3.6), so de/dv_c = -K L_x with
 // L_x the interaction matrix of a point (Chaumette & Hutchinson 2006) at the current depth,
+// p* a tasks::Target (the corner's pixel in the desired view, not an observation),
 // and the law is v_c = -lambda (de/dv_c)^+ e = -lambda L_x^+ (x - x*), as vpServo's
 // EYEINHAND_CAMERA with the current interaction matrix. It stops when the squared error
 // sum in normalised coordinates falls below 1e-4. Run with a constant gain (0.5) and with
@@ -14,6 +15,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <map>
 #include <optional>
 #include <string>
 
@@ -47,22 +49,20 @@ vs::StageResult servo(const std::optional<vs::AdaptiveGain>& adaptive) {
     vpMeterPixelConversion::convertPoint(cam, p.get_x(), p.get_y(), ip);
     return ip;
   };
-  tasks::CameraView desired;
-  for (std::size_t i = 0; i < points.size(); ++i) {
-    points[i].track(cdMo);
-    desired.set("p" + std::to_string(i) + "*", pixel(points[i]));
-  }
+  // One point-to-target term per corner: the corner's pixel in the desired view.
+  std::map<std::string, std::size_t> index;
   tasks::Task task;
   for (std::size_t i = 0; i < points.size(); ++i) {
+    points[i].track(cdMo);
     const std::string p = "p" + std::to_string(i);
-    task = task && tasks::point_to_point(p, p + "*");
+    index[p] = i;
+    task = task && tasks::point_to_target(p, tasks::Target::fixed(pixel(points[i])));
   }
 
   // Observation: the corners where the camera now sees them, and their depths.
   auto observe = [&](tasks::Views& views) {
     const vpHomogeneousMatrix cMo = robot.getPosition().inverse() * wMo;
     views = tasks::Views(1);
-    views[0] = desired;
     for (std::size_t i = 0; i < points.size(); ++i) {
       points[i].track(cMo);
       views[0].set("p" + std::to_string(i), pixel(points[i]));
@@ -70,21 +70,18 @@ vs::StageResult servo(const std::optional<vs::AdaptiveGain>& adaptive) {
     return true;
   };
   auto depth = [&](std::size_t, const std::string& f) -> std::optional<double> {
-    if (f.back() == '*') return std::nullopt;  // desired positions do not move
-    return points[static_cast<std::size_t>(f[1] - '0')].get_Z();
+    return points[index.at(f)].get_Z();
   };
 
   vs::ServoParams params;
   params.dt = 0.040;
-  params.frame = vpRobot::CAMERA_FRAME;
+  params.mode = vs::CommandMode::CameraTwist;
   params.law.lambda = 0.5;
   // vpServo's plain pseudo-inverse: no damping until the Jacobian is singular.
   params.law.singular_threshold = params.law.singular_floor;
   params.law.adaptive = adaptive;
-  const vs::FeatureMotion motion = vs::eye_in_hand_points({cam}, depth);
-  params.model = [&](const tasks::Task& t, const tasks::Views& v, vpMatrix& L) {
-    return vs::task_jacobian(t, v, motion, 6, L).ok();
-  };
+  params.source = vs::JacobianSource::Model;
+  params.model.features = vs::eye_in_hand_points({cam}, depth);
   vs::ServoLoop loop(robot, observe, params);
   return loop.run({"ibvs", task, cam.get_px() * std::sqrt(1e-4 / 8.0), 1000});
 }

@@ -25,6 +25,7 @@
 #include <cmath>
 #include <cstdio>
 #include <limits>
+#include <map>
 #include <random>
 #include <optional>
 #include <string>
@@ -207,7 +208,7 @@ Outcome run(const std::string& law, const Options& o) {
   std::vector<std::array<vpImagePoint, 4>> history;
   const vpCameraParameters& cam = scene.camera.intrinsics;
 
-  // Render, detect, and fill the views: corners c0..c3 and the desired d0*..d3*.
+  // Render, detect, and fill the views: corners c0..c3.
   auto observe = [&](tasks::Views& views) {
     renderer.render(scene.camera, arm.wMe(), {}, {scene.tag}, scene.wall, I);
     perception::TagResult r = detector.detect(I, cam);
@@ -217,29 +218,29 @@ Outcome run(const std::string& law, const Options& o) {
     detected = r.tags[0].corners_px;
     history.push_back(detected);
     views = tasks::Views(1);
-    for (int i = 0; i < 4; ++i) {
-      views[0].set("c" + std::to_string(i), detected[i]);
-      views[0].set("d" + std::to_string(i) + "*", scene.desired_px[i]);
-    }
+    for (int i = 0; i < 4; ++i) views[0].set("c" + std::to_string(i), detected[i]);
     return true;
   };
+  // Corner c_i onto its taught pixel, a constant target.
   tasks::Task task;
-  for (int i = 0; i < 4; ++i)
-    task = task && tasks::point_to_point("c" + std::to_string(i), "d" + std::to_string(i) + "*");
+  std::map<std::string, std::size_t> corner_index;
+  for (std::size_t i = 0; i < 4; ++i) {
+    corner_index["c" + std::to_string(i)] = i;
+    task = task && tasks::point_to_target("c" + std::to_string(i), tasks::Target::fixed(scene.desired_px[i]));
+  }
 
   vs::ServoParams params;
   params.dt = dt;
   params.law.lambda = 1.0;
-  params.law.qdot_max = kinematics->qdot_max();
+  params.qdot_max = kinematics->qdot_max();
   params.q_min = kinematics->q_min();
   params.q_max = kinematics->q_max();
   const vpVelocityTwistMatrix cVe(scene.camera.pose.inverse());
   if (law == "ibvs") {
     params.law.singular_threshold = params.law.singular_floor;  // plain pseudo-inverse
     const auto corners = corners_t(scene.tag.size_m);
-    auto depth = [&cMt, corners](std::size_t, const std::string& f) -> std::optional<double> {
-      if (f.back() == '*') return std::nullopt;
-      return (cMt * corners[static_cast<std::size_t>(f[1] - '0')])[2];
+    auto depth = [&cMt, corners, corner_index](std::size_t, const std::string& f) -> std::optional<double> {
+      return (cMt * corners[corner_index.at(f)])[2];
     };
     const vs::FeatureMotion motion = vs::through_robot(
         vs::eye_in_hand_points({cam}, depth), [&](vpMatrix& cJq) {
@@ -248,9 +249,8 @@ Outcome run(const std::string& law, const Options& o) {
           cJq = cVe * eJe;
           return true;
         });
-    params.model = [motion](const tasks::Task& t, const tasks::Views& v, vpMatrix& J) {
-      return vs::task_jacobian(t, v, motion, 6, J).ok();
-    };
+    params.source = vs::JacobianSource::Model;
+    params.model.features = motion;
   } else {
     // Detected tag corners are far less noisy (about 0.05 px) than the 0.3 px of the
     // hexagon trials: short secants are informative here.

@@ -7,8 +7,8 @@
 // Each frame is rendered (ImageRenderer: 0.5 px blur, 2 grey levels of seeded noise) and the
 // dots are tracked by vpDot2 (perception::DotTracker); their cogs s = (u_k, v_k) in pixels
 // are the features. The desired features s* are the cogs tracked in the image rendered at
-// q_goal, kept as fixed points "d0*".."d3*". The task is
-//   E = (E_pp(d0, d0*), ..., E_pp(d3, d3*)),   E_pp(a, b) = b - a   (thesis eq. 3.6),
+// q_goal, kept as constant targets d_k* (tasks::Target). The task is
+//   E = (E_pt(d0, d0*), ..., E_pt(d3, d3*)),   E_pt(p, t) = t - p   (thesis eq. 3.6),
 // eight rows in pixels. Nothing is calibrated: J = dE/dq (8 x 6) starts from exploratory
 // joint motions and is updated by Broyden's rule (eq. 3.5); the joints follow
 // q_dot = -lambda J^+ E (eq. 3.4), in vpRobot::JOINT_STATE. The start is q_goal plus a
@@ -20,6 +20,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <map>
 #include <random>
 #include <string>
 
@@ -124,8 +125,8 @@ int main(int argc, char** argv) {
     std::printf("could not track the dots at the goal\n");
     return 1;
   }
-  tasks::CameraView desired;
-  for (const auto& d : dots) desired.set(d.name + "*", *tracker.cog(d.name));
+  std::map<std::string, tasks::Target> desired;
+  for (const auto& d : dots) desired.emplace(d.name, tasks::Target::fixed(*tracker.cog(d.name)));
 
   // The start: q_goal perturbed, with every dot at least 40 px inside the image.
   std::mt19937 rng(seed);
@@ -153,9 +154,7 @@ int main(int argc, char** argv) {
   params.dt = dt;
   params.law.lambda = 1.0;
   // Image motion per step must stay well within the tracker's max_jump_px.
-  params.law.qdot_max = vpColVector(arm_model->dof(), 0.25);
-  params.law.rank = 6;
-  params.broyden.rank = 6;
+  params.qdot_max = vpColVector(arm_model->dof(), 0.25);
   params.broyden.alpha = 0.25;
   params.broyden.min_step = 0.02;
   params.exploration.step = 0.008;
@@ -169,14 +168,12 @@ int main(int argc, char** argv) {
     tracker.track(I);
     views = tasks::Views(1);
     tracker.fill(views[0]);
-    for (const auto& [name, p] : desired.points()) views[0].set(name, p);
     return true;
   }, params);
 
-  tasks::Stage stage;
+  vs::Stage stage;
   stage.name = "dots";
-  stage.task = tasks::point_to_point("d0", "d0*") && tasks::point_to_point("d1", "d1*") &&
-               tasks::point_to_point("d2", "d2*") && tasks::point_to_point("d3", "d3*");
+  for (const auto& [name, target] : desired) stage.task = stage.task && tasks::point_to_target(name, target);
   stage.tolerance_px = 0.2;
   stage.max_iterations = 600;
 

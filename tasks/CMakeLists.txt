@@ -1,8 +1,11 @@
 vistask_add_module(tasks
   SOURCES
     src/decidability.cpp
+    src/dof_selection.cpp
     src/image_line.cpp
+    src/primitive.cpp
     src/primitives.cpp
+    src/target.cpp
     src/task.cpp
-    src/sequence.cpp
+    src/unit.cpp
   PUBLIC visp_core)

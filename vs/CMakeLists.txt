@@ -1,13 +1,19 @@
 vistask_add_module(vs
   SOURCES
     src/adaptive_gain.cpp
+    src/admittance.cpp
     src/broyden.cpp
-    src/uvs_law.cpp
-    src/plant.cpp
+    src/command.cpp
     src/exploration.cpp
-    src/servo_status.cpp
-    src/trace.cpp
-    src/servo_loop.cpp
     src/interaction.cpp
+    src/jacobian_estimator.cpp
+    src/plant.cpp
+    src/priority_law.cpp
+    src/servo_loop.cpp
+    src/servo_status.cpp
+    src/stage.cpp
+    src/trace.cpp
+    src/uvs_law.cpp
+    src/windowed_estimator.cpp
   PUBLIC vistask::tasks visp_core visp_robot visp_vs visp_visual_features
   PRIVATE Eigen3::Eigen)

@@ -233,15 +233,6 @@ tasks::Task HexagonScene::approach_task() const {
          tasks::point_to_line("p2", "h1", "h2") && tasks::point_to_line("p4", "h3", "h4");
 }
 
-tasks::Sequence HexagonScene::sequence(double approach_tolerance_px, double grasp_tolerance_px,
-                                       std::size_t max_iterations) const {
-  tasks::Sequence s;
-  s.then({"approach", approach_task(), approach_tolerance_px, max_iterations})
-      .then({"grasp", grasp_task(), grasp_tolerance_px, max_iterations});
-  s.validate(feature_names());
-  return s;
-}
-
 std::vector<std::string> HexagonScene::feature_names() const { return robots::feature_names(markers); }
 
 std::vector<Marker> HexagonScene::gripper_markers() const {

@@ -44,39 +44,6 @@ std::string joined(const std::string& kind, std::initializer_list<std::string> n
 
 }  // namespace
 
-std::string to_string(EvalStatus s) {
-  switch (s) {
-    case EvalStatus::Ok: return "ok";
-    case EvalStatus::FeatureMissing: return "feature missing";
-    case EvalStatus::Degenerate: return "degenerate";
-  }
-  return "unknown";
-}
-
-EvalResult Primitive::error_gradient(const CameraView& view, const std::string& feature,
-                                     double* d) const {
-  const std::size_t n = rows_per_camera();
-  for (std::size_t i = 0; i < 2 * n; ++i) d[i] = 0.0;
-  const vpImagePoint* p = view.find(feature);
-  if (p == nullptr) {
-    const auto names = features();
-    if (std::find(names.begin(), names.end(), feature) == names.end()) return {};
-    return EvalResult::missing(feature);
-  }
-  constexpr double h = 1e-3;  // px
-  CameraView probe = view;
-  std::vector<double> plus(n), minus(n);
-  for (int axis = 0; axis < 2; ++axis) {
-    const double du = axis == 0 ? h : 0.0, dv = axis == 1 ? h : 0.0;
-    probe.set(feature, vpImagePoint(p->get_v() + dv, p->get_u() + du));
-    if (auto r = evaluate(probe, plus.data()); !r.ok()) return r;
-    probe.set(feature, vpImagePoint(p->get_v() - dv, p->get_u() - du));
-    if (auto r = evaluate(probe, minus.data()); !r.ok()) return r;
-    for (std::size_t i = 0; i < n; ++i) d[2 * i + axis] = (plus[i] - minus[i]) / (2.0 * h);
-  }
-  return {};
-}
-
 // ---- point_to_point ----------------------------------------------------------------------
 
 PointToPoint::PointToPoint(std::string a, std::string b) : a_(std::move(a)), b_(std::move(b)) {
@@ -87,7 +54,8 @@ PointToPoint::PointToPoint(std::string a, std::string b) : a_(std::move(a)), b_(
 
 std::string PointToPoint::name() const { return joined("point_to_point", {a_, b_}); }
 
-EvalResult PointToPoint::evaluate(const CameraView& view, double* rows) const {
+EvalResult PointToPoint::evaluate(const EvalContext& ctx, double* rows) const {
+  const CameraView& view = ctx.view();
   const std::string* const names[2] = {&a_, &b_};
   const vpImagePoint* p[2];
   if (auto r = lookup(view, names, p); !r.ok()) return r;
@@ -96,8 +64,9 @@ EvalResult PointToPoint::evaluate(const CameraView& view, double* rows) const {
   return {};
 }
 
-EvalResult PointToPoint::error_gradient(const CameraView& view, const std::string& feature,
+EvalResult PointToPoint::error_gradient(const EvalContext& ctx, const std::string& feature,
                                         double* d) const {
+  const CameraView& view = ctx.view();
   for (int i = 0; i < 4; ++i) d[i] = 0.0;
   const double sign = feature == a_ ? -1.0 : feature == b_ ? 1.0 : 0.0;
   if (sign == 0.0) return {};
@@ -105,6 +74,60 @@ EvalResult PointToPoint::error_gradient(const CameraView& view, const std::strin
   d[0] = sign;  // d e_u / d u
   d[3] = sign;  // d e_v / d v
   return {};
+}
+
+bool PointToPoint::same_as(const Primitive& other) const {
+  const auto* o = dynamic_cast<const PointToPoint*>(&other);
+  return o != nullptr && o->a_ == a_ && o->b_ == b_;
+}
+
+// ---- point_to_target ---------------------------------------------------------------------
+
+PointToTarget::PointToTarget(std::string p, Target target) : p_(std::move(p)), target_(std::move(target)) {
+  require_name("point_to_target", p_);
+}
+
+std::string PointToTarget::name() const { return "point_to_target(" + p_ + ", " + target_.describe() + ")"; }
+
+namespace {
+EvalResult target_failure(TargetStatus s, const std::string& what) {
+  return EvalResult::with(s == TargetStatus::Missing ? EvalStatus::TargetMissing : EvalStatus::TargetInvalid, what);
+}
+}  // namespace
+
+EvalResult PointToTarget::evaluate(const EvalContext& ctx, double* rows) const {
+  const vpImagePoint* p = ctx.view().find(p_);
+  if (p == nullptr) return EvalResult::missing(p_);
+  TargetSample t;
+  if (const TargetStatus s = target_.sample(ctx.camera, ctx.time, t); s != TargetStatus::Ok)
+    return target_failure(s, target_.describe());
+  rows[0] = t.p_px.get_u() - p->get_u();
+  rows[1] = t.p_px.get_v() - p->get_v();
+  return {};
+}
+
+EvalResult PointToTarget::error_gradient(const EvalContext& ctx, const std::string& feature,
+                                         double* d) const {
+  for (int i = 0; i < 4; ++i) d[i] = 0.0;
+  if (feature != p_) return {};
+  if (!ctx.view().contains(p_)) return EvalResult::missing(p_);
+  d[0] = -1.0;
+  d[3] = -1.0;
+  return {};
+}
+
+EvalResult PointToTarget::error_rate(const EvalContext& ctx, double* de_dt) const {
+  ImageVelocity v;
+  if (const TargetStatus s = target_.velocity(ctx.camera, ctx.time, v); s != TargetStatus::Ok)
+    return target_failure(s, target_.describe());
+  de_dt[0] = v.du;
+  de_dt[1] = v.dv;
+  return {};
+}
+
+bool PointToTarget::same_as(const Primitive& other) const {
+  const auto* o = dynamic_cast<const PointToTarget*>(&other);
+  return o != nullptr && o->p_ == p_ && o->target_ == target_;
 }
 
 // ---- point_to_line -----------------------------------------------------------------------
@@ -117,7 +140,8 @@ PointToLine::PointToLine(std::string p, std::string a, std::string b)
 
 std::string PointToLine::name() const { return joined("point_to_line", {p_, a_, b_}); }
 
-EvalResult PointToLine::evaluate(const CameraView& view, double* rows) const {
+EvalResult PointToLine::evaluate(const EvalContext& ctx, double* rows) const {
+  const CameraView& view = ctx.view();
   const std::string* const names[3] = {&p_, &a_, &b_};
   const vpImagePoint* pt[3];
   if (auto r = lookup(view, names, pt); !r.ok()) return r;
@@ -127,9 +151,10 @@ EvalResult PointToLine::evaluate(const CameraView& view, double* rows) const {
   return {};
 }
 
-EvalResult PointToLine::error_gradient(const CameraView& view, const std::string& feature,
+EvalResult PointToLine::error_gradient(const EvalContext& ctx, const std::string& feature,
                                        double* d) const {
-  if (feature != p_) return Primitive::error_gradient(view, feature, d);
+  if (feature != p_) return Primitive::error_gradient(ctx, feature, d);
+  const CameraView& view = ctx.view();
   const vpImagePoint *a = view.find(a_), *b = view.find(b_);
   if (!view.contains(p_)) return EvalResult::missing(p_);
   if (a == nullptr) return EvalResult::missing(a_);
@@ -139,6 +164,11 @@ EvalResult PointToLine::error_gradient(const CameraView& view, const std::string
   d[0] = line->a();
   d[1] = line->b();
   return {};
+}
+
+bool PointToLine::same_as(const Primitive& other) const {
+  const auto* o = dynamic_cast<const PointToLine*>(&other);
+  return o != nullptr && o->p_ == p_ && o->a_ == a_ && o->b_ == b_;
 }
 
 // ---- line_to_line ------------------------------------------------------------------------
@@ -152,7 +182,8 @@ LineToLine::LineToLine(std::string a1, std::string a2, std::string b1, std::stri
 
 std::string LineToLine::name() const { return joined("line_to_line", {a1_, a2_, b1_, b2_}); }
 
-EvalResult LineToLine::evaluate(const CameraView& view, double* rows) const {
+EvalResult LineToLine::evaluate(const EvalContext& ctx, double* rows) const {
+  const CameraView& view = ctx.view();
   const std::string* const names[4] = {&a1_, &a2_, &b1_, &b2_};
   const vpImagePoint* pt[4];
   if (auto r = lookup(view, names, pt); !r.ok()) return r;
@@ -161,6 +192,11 @@ EvalResult LineToLine::evaluate(const CameraView& view, double* rows) const {
   rows[0] = line->signed_distance(*pt[2]);
   rows[1] = line->signed_distance(*pt[3]);
   return {};
+}
+
+bool LineToLine::same_as(const Primitive& other) const {
+  const auto* o = dynamic_cast<const LineToLine*>(&other);
+  return o != nullptr && o->a1_ == a1_ && o->a2_ == a2_ && o->b1_ == b1_ && o->b2_ == b2_;
 }
 
 // ---- parallel_lines ----------------------------------------------------------------------
@@ -176,7 +212,8 @@ std::string ParallelLines::name() const {
   return joined("parallel_lines", {a1_, a2_, b1_, b2_});
 }
 
-EvalResult ParallelLines::evaluate(const CameraView& view, double* rows) const {
+EvalResult ParallelLines::evaluate(const EvalContext& ctx, double* rows) const {
+  const CameraView& view = ctx.view();
   const std::string* const names[4] = {&a1_, &a2_, &b1_, &b2_};
   const vpImagePoint* pt[4];
   if (auto r = lookup(view, names, pt); !r.ok()) return r;
@@ -188,6 +225,11 @@ EvalResult ParallelLines::evaluate(const CameraView& view, double* rows) const {
   if (!(std::hypot(du, dv) > 1e-9)) return EvalResult::degenerate(b2_);
   rows[0] = line->a() * du + line->b() * dv;
   return {};
+}
+
+bool ParallelLines::same_as(const Primitive& other) const {
+  const auto* o = dynamic_cast<const ParallelLines*>(&other);
+  return o != nullptr && o->a1_ == a1_ && o->a2_ == a2_ && o->b1_ == b1_ && o->b2_ == b2_;
 }
 
 }  // namespace vistask::tasks

@@ -8,6 +8,33 @@
 
 namespace vistask::trials {
 
+namespace {
+
+// Clears `respected` once the simulator has clamped a joint or q has left the limits.
+class LimitWatch final : public vs::Observer {
+ public:
+  LimitWatch(const robots::SimulatedArm& arm, const robots::HexagonScene& scene, bool& respected)
+      : arm_(arm), lo_(scene.arm->q_min()), hi_(scene.arm->q_max()), respected_(respected) {}
+  void on_step(const vs::StepSummary&) override {
+    respected_ = respected_ && !arm_.joint_limit_reached();
+    for (unsigned i = 0; i < arm_.q().size(); ++i) respected_ = respected_ && arm_.q()[i] >= lo_[i] && arm_.q()[i] <= hi_[i];
+  }
+
+ private:
+  const robots::SimulatedArm& arm_;
+  vpColVector lo_, hi_;
+  bool& respected_;
+};
+
+}  // namespace
+
+vs::Sequence hexagon_sequence(const robots::HexagonScene& scene, double grasp_tolerance_px) {
+  vs::Sequence s;
+  s.then({"approach", scene.approach_task(), 2.0, 300}).then({"grasp", scene.grasp_task(), grasp_tolerance_px, 300});
+  s.validate(scene.feature_names());
+  return s;
+}
+
 CameraModel perturbed_model(const robots::CameraRig& rig, const std::vector<double>& focal_scales,
                             const vpHomogeneousMatrix& offset) {
   std::vector<robots::Camera> cams = rig.cameras();
@@ -45,10 +72,7 @@ vs::ServoParams trial_params(const robots::HexagonScene& scene) {
   vs::ServoParams p;
   p.dt = 0.04;
   p.law.lambda = 3.0;
-  // The task fixes the gripper's 6-DOF pose: Ĵ has rank 6 whatever the arm's joint count.
-  p.law.rank = 6;
-  p.broyden.rank = 6;
-  p.law.qdot_max = scene.arm->qdot_max();
+  p.qdot_max = scene.arm->qdot_max();
   p.q_min = scene.arm->q_min();
   p.q_max = scene.arm->q_max();
   // Against pixel noise: secants over at least 0.02 rad of joint motion, a moderate
@@ -90,10 +114,8 @@ TrialResult run_trial(const robots::HexagonScene& scene, const vpColVector& q0, 
           arm.get_eJe(eJe);
           return true;
         });
-    params.model = [motion, dof = scene.arm->dof()](const tasks::Task& t, const tasks::Views& v,
-                                                    vpMatrix& J) {
-      return vs::task_jacobian(t, v, motion, dof, J).ok();
-    };
+    params.source = vs::JacobianSource::Model;
+    params.model.features = motion;
   }
   arm.setPosition(vpRobot::JOINT_STATE, q0);
   robots::NoiseSource noise({noise_px, seed});
@@ -102,26 +124,23 @@ TrialResult run_trial(const robots::HexagonScene& scene, const vpColVector& q0, 
     return true;
   }, params);
 
-  const tasks::Sequence sequence = scene.sequence(2.0, grasp_tolerance_px);
+  // The simulator clamps at the limits; the loop must never have needed it.
   TrialResult result;
-  const vpColVector lo = scene.arm->q_min(), hi = scene.arm->q_max();
+  loop.add_observer(std::make_shared<LimitWatch>(arm, scene, result.limits_respected));
+  const vs::Sequence sequence = hexagon_sequence(scene, grasp_tolerance_px);
   for (std::size_t s = 0; s < sequence.size(); ++s) {
-    const tasks::Stage& stage = sequence[s];
-    loop.set_stage_index(s);
-    vs::ServoStatus status = vs::ServoStatus::Running;
-    double rms = 0.0;
-    while (status == vs::ServoStatus::Running && result.iterations < budget) {
-      status = loop.step(stage.task, stage.tolerance_px);
-      if (!loop.trace().empty()) rms = loop.trace().rows().back().rms_px;
-      if (status == vs::ServoStatus::Running) ++result.iterations;
-      // The simulator clamps at the limits; the loop must never have needed it.
-      result.limits_respected = result.limits_respected && !arm.joint_limit_reached();
-      for (unsigned i = 0; i < arm.q().size(); ++i)
-        result.limits_respected = result.limits_respected && arm.q()[i] >= lo[i] && arm.q()[i] <= hi[i];
+    if (result.iterations >= budget) {
+      result.status = vs::ServoStatus::IterationLimit;
+      break;
     }
-    result.rms_px = rms;
-    result.status = status == vs::ServoStatus::Running ? vs::ServoStatus::IterationLimit : status;
-    if (status != vs::ServoStatus::Converged) break;
+    // One budget of commanded steps for both stages.
+    vs::Stage stage = sequence[s];
+    stage.max_iterations = budget - result.iterations;
+    const vs::StageResult r = loop.run(stage);
+    result.iterations += r.commands;
+    result.rms_px = r.rms_px;
+    result.status = r.status;
+    if (r.status != vs::ServoStatus::Converged) break;
   }
   result.error_3d_m = scene.gripper_error_m(arm.wMe());
   return result;

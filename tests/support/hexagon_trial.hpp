@@ -53,6 +53,9 @@ TrialResult run_trial(const robots::HexagonScene& scene, const vpColVector& q0, 
                       const std::optional<CameraModel>& model = std::nullopt,
                       double grasp_tolerance_px = 0.5);
 
+//! Approach to 2 px, then grasp to grasp_tolerance_px (thesis eq. 3.8), 300 iterations each.
+vs::Sequence hexagon_sequence(const robots::HexagonScene& scene, double grasp_tolerance_px);
+
 //! The servo parameters of the trials (01_hexagon_grasp uses the same).
 vs::ServoParams trial_params(const robots::HexagonScene& scene);
 

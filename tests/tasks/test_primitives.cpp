@@ -11,20 +11,27 @@ using namespace vistask::tasks;
 namespace {
 vpImagePoint uv(double u, double v) { return vpImagePoint(v, u); }
 
-CameraView view_of(std::initializer_list<std::pair<std::string, vpImagePoint>> pts) {
-  CameraView v;
-  for (const auto& [name, p] : pts) v.set(name, p);
+// One camera's observations.
+Views view_of(std::initializer_list<std::pair<std::string, vpImagePoint>> pts) {
+  Views v(1);
+  for (const auto& [name, p] : pts) v[0].set(name, p);
   return v;
+}
+
+// The context of camera 0 of `views`, at time 0 without joints.
+EvalContext ctx(const Views& views) {
+  static const vpColVector no_joints;
+  return {views, 0, 0.0, no_joints};
 }
 }  // namespace
 
 TEST(PointToPoint, ErrorIsTargetMinusPoint) {
   const PointToPoint pp("p1", "p5");
   double e[2];
-  ASSERT_TRUE(pp.evaluate(view_of({{"p1", uv(100, 200)}, {"p5", uv(130, 160)}}), e).ok());
+  ASSERT_TRUE(pp.evaluate(ctx(view_of({{"p1", uv(100, 200)}, {"p5", uv(130, 160)}})), e).ok());
   EXPECT_DOUBLE_EQ(e[0], 30.0);
   EXPECT_DOUBLE_EQ(e[1], -40.0);
-  EXPECT_EQ(pp.rows_per_camera(), 2u);
+  EXPECT_EQ(pp.rows(), 2u);
   EXPECT_EQ(pp.decidability(), Decidability::Projective);
   EXPECT_EQ(pp.name(), "point_to_point(p1, p5)");
 }
@@ -33,19 +40,19 @@ TEST(PointToLine, ErrorIsSignedDistanceToLine) {
   // Line through (0,0) and (3,4); p = (4,-3) lies 5 px from it.
   const PointToLine pl("p2", "h1", "h2");
   double e[1];
-  ASSERT_TRUE(pl.evaluate(view_of({{"p2", uv(4, -3)}, {"h1", uv(0, 0)}, {"h2", uv(3, 4)}}), e).ok());
+  ASSERT_TRUE(pl.evaluate(ctx(view_of({{"p2", uv(4, -3)}, {"h1", uv(0, 0)}, {"h2", uv(3, 4)}})), e).ok());
   EXPECT_NEAR(e[0], 5.0, 1e-12);
   // Reversing the line's orientation flips the sign only.
   const PointToLine reversed("p2", "h2", "h1");
   double r[1];
-  ASSERT_TRUE(reversed.evaluate(view_of({{"p2", uv(4, -3)}, {"h1", uv(0, 0)}, {"h2", uv(3, 4)}}), r).ok());
+  ASSERT_TRUE(reversed.evaluate(ctx(view_of({{"p2", uv(4, -3)}, {"h1", uv(0, 0)}, {"h2", uv(3, 4)}})), r).ok());
   EXPECT_NEAR(r[0], -5.0, 1e-12);
 }
 
 TEST(PointToLine, CoincidentLinePointsInTheImageAreDegenerate) {
   const PointToLine pl("p", "a", "b");
   double e[1];
-  const EvalResult r = pl.evaluate(view_of({{"p", uv(1, 1)}, {"a", uv(3, 3)}, {"b", uv(3, 3)}}), e);
+  const EvalResult r = pl.evaluate(ctx(view_of({{"p", uv(1, 1)}, {"a", uv(3, 3)}, {"b", uv(3, 3)}})), e);
   EXPECT_EQ(r.status, EvalStatus::Degenerate);
 }
 
@@ -53,8 +60,8 @@ TEST(LineToLine, DistancesOfBothEndpoints) {
   // Line a: v = 2 (through (0,2) and (10,2)); b1 = (5, 5), b2 = (7, -1).
   const LineToLine ll("a1", "a2", "b1", "b2");
   double e[2];
-  ASSERT_TRUE(ll.evaluate(view_of({{"a1", uv(0, 2)}, {"a2", uv(10, 2)}, {"b1", uv(5, 5)},
-                                   {"b2", uv(7, -1)}}),
+  ASSERT_TRUE(ll.evaluate(ctx(view_of({{"a1", uv(0, 2)}, {"a2", uv(10, 2)}, {"b1", uv(5, 5)},
+                                   {"b2", uv(7, -1)}})),
                           e)
                   .ok());
   // Direction (1,0): normal (a,b) = (0,-1), c = 2, so distance = 2 - v.
@@ -66,14 +73,14 @@ TEST(ParallelLines, CrossExtentOfSecondSegment) {
   const ParallelLines par("a1", "a2", "b1", "b2");
   double e[1];
   // a along +u; b from (0,10) to (8,16): extent across a = -(16-10) = -6 with normal (0,-1).
-  ASSERT_TRUE(par.evaluate(view_of({{"a1", uv(0, 0)}, {"a2", uv(1, 0)}, {"b1", uv(0, 10)},
-                                    {"b2", uv(8, 16)}}),
+  ASSERT_TRUE(par.evaluate(ctx(view_of({{"a1", uv(0, 0)}, {"a2", uv(1, 0)}, {"b1", uv(0, 10)},
+                                    {"b2", uv(8, 16)}})),
                            e)
                   .ok());
   EXPECT_NEAR(e[0], -6.0, 1e-12);
   // Parallel segments give zero wherever they are.
-  ASSERT_TRUE(par.evaluate(view_of({{"a1", uv(0, 0)}, {"a2", uv(3, 4)}, {"b1", uv(50, -20)},
-                                    {"b2", uv(56, -12)}}),
+  ASSERT_TRUE(par.evaluate(ctx(view_of({{"a1", uv(0, 0)}, {"a2", uv(3, 4)}, {"b1", uv(50, -20)},
+                                    {"b2", uv(56, -12)}})),
                            e)
                   .ok());
   EXPECT_NEAR(e[0], 0.0, 1e-12);
@@ -83,7 +90,7 @@ TEST(ParallelLines, CrossExtentOfSecondSegment) {
 TEST(Primitives, MissingFeatureIsReportedByName) {
   const PointToLine pl("p2", "h1", "h2");
   double e[1];
-  const EvalResult r = pl.evaluate(view_of({{"p2", uv(4, -3)}, {"h1", uv(0, 0)}}), e);
+  const EvalResult r = pl.evaluate(ctx(view_of({{"p2", uv(4, -3)}, {"h1", uv(0, 0)}})), e);
   EXPECT_EQ(r.status, EvalStatus::FeatureMissing);
   EXPECT_EQ(r.feature, "h2");
 }
@@ -103,18 +110,18 @@ TEST(Primitives, ConstructionRejectsDegenerateLines) {
 
 namespace {
 // Central differences of evaluate() with respect to one feature's pixel position.
-std::vector<double> numeric_gradient(const Primitive& prim, const CameraView& view,
+std::vector<double> numeric_gradient(const Primitive& prim, const Views& view,
                                      const std::string& f) {
-  const std::size_t n = prim.rows_per_camera();
+  const std::size_t n = prim.rows();
   std::vector<double> d(2 * n), plus(n), minus(n);
   const double h = 1e-4;
   for (int axis = 0; axis < 2; ++axis) {
-    CameraView probe = view;
-    const vpImagePoint p = *view.find(f);
-    probe.set(f, uv(p.get_u() + (axis == 0 ? h : 0), p.get_v() + (axis == 1 ? h : 0)));
-    prim.evaluate(probe, plus.data());
-    probe.set(f, uv(p.get_u() - (axis == 0 ? h : 0), p.get_v() - (axis == 1 ? h : 0)));
-    prim.evaluate(probe, minus.data());
+    Views probe = view;
+    const vpImagePoint p = *view[0].find(f);
+    probe[0].set(f, uv(p.get_u() + (axis == 0 ? h : 0), p.get_v() + (axis == 1 ? h : 0)));
+    prim.evaluate(ctx(probe), plus.data());
+    probe[0].set(f, uv(p.get_u() - (axis == 0 ? h : 0), p.get_v() - (axis == 1 ? h : 0)));
+    prim.evaluate(ctx(probe), minus.data());
     for (std::size_t i = 0; i < n; ++i) d[2 * i + axis] = (plus[i] - minus[i]) / (2 * h);
   }
   return d;
@@ -122,7 +129,7 @@ std::vector<double> numeric_gradient(const Primitive& prim, const CameraView& vi
 }  // namespace
 
 TEST(Primitives, ErrorGradientsMatchFiniteDifferences) {
-  const CameraView view = view_of({{"p", uv(40, 70)}, {"a", uv(10, 12)}, {"b", uv(90, 31)},
+  const Views view = view_of({{"p", uv(40, 70)}, {"a", uv(10, 12)}, {"b", uv(90, 31)},
                                    {"c", uv(25, 80)}, {"d", uv(77, 95)}});
   const PointToPoint pp("p", "a");
   const PointToLine pl("p", "a", "b");
@@ -131,8 +138,8 @@ TEST(Primitives, ErrorGradientsMatchFiniteDifferences) {
   const Primitive* prims[] = {&pp, &pl, &ll, &par};
   for (const Primitive* prim : prims) {
     for (const std::string f : {"p", "a", "b", "c", "d"}) {
-      std::vector<double> d(2 * prim->rows_per_camera());
-      ASSERT_TRUE(prim->error_gradient(view, f, d.data()).ok()) << prim->name() << " " << f;
+      std::vector<double> d(2 * prim->rows());
+      ASSERT_TRUE(prim->error_gradient(ctx(view), f, d.data()).ok()) << prim->name() << " " << f;
       const std::vector<double> ref = numeric_gradient(*prim, view, f);
       for (std::size_t i = 0; i < d.size(); ++i)
         EXPECT_NEAR(d[i], ref[i], 1e-6) << prim->name() << " d/d" << f << " [" << i << "]";
@@ -140,13 +147,13 @@ TEST(Primitives, ErrorGradientsMatchFiniteDifferences) {
   }
   // Analytic forms: point-to-point is -I / +I, point-to-line's gradient in p is the normal.
   double d[4];
-  ASSERT_TRUE(pp.error_gradient(view, "p", d).ok());
+  ASSERT_TRUE(pp.error_gradient(ctx(view), "p", d).ok());
   EXPECT_EQ(d[0], -1.0);
   EXPECT_EQ(d[1], 0.0);
   EXPECT_EQ(d[3], -1.0);
-  ASSERT_TRUE(pl.error_gradient(view, "p", d).ok());
+  ASSERT_TRUE(pl.error_gradient(ctx(view), "p", d).ok());
   EXPECT_NEAR(std::hypot(d[0], d[1]), 1.0, 1e-15);
-  CameraView missing = view;
-  missing.erase("a");
-  EXPECT_EQ(pl.error_gradient(missing, "p", d).status, EvalStatus::FeatureMissing);
+  Views missing = view;
+  missing[0].erase("a");
+  EXPECT_EQ(pl.error_gradient(ctx(missing), "p", d).status, EvalStatus::FeatureMissing);
 }

@@ -46,11 +46,11 @@ class HorizontalGap final : public Primitive {
       : a_(std::move(a)), b_(std::move(b)), gap_px_(gap_px) {}
   std::string name() const override { return "horizontal_gap(" + a_ + ", " + b_ + ")"; }
   std::vector<std::string> features() const override { return {a_, b_}; }
-  std::size_t rows_per_camera() const override { return 1; }
+  std::size_t rows() const override { return 1; }
   Decidability decidability() const override { return Decidability::Euclidean; }
-  EvalResult evaluate(const CameraView& view, double* rows) const override {
-    const vpImagePoint* a = view.find(a_);
-    const vpImagePoint* b = view.find(b_);
+  EvalResult evaluate(const EvalContext& ctx, double* rows) const override {
+    const vpImagePoint* a = ctx.view().find(a_);
+    const vpImagePoint* b = ctx.view().find(b_);
     if (!a) return EvalResult::missing(a_);
     if (!b) return EvalResult::missing(b_);
     rows[0] = (b->get_u() - a->get_u()) - gap_px_;
@@ -61,6 +61,12 @@ class HorizontalGap final : public Primitive {
   std::string a_, b_;
   double gap_px_;
 };
+
+// The context of camera c of `views`, at time 0 without joints.
+EvalContext at(const Views& views, std::size_t c) {
+  static const vpColVector no_joints;
+  return {views, c, 0.0, no_joints};
+}
 
 }  // namespace
 
@@ -76,16 +82,16 @@ TEST(Task, HexagonGraspStacksRowsInOrder) {
 
   for (std::size_t c = 0; c < 2; ++c) {
     double pp[2];
-    ASSERT_TRUE(PointToPoint("p1", "p5").evaluate(views[c], pp).ok());
+    ASSERT_TRUE(PointToPoint("p1", "p5").evaluate(at(views, c), pp).ok());
     EXPECT_DOUBLE_EQ(e[2 * c + 0], pp[0]);
     EXPECT_DOUBLE_EQ(e[2 * c + 1], pp[1]);
-    ASSERT_TRUE(PointToPoint("p3", "p6").evaluate(views[c], pp).ok());
+    ASSERT_TRUE(PointToPoint("p3", "p6").evaluate(at(views, c), pp).ok());
     EXPECT_DOUBLE_EQ(e[4 + 2 * c + 0], pp[0]);
     EXPECT_DOUBLE_EQ(e[4 + 2 * c + 1], pp[1]);
     double pl[1];
-    ASSERT_TRUE(PointToLine("p2", "h1", "h2").evaluate(views[c], pl).ok());
+    ASSERT_TRUE(PointToLine("p2", "h1", "h2").evaluate(at(views, c), pl).ok());
     EXPECT_DOUBLE_EQ(e[8 + c], pl[0]);
-    ASSERT_TRUE(PointToLine("p4", "h3", "h4").evaluate(views[c], pl).ok());
+    ASSERT_TRUE(PointToLine("p4", "h3", "h4").evaluate(at(views, c), pl).ok());
     EXPECT_DOUBLE_EQ(e[10 + c], pl[0]);
   }
   // Hand-computed: left camera p5 - p1 = (200, 10); p2 = (90,150) against v = 140 (a
@@ -178,12 +184,23 @@ TEST(Task, ValidateNamesTheUnknownFeature) {
   EXPECT_NO_THROW((point_to_point("p1", "p5")).validate(known));
 }
 
-TEST(Task, RowLabelsFollowRowOrder) {
-  const auto labels = hexagon_grasp().row_labels(2);
-  ASSERT_EQ(labels.size(), 12u);
-  EXPECT_EQ(labels[0], "point_to_point(p1, p5) cam0 row0");
-  EXPECT_EQ(labels[3], "point_to_point(p1, p5) cam1 row1");
-  EXPECT_EQ(labels[11], "point_to_line(p4, h3, h4) cam1 row0");
+TEST(Task, RowInfoFollowsRowOrder) {
+  const Task task = hexagon_grasp();
+  const std::vector<RowInfo> rows = task.row_info(2);
+  ASSERT_EQ(rows.size(), 12u);
+  EXPECT_EQ(rows[0].term, 0u);
+  EXPECT_EQ(rows[0].camera, 0u);
+  EXPECT_EQ(rows[0].component, 0u);
+  EXPECT_EQ(rows[3].term, 0u);
+  EXPECT_EQ(rows[3].camera, 1u);
+  EXPECT_EQ(rows[3].component, 1u);
+  EXPECT_EQ(rows[11].term, 3u);
+  EXPECT_EQ(rows[11].camera, 1u);
+  EXPECT_EQ(task.term_name(rows[11]), "point_to_line(p4, h3, h4)");
+  for (const RowInfo& r : rows) {
+    EXPECT_EQ(r.unit, Unit::Pixel);
+    EXPECT_EQ(r.level, 0u);
+  }
 }
 
 TEST(Task, RmsIsPerRow) {

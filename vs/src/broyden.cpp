@@ -22,22 +22,11 @@ void BroydenParams::validate() const {
     throw Error("BroydenParams::max_condition = " + num(max_condition) + " must be >= 1");
 }
 
-std::string to_string(UpdateStatus s) {
-  switch (s) {
-    case UpdateStatus::Updated: return "Updated";
-    case UpdateStatus::SkippedSmallStep: return "SkippedSmallStep";
-    case UpdateStatus::SkippedWithinNoise: return "SkippedWithinNoise";
-    case UpdateStatus::SkippedInvalidInput: return "SkippedInvalidInput";
-    case UpdateStatus::RejectedIllConditioned: return "RejectedIllConditioned";
-  }
-  return "Unknown";
-}
-
 BroydenEstimator::BroydenEstimator(BroydenParams params) : params_(params) {
   params_.validate();
 }
 
-void BroydenEstimator::reset(const vpMatrix& J0) {
+void BroydenEstimator::reset(const vpMatrix& J0, std::size_t rank) {
   if (J0.getRows() == 0 || J0.getCols() == 0)
     throw Error("BroydenEstimator::reset: J0 is empty (" + std::to_string(J0.getRows()) + " x " +
                 std::to_string(J0.getCols()) + ")");
@@ -47,9 +36,10 @@ void BroydenEstimator::reset(const vpMatrix& J0) {
         throw Error("BroydenEstimator::reset: J0(" + std::to_string(i) + ", " + std::to_string(j) +
                     ") = " + detail::num(J0[i][j]) + " is not finite");
   J_ = J0;
+  rank_ = static_cast<unsigned>(rank);
   candidate_.resize(J0.getRows(), J0.getCols(), false);
   residual_.resize(J0.getRows(), false);
-  const auto range = detail::singular_range(detail::map(static_cast<const vpMatrix&>(J_)), params_.rank);
+  const auto range = detail::singular_range(detail::map(static_cast<const vpMatrix&>(J_)), rank_);
   sigma_max_ub_ = range.sigma_max;
   sigma_min_lb_ = range.sigma_min;
   exact_ = true;
@@ -100,12 +90,12 @@ UpdateStatus BroydenEstimator::update(const vpColVector& dq, const vpColVector& 
   auto C = detail::map(candidate_);
   C = J;
   C.noalias() += scale * r * q.transpose();
-  const auto cand = detail::singular_range(detail::map(static_cast<const vpMatrix&>(candidate_)), params_.rank);
+  const auto cand = detail::singular_range(detail::map(static_cast<const vpMatrix&>(candidate_)), rank_);
   const double cond_cand = cand.condition();
   bool accept = cond_cand <= params_.max_condition;
   if (!accept) {
     if (!exact_) {
-      const auto cur = detail::singular_range(detail::map(static_cast<const vpMatrix&>(J_)), params_.rank);
+      const auto cur = detail::singular_range(detail::map(static_cast<const vpMatrix&>(J_)), rank_);
       sigma_max_ub_ = cur.sigma_max;
       sigma_min_lb_ = cur.sigma_min;
       exact_ = true;

@@ -30,12 +30,15 @@ std::string to_string(ExplorationStatus s) {
 
 namespace {
 
-// e averaged over `samples` observations at the same pose (independent image noise).
-ExplorationStatus observe_mean(Plant& plant, const tasks::Task& task, std::size_t samples,
-                               tasks::Views& views, vpColVector& e, vpColVector& sample) {
+// e averaged over `samples` observations at the same pose (independent image noise). The
+// task is evaluated at the exploration's start time t0, so that a moving target is frozen
+// there and its motion does not enter the columns.
+ExplorationStatus observe_mean(Plant& plant, const tasks::Task& task, double t0, const vpColVector& q,
+                               std::size_t samples, tasks::Views& views, vpColVector& e,
+                               vpColVector& sample) {
   for (std::size_t k = 0; k < samples; ++k) {
     if (!plant.observe(views)) return ExplorationStatus::FeaturesLost;
-    if (!task.evaluate(views, k == 0 ? e : sample).ok()) return ExplorationStatus::FeaturesLost;
+    if (!task.evaluate(views, t0, q, k == 0 ? e : sample).ok()) return ExplorationStatus::FeaturesLost;
     if (k > 0) e += sample;
   }
   if (samples > 1) e /= static_cast<double>(samples);
@@ -45,9 +48,9 @@ ExplorationStatus observe_mean(Plant& plant, const tasks::Task& task, std::size_
 // Moves and observations of one exploration, tracking the offset from the start.
 class Explorer {
  public:
-  Explorer(Plant& plant, const tasks::Task& task, std::size_t n, std::size_t samples,
+  Explorer(Plant& plant, const tasks::Task& task, double t0, std::size_t n, std::size_t samples,
            ExplorationResult& result)
-      : plant_(plant), task_(task), n_(n), samples_(samples), result_(result),
+      : plant_(plant), task_(task), t0_(t0), n_(n), samples_(samples), result_(result),
         v_(static_cast<unsigned>(n), 0.0),
         offset_(static_cast<unsigned>(n), 0.0) {}
 
@@ -60,7 +63,7 @@ class Explorer {
     offset_[static_cast<unsigned>(i)] += d;
     if (!plant_.read(q_) || q_.size() != n_) return ExplorationStatus::RobotError;
     qi = q_[static_cast<unsigned>(i)];
-    return observe_mean(plant_, task_, samples_, views_, e, sample_);
+    return observe_mean(plant_, task_, t0_, q_, samples_, views_, e, sample_);
   }
 
   // The last q read.
@@ -81,6 +84,7 @@ class Explorer {
  private:
   Plant& plant_;
   const tasks::Task& task_;
+  double t0_;
   std::size_t n_;
   std::size_t samples_;
   ExplorationResult& result_;
@@ -108,14 +112,15 @@ ExplorationResult explore_jacobian(Plant& plant, const tasks::Task& task,
   }
   tasks::Views views;
   vpColVector e0, ep, em, sample;
-  if (observe_mean(plant, task, params.samples, views, e0, sample) != ExplorationStatus::Ok) {
+  const double t0 = plant.time();
+  if (observe_mean(plant, task, t0, q0, params.samples, views, e0, sample) != ExplorationStatus::Ok) {
     result.status = ExplorationStatus::FeaturesLost;
     plant.stop();
     return result;
   }
   const unsigned m = e0.size();
   result.J.resize(m, static_cast<unsigned>(n), true);
-  Explorer ex(plant, task, n, params.samples, result);
+  Explorer ex(plant, task, t0, n, params.samples, result);
   vpColVector q_home = q0;
   auto fail = [&](ExplorationStatus s, std::size_t i) {
     ex.go_home();

@@ -9,43 +9,106 @@
 
 namespace vistask::vs {
 
-tasks::EvalResult task_jacobian(const tasks::Task& task, const tasks::Views& views,
-                                const FeatureMotion& motion, std::size_t dof, vpMatrix& L) {
+namespace {
+
+tasks::EvalResult failed(tasks::EvalResult r, std::size_t camera, const tasks::Primitive& p) {
+  r.camera = camera;
+  if (r.term.empty()) r.term = p.name();
+  return r;
+}
+
+}  // namespace
+
+tasks::EvalResult task_jacobian(const tasks::Task& task, const tasks::Views& views, double time,
+                                const vpColVector& q, const ModelJacobian& model, std::size_t dof,
+                                vpMatrix& L, RowsToFill fill) {
   const std::size_t cameras = views.camera_count();
   const unsigned rows = static_cast<unsigned>(task.rows(cameras));
-  L.resize(rows, static_cast<unsigned>(dof), true);
+  const unsigned cols = static_cast<unsigned>(dof);
+  if (fill == RowsToFill::All || L.getRows() != rows || L.getCols() != cols) L.resize(rows, cols, true);
   std::vector<double> gradient;
-  vpMatrix J;
+  vpMatrix J, frame_J;
   unsigned row = 0;
-  for (const tasks::Term& term : task.terms()) {
-    const tasks::Primitive& prim = *term.primitive;
-    const std::size_t k = prim.rows_per_camera();
-    gradient.resize(2 * k);
-    const std::vector<std::string> names = prim.features();
-    for (std::size_t c = 0; c < cameras; ++c, row += static_cast<unsigned>(k)) {
-      const tasks::CameraView& view = views[c];
-      for (const std::string& f : names) {
-        const vpImagePoint* p = view.find(f);
-        if (p == nullptr) {
-          tasks::EvalResult r = tasks::EvalResult::missing(f);
-          r.camera = c;
-          return r;
+  for (std::size_t l = 0; l < task.level_count(); ++l)
+    for (const tasks::Term& term : task.level(l)) {
+      const tasks::Primitive& prim = *term.primitive;
+      const std::size_t k = prim.rows();
+      auto write = [&](unsigned r0, std::size_t i, unsigned j, double v) {
+        if (term.dofs.selects(j)) L[r0 + static_cast<unsigned>(i)][j] += term.weight * v;
+      };
+      switch (prim.space()) {
+        case tasks::Space::Image: {
+          if (fill == RowsToFill::Known) {
+            row += static_cast<unsigned>(k * cameras);
+            break;
+          }
+          if (!model.features) return failed(tasks::EvalResult::with(tasks::EvalStatus::NotAvailable, "image motion"), 0, prim);
+          gradient.resize(2 * k);
+          const std::vector<std::string> names = prim.features();
+          for (std::size_t c = 0; c < cameras; ++c, row += static_cast<unsigned>(k)) {
+            const tasks::EvalContext ctx{views, c, time, q};
+            for (const std::string& f : names) {
+              const vpImagePoint* p = views[c].find(f);
+              if (p == nullptr) return failed(tasks::EvalResult::missing(f), c, prim);
+              if (!model.features(c, f, *p, J)) continue;
+              if (J.getRows() != 2 || J.getCols() != dof) return failed(tasks::EvalResult::degenerate(f), c, prim);
+              tasks::EvalResult r = prim.error_gradient(ctx, f, gradient.data());
+              if (!r.ok()) return failed(r, c, prim);
+              for (std::size_t i = 0; i < k; ++i)
+                for (unsigned j = 0; j < dof; ++j)
+                  write(row, i, j, gradient[2 * i] * J[0][j] + gradient[2 * i + 1] * J[1][j]);
+            }
+          }
+          break;
         }
-        if (!motion(c, f, *p, J)) continue;
-        if (J.getRows() != 2 || J.getCols() != dof) return tasks::EvalResult::degenerate(f);
-        tasks::EvalResult r = prim.error_gradient(view, f, gradient.data());
-        if (!r.ok()) {
-          r.camera = c;
-          return r;
+        case tasks::Space::Cartesian: {
+          const tasks::EvalContext ctx{views, 0, time, q};
+          if (!model.frames) {
+            if (fill == RowsToFill::All)
+              return failed(tasks::EvalResult::with(tasks::EvalStatus::NotAvailable, "frame twist of " + prim.twist_frame()), 0, prim);
+            row += static_cast<unsigned>(k);
+            break;
+          }
+          if (fill == RowsToFill::Known)
+            for (std::size_t i = 0; i < k; ++i)
+              for (unsigned j = 0; j < dof; ++j) L[row + static_cast<unsigned>(i)][j] = 0.0;
+          gradient.resize(6 * k);
+          tasks::EvalResult r = prim.twist_jacobian(ctx, gradient.data());
+          if (!r.ok()) return failed(r, 0, prim);
+          if (!model.frames(prim.twist_frame(), frame_J) || frame_J.getRows() != 6 || frame_J.getCols() != dof)
+            return failed(tasks::EvalResult::with(tasks::EvalStatus::PoseMissing, prim.twist_frame()), 0, prim);
+          for (std::size_t i = 0; i < k; ++i)
+            for (unsigned j = 0; j < dof; ++j) {
+              double v = 0.0;
+              for (unsigned a = 0; a < 6; ++a) v += gradient[6 * i + a] * frame_J[a][j];
+              write(row, i, j, v);
+            }
+          row += static_cast<unsigned>(k);
+          break;
         }
-        for (std::size_t i = 0; i < k; ++i)
-          for (unsigned j = 0; j < dof; ++j)
-            L[row + static_cast<unsigned>(i)][j] +=
-                term.weight * (gradient[2 * i] * J[0][j] + gradient[2 * i + 1] * J[1][j]);
+        case tasks::Space::Joint: {
+          const tasks::EvalContext ctx{views, 0, time, q};
+          if (q.size() != dof) return failed(tasks::EvalResult::with(tasks::EvalStatus::JointsMissing, "q"), 0, prim);
+          if (fill == RowsToFill::Known)
+            for (std::size_t i = 0; i < k; ++i)
+              for (unsigned j = 0; j < dof; ++j) L[row + static_cast<unsigned>(i)][j] = 0.0;
+          gradient.resize(k * dof);
+          tasks::EvalResult r = prim.joint_jacobian(ctx, gradient.data());
+          if (!r.ok()) return failed(r, 0, prim);
+          for (std::size_t i = 0; i < k; ++i)
+            for (unsigned j = 0; j < dof; ++j) write(row, i, j, gradient[i * dof + j]);
+          row += static_cast<unsigned>(k);
+          break;
+        }
       }
     }
-  }
   return {};
+}
+
+tasks::EvalResult task_jacobian(const tasks::Task& task, const tasks::Views& views,
+                                const FeatureMotion& motion, std::size_t dof, vpMatrix& L) {
+  static const vpColVector no_joints;
+  return task_jacobian(task, views, 0.0, no_joints, ModelJacobian{motion, {}}, dof, L);
 }
 
 FeatureMotion eye_in_hand_points(std::vector<vpCameraParameters> cameras, FeatureDepth depth) {

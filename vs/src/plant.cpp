@@ -5,6 +5,7 @@
 #include <exception>
 
 #include <vistask/tasks/error.hpp>
+#include <vistask/vs/command.hpp>
 
 #include "detail.hpp"
 
@@ -48,13 +49,7 @@ bool Plant::command(const vpColVector& qdot) {
   last_command_ = qdot;
   if (frame_ == vpRobot::CAMERA_FRAME) {
     // Saturate as vpSimulatorCamera would, so that the integral is what the robot executes.
-    double s = 1.0;
-    const double vt = robot_->getMaxTranslationVelocity(), vr = robot_->getMaxRotationVelocity();
-    for (unsigned i = 0; i < 6; ++i) {
-      const double lim = i < 3 ? vt : vr;
-      if (lim > 0.0) s = std::max(s, std::abs(qdot[i]) / lim);
-    }
-    if (s > 1.0) last_command_ /= s;
+    saturate_twist(last_command_, robot_->getMaxTranslationVelocity(), robot_->getMaxRotationVelocity());
   }
   try {
     if (robot_->getRobotState() != vpRobot::STATE_VELOCITY_CONTROL)
@@ -63,6 +58,7 @@ bool Plant::command(const vpColVector& qdot) {
   } catch (...) {
     return false;
   }
+  ++commands_;
   if (frame_ == vpRobot::CAMERA_FRAME)
     for (unsigned i = 0; i < 6; ++i) integral_[i] += last_command_[i] * dt_;
   return true;

@@ -17,144 +17,220 @@ void ServoParams::validate() const {
     throw Error("ServoParams::dt = " + num(dt) + " must be finite and > 0");
   law.validate();
   broyden.validate();
+  windowed.validate();
   if (!(stall_ratio > 0.0 && stall_ratio <= 1.0))
     throw Error("ServoParams::stall_ratio = " + num(stall_ratio) + " must be in (0, 1]");
   exploration.validate();
-  if (frame != vpRobot::JOINT_STATE && frame != vpRobot::CAMERA_FRAME)
-    throw Error("ServoParams::frame = " + std::to_string(static_cast<int>(frame)) +
-                " must be vpRobot::JOINT_STATE or vpRobot::CAMERA_FRAME");
+  if (mode != CommandMode::JointVelocity && mode != CommandMode::CameraTwist && mode != CommandMode::Admittance)
+    throw Error("ServoParams::mode = " + std::to_string(static_cast<int>(mode)) + " is not a CommandMode");
+  if (source == JacobianSource::Model && model.empty())
+    throw Error("ServoParams: source is Model but the model is empty (set model.features and/or model.frames)");
+  if (mode == CommandMode::Admittance) {
+    if (!wrench) throw Error("ServoParams: mode Admittance needs a wrench sensor (ServoParams::wrench is empty)");
+    admittance.validate();
+  }
   if (q_min.size() != q_max.size())
-    throw Error("ServoParams: q_min has size " + std::to_string(q_min.size()) +
-                " but q_max has size " + std::to_string(q_max.size()));
-  if (q_min.size() != 0 && frame == vpRobot::CAMERA_FRAME)
-    throw Error("ServoParams: joint limits q_min/q_max are not allowed with CAMERA_FRAME");
+    throw Error("ServoParams: q_min has size " + std::to_string(q_min.size()) + " but q_max has size " +
+                std::to_string(q_max.size()));
+  if (q_min.size() != 0 && mode != CommandMode::JointVelocity)
+    throw Error(std::string("ServoParams: joint limits q_min/q_max are not allowed with mode ") + to_string(mode));
   for (unsigned i = 0; i < q_min.size(); ++i)
     if (!(std::isfinite(q_min[i]) && std::isfinite(q_max[i]) && q_min[i] < q_max[i]))
       throw Error("ServoParams: q_min[" + std::to_string(i) + "] = " + num(q_min[i]) +
                   " must be finite and below q_max[" + std::to_string(i) + "] = " + num(q_max[i]));
-  const unsigned n = std::max({q_min.size(), law.qdot_max.size(), exploration.steps.size()});
+  for (unsigned i = 0; i < qdot_max.size(); ++i)
+    if (!(std::isfinite(qdot_max[i]) && qdot_max[i] > 0.0))
+      throw Error("ServoParams::qdot_max[" + std::to_string(i) + "] = " + num(qdot_max[i]) + " must be finite and > 0");
+  const unsigned n = std::max({q_min.size(), qdot_max.size(), exploration.steps.size()});
   auto check_size = [n](const vpColVector& v, const char* name) {
     if (v.size() != 0 && v.size() != n)
       throw Error(std::string("ServoParams: ") + name + " has size " + std::to_string(v.size()) +
                   ", other per-joint parameters have size " + std::to_string(n));
   };
   check_size(q_min, "q_min");
-  check_size(law.qdot_max, "law.qdot_max");
+  check_size(qdot_max, "qdot_max");
   check_size(exploration.steps, "exploration.steps");
-  for (unsigned i = 0; i < law.qdot_max.size(); ++i) {
+  if (mode != CommandMode::JointVelocity && n != 0 && n != 6)
+    throw Error("ServoParams: per-DOF parameters have size " + std::to_string(n) + ", a twist has 6");
+  for (unsigned i = 0; i < qdot_max.size(); ++i) {
     const double v = exploration.step_of(i) / dt;
-    if (v > law.qdot_max[i])
+    if (v > qdot_max[i])
       throw Error("ServoParams: exploration step of joint " + std::to_string(i) + " (" +
-                  num(exploration.step_of(i)) + ") over dt needs " + num(v) +
-                  ", above law.qdot_max[" + std::to_string(i) + "] = " + num(law.qdot_max[i]));
+                  num(exploration.step_of(i)) + ") over dt needs " + num(v) + ", above qdot_max[" +
+                  std::to_string(i) + "] = " + num(qdot_max[i]));
   }
 }
 
+const char* to_string(StageExit x) {
+  switch (x) {
+    case StageExit::Converged: return "Converged";
+    case StageExit::Failed: return "Failed";
+    case StageExit::IterationLimit: return "IterationLimit";
+    case StageExit::TimeLimit: return "TimeLimit";
+    case StageExit::Guard: return "Guard";
+    case StageExit::Event: return "Event";
+  }
+  return "Unknown";
+}
+
+void TraceRecorder::on_step(const StepSummary& s) {
+  TraceRow row;
+  row.iteration = s.iteration;
+  row.stage = s.stage;
+  row.time = s.time;
+  row.status = s.status;
+  if (s.q) row.q = *s.q;
+  if (s.qdot) row.qdot = *s.qdot;
+  if (s.evaluated && s.e) {
+    row.e = *s.e;
+    row.norm_e = s.e->frobeniusNorm();
+    row.rms_px = s.rms_px;
+  }
+  if (s.views) row.views = *s.views;
+  trace_.push_back(std::move(row));
+}
+
+// What a step needs of its stage.
+struct ServoLoop::StageView {
+  const tasks::Task* task{nullptr};
+  tasks::PerUnit<std::optional<double>> tolerance;
+  std::size_t converge_levels{1};
+  const UvsLaw* law{nullptr};
+  const PriorityLaw* priority{nullptr};
+  JacobianSource source{JacobianSource::Broyden};
+};
+
 namespace {
+
 const ServoParams& validated(const ServoParams& p) {
   p.validate();
   return p;
 }
+
+vpRobot::vpControlFrameType frame_of(CommandMode m) {
+  return m == CommandMode::JointVelocity ? vpRobot::JOINT_STATE : vpRobot::CAMERA_FRAME;
+}
+
+UvsParams with_gain(UvsParams p, double gain) {
+  p.lambda = gain;
+  p.adaptive.reset();
+  return p;
+}
+
+constexpr tasks::Unit kUnits[] = {tasks::Unit::Pixel, tasks::Unit::Metre, tasks::Unit::Radian, tasks::Unit::Newton};
+
 }  // namespace
 
 ServoLoop::ServoLoop(vpRobot& robot, Observe observe, ServoParams params)
     : params_(validated(params)),
-      plant_(robot, std::move(observe), params_.frame, params_.dt),
+      plant_(robot, std::move(observe), frame_of(params_.mode), params_.dt),
       broyden_(params_.broyden),
-      law_(params_.law) {
+      windowed_(params_.windowed),
+      law_(params_.law),
+      unit_law_(with_gain(params_.law, 1.0)),
+      admittance_(params_.admittance),
+      recorder_(std::make_shared<TraceRecorder>()) {
   if (const auto* sim = dynamic_cast<const vpRobotSimulator*>(&robot)) {
     if (std::abs(sim->getSamplingTime() - params_.dt) > 1e-12 * params_.dt)
       throw Error("ServoLoop: the simulator's sampling time " + detail::num(sim->getSamplingTime()) +
                   " s differs from ServoParams::dt = " + detail::num(params_.dt) + " s");
   }
+  if (params_.record_trace) observers_.push_back(recorder_);
 }
 
+void ServoLoop::add_observer(std::shared_ptr<Observer> observer) {
+  if (!observer) throw Error("ServoLoop::add_observer: the observer is null");
+  observers_.push_back(std::move(observer));
+}
+
+const Trace& ServoLoop::trace() const { return recorder_->trace(); }
+void ServoLoop::clear_trace() { recorder_->clear(); }
+
+JacobianEstimator* ServoLoop::estimator_for(JacobianSource s) {
+  switch (s) {
+    case JacobianSource::Broyden: return &broyden_;
+    case JacobianSource::WindowedLeastSquares: return &windowed_;
+    case JacobianSource::Model: return nullptr;
+  }
+  return nullptr;
+}
+
+const vpMatrix& ServoLoop::jacobian() const {
+  if (params_.source == JacobianSource::Model) return J_;
+  if (params_.source == JacobianSource::WindowedLeastSquares) return windowed_.jacobian();
+  return broyden_.jacobian();
+}
+
+namespace {
+
+// The rank of a whole stacked task (every level) on `dof` degrees of freedom.
+std::size_t stacked_rank(const tasks::Task& task, std::size_t cameras, std::size_t dof) {
+  std::size_t r = 0;
+  for (std::size_t l = 0; l < task.level_count(); ++l) r += task.rank(l, cameras, dof);
+  return std::min(r, dof);
+}
+
+}  // namespace
+
 ExplorationStatus ServoLoop::initialise(const tasks::Task& task) {
-  has_prev_ = false;
-  const ExplorationResult r =
-      explore_jacobian(plant_, task, params_.exploration, params_.q_min, params_.q_max);
-  if (r.status == ExplorationStatus::Ok) broyden_.reset(r.J);  // finite: errors are finite
+  state_.has_prev = false;
+  JacobianEstimator* est = estimator_for(params_.source == JacobianSource::Model ? JacobianSource::Broyden : params_.source);
+  const ExplorationResult r = explore_jacobian(plant_, task, params_.exploration, params_.q_min, params_.q_max);
+  if (r.status == ExplorationStatus::Ok) {
+    // Exploration evaluates the task, so its camera count is the observation's.
+    tasks::Views views;
+    const std::size_t cameras = plant_.observe(views) ? views.camera_count() : state_.views.camera_count();
+    est->reset(r.J, stacked_rank(task, cameras, r.J.getCols()));  // finite: errors are finite
+  }
   return r.status;
 }
 
-void ServoLoop::set_jacobian(const vpMatrix& J) {
-  broyden_.reset(J);
-  has_prev_ = false;
+void ServoLoop::set_jacobian(const vpMatrix& J, std::size_t rank) {
+  JacobianEstimator* est = estimator_for(params_.source == JacobianSource::Model ? JacobianSource::Broyden : params_.source);
+  est->reset(J, rank);
+  state_.has_prev = false;
 }
 
-bool ServoLoop::fits(const tasks::Task& task, std::size_t camera_count) const {
-  if (!broyden_.initialised()) return false;
-  const vpMatrix& J = broyden_.jacobian();
+bool ServoLoop::fits(const JacobianEstimator& est, const tasks::Task& task, std::size_t camera_count) const {
+  if (!est.initialised()) return false;
+  const vpMatrix& J = est.jacobian();
   return J.getRows() == task.rows(camera_count) && (plant_.dof() == 0 || J.getCols() == plant_.dof());
 }
 
-bool ServoLoop::same_task_as_prev(const tasks::Task& task) const {
-  const auto& t = task.terms();
-  if (t.size() != prev_terms_.size()) return false;
-  for (std::size_t i = 0; i < t.size(); ++i)
-    if (t[i].primitive.get() != prev_terms_[i] || t[i].weight != prev_weights_[i]) return false;
-  return true;
-}
-
-void ServoLoop::remember_task(const tasks::Task& task) {
-  prev_terms_.clear();
-  prev_weights_.clear();
-  for (const auto& term : task.terms()) {
-    prev_terms_.push_back(term.primitive.get());
-    prev_weights_.push_back(term.weight);
-  }
-}
-
-ServoStatus ServoLoop::stop_with(ServoStatus s) {
+ServoStatus ServoLoop::stop_with(ServoStatus s, std::string reason) {
   plant_.stop();
-  if (qdot_.size() != plant_.dof()) qdot_.resize(static_cast<unsigned>(plant_.dof()), false);
-  qdot_ = 0.0;
+  if (state_.qdot.size() != plant_.dof()) state_.qdot.resize(static_cast<unsigned>(plant_.dof()), false);
+  state_.qdot = 0.0;
+  state_.reason = std::move(reason);
   return s;
 }
 
-ServoStatus ServoLoop::step(const tasks::Task& task, double tolerance_px) {
-  const ServoStatus s = step_impl(task, tolerance_px);
-  if (params_.record_trace) {
-    TraceRow row;
-    row.iteration = step_count_;
-    row.stage = stage_index_;
-    row.status = s;
-    row.q = q_;
-    row.qdot = qdot_;
-    if (evaluated_) {
-      row.e = e_;
-      row.norm_e = e_.frobeniusNorm();
-      row.rms_px = tasks::rms(e_);
-    }
-    row.views = views_;
-    trace_.push_back(std::move(row));
-  }
-  ++step_count_;
-  return s;
-}
-
-// Uncalibrated Ĵ for this step: exploration when it does not fit the task or the error has
-// stalled, then the Broyden update. Running when Ĵ is ready, else the stopping status.
-ServoStatus ServoLoop::estimate(const tasks::Task& task, double rms_now) {
-  // Stall watch: when rms(e) has not fallen below stall_ratio x its best value for
+// The estimator's Ĵ for this step: exploration when it does not fit the task or the error
+// has stalled, then the update from the motion since the start of the secant. Running when
+// Ĵ is ready, else the stopping status.
+ServoStatus ServoLoop::estimate(const tasks::Task& task, JacobianEstimator& est) {
+  ServoState& st = state_;
+  const double rms_now = tasks::rms(st.e);
+  const bool same = st.has_prev && task == st.prev_task;
+  // Stall watch: when the error has not fallen below stall_ratio x its best value for
   // stall_steps steps of the same task, Ĵ no longer describes the motion (Broyden cannot
   // learn the directions it does not move along): explore again.
   bool stalled = false;
   if (params_.stall_steps > 0) {
-    if (!has_prev_ || !same_task_as_prev(task) || rms_now < params_.stall_ratio * best_rms_) {
-      best_rms_ = rms_now;
-      steps_since_progress_ = 0;
-    } else if (++steps_since_progress_ >= params_.stall_steps) {
+    if (!same || rms_now < params_.stall_ratio * st.best_rms) {
+      st.best_rms = rms_now;
+      st.steps_since_progress = 0;
+    } else if (++st.steps_since_progress >= params_.stall_steps) {
       stalled = true;
-      best_rms_ = rms_now;
-      steps_since_progress_ = 0;
+      st.best_rms = rms_now;
+      st.steps_since_progress = 0;
     }
   }
 
-  if (stalled || !fits(task, views_.camera_count())) {
-    explored_ = true;
-    last_exploration_ = initialise(task);
-    switch (last_exploration_) {
+  if (stalled || !fits(est, task, st.views.camera_count())) {
+    st.explored = true;
+    st.exploration = initialise(task);
+    switch (st.exploration) {
       case ExplorationStatus::Ok: break;
       case ExplorationStatus::FeaturesLost: return ServoStatus::FeaturesLost;
       case ExplorationStatus::JointLimit: return ServoStatus::JointLimit;
@@ -162,113 +238,347 @@ ServoStatus ServoLoop::estimate(const tasks::Task& task, double rms_now) {
     }
     // The exploration returned to (about) the q and e read above.
   }
-  const unsigned n = q_.size();
+  const unsigned n = st.q.size();
 
-  // Broyden update (thesis eq. 3.5) from the motion since the previous step of this task.
-  last_update_ = UpdateStatus::SkippedInvalidInput;
-  if (has_prev_ && same_task_as_prev(task) && e_prev_.size() == e_.size() &&
-      q_prev_.size() == n) {
-    dq_.resize(n, false);
-    de_.resize(e_.size(), false);
-    detail::map(dq_) = detail::map(q_) - detail::map(q_prev_);
-    detail::map(de_) = detail::map(e_) - detail::map(e_prev_);
-    last_update_ = broyden_.update(dq_, de_);
+  // The update (thesis eq. 3.5, or the window) from the motion since the secant's start;
+  // for a moving target, the part of Δe the target caused is taken out first.
+  st.update = UpdateStatus::SkippedInvalidInput;
+  if (st.has_prev && task == st.prev_task && st.e_prev.size() == st.e.size() && st.q_prev.size() == n) {
+    vpColVector dq(n), de(st.e.size());
+    detail::map(dq) = detail::map(st.q) - detail::map(st.q_prev);
+    detail::map(de) = detail::map(st.e) - detail::map(st.e_prev);
+    if (params_.dynamic_update && st.target_motion.size() == st.e.size())
+      detail::map(de) -= detail::map(st.target_motion);
+    st.update = est.update(dq, de);
   }
   // After a step too small to update from, the secant keeps its start: the next update
   // spans the motion since then, so pixel noise weighs less against a longer baseline.
-  if (last_update_ != UpdateStatus::SkippedSmallStep) {
-    q_prev_ = q_;
-    e_prev_ = e_;
+  if (st.update != UpdateStatus::SkippedSmallStep) {
+    st.q_prev = st.q;
+    st.e_prev = st.e;
+    if (st.target_motion.size() != 0) st.target_motion = 0.0;
   }
-  has_prev_ = true;
-  remember_task(task);
+  st.has_prev = true;
+  if (!same) st.prev_task = task;
   return ServoStatus::Running;
 }
 
-ServoStatus ServoLoop::step_impl(const tasks::Task& task, double tolerance_px) {
-  evaluated_ = false;
-  explored_ = false;
-  qdot_.resize(0);
-  if (!plant_.read(q_)) {
-    q_.resize(0);
-    return stop_with(ServoStatus::RobotError);
+ServoStatus ServoLoop::step_impl(const StageView& sv) {
+  ServoState& st = state_;
+  const tasks::Task& task = *sv.task;
+  st.evaluated = false;
+  st.explored = false;
+  st.eval = {};
+  st.reason.clear();
+  st.qdot.resize(0);
+  const double t = plant_.time();
+  if (!plant_.read(st.q)) {
+    st.q.resize(0);
+    return stop_with(ServoStatus::RobotError, "the joint readout failed");
   }
-  const unsigned n = q_.size();
-  if ((params_.law.qdot_max.size() != 0 && params_.law.qdot_max.size() != n) ||
+  const unsigned n = st.q.size();
+  if ((params_.qdot_max.size() != 0 && params_.qdot_max.size() != n) ||
       (params_.q_min.size() != 0 && params_.q_min.size() != n) ||
       (params_.exploration.steps.size() != 0 && params_.exploration.steps.size() != n))
-    return stop_with(ServoStatus::RobotError);
-  if (!plant_.observe(views_)) return stop_with(ServoStatus::FeaturesLost);
-  if (!task.evaluate(views_, e_).ok()) return stop_with(ServoStatus::FeaturesLost);
-  evaluated_ = true;
-  const double rms_now = tasks::rms(e_);
-  if (rms_now < tolerance_px) return stop_with(ServoStatus::Converged);
+    return stop_with(ServoStatus::RobotError, "the robot has " + std::to_string(n) +
+                                                  " degrees of freedom, the per-joint parameters another size");
+  if (!plant_.observe(st.views)) return stop_with(ServoStatus::FeaturesLost, "no observation");
+  const std::size_t cameras = st.views.camera_count();
+  for (std::size_t l = 0; l < task.level_count(); ++l)
+    if (task.rows(l, cameras) == 0)
+      return stop_with(ServoStatus::FeaturesLost, "priority level " + std::to_string(l) + " has no rows with " +
+                                                      std::to_string(cameras) + " cameras");
+  st.eval = task.evaluate(st.views, t, st.q, st.e);
+  if (!st.eval.ok()) return stop_with(ServoStatus::FeaturesLost, st.eval.message());
+  st.evaluated = true;
 
-  const vpMatrix* J = nullptr;
-  if (params_.model) {
-    // Calibrated: the model gives the Jacobian at the current views.
-    if (!params_.model(task, views_, model_J_)) return stop_with(ServoStatus::FeaturesLost);
-    J = &model_J_;
-  } else {
-    const ServoStatus s = estimate(task, rms_now);
-    if (s != ServoStatus::Running) return stop_with(s);
-    J = &broyden_.jacobian();
-  }
-  if (J->getRows() != e_.size() || J->getCols() != n) return stop_with(ServoStatus::RobotError);
-
-  // UVS law (thesis eq. 3.4).
-  law_.compute(*J, e_, law_result_);
-  if (law_result_.singular()) return stop_with(ServoStatus::Singular);
-  if (!law_result_.ok()) return stop_with(ServoStatus::RobotError);
-  qdot_ = law_result_.qdot;
-
-  // Joint limits: the largest s in [0, 1] keeping q + s q̇ dt inside [q_min, q_max].
-  if (params_.q_min.size() == n) {
-    double s = 1.0;
-    for (unsigned i = 0; i < n; ++i) {
-      const double v = qdot_[i] * params_.dt;
-      if (v > 0.0)
-        s = std::min(s, std::max(0.0, params_.q_max[i] - q_[i]) / v);
-      else if (v < 0.0)
-        s = std::min(s, std::max(0.0, q_[i] - params_.q_min[i]) / -v);
+  // Convergence, unit by unit over the levels that judge it.
+  const std::vector<tasks::RowInfo> rows = task.row_info(cameras);
+  {
+    const tasks::PerUnit<double> rms = tasks::rms_per_unit(st.e, rows, sv.converge_levels);
+    bool converged = true;
+    for (tasks::Unit u : kUnits) {
+      bool has_rows = false;
+      for (const auto& r : rows) has_rows = has_rows || (r.unit == u && r.level < sv.converge_levels);
+      if (has_rows) converged = converged && sv.tolerance[u] && rms[u] < *sv.tolerance[u];
     }
-    // A scale this small is a joint resting on its limit up to round-off.
-    if (s < 1e-9) return stop_with(ServoStatus::JointLimit);
-    if (s < 1.0) qdot_ *= s;
+    if (converged) return stop_with(ServoStatus::Converged);
   }
-  if (!plant_.command(qdot_)) return stop_with(ServoStatus::RobotError);
-  qdot_ = plant_.last_command();
+
+  // Moving targets: ∂e/∂t now, and its integral since the secant's start (trapezoid).
+  const bool moving = task.time_varying();
+  if (moving) {
+    st.eval = task.error_rate(st.views, t, st.q, st.de_dt);
+    if (!st.eval.ok()) return stop_with(ServoStatus::FeaturesLost, st.eval.message());
+    if (st.has_prev && st.de_dt_prev.size() == st.de_dt.size()) {
+      if (st.target_motion.size() != st.de_dt.size()) st.target_motion.resize(st.de_dt.size(), true);
+      const double span = t - st.t_prev;
+      detail::map(st.target_motion) += 0.5 * span * (detail::map(st.de_dt_prev) + detail::map(st.de_dt));
+    } else {
+      st.target_motion.resize(st.de_dt.size(), true);
+    }
+    st.de_dt_prev = st.de_dt;
+    st.t_prev = t;
+  } else {
+    st.de_dt.resize(0);
+    st.de_dt_prev.resize(0);
+    st.target_motion.resize(0);
+  }
+
+  // The Jacobian.
+  if (sv.source == JacobianSource::Model) {
+    const tasks::EvalResult r = task_jacobian(task, st.views, t, st.q, params_.model, n, J_);
+    if (!r.ok()) return stop_with(ServoStatus::FeaturesLost, r.message());
+  } else {
+    JacobianEstimator& est = *estimator_for(sv.source);
+    const ServoStatus s = estimate(task, est);
+    if (s != ServoStatus::Running) return stop_with(s, "exploration: " + to_string(st.exploration));
+    J_ = est.jacobian();
+    bool known = false;
+    for (std::size_t l = 0; l < task.level_count(); ++l)
+      for (const tasks::Term& term : task.level(l)) known = known || term.primitive->space() != tasks::Space::Image;
+    if (known) {
+      const tasks::EvalResult r =
+          task_jacobian(task, st.views, t, st.q, params_.model, n, J_, RowsToFill::Known);
+      if (!r.ok()) return stop_with(ServoStatus::FeaturesLost, r.message());
+    }
+  }
+  if (J_.getRows() != st.e.size() || J_.getCols() != n)
+    return stop_with(ServoStatus::RobotError, "the Jacobian is " + std::to_string(J_.getRows()) + " x " +
+                                                  std::to_string(J_.getCols()) + " for " +
+                                                  std::to_string(st.e.size()) + " rows and " +
+                                                  std::to_string(n) + " degrees of freedom");
+
+  // DOF selection: each row uses only its term's columns; the law solves on the columns
+  // some row uses, and the others are commanded exactly zero.
+  const vpMatrix* J = &J_;
+  std::vector<unsigned> cols;
+  if (task.restricts_dofs()) {
+    std::vector<bool> used(n, false);
+    for (unsigned i = 0; i < rows.size(); ++i) {
+      const tasks::DofSelection& dofs = task.level(rows[i].level)[rows[i].term].dofs;
+      for (unsigned j = 0; j < n; ++j) {
+        if (!dofs.selects(j))
+          J_[i][j] = 0.0;
+        else
+          used[j] = true;
+      }
+    }
+    for (unsigned j = 0; j < n; ++j)
+      if (used[j]) cols.push_back(j);
+    if (cols.empty()) return stop_with(ServoStatus::RobotError, "the task's DOF selection selects none of the " +
+                                                                    std::to_string(n) + " degrees of freedom");
+    if (cols.size() < n) {
+      J_sel_.resize(J_.getRows(), static_cast<unsigned>(cols.size()), false);
+      for (unsigned i = 0; i < J_.getRows(); ++i)
+        for (unsigned k = 0; k < cols.size(); ++k) J_sel_[i][k] = J_[i][cols[k]];
+      J = &J_sel_;
+    } else {
+      cols.clear();
+    }
+  }
+
+  // The law (thesis eq. 3.4), prioritised over levels, with the feed-forward −Ĵ⁺ ∂e/∂t.
+  const bool ff = moving && params_.feed_forward;
+  if (task.level_count() == 1) {
+    const std::size_t rank = task.rank(0, cameras, n);
+    sv.law->compute(*J, st.e, rank, st.law);
+    if (st.law.singular()) return stop_with(ServoStatus::Singular, "the Jacobian is singular");
+    if (!st.law.ok()) return stop_with(ServoStatus::RobotError, "the law was given invalid input");
+    if (ff) {
+      const UvsResult f = unit_law_.compute(*J, st.de_dt, rank);  // −Ĵ⁺ ∂e/∂t
+      if (f.ok()) st.law.qdot += f.qdot;
+    }
+  } else {
+    std::vector<LevelRows> levels(task.level_count());
+    std::size_t offset = 0;
+    for (std::size_t l = 0; l < levels.size(); ++l) {
+      levels[l] = {offset, task.rows(l, cameras), task.rank(l, cameras, n)};
+      offset += levels[l].rows;
+    }
+    static const vpColVector none;
+    sv.priority->compute(*J, st.e, ff ? st.de_dt : none, levels, st.law);
+    if (st.law.singular()) return stop_with(ServoStatus::Singular, "the primary level's Jacobian is singular");
+    if (!st.law.ok()) return stop_with(ServoStatus::RobotError, "the law was given invalid input");
+  }
+  if (!cols.empty()) {
+    vpColVector full(n, 0.0);
+    for (unsigned k = 0; k < cols.size(); ++k) full[cols[k]] = st.law.qdot[k];
+    st.qdot = full;
+  } else {
+    st.qdot = st.law.qdot;
+  }
+
+  // Admittance: the twist of M a + D v + K x = w, added to the servo twist.
+  if (params_.mode == CommandMode::Admittance) {
+    bool ok = false;
+    try {
+      ok = params_.wrench(wrench_);
+    } catch (...) {
+      ok = false;
+    }
+    if (!ok || wrench_.size() != 6 || !detail::all_finite(wrench_.data, 6))
+      return stop_with(ServoStatus::SensorError, !ok ? "the wrench sensor gave no reading"
+                                                     : "the wrench is not 6 finite values");
+    st.qdot += admittance_.step(wrench_, params_.dt);
+  }
+
+  // One shaping for every command: saturation, joint limits.
+  const ShapeResult shaped = shape_command(st.qdot, st.q, params_.dt, params_.limits());
+  if (shaped.status == ShapeStatus::JointLimit)
+    return stop_with(ServoStatus::JointLimit, "joint " + std::to_string(shaped.limiting_joint) +
+                                                  " is on its limit and the command pushes outward");
+  if (shaped.status == ShapeStatus::Invalid) return stop_with(ServoStatus::RobotError, "the command is not finite");
+  if (!plant_.command(st.qdot)) return stop_with(ServoStatus::RobotError, "the robot refused the command");
+  st.qdot = plant_.last_command();
   return ServoStatus::Running;
 }
 
-StageResult ServoLoop::run(const tasks::Stage& stage) {
-  StageResult result;
-  ServoStatus s = ServoStatus::Running;
-  for (std::size_t it = 0; it < stage.max_iterations && s == ServoStatus::Running; ++it) {
-    s = step(stage.task, stage.tolerance_px);
-    ++result.iterations;
-    if (s == ServoStatus::Running) ++result.commands;
-    if (explored_) result.exploration = last_exploration_;
+ServoStatus ServoLoop::step(const Stage& stage) {
+  StageView sv;
+  sv.task = &stage.task;
+  for (tasks::Unit u : kUnits) sv.tolerance[u] = stage.tolerance(u);
+  sv.converge_levels = stage.converge_levels;
+  std::optional<UvsLaw> law;
+  std::optional<PriorityLaw> priority;
+  const UvsParams p = stage.settings.gain ? with_gain(params_.law, *stage.settings.gain) : params_.law;
+  law.emplace(p);
+  priority.emplace(p);
+  sv.law = &*law;
+  sv.priority = &*priority;
+  sv.source = stage.settings.source.value_or(params_.source);
+  if (sv.source == JacobianSource::Model && params_.model.empty())
+    return stop_with(ServoStatus::RobotError, "stage '" + stage.name + "' asks for the model, which is empty");
+
+  const double t = plant_.time();
+  const ServoStatus s = step_impl(sv);
+  ++state_.stage_iteration;
+
+  StepSummary sum;
+  sum.iteration = state_.step;
+  sum.stage_iteration = state_.stage_iteration;
+  sum.stage = state_.stage;
+  sum.stage_name = state_.stage_name;
+  sum.time = t;
+  sum.stage_time = t - state_.stage_start;
+  sum.status = s;
+  sum.reason = state_.reason;
+  sum.eval = state_.eval;
+  sum.evaluated = state_.evaluated;
+  if (state_.evaluated) {
+    sum.rms = tasks::rms_per_unit(state_.e, stage.task.row_info(state_.views.camera_count()), stage.converge_levels);
+    sum.rms_px = sum.rms[tasks::Unit::Pixel];
   }
-  if (s == ServoStatus::Running) {
-    s = ServoStatus::IterationLimit;
-    stop_with(s);
-  }
-  result.status = s;
-  if (evaluated_) {
-    result.e = e_;
-    result.rms_px = tasks::rms(e_);
-  }
-  return result;
+  sum.converged = s == ServoStatus::Converged;
+  sum.q = &state_.q;
+  sum.qdot = &state_.qdot;
+  sum.e = &state_.e;
+  sum.views = &state_.views;
+  for (const auto& o : observers_) o->on_step(sum);
+  last_summary_ = sum;
+  ++state_.step;
+  return s;
 }
 
-SequenceResult ServoLoop::run(const tasks::Sequence& sequence) {
+ServoStatus ServoLoop::step(const tasks::Task& task, double tolerance_px) {
+  Stage stage;
+  stage.name = state_.stage_name;
+  stage.task = task;
+  stage.tolerance_px = tolerance_px;
+  return step(stage);
+}
+
+void ServoLoop::begin_stage(std::size_t index, const Stage& stage) {
+  state_.stage = index;
+  state_.stage_name = stage.name;
+  state_.stage_iteration = 0;
+  state_.stage_start = plant_.time();
+  for (const auto& o : observers_) o->on_stage_start(index, stage);
+}
+
+StageResult ServoLoop::end_stage(std::size_t index, const Stage& stage, StageResult r) {
+  if (state_.evaluated) {
+    r.e = state_.e;
+    r.rms = tasks::rms_per_unit(state_.e, stage.task.row_info(state_.views.camera_count()), stage.converge_levels);
+    r.rms_px = r.rms[tasks::Unit::Pixel];
+  }
+  r.eval = state_.eval;
+  for (const auto& o : observers_) o->on_stage_end(index, stage, r);
+  return r;
+}
+
+StageResult ServoLoop::run_stage(std::size_t index, const Stage& stage) {
+  stage.validate();
+  begin_stage(index, stage);
+  StageResult result;
+  ServoStatus s = ServoStatus::Running;
+  for (;;) {
+    // External events reach the stage between steps; those it does not list are dropped.
+    bool by_event = false;
+    while (!events_.empty() && !by_event) {
+      const std::string ev = events_.front();
+      events_.pop_front();
+      if (std::find(stage.exit_events.begin(), stage.exit_events.end(), ev) != stage.exit_events.end()) {
+        by_event = true;
+        result.exit = StageExit::Event;
+        result.exit_name = ev;
+      }
+    }
+    if (by_event) {
+      s = stop_with(ServoStatus::Stopped, "event '" + result.exit_name + "'");
+      break;
+    }
+    if (result.iterations >= stage.max_iterations) {
+      s = stop_with(ServoStatus::IterationLimit, "no convergence in " + std::to_string(stage.max_iterations) + " iterations");
+      result.exit = StageExit::IterationLimit;
+      break;
+    }
+    if (stage.max_time && plant_.time() - state_.stage_start >= *stage.max_time) {
+      s = stop_with(ServoStatus::TimeLimit, "no convergence in " + detail::num(*stage.max_time) + " s");
+      result.exit = StageExit::TimeLimit;
+      break;
+    }
+    s = step(stage);
+    ++result.iterations;
+    if (s == ServoStatus::Running) ++result.commands;
+    if (state_.explored) result.exploration = state_.exploration;
+    if (s != ServoStatus::Running) {
+      result.exit = s == ServoStatus::Converged ? StageExit::Converged : StageExit::Failed;
+      break;
+    }
+    const Guard* held = nullptr;
+    for (const Guard& g : stage.guards) {
+      bool h = false;
+      try {
+        h = g.when(last_summary_);
+      } catch (...) {
+        h = false;
+      }
+      if (h) {
+        held = &g;
+        break;
+      }
+    }
+    if (held) {
+      s = stop_with(ServoStatus::Stopped, "guard '" + held->name + "'");
+      result.exit = StageExit::Guard;
+      result.exit_name = held->name;
+      break;
+    }
+  }
+  result.status = s;
+  result.reason = state_.reason;
+  return end_stage(index, stage, std::move(result));
+}
+
+StageResult ServoLoop::run(const Stage& stage) { return run_stage(0, stage); }
+
+SequenceResult ServoLoop::run(const Sequence& sequence) {
   SequenceResult result;
   result.status = ServoStatus::Converged;
   for (std::size_t i = 0; i < sequence.size(); ++i) {
-    stage_index_ = i;
-    result.stages.push_back(run(sequence[i]));
-    if (result.stages.back().status != ServoStatus::Converged) {
+    result.stages.push_back(run_stage(i, sequence[i]));
+    if (!result.stages.back().succeeded()) {
       result.status = result.stages.back().status;
       break;
     }

@@ -10,7 +10,10 @@ std::string to_string(ServoStatus s) {
     case ServoStatus::Singular: return "Singular";
     case ServoStatus::JointLimit: return "JointLimit";
     case ServoStatus::IterationLimit: return "IterationLimit";
+    case ServoStatus::TimeLimit: return "TimeLimit";
+    case ServoStatus::Stopped: return "Stopped";
     case ServoStatus::RobotError: return "RobotError";
+    case ServoStatus::SensorError: return "SensorError";
   }
   return "Unknown";
 }

@@ -24,10 +24,6 @@ void UvsParams::validate() const {
   if (!(singular_floor >= 0.0 && singular_floor <= singular_threshold))
     throw Error("UvsParams::singular_floor = " + num(singular_floor) +
                 " must be in [0, singular_threshold = " + num(singular_threshold) + "]");
-  for (unsigned i = 0; i < qdot_max.size(); ++i)
-    if (!(std::isfinite(qdot_max[i]) && qdot_max[i] > 0.0))
-      throw Error("UvsParams::qdot_max[" + std::to_string(i) + "] = " + num(qdot_max[i]) +
-                  " must be finite and > 0");
 }
 
 UvsLaw::UvsLaw(UvsParams params) : params_(std::move(params)) { params_.validate(); }
@@ -215,7 +211,7 @@ void solve(const double* J, std::size_t m, std::size_t n, const double* e, const
 // wide: q̇ = Ĵᵀ Σ v_i v_iᵀ e / (l_i + μ²).
 template <class Mat>
 void solve_truncated(const double* J, std::size_t m, std::size_t n, const double* e,
-                     const UvsParams& p, UvsResult& out) {
+                     const UvsParams& p, std::size_t rank, UvsResult& out) {
   const bool tall = m >= n;
   const Eigen::Index k = static_cast<Eigen::Index>(tall ? n : m);
   const detail::CMatMap Jm(J, static_cast<Eigen::Index>(m), static_cast<Eigen::Index>(n));
@@ -227,7 +223,7 @@ void solve_truncated(const double* J, std::size_t m, std::size_t n, const double
     G.noalias() = Jm * Jm.transpose();
   const Eigen::SelfAdjointEigenSolver<Mat> es(G);
   const auto& l = es.eigenvalues();
-  const Eigen::Index first = k - static_cast<Eigen::Index>(p.rank);
+  const Eigen::Index first = k - static_cast<Eigen::Index>(rank);
   out.sigma_max = std::sqrt(std::max(l(k - 1), 0.0));
   out.sigma_min = std::sqrt(std::max(l(first), 0.0));
   double mu2 = 0.0;
@@ -249,16 +245,14 @@ void solve_truncated(const double* J, std::size_t m, std::size_t n, const double
 
 }  // namespace
 
-void UvsLaw::compute(const vpMatrix& J, const vpColVector& e, UvsResult& out) const {
+void UvsLaw::compute(const vpMatrix& J, const vpColVector& e, std::size_t rank, UvsResult& out) const {
   const unsigned m = J.getRows(), n = J.getCols();
   out.qdot.resize(n, false);
   out.status = UvsStatus::Ok;
   out.gain = 0.0;
   out.sigma_min = out.sigma_max = out.damping = 0.0;
   out.condition = std::numeric_limits<double>::infinity();
-  out.saturated = false;
   if (m == 0 || n == 0 || e.size() != m ||
-      (params_.qdot_max.size() != 0 && params_.qdot_max.size() != n) ||
       !detail::all_finite(J.data, m * n) || !detail::all_finite(e.data, m))
     return zero(out, UvsStatus::InvalidInput);
 
@@ -266,11 +260,11 @@ void UvsLaw::compute(const vpMatrix& J, const vpColVector& e, UvsResult& out) co
   out.gain = params_.adaptive ? 1.0 : params_.lambda;
   const std::size_t k = std::min(m, n);
   constexpr std::size_t kSmall = detail::kMaxSmall;
-  if (params_.rank > 0 && params_.rank < k) {
+  if (rank > 0 && rank < k) {
     if (k <= kSmall)
-      solve_truncated<detail::SmallMat>(J.data, m, n, e.data, params_, out);
+      solve_truncated<detail::SmallMat>(J.data, m, n, e.data, params_, rank, out);
     else
-      solve_truncated<Eigen::MatrixXd>(J.data, m, n, e.data, params_, out);
+      solve_truncated<Eigen::MatrixXd>(J.data, m, n, e.data, params_, rank, out);
   } else if (k <= kSmall) {
     double work[2 * kSmall * kSmall + 3 * kSmall];
     solve(J.data, m, n, e.data, params_, work, out);
@@ -284,20 +278,11 @@ void UvsLaw::compute(const vpMatrix& J, const vpColVector& e, UvsResult& out) co
     out.gain = params_.adaptive->value(out.qdot.infinityNorm());
     out.qdot *= out.gain;
   }
-
-  if (params_.qdot_max.size() == n) {
-    double s = 0.0;
-    for (unsigned i = 0; i < n; ++i) s = std::max(s, std::abs(out.qdot[i]) / params_.qdot_max[i]);
-    if (s > 1.0) {
-      for (unsigned i = 0; i < n; ++i) out.qdot[i] /= s;
-      out.saturated = true;
-    }
-  }
 }
 
-UvsResult UvsLaw::compute(const vpMatrix& J, const vpColVector& e) const {
+UvsResult UvsLaw::compute(const vpMatrix& J, const vpColVector& e, std::size_t rank) const {
   UvsResult out;
-  compute(J, e, out);
+  compute(J, e, rank, out);
   return out;
 }
 

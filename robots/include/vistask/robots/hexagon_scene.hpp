@@ -23,7 +23,7 @@
 #include <vistask/robots/camera_rig.hpp>
 #include <vistask/robots/kinematics.hpp>
 #include <vistask/robots/marker.hpp>
-#include <vistask/tasks/sequence.hpp>
+#include <vistask/tasks/task.hpp>
 
 namespace vistask::robots {
 
@@ -85,9 +85,6 @@ struct HexagonScene {
   tasks::Task grasp_task() const;
   //! The same with the approach targets p5_pre, p6_pre.
   tasks::Task approach_task() const;
-  //! Approach, then close the gap.
-  tasks::Sequence sequence(double approach_tolerance_px = 2.0, double grasp_tolerance_px = 0.5,
-                           std::size_t max_iterations = 300) const;
   //! Feature names of all markers.
   std::vector<std::string> feature_names() const;
   //! The gripper markers (p1..p4).

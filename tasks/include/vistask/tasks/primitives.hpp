@@ -5,6 +5,7 @@
 #include <string>
 
 #include <vistask/tasks/primitive.hpp>
+#include <vistask/tasks/target.hpp>
 
 namespace vistask::tasks {
 
@@ -15,15 +16,38 @@ class PointToPoint final : public Primitive {
   PointToPoint(std::string a, std::string b);
   std::string name() const override;
   std::vector<std::string> features() const override { return {a_, b_}; }
-  std::size_t rows_per_camera() const override { return 2; }
-  Decidability decidability() const override { return Decidability::Projective; }
-  EvalResult evaluate(const CameraView& view, double* rows) const override;
+  std::size_t rows() const override { return 2; }
+  std::size_t constrained_dof(std::size_t cameras) const override { return cameras > 1 ? 3 : 2 * cameras; }
+  EvalResult evaluate(const EvalContext& ctx, double* e) const override;
   //! -I for a, +I for b.
-  EvalResult error_gradient(const CameraView& view, const std::string& feature,
-                            double* d) const override;
+  EvalResult error_gradient(const EvalContext& ctx, const std::string& feature, double* d) const override;
+  bool same_as(const Primitive& other) const override;
 
  private:
   std::string a_, b_;
+};
+
+//! Point-to-target: e = t - p, two rows (u, v) per camera, with t a Target (constant, moving
+//! or projected): the point-to-point of thesis eq. 3.6 onto a desired position rather than
+//! onto an observed feature. A moving target gives ∂e/∂t = its image velocity.
+class PointToTarget final : public Primitive {
+ public:
+  PointToTarget(std::string p, Target target);
+  std::string name() const override;
+  std::vector<std::string> features() const override { return {p_}; }
+  std::size_t rows() const override { return 2; }
+  std::size_t constrained_dof(std::size_t cameras) const override { return cameras > 1 ? 3 : 2 * cameras; }
+  EvalResult evaluate(const EvalContext& ctx, double* e) const override;
+  //! -I for p.
+  EvalResult error_gradient(const EvalContext& ctx, const std::string& feature, double* d) const override;
+  bool time_varying() const override { return target_.time_varying(); }
+  EvalResult error_rate(const EvalContext& ctx, double* de_dt) const override;
+  bool same_as(const Primitive& other) const override;
+  const Target& target() const { return target_; }
+
+ private:
+  std::string p_;
+  Target target_;
 };
 
 //! Point-to-line, thesis eq. 3.7: e = p . l(a, b), the signed pixel distance of feature p
@@ -34,12 +58,12 @@ class PointToLine final : public Primitive {
   PointToLine(std::string p, std::string a, std::string b);
   std::string name() const override;
   std::vector<std::string> features() const override { return {p_, a_, b_}; }
-  std::size_t rows_per_camera() const override { return 1; }
-  Decidability decidability() const override { return Decidability::Projective; }
-  EvalResult evaluate(const CameraView& view, double* rows) const override;
+  std::size_t rows() const override { return 1; }
+  std::size_t constrained_dof(std::size_t cameras) const override { return cameras > 1 ? 2 : cameras; }
+  EvalResult evaluate(const EvalContext& ctx, double* e) const override;
   //! The line's unit normal (a, b) for p; numerical for the line's points a and b.
-  EvalResult error_gradient(const CameraView& view, const std::string& feature,
-                            double* d) const override;
+  EvalResult error_gradient(const EvalContext& ctx, const std::string& feature, double* d) const override;
+  bool same_as(const Primitive& other) const override;
 
  private:
   std::string p_, a_, b_;
@@ -52,9 +76,10 @@ class LineToLine final : public Primitive {
   LineToLine(std::string a1, std::string a2, std::string b1, std::string b2);
   std::string name() const override;
   std::vector<std::string> features() const override { return {a1_, a2_, b1_, b2_}; }
-  std::size_t rows_per_camera() const override { return 2; }
-  Decidability decidability() const override { return Decidability::Projective; }
-  EvalResult evaluate(const CameraView& view, double* rows) const override;
+  std::size_t rows() const override { return 2; }
+  std::size_t constrained_dof(std::size_t cameras) const override { return cameras > 1 ? 4 : 2 * cameras; }
+  EvalResult evaluate(const EvalContext& ctx, double* e) const override;
+  bool same_as(const Primitive& other) const override;
 
  private:
   std::string a1_, a2_, b1_, b2_;
@@ -68,9 +93,11 @@ class ParallelLines final : public Primitive {
   ParallelLines(std::string a1, std::string a2, std::string b1, std::string b2);
   std::string name() const override;
   std::vector<std::string> features() const override { return {a1_, a2_, b1_, b2_}; }
-  std::size_t rows_per_camera() const override { return 1; }
+  std::size_t rows() const override { return 1; }
+  std::size_t constrained_dof(std::size_t cameras) const override { return cameras > 1 ? 2 : cameras; }
   Decidability decidability() const override { return Decidability::Affine; }
-  EvalResult evaluate(const CameraView& view, double* rows) const override;
+  EvalResult evaluate(const EvalContext& ctx, double* e) const override;
+  bool same_as(const Primitive& other) const override;
 
  private:
   std::string a1_, a2_, b1_, b2_;

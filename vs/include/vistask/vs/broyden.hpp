@@ -9,6 +9,8 @@
 #include <visp3/core/vpColVector.h>
 #include <visp3/core/vpMatrix.h>
 
+#include <vistask/vs/jacobian_estimator.hpp>
+
 namespace vistask::vs {
 
 //! Parameters of the Broyden estimator.
@@ -28,44 +30,31 @@ struct BroydenParams {
   //! (the dead-zone modification of adaptive estimators). Set it a few times the expected
   //! norm of the noise on Δe (about sigma_px * sqrt(2 * rows)); 0 disables it.
   double residual_deadzone{0.0};
-  //! The rank the task gives Ĵ (see UvsParams::rank); 0 means min(rows, cols). The guard
-  //! measures the condition as σ_1 / σ_rank, so that a rank-deficient-by-construction Ĵ
-  //! (a 6-DOF task on a 7-joint arm) is not taken for an ill-conditioned one.
-  unsigned rank{0};
   //! Throws vistask::Error naming the bad value.
   void validate() const;
 };
 
-//! Outcome of one Broyden update.
-enum class UpdateStatus {
-  Updated,                 //!< Ĵ was updated
-  SkippedSmallStep,        //!< ‖Δq‖ < min_step: Ĵ unchanged
-  SkippedWithinNoise,      //!< ‖Δe − Ĵ Δq‖ within residual_deadzone: Ĵ unchanged
-  SkippedInvalidInput,     //!< not initialised, wrong sizes or non-finite input: Ĵ unchanged
-  RejectedIllConditioned,  //!< the update would exceed max_condition and worsen it: unchanged
-};
-
-//! "Updated", "SkippedSmallStep", ...
-std::string to_string(UpdateStatus s);
-
 //! Broyden estimator of Ĵ (thesis eq. 3.5) with conditioning guard. The guard tracks Weyl
 //! bounds on the singular values across cheap rank-one updates and computes the exact
 //! singular range only when the bound cannot prove the condition acceptable, so most
-//! updates cost O(rows·cols) and allocate nothing.
-class BroydenEstimator {
+//! updates cost O(rows·cols) and allocate nothing. The guard measures the condition as
+//! σ_1 / σ_rank with the rank given to reset(), so that a rank-deficient-by-construction Ĵ
+//! (a 6-DOF task on a 7-joint arm) is not taken for an ill-conditioned one.
+class BroydenEstimator final : public JacobianEstimator {
  public:
   //! Validates params (throws vistask::Error).
   explicit BroydenEstimator(BroydenParams params = {});
 
   //! Starts from J0 (e.g. from exploratory motions); throws vistask::Error when J0 is empty
   //! or has a non-finite element.
-  void reset(const vpMatrix& J0);
+  void reset(const vpMatrix& J0, std::size_t rank = 0) override;
   //! Forgets Ĵ (initialised() becomes false).
-  void clear();
+  void clear() override;
   //! True once reset() has been given a Jacobian.
-  bool initialised() const { return initialised_; }
+  bool initialised() const override { return initialised_; }
   //! The current estimate Ĵ (rows x cols); empty when not initialised.
-  const vpMatrix& jacobian() const { return J_; }
+  const vpMatrix& jacobian() const override { return J_; }
+  double min_step() const override { return params_.min_step; }
   //! An upper bound on the condition number of Ĵ (exact right after reset or a guarded
   //! update).
   double condition_bound() const;
@@ -73,10 +62,11 @@ class BroydenEstimator {
 
   //! One update from the joint displacement dq (size cols) and the resulting error change de
   //! (size rows). Never throws; Ĵ is left bit-for-bit unchanged unless Updated is returned.
-  UpdateStatus update(const vpColVector& dq, const vpColVector& de);
+  UpdateStatus update(const vpColVector& dq, const vpColVector& de) override;
 
  private:
   BroydenParams params_;
+  unsigned rank_{0};
   bool initialised_{false};
   vpMatrix J_;
   vpMatrix candidate_;    // preallocated: the guarded update is computed here

@@ -29,9 +29,38 @@ using FeatureMotion = std::function<bool(std::size_t camera, const std::string& 
 //! Depth Z [m] of a feature in a camera's frame; nothing for a feature that does not move.
 using FeatureDepth = std::function<std::optional<double>(std::size_t camera, const std::string& feature)>;
 
-//! L_e = sum over the features f of each primitive of (d rows / d p_f) J_f, weighted like
-//! the rows: the task's calibrated Jacobian (task.rows(cameras) x dof), rows in the order
-//! of tasks::Task::evaluate. Never throws; a feature missing from a view gives its status.
+//! The twist of a named frame per unit of the robot's command: fills J (6 x dof) with the
+//! twist of `frame` expressed in `frame` (e.g. cVe eJe for an eye-in-hand camera "c");
+//! false when it cannot be read.
+using FrameJacobian = std::function<bool(const std::string& frame, vpMatrix& J)>;
+
+//! A calibrated model of how the task's rows move with the command: the image motion of
+//! features (image terms) and the twist of frames (Cartesian terms). Joint terms need no
+//! model: their Jacobian is exact.
+struct ModelJacobian {
+  FeatureMotion features;
+  FrameJacobian frames;
+  //! True when neither part is set.
+  bool empty() const { return !features && !frames; }
+};
+
+//! Which rows task_jacobian() fills.
+enum class RowsToFill {
+  All,    //!< every row; a term without a model gives its status
+  Known,  //!< only joint rows and, when model.frames is set, Cartesian rows (the rest is
+          //!< left as it is: an estimator's)
+};
+
+//! The task's calibrated Jacobian L (task.rows(cameras) x dof), rows in the order of
+//! tasks::Task::evaluate: for image rows the sum over the features f of each term of
+//! (d rows / d p_f) J_f, for Cartesian rows (d rows / d v_frame) J_frame, for joint rows
+//! d rows / d q; weighted like the rows and zero in the command columns a term does not
+//! select. Never throws; a feature missing from a view, or a row without a model, gives
+//! its status. With RowsToFill::Known, L must already have the right size.
+tasks::EvalResult task_jacobian(const tasks::Task& task, const tasks::Views& views, double time,
+                                const vpColVector& q, const ModelJacobian& model, std::size_t dof,
+                                vpMatrix& L, RowsToFill fill = RowsToFill::All);
+//! The image part alone, at time 0 without joint readout.
 tasks::EvalResult task_jacobian(const tasks::Task& task, const tasks::Views& views,
                                 const FeatureMotion& motion, std::size_t dof, vpMatrix& L);
 

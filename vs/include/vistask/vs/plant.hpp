@@ -23,8 +23,9 @@ using Observe = std::function<bool(tasks::Views&)>;
 //! vpRobot::CAMERA_FRAME (e.g. vpSimulatorCamera, which has no joint readout), q is the
 //! integral of the commanded camera twists v_c (6-vector: translation [m], rotation [rad]);
 //! commands are first saturated, keeping their direction, to the robot's
-//! getMaxTranslationVelocity()/getMaxRotationVelocity() so that the integral matches what
-//! the robot executes.
+//! getMaxTranslationVelocity()/getMaxRotationVelocity() (vs::saturate_twist) so that the
+//! integral matches what the robot executes. The plant keeps the time: each command holds
+//! for dt.
 class Plant {
  public:
   //! Throws vistask::Error when frame is neither JOINT_STATE nor CAMERA_FRAME, observe is
@@ -50,6 +51,8 @@ class Plant {
   std::size_t dof() const { return dof_; }
   //! The last velocity sent to the robot (after the CAMERA_FRAME saturation).
   const vpColVector& last_command() const { return last_command_; }
+  //! Time [s]: commands sent so far times dt.
+  double time() const { return static_cast<double>(commands_) * dt_; }
 
  private:
   vpRobot* robot_;
@@ -59,6 +62,7 @@ class Plant {
   std::size_t dof_{0};
   vpColVector integral_;  // CAMERA_FRAME: ∫ v_c dt
   vpColVector last_command_;
+  std::size_t commands_{0};
 };
 
 }  // namespace vistask::vs

@@ -1,91 +1,160 @@
 #pragma once
 //! \file servo_loop.hpp
-//! The uncalibrated servo loop: read q → observe Views → evaluate the task → Broyden update
-//! of Ĵ (thesis eq. 3.5) → UVS law (thesis eq. 3.4) → joint limits → command the robot.
+//! The servo loop: read q → observe Views → evaluate the task → Jacobian (estimated by
+//! Broyden, thesis eq. 3.5, or a windowed fit, or a calibrated model) → law (thesis eq.
+//! 3.4, prioritised when the task has levels, with the feed-forward of moving targets) →
+//! admittance → command shaping (saturation, joint limits) → command the robot. The
+//! per-cycle state is one ServoState; observers see every step and stage change.
 
 #include <cstddef>
-#include <functional>
+#include <deque>
+#include <memory>
+#include <string>
 #include <vector>
 
 #include <visp3/core/vpColVector.h>
 #include <visp3/core/vpMatrix.h>
 #include <visp3/robot/vpRobot.h>
 
-#include <vistask/tasks/sequence.hpp>
 #include <vistask/tasks/task.hpp>
+#include <vistask/vs/admittance.hpp>
 #include <vistask/vs/broyden.hpp>
+#include <vistask/vs/command.hpp>
 #include <vistask/vs/exploration.hpp>
+#include <vistask/vs/interaction.hpp>
+#include <vistask/vs/jacobian_estimator.hpp>
 #include <vistask/vs/plant.hpp>
+#include <vistask/vs/priority_law.hpp>
+#include <vistask/vs/servo_state.hpp>
 #include <vistask/vs/servo_status.hpp>
+#include <vistask/vs/stage.hpp>
+#include <vistask/vs/step_summary.hpp>
 #include <vistask/vs/trace.hpp>
 #include <vistask/vs/uvs_law.hpp>
+#include <vistask/vs/windowed_estimator.hpp>
 
 namespace vistask::vs {
-
-//! The calibrated Jacobian of a task at the current views (task rows x dof, e.g.
-//! task_jacobian() with eye_in_hand_points()); false when it cannot be computed.
-using ModelJacobian = std::function<bool(const tasks::Task&, const tasks::Views&, vpMatrix& J)>;
 
 //! Parameters of the servo loop.
 struct ServoParams {
   //! Time step: each step commands one velocity held for dt [s], finite and > 0. When the
   //! robot is a vpRobotSimulator its sampling time must equal dt.
   double dt{0.04};
-  //! The UVS law (gain, damping, velocity limits).
+  //! Joint velocity (an arm with joint readout), camera twist (a free-flying camera such as
+  //! vpSimulatorCamera; q is then the integral of the commanded twists) or admittance.
+  CommandMode mode{CommandMode::JointVelocity};
+  //! The law: gain, damping schedule.
   UvsParams law;
-  //! The Jacobian estimator.
-  BroydenParams broyden;
-  //! The exploratory motions that give the initial Ĵ.
-  ExplorationParams exploration;
+  //! Per-DOF velocity limits [rad/s or m/s], each > 0; empty means none (see
+  //! vs::shape_command).
+  vpColVector qdot_max;
   //! Joint limits [rad] (both empty, or both of size dof with q_min[i] < q_max[i]);
-  //! JOINT_STATE only. See ServoLoop for the rule.
+  //! JointVelocity only.
   vpColVector q_min, q_max;
-  //! JOINT_STATE (an arm with joint readout) or CAMERA_FRAME (a free-flying camera such as
-  //! vpSimulatorCamera; q is then the integral of the commanded twists).
-  vpRobot::vpControlFrameType frame{vpRobot::JOINT_STATE};
-  //! Re-explore when rms(e) has not fallen below stall_ratio times its best value for this
-  //! many steps of the same task; 0 never re-explores.
+  //! Where the Jacobian comes from.
+  JacobianSource source{JacobianSource::Broyden};
+  //! Broyden's estimator (source Broyden).
+  BroydenParams broyden;
+  //! The windowed least-squares estimator (source WindowedLeastSquares).
+  WindowedParams windowed;
+  //! The exploratory motions that give the estimators their initial Ĵ.
+  ExplorationParams exploration;
+  //! The calibrated model: required by source Model (its image part for image terms, its
+  //! frame part for Cartesian terms). With an estimator, a set `frames` part gives the
+  //! Cartesian rows exactly; joint rows are always exact.
+  ModelJacobian model;
+  //! Moving targets: add the feed-forward −Ĵ⁺ ∂e/∂t to the command.
+  bool feed_forward{true};
+  //! Moving targets: update the estimators with Δe − ∫ ∂e/∂t dt, the change the joints
+  //! caused (dynamic Broyden, Piepmeier, Lipkin & McMurray 2004), instead of Δe.
+  bool dynamic_update{true};
+  //! Re-explore when the error has not fallen below stall_ratio times its best value for
+  //! this many steps of the same task; 0 never re-explores (estimators only).
   std::size_t stall_steps{0};
   //! Progress that resets the stall watch, in (0, 1].
   double stall_ratio{0.9};
-  //! When set, the loop is calibrated: the Jacobian comes from this model at every step,
-  //! with no exploration and no Broyden update (IBVS when the model is the interaction
-  //! matrix). The law, the saturation and the joint limits are the same.
-  ModelJacobian model;
+  //! The admittance of CommandMode::Admittance and its wrench sensor (required there).
+  AdmittanceParams admittance;
+  WrenchSensor wrench;
   //! Record every step in trace().
   bool record_trace{true};
 
+  //! The command limits of the loop.
+  CommandLimits limits() const { return {qdot_max, q_min, q_max}; }
   //! Throws vistask::Error naming the bad value.
   void validate() const;
 };
 
+//! How a stage ended.
+enum class StageExit {
+  Converged,       //!< every unit within tolerance
+  Failed,          //!< a terminal status (FeaturesLost, Singular, JointLimit, ...)
+  IterationLimit,  //!< max_iterations used up
+  TimeLimit,       //!< max_time used up
+  Guard,           //!< a user guard held (exit_name is its name)
+  Event,           //!< an external event ended it (exit_name is the event)
+};
+
+//! "Converged", "Failed", ...
+const char* to_string(StageExit x);
+
 //! Result of one stage.
 struct StageResult {
   ServoStatus status{ServoStatus::Running};
+  StageExit exit{StageExit::Failed};
+  //! The guard or event that ended the stage (exit Guard or Event).
+  std::string exit_name;
   //! Servo steps taken (exploratory motions not counted).
   std::size_t iterations{0};
   //! Steps that commanded a velocity (returned Running): the iteration count of a loop that
   //! stops on convergence before commanding, as ViSP's tutorials do.
   std::size_t commands{0};
-  //! rms(e) at the last evaluation [px] (0 when none).
+  //! RMS of the pixel rows at the last evaluation [px] (0 when none), and of every unit.
   double rms_px{0.0};
+  tasks::PerUnit<double> rms;
   //! The last evaluated error.
   vpColVector e;
-  //! The exploration run at the start of the stage, if one was needed (Ok otherwise).
+  //! The exploration run during the stage, if one was needed (Ok otherwise).
   ExplorationStatus exploration{ExplorationStatus::Ok};
+  //! The last evaluation (names the feature, camera and term when it failed).
+  tasks::EvalResult eval;
+  //! Why the stage stopped, in words (empty when it converged).
+  std::string reason;
+  //! True for the exits that let a sequence go on: Converged and Guard.
+  bool succeeded() const { return exit == StageExit::Converged || exit == StageExit::Guard; }
 };
 
-//! Result of a sequence: stage after stage until one does not converge.
+//! Result of a sequence: stage after stage until one does not succeed.
 struct SequenceResult {
-  //! Converged when every stage converged, else the status of the failing stage.
+  //! Converged when every stage succeeded, else the status of the failing stage.
   ServoStatus status{ServoStatus::Running};
   //! The results of the stages run, in order.
   std::vector<StageResult> stages;
 };
 
+//! Sees every step and every stage change of a loop. Trace recording is one observer.
+class Observer {
+ public:
+  virtual ~Observer() = default;
+  virtual void on_step(const StepSummary&) {}
+  virtual void on_stage_start(std::size_t /*index*/, const Stage&) {}
+  virtual void on_stage_end(std::size_t /*index*/, const Stage&, const StageResult&) {}
+};
+
+//! Records every step into a Trace.
+class TraceRecorder final : public Observer {
+ public:
+  void on_step(const StepSummary& s) override;
+  const Trace& trace() const { return trace_; }
+  void clear() { trace_.clear(); }
+
+ private:
+  Trace trace_;
+};
+
 //! A small stateful controller around a vpRobot. Per-step calls never throw.
 //!
-//! Joint limits (JOINT_STATE): the loop never commands beyond [q_min, q_max]. The whole
+//! Joint limits (JointVelocity): the loop never commands beyond [q_min, q_max]. The whole
 //! q̇ is scaled by the largest s in [0, 1] for which q + s·q̇·dt stays inside (direction
 //! kept, as for velocity saturation). When s is 0 — a joint sits on its limit and the
 //! command pushes outward — the loop commands zero and returns JointLimit, which is
@@ -97,61 +166,72 @@ class ServoLoop {
   //! the loop.
   ServoLoop(vpRobot& robot, Observe observe, ServoParams params);
 
-  //! Explores around the current q to give Ĵ its initial value for `task`.
+  //! Explores around the current q to give the estimator its initial Ĵ for `task`.
   ExplorationStatus initialise(const tasks::Task& task);
-  //! Sets Ĵ (task rows x dof); throws vistask::Error when empty or non-finite.
-  void set_jacobian(const vpMatrix& J);
-  //! Forgets the previous (q, e), so that the next step makes no Broyden update.
-  void reset_history() { has_prev_ = false; }
+  //! Sets Ĵ (task rows x dof) for a task of the given rank; throws vistask::Error when
+  //! empty or non-finite.
+  void set_jacobian(const vpMatrix& J, std::size_t rank = 0);
+  //! Forgets the previous (q, e), so that the next step makes no estimator update.
+  void reset_history() { state_.has_prev = false; }
 
-  //! One servo step towards rms(e) < tolerance_px. Explores first if Ĵ is uninitialised or
-  //! does not fit the task (rows) or the robot (columns). Never throws.
+  //! One servo step of a stage: towards its tolerances, within its settings. Explores
+  //! first if Ĵ is uninitialised or does not fit the task (rows) or the robot (columns).
+  //! Never throws.
+  ServoStatus step(const Stage& stage);
+  //! One step of a task towards rms(pixel rows) < tolerance_px (tasks of pixel rows).
   ServoStatus step(const tasks::Task& task, double tolerance_px);
-  //! Steps until converged, a terminal status, or stage.max_iterations (IterationLimit;
-  //! the robot is then stopped). The first step explores when Ĵ does not fit the task.
-  StageResult run(const tasks::Stage& stage);
-  //! Runs the stages in order, keeping Ĵ across stages when its rows match.
-  SequenceResult run(const tasks::Sequence& sequence);
+  //! Steps until the stage exits: converged, a terminal status, a guard, an event, or a
+  //! limit (the robot is then stopped). Observers see the stage start and end.
+  StageResult run(const Stage& stage);
+  //! Runs the stages in order while each succeeds, keeping Ĵ across stages when its rows
+  //! match.
+  SequenceResult run(const Sequence& sequence);
 
-  const Trace& trace() const { return trace_; }
-  void clear_trace() { trace_.clear(); }
-  //! The current estimate Ĵ (empty before initialisation).
-  const vpMatrix& jacobian() const { return broyden_.jacobian(); }
+  //! An external event (a gesture, a click). It is seen between steps: a running stage
+  //! listing it in exit_events ends before its next step.
+  void post(const std::string& event) { events_.push_back(event); }
+  //! Adds an observer; it sees every following step and stage change.
+  void add_observer(std::shared_ptr<Observer> observer);
+
+  const Trace& trace() const;
+  void clear_trace();
+  //! The current estimate Ĵ (empty before initialisation; the last model Jacobian with
+  //! source Model).
+  const vpMatrix& jacobian() const;
   const ServoParams& params() const { return params_; }
-  //! The last law evaluation and Broyden update status (for diagnostics).
-  const UvsResult& last_law() const { return law_result_; }
-  UpdateStatus last_update() const { return last_update_; }
-  //! The stage index written in trace rows (set by run(Sequence)).
-  void set_stage_index(std::size_t i) { stage_index_ = i; }
+  //! The per-cycle state (last q, e, Ĵ update, law figures, ...).
+  const ServoState& state() const { return state_; }
+  //! The last law evaluation and estimator update status (for diagnostics).
+  const UvsResult& last_law() const { return state_.law; }
+  UpdateStatus last_update() const { return state_.update; }
+  //! Loop time [s] (the plant's clock).
+  double time() const { return plant_.time(); }
 
  private:
-  ServoStatus step_impl(const tasks::Task& task, double tolerance_px);
-  ServoStatus estimate(const tasks::Task& task, double rms_now);
-  ServoStatus stop_with(ServoStatus s);
-  bool fits(const tasks::Task& task, std::size_t camera_count) const;
-  bool same_task_as_prev(const tasks::Task& task) const;
-  void remember_task(const tasks::Task& task);
+  struct StageView;
+  ServoStatus step_impl(const StageView& stage);
+  ServoStatus estimate(const tasks::Task& task, JacobianEstimator& estimator);
+  ServoStatus stop_with(ServoStatus s, std::string reason = {});
+  void begin_stage(std::size_t index, const Stage& stage);
+  StageResult end_stage(std::size_t index, const Stage& stage, StageResult r);
+  StageResult run_stage(std::size_t index, const Stage& stage);
+  JacobianEstimator* estimator_for(JacobianSource s);
+  bool fits(const JacobianEstimator& est, const tasks::Task& task, std::size_t camera_count) const;
 
   ServoParams params_;
   Plant plant_;
   BroydenEstimator broyden_;
-  UvsLaw law_;
-  UvsResult law_result_;
-  UpdateStatus last_update_{UpdateStatus::SkippedInvalidInput};
-  Trace trace_;
-  tasks::Views views_;
-  vpColVector q_, q_prev_, e_, e_prev_, dq_, de_, qdot_;
-  vpMatrix model_J_;
-  bool has_prev_{false};
-  bool evaluated_{false};
-  bool explored_{false};
-  ExplorationStatus last_exploration_{ExplorationStatus::Ok};
-  std::vector<const void*> prev_terms_;
-  std::vector<double> prev_weights_;
-  std::size_t step_count_{0};
-  double best_rms_{0.0};
-  std::size_t steps_since_progress_{0};
-  std::size_t stage_index_{0};
+  WindowedEstimator windowed_;
+  UvsLaw law_, unit_law_;
+  Admittance admittance_;
+  ServoState state_;
+  std::deque<std::string> events_;
+  std::vector<std::shared_ptr<Observer>> observers_;
+  std::shared_ptr<TraceRecorder> recorder_;
+  StepSummary last_summary_;
+  // Work storage of a step.
+  vpMatrix J_, J_sel_;
+  vpColVector e_sel_, de_sel_, wrench_;
 };
 
 }  // namespace vistask::vs

@@ -14,7 +14,10 @@ enum class ServoStatus {
   Singular,        //!< Ĵ is singular (UvsParams::singular_floor); zero commanded
   JointLimit,      //!< a joint sits on a limit and the command pushes outward; zero commanded
   IterationLimit,  //!< the stage's max_iterations were used up (stage results only)
+  TimeLimit,       //!< the stage's max_time was used up (stage results only)
+  Stopped,         //!< a stage guard or an external event ended the stage; zero commanded
   RobotError,      //!< robot readout/command failed or sizes do not match the parameters
+  SensorError,     //!< the wrench sensor failed or gave a non-finite wrench; zero commanded
 };
 
 //! "Running", "Converged", ...

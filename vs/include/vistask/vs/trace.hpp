@@ -19,6 +19,8 @@ struct TraceRow {
   std::size_t iteration{0};
   //! Index of the stage in its sequence (0 for a lone stage).
   std::size_t stage{0};
+  //! Loop time at the start of the step [s].
+  double time{0.0};
   ServoStatus status{ServoStatus::Running};
   //! q read at the start of the step (empty when the readout failed).
   vpColVector q;
@@ -26,7 +28,7 @@ struct TraceRow {
   vpColVector qdot;
   //! The task error (empty when it could not be evaluated).
   vpColVector e;
-  //! ‖e‖₂ and rms(e) [px].
+  //! ‖e‖₂ and the RMS of the pixel rows [px].
   double norm_e{0.0};
   double rms_px{0.0};
   //! The observations of the step.

@@ -2,8 +2,8 @@
 //! \file uvs_law.hpp
 //! The uncalibrated visual servoing law, thesis eq. 3.4, q̇ = −λ Ĵ⁺ e, made safe near
 //! singularities by damped least squares q̇ = −λ (ĴᵀĴ + μ² I)⁻¹ Ĵᵀ e with a damping that
-//! turns on smoothly as σ_min falls (Chiaverini 1997; Maciejewski & Klein 1988), and by
-//! joint velocity saturation that keeps the direction of q̇.
+//! turns on smoothly as σ_min falls (Chiaverini 1997; Maciejewski & Klein 1988). Limits on
+//! the command are applied afterwards by vs::shape_command.
 
 #include <cstddef>
 #include <optional>
@@ -32,17 +32,6 @@ struct UvsParams {
   //! σ_min/σ_max below which Ĵ counts as singular and the command is zero, in
   //! [0, singular_threshold]; 0 declares only a zero Ĵ singular.
   double singular_floor{1e-6};
-  //! The rank the task gives Ĵ: how many independent joint motions it constrains; 0 means
-  //! min(rows, cols). A task that fixes a 6-DOF pose, run on a 7-joint arm, has rank 6:
-  //! its Ĵ is rank-deficient by construction. With 0 < rank < min(rows, cols) the law works
-  //! on the `rank` largest singular values (σ_min above is then σ_rank) and leaves the
-  //! other directions out of the command, through an eigen-decomposition of the Gram
-  //! matrix instead of the full-rank Cholesky path.
-  unsigned rank{0};
-  //! Per-joint velocity limits [rad/s or m/s], each > 0; empty means none. When exceeded
-  //! the whole q̇ is scaled by 1 / max_i |q̇_i|/qdot_max_i, keeping its direction.
-  vpColVector qdot_max;
-
   //! Throws vistask::Error naming the bad value.
   void validate() const;
 };
@@ -68,8 +57,6 @@ struct UvsResult {
   double condition{0.0};
   //! Damping μ applied (0 when well conditioned), in the units of Ĵ.
   double damping{0.0};
-  //! True when velocity saturation scaled q̇.
-  bool saturated{false};
   bool ok() const { return status == UvsStatus::Ok; }
   bool singular() const { return status == UvsStatus::Singular; }
 };
@@ -85,10 +72,16 @@ class UvsLaw {
   const UvsParams& params() const { return params_; }
 
   //! q̇ for Jacobian J (m x n) and error e (size m) into out, reusing out.qdot's storage.
+  //! `rank` is the rank the task gives J (tasks::Task::rank): how many independent motions
+  //! it constrains; 0 means min(rows, cols). A task that fixes a 6-DOF pose, run on a
+  //! 7-joint arm, has rank 6: its Ĵ is rank-deficient by construction. With
+  //! 0 < rank < min(rows, cols) the law works on the `rank` largest singular values (σ_min
+  //! above is then σ_rank) and leaves the other directions out of the command, through an
+  //! eigen-decomposition of the Gram matrix instead of the full-rank Cholesky path.
   //! Never throws.
-  void compute(const vpMatrix& J, const vpColVector& e, UvsResult& out) const;
+  void compute(const vpMatrix& J, const vpColVector& e, std::size_t rank, UvsResult& out) const;
   //! Convenience returning a fresh result.
-  UvsResult compute(const vpMatrix& J, const vpColVector& e) const;
+  UvsResult compute(const vpMatrix& J, const vpColVector& e, std::size_t rank = 0) const;
 
  private:
   UvsParams params_;

@@ -1,0 +1,138 @@
+#include <vistask/vs/priority_law.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "detail.hpp"
+
+namespace vistask::vs {
+
+PriorityLaw::PriorityLaw(UvsParams params) : params_(std::move(params)) { params_.validate(); }
+
+namespace {
+
+using Mat = detail::SmallMat;
+using Vec = detail::SmallVec;
+
+template <class M, class V>
+void compute_impl(const UvsParams& p, const detail::CMatMap& J, const detail::CVecMap& e,
+                  const double* de_dt, const std::vector<LevelRows>& levels, UvsResult& out,
+                  std::vector<LevelResult>* per_level) {
+  const Eigen::Index n = J.cols();
+  M N = M::Identity(n, n);
+  V qdot = V::Zero(n);
+  if (per_level) per_level->assign(levels.size(), LevelResult{});
+  std::size_t used_total = 0;
+  for (std::size_t k = 0; k < levels.size(); ++k) {
+    const LevelRows& L = levels[k];
+    const Eigen::Index off = static_cast<Eigen::Index>(L.offset), m = static_cast<Eigen::Index>(L.rows);
+    const auto Jk = J.middleRows(off, m);
+    // Desired rate of the level minus what the levels above already cause.
+    Eigen::VectorXd r = -out.gain * e.segment(off, m);
+    if (de_dt) r -= Eigen::Map<const Eigen::VectorXd>(de_dt + off, m);
+    r.noalias() -= Jk * qdot;
+    const Eigen::MatrixXd A = Jk * N;  // m x n
+    M G = A.transpose() * A;
+    const Eigen::SelfAdjointEigenSolver<M> es(G);
+    const auto& l = es.eigenvalues();  // ascending
+    const double lmax = std::max(l(n - 1), 0.0);
+    // Directions this level may use: its rank, what the levels above left, and not below
+    // the singular floor.
+    std::size_t want = L.rank > 0 ? L.rank : static_cast<std::size_t>(std::min<Eigen::Index>(m, n));
+    want = std::min<std::size_t>(want, static_cast<std::size_t>(n) - std::min<std::size_t>(used_total, n));
+    Eigen::Index first = n - static_cast<Eigen::Index>(want);
+    const double floor2 = p.singular_floor * p.singular_floor * lmax;
+    while (first < n && !(l(first) > floor2 && l(first) > 0.0)) ++first;
+    const std::size_t used = static_cast<std::size_t>(n - first);
+    if (used == 0 || !(lmax > 0.0)) {
+      if (k == 0) {
+        out.sigma_max = std::sqrt(lmax);
+        out.sigma_min = 0.0;
+        out.condition = std::numeric_limits<double>::infinity();
+        out.status = UvsStatus::Singular;
+        out.qdot = 0.0;
+        return;
+      }
+      continue;
+    }
+    const double smax = std::sqrt(lmax), smin = std::sqrt(std::max(l(first), 0.0));
+    double mu2 = 0.0;
+    const double ratio = smin / smax;
+    if (ratio < p.singular_threshold) {
+      const double t = ratio / p.singular_threshold;
+      const double mu_max = p.max_damping * smax;
+      mu2 = (1.0 - t * t) * mu_max * mu_max;
+    }
+    const V b = A.transpose() * r;
+    for (Eigen::Index i = first; i < n; ++i) {
+      const auto v = es.eigenvectors().col(i);
+      qdot.noalias() += v * (v.dot(b) / (std::max(l(i), 0.0) + mu2));
+      N.noalias() -= v * v.transpose();
+    }
+    used_total += used;
+    if (k == 0) {
+      out.sigma_max = smax;
+      out.sigma_min = smin;
+      out.condition = smax / smin;
+      out.damping = std::sqrt(mu2);
+    }
+    if (per_level) (*per_level)[k] = {smin, smax, std::sqrt(mu2), used};
+  }
+  detail::map(out.qdot) = qdot;
+  if (!detail::all_finite(out.qdot.data, out.qdot.size())) {
+    out.status = UvsStatus::Singular;
+    out.qdot = 0.0;
+  }
+}
+
+}  // namespace
+
+void PriorityLaw::compute(const vpMatrix& J, const vpColVector& e, const vpColVector& de_dt,
+                          const std::vector<LevelRows>& levels, UvsResult& out,
+                          std::vector<LevelResult>* per_level) const {
+  const unsigned m = J.getRows(), n = J.getCols();
+  out.qdot.resize(n, false);
+  out.status = UvsStatus::Ok;
+  out.gain = params_.lambda;
+  out.sigma_min = out.sigma_max = out.damping = 0.0;
+  out.condition = std::numeric_limits<double>::infinity();
+  std::size_t total = 0;
+  for (const LevelRows& L : levels) {
+    if (L.offset != total || L.rows == 0) total = static_cast<std::size_t>(-1);
+    if (total != static_cast<std::size_t>(-1)) total += L.rows;
+  }
+  const bool ff = de_dt.size() != 0;
+  if (m == 0 || n == 0 || e.size() != m || levels.empty() || total != m || (ff && de_dt.size() != m) ||
+      !detail::all_finite(J.data, m * n) || !detail::all_finite(e.data, m) ||
+      (ff && !detail::all_finite(de_dt.data, m))) {
+    out.status = UvsStatus::InvalidInput;
+    out.qdot = 0.0;
+    return;
+  }
+  if (params_.adaptive) {
+    // The gain of the primary level's unit-gain command, as the single-level law does.
+    const UvsLaw unit([&] {
+      UvsParams q = params_;
+      q.adaptive.reset();
+      q.lambda = 1.0;
+      return q;
+    }());
+    vpMatrix J0(static_cast<unsigned>(levels[0].rows), n);
+    vpColVector e0(static_cast<unsigned>(levels[0].rows));
+    for (unsigned i = 0; i < J0.getRows(); ++i) {
+      e0[i] = e[i];
+      for (unsigned j = 0; j < n; ++j) J0[i][j] = J[i][j];
+    }
+    const UvsResult r = unit.compute(J0, e0, levels[0].rank);
+    out.gain = r.ok() ? params_.adaptive->value(r.qdot.infinityNorm()) : params_.adaptive->gain_at_infinity;
+  }
+  const detail::CMatMap Jm = detail::map(J);
+  const detail::CVecMap em = detail::map(e);
+  if (n <= static_cast<unsigned>(detail::kMaxSmall))
+    compute_impl<Mat, Vec>(params_, Jm, em, ff ? de_dt.data : nullptr, levels, out, per_level);
+  else
+    compute_impl<Eigen::MatrixXd, Eigen::VectorXd>(params_, Jm, em, ff ? de_dt.data : nullptr, levels, out, per_level);
+}
+
+}  // namespace vistask::vs
