@@ -17,6 +17,7 @@
 #include <visp3/vs/vpServo.h>
 
 #include <vistask/vs/broyden.hpp>
+#include <vistask/vs/command.hpp>
 #include <vistask/vs/uvs_law.hpp>
 
 namespace {
@@ -55,14 +56,15 @@ void BM_UvsStep(benchmark::State& state) {
   const Problem p(static_cast<unsigned>(state.range(0)), static_cast<unsigned>(state.range(1)));
   vistask::vs::BroydenEstimator broyden;
   broyden.reset(p.J0);
-  vistask::vs::UvsParams params;
-  params.qdot_max = vpColVector(p.J.getCols(), 1.0);
-  const vistask::vs::UvsLaw law(params);
+  const vistask::vs::UvsLaw law;
+  const vistask::vs::CommandLimits limits{vpColVector(p.J.getCols(), 1.0), {}, {}};
+  const vpColVector no_joints;
   vistask::vs::UvsResult out;
   int k = 0;
   for (auto _ : state) {
     broyden.update(p.dq[k], p.de[k]);
-    law.compute(broyden.jacobian(), p.e[k], out);
+    law.compute(broyden.jacobian(), p.e[k], 0, out);
+    vistask::vs::shape_command(out.qdot, no_joints, 0.04, limits);
     benchmark::DoNotOptimize(out.qdot.data);
     k = (k + 1) % kCycle;
   }
@@ -70,8 +72,8 @@ void BM_UvsStep(benchmark::State& state) {
 }
 BENCHMARK(BM_UvsStep)->Args({12, 7})->Args({16, 7});
 
-// The same step with UvsParams::rank = BroydenParams::rank = 6 on a rank-6 Jacobian, as a
-// 6-DOF task gives the 7-joint WAM (the eigen-decomposition path of the law).
+// The same step with the task's rank 6 on a rank-6 Jacobian, as a 6-DOF task gives the
+// 7-joint WAM (the eigen-decomposition path of the law).
 void BM_UvsStepRank6(benchmark::State& state) {
   const unsigned m = static_cast<unsigned>(state.range(0)), n = 7;
   std::mt19937 rng(11);
@@ -91,19 +93,17 @@ void BM_UvsStepRank6(benchmark::State& state) {
     de.push_back(J * q);
     e.push_back(s);
   }
-  vistask::vs::BroydenParams bp;
-  bp.rank = 6;
-  vistask::vs::BroydenEstimator broyden(bp);
-  broyden.reset(J);
-  vistask::vs::UvsParams params;
-  params.rank = 6;
-  params.qdot_max = vpColVector(n, 1.0);
-  const vistask::vs::UvsLaw law(params);
+  vistask::vs::BroydenEstimator broyden;
+  broyden.reset(J, 6);
+  const vistask::vs::UvsLaw law;
+  const vistask::vs::CommandLimits limits{vpColVector(n, 1.0), {}, {}};
+  const vpColVector no_joints;
   vistask::vs::UvsResult out;
   int k = 0;
   for (auto _ : state) {
     broyden.update(dq[k], de[k]);
-    law.compute(broyden.jacobian(), e[k], out);
+    law.compute(broyden.jacobian(), e[k], 6, out);
+    vistask::vs::shape_command(out.qdot, no_joints, 0.04, limits);
     benchmark::DoNotOptimize(out.qdot.data);
     k = (k + 1) % kCycle;
   }
@@ -129,7 +129,7 @@ void BM_UvsLaw(benchmark::State& state) {
   vistask::vs::UvsResult out;
   int k = 0;
   for (auto _ : state) {
-    law.compute(p.J0, p.e[k], out);
+    law.compute(p.J0, p.e[k], 0, out);
     benchmark::DoNotOptimize(out.qdot.data);
     k = (k + 1) % kCycle;
   }

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <map>
 #include <cstdio>
 #include <random>
 #include <string>
@@ -318,8 +319,8 @@ ServoOutcome run_dots_servo(const vpColVector& offset, int occlude_after, std::s
   DotTracker tracker(tp);
   renderer.render(s.cam, s.model->fMe(s.q_goal), s.dots, {}, std::nullopt, I);
   EXPECT_TRUE(tracker.init(I, s.seeds(s.model->fMe(s.q_goal))).ok());
-  tasks::CameraView desired;
-  for (const auto& d : s.dots) desired.set(d.name + "*", *tracker.cog(d.name));
+  std::map<std::string, tasks::Target> desired;
+  for (const auto& d : s.dots) desired.emplace(d.name, tasks::Target::fixed(*tracker.cog(d.name)));
 
   const double dt = 0.04;
   robots::SimulatedArm arm(s.model, vpHomogeneousMatrix(), dt);
@@ -330,9 +331,7 @@ ServoOutcome run_dots_servo(const vpColVector& offset, int occlude_after, std::s
   vs::ServoParams params;
   params.dt = dt;
   params.law.lambda = 1.0;
-  params.law.qdot_max = vpColVector(s.model->dof(), 0.25);
-  params.law.rank = 6;
-  params.broyden.rank = 6;
+  params.qdot_max = vpColVector(s.model->dof(), 0.25);
   params.broyden.alpha = 0.25;
   params.broyden.min_step = 0.02;
   params.exploration.step = 0.008;
@@ -346,13 +345,11 @@ ServoOutcome run_dots_servo(const vpColVector& offset, int occlude_after, std::s
     tracker.track(I);
     views = tasks::Views(1);
     tracker.fill(views[0]);
-    for (const auto& [name, p] : desired.points()) views[0].set(name, p);
     return true;
   }, params);
-  tasks::Stage stage;
+  vs::Stage stage;
   stage.name = "dots";
-  stage.task = tasks::point_to_point("d0", "d0*") && tasks::point_to_point("d1", "d1*") &&
-               tasks::point_to_point("d2", "d2*") && tasks::point_to_point("d3", "d3*");
+  for (const auto& [name, target] : desired) stage.task = stage.task && tasks::point_to_target(name, target);
   stage.tolerance_px = 0.2;
   stage.max_iterations = max_iterations;
   ServoOutcome out;

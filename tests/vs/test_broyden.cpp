@@ -153,12 +153,11 @@ TEST(Broyden, RankParameterJudgesConditionOnTheTaskRank) {
   const vpMatrix J = A * B;
   BroydenParams p;
   p.alpha = 1.0;
-  p.rank = 6;
   BroydenEstimator est(p);
   vpMatrix J0 = J;
   for (unsigned i = 0; i < 12; ++i)
     for (unsigned j = 0; j < 7; ++j) J0[i][j] += 0.3 * g(rng);
-  est.reset(J0);
+  est.reset(J0, 6);
   int rejected = 0;
   for (int k = 0; k < 400; ++k) {
     vpColVector dq(7);

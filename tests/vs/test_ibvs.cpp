@@ -3,6 +3,7 @@
 // at the same iteration.
 
 #include <cmath>
+#include <map>
 #include <optional>
 #include <string>
 #include <vector>
@@ -89,18 +90,17 @@ VistaskRun vistask_run(bool adaptive) {
     vpMeterPixelConversion::convertPoint(cam, p.get_x(), p.get_y(), ip);
     return ip;
   };
-  tasks::CameraView desired;
+  std::map<std::string, std::size_t> index;
   tasks::Task task;
   for (std::size_t i = 0; i < points.size(); ++i) {
     points[i].track(cdMo);
     const std::string name = "p" + std::to_string(i);
-    desired.set(name + "*", pixel(points[i]));
-    task = task && tasks::point_to_point(name, name + "*");
+    index[name] = i;
+    task = task && tasks::point_to_target(name, tasks::Target::fixed(pixel(points[i])));
   }
   auto observe = [&](tasks::Views& views) {
     const vpHomogeneousMatrix cMo = robot.getPosition().inverse() * wMo;
     views = tasks::Views(1);
-    views[0] = desired;
     for (std::size_t i = 0; i < points.size(); ++i) {
       points[i].track(cMo);
       views[0].set("p" + std::to_string(i), pixel(points[i]));
@@ -108,20 +108,17 @@ VistaskRun vistask_run(bool adaptive) {
     return true;
   };
   auto depth = [&](std::size_t, const std::string& f) -> std::optional<double> {
-    if (f.back() == '*') return std::nullopt;
-    return points[static_cast<std::size_t>(f[1] - '0')].get_Z();
+    return points[index.at(f)].get_Z();
   };
   vs::ServoParams params;
   params.dt = 0.040;
-  params.frame = vpRobot::CAMERA_FRAME;
+  params.mode = vs::CommandMode::CameraTwist;
   params.law.lambda = 0.5;
   // vpServo's plain pseudo-inverse: no damping until the Jacobian is singular.
   params.law.singular_threshold = params.law.singular_floor;
   if (adaptive) params.law.adaptive = vs::AdaptiveGain{4.0, 0.4, 30.0};
-  const vs::FeatureMotion motion = vs::eye_in_hand_points({cam}, depth);
-  params.model = [&](const tasks::Task& t, const tasks::Views& v, vpMatrix& L) {
-    return vs::task_jacobian(t, v, motion, 6, L).ok();
-  };
+  params.source = vs::JacobianSource::Model;
+  params.model.features = vs::eye_in_hand_points({cam}, depth);
   vs::ServoLoop loop(robot, observe, params);
   // sum (x - x*)^2 < 1e-4 in normalised coordinates is rms < f sqrt(1e-4 / 8) in pixels.
   VistaskRun run;

@@ -1,8 +1,8 @@
 #pragma once
 //! \file test_robot.hpp
 //! A tiny deterministic arm for the servo tests: joints integrate the commanded velocity
-//! (q += q̇ dt), and two cameras see a robot feature "tip" through a mildly nonlinear map of q
-//! and a fixed "target".
+//! (q += q̇ dt), and two cameras see a robot feature "tip", a 3D point moved by a mildly
+//! nonlinear map of q, and a fixed "target".
 
 #include <cmath>
 #include <string>
@@ -44,19 +44,32 @@ class IntegratingArm : public vpRobotSimulator {
   vpColVector q_;
 };
 
-//! Pixel position of the tip in camera c for joint values q (4 joints): a linear map plus a
-//! small smooth nonlinearity.
-inline vpImagePoint tip_px(const vpColVector& q, unsigned c) {
-  static const double A[2][2][4] = {{{300, 80, -40, 20}, {-60, 250, 90, -30}},
-                                    {{-200, 120, 60, 150}, {40, -90, 260, 70}}};
-  double uv[2];
-  for (unsigned r = 0; r < 2; ++r) {
-    double s = (c == 0 ? 320.0 : 300.0) + (r == 0 ? 0.0 : -60.0);
-    for (unsigned j = 0; j < 4; ++j) s += A[c][r][j] * q[j];
-    s += 15.0 * std::sin(q[0] + q[1 + r]) + 5.0 * q[2] * q[3];
-    uv[r] = s;
+//! The tip's 3D position [m] for joint values q (4 joints): a linear map plus a small
+//! smooth nonlinearity, about 2 m in front of the cameras.
+inline vpColVector tip_m(const vpColVector& q) {
+  static const double A[3][4] = {{0.30, 0.08, -0.04, 0.02}, {-0.06, 0.25, 0.09, -0.03}, {0.05, -0.04, 0.20, 0.10}};
+  vpColVector p(3);
+  const double p0[3] = {0.0, -0.05, 2.0};
+  for (unsigned r = 0; r < 3; ++r) {
+    double s = p0[r];
+    for (unsigned j = 0; j < 4; ++j) s += A[r][j] * q[j];
+    s += 0.015 * std::sin(q[0] + q[1 + r]) + 0.005 * q[2] * q[3];
+    p[r] = s;
   }
-  return vpImagePoint(uv[1], uv[0]);  // vpImagePoint(i = v, j = u)
+  return p;
+}
+
+//! Pixel position of the tip in camera c: a pinhole camera (f = 800 px, centre (320, 240))
+//! at the origin looking along +z, and a second one 0.3 m to its right, turned 8 degrees
+//! towards it. Both views see one 3D point, so a point-to-point task constrains 3 DOF.
+inline vpImagePoint tip_px(const vpColVector& q, unsigned c) {
+  vpColVector p = tip_m(q);
+  if (c == 1) {
+    const double a = -8.0 * M_PI / 180.0, x = p[0] - 0.3, z = p[2];
+    p[0] = std::cos(a) * x - std::sin(a) * z;
+    p[2] = std::sin(a) * x + std::cos(a) * z;
+  }
+  return vpImagePoint(240.0 + 800.0 * p[1] / p[2], 320.0 + 800.0 * p[0] / p[2]);  // (i = v, j = u)
 }
 
 //! Views of the arm at q: "tip" and "target" in two cameras; the target is the tip at q_goal.

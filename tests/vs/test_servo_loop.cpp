@@ -45,7 +45,7 @@ TEST(ServoLoop, ConvergesOnPointToPoint) {
   ServoParams p;
   p.law.lambda = 2.0;
   ServoLoop loop(f.arm, f.observe(), p);
-  tasks::Stage stage{"reach", tasks::point_to_point("tip", "target"), 0.1, 400};
+  vs::Stage stage{"reach", tasks::point_to_point("tip", "target"), 0.1, 400};
   const vs::StageResult r = loop.run(stage);
   EXPECT_EQ(r.status, ServoStatus::Converged) << vs::to_string(r.status);
   EXPECT_LT(r.rms_px, 0.1);
@@ -142,7 +142,7 @@ TEST(ServoLoop, VelocityLimitsHold) {
   Fixture f;
   ServoParams p;
   p.law.lambda = 5.0;
-  p.law.qdot_max = vec({0.4, 0.4, 0.3, 0.3});
+  p.qdot_max = vec({0.4, 0.4, 0.3, 0.3});
   p.exploration.step = 0.01;
   ServoLoop loop(f.arm, f.observe(), p);
   const vs::StageResult r = loop.run({"reach", tasks::point_to_point("tip", "target"), 0.1, 400});
@@ -150,8 +150,8 @@ TEST(ServoLoop, VelocityLimitsHold) {
   bool saturated = false;
   for (const auto& row : loop.trace().rows())
     for (unsigned i = 0; i < row.qdot.size(); ++i) {
-      EXPECT_LE(std::abs(row.qdot[i]), p.law.qdot_max[i] + 1e-12);
-      saturated = saturated || std::abs(row.qdot[i]) > p.law.qdot_max[i] - 1e-9;
+      EXPECT_LE(std::abs(row.qdot[i]), p.qdot_max[i] + 1e-12);
+      saturated = saturated || std::abs(row.qdot[i]) > p.qdot_max[i] - 1e-9;
     }
   EXPECT_TRUE(saturated);
 }
@@ -161,7 +161,7 @@ TEST(ServoLoop, SequenceKeepsJacobianAcrossStages) {
   ServoParams p;
   p.law.lambda = 2.0;
   ServoLoop loop(f.arm, f.observe(), p);
-  tasks::Sequence seq;
+  vs::Sequence seq;
   seq.then({"approach", tasks::point_to_point("tip", "target"), 5.0, 300})
       .then({"close", tasks::point_to_point("tip", "target"), 0.05, 300});
   const vs::SequenceResult r = loop.run(seq);
@@ -199,19 +199,28 @@ TEST(ServoLoop, BadParamsThrowNamingTheValue) {
   p.q_min = vec({0, 0});
   EXPECT_NE(message(p).find("q_max has size 0"), std::string::npos) << message(p);
   p = {};
-  p.frame = vpRobot::CAMERA_FRAME;
+  p.mode = vs::CommandMode::CameraTwist;
   p.q_min = vec({0, 0});
   p.q_max = vec({1, 1});
-  EXPECT_NE(message(p).find("CAMERA_FRAME"), std::string::npos) << message(p);
+  EXPECT_NE(message(p).find("CameraTwist"), std::string::npos) << message(p);
   p = {};
-  p.law.qdot_max = vec({0.1, 0.1, 0.1, 0.1});
+  p.qdot_max = vec({0.1, 0.1, 0.1, 0.1});
   p.exploration.step = 0.01;  // 0.25 per step of 0.04 s
   EXPECT_NE(message(p).find("qdot_max[0] = 0.1"), std::string::npos) << message(p);
   p = {};
   p.broyden.alpha = 0.0;
   EXPECT_NE(message(p).find("alpha = 0"), std::string::npos);
   p = {};
-  p.frame = vpRobot::REFERENCE_FRAME;
-  EXPECT_NE(message(p).find("frame"), std::string::npos);
+  p.mode = static_cast<vs::CommandMode>(7);
+  EXPECT_NE(message(p).find("mode"), std::string::npos);
+  p = {};
+  p.source = vs::JacobianSource::Model;
+  EXPECT_NE(message(p).find("model is empty"), std::string::npos) << message(p);
+  p = {};
+  p.mode = vs::CommandMode::Admittance;
+  EXPECT_NE(message(p).find("wrench sensor"), std::string::npos) << message(p);
+  p = {};
+  p.qdot_max = vec({0.1, 0.1, 0.0, 0.1});
+  EXPECT_NE(message(p).find("qdot_max[2] = 0"), std::string::npos) << message(p);
   EXPECT_THROW(ServoLoop(f.arm, vs::Observe(), ServoParams{}), vistask::Error);
 }

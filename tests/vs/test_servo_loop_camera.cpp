@@ -58,7 +58,7 @@ TEST(ServoLoopCamera, ConvergesWithVpSimulatorCamera) {
     task = task && tasks::point_to_point("p" + std::to_string(i), "d" + std::to_string(i));
 
   vs::ServoParams p;
-  p.frame = vpRobot::CAMERA_FRAME;
+  p.mode = vs::CommandMode::CameraTwist;
   p.law.lambda = 1.0;
   p.exploration.step = 0.005;
   p.broyden.alpha = 0.5;

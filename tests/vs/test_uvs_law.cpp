@@ -1,4 +1,5 @@
 #include <vistask/vs/uvs_law.hpp>
+#include <vistask/vs/command.hpp>
 
 #include <cmath>
 #include <random>
@@ -51,7 +52,6 @@ TEST(UvsLaw, EqualsPseudoInverseWhenWellConditioned) {
       const vpColVector ref = -0.7 * (J.pseudoInverse() * e);
       EXPECT_LT((r.qdot - ref).frobeniusNorm(), 1e-9 * ref.frobeniusNorm())
           << m << "x" << n << " seed " << seed;
-      EXPECT_FALSE(r.saturated);
     }
   }
 }
@@ -95,9 +95,7 @@ TEST(UvsLaw, RankDeficientIsSingularWithZeroCommand) {
   std::mt19937 rng(2);
   vpMatrix J = random_matrix(12, 7, rng, 100.0);
   for (unsigned i = 0; i < 12; ++i) J[i][3] = 2.0 * J[i][1];  // dependent columns
-  UvsParams p;
-  p.qdot_max = vpColVector(7, 0.5);
-  const UvsResult r = UvsLaw(p).compute(J, random_vector(12, rng));
+  const UvsResult r = UvsLaw().compute(J, random_vector(12, rng));
   EXPECT_TRUE(r.singular());
   EXPECT_EQ(r.qdot.size(), 7u);
   EXPECT_EQ(r.qdot.frobeniusNorm(), 0.0);
@@ -106,36 +104,22 @@ TEST(UvsLaw, RankDeficientIsSingularWithZeroCommand) {
 
 TEST(UvsLaw, IllConditionedCommandStaysBounded) {
   UvsParams p;
-  p.qdot_max = vpColVector(7, 0.3);
   p.singular_floor = 0.0;  // never give up; rely on damping
   const UvsLaw law(p);
   std::mt19937 rng(4);
   for (double smin : {1e-2, 1e-5, 1e-9, 0.0}) {
     const vpMatrix J = with_singular_values(12, 7, {500, 400, 300, 200, 100, 50, smin}, rng);
-    const UvsResult r = law.compute(J, random_vector(12, rng, 50.0));
+    const vpColVector e = random_vector(12, rng, 50.0);
+    const UvsResult r = law.compute(J, e);
     ASSERT_TRUE(r.ok()) << smin;
     EXPECT_GT(r.damping, 0.0);
-    for (unsigned i = 0; i < 7; ++i) EXPECT_LE(std::abs(r.qdot[i]), 0.3 + 1e-12);
+    // Damping bounds the command by λ ‖e‖ / 2μ whatever σ_min, since σ / (σ² + μ²) <= 1 / 2μ.
+    EXPECT_LE(r.qdot.frobeniusNorm(), p.lambda * e.frobeniusNorm() / (2 * r.damping) * (1 + 1e-9));
+    // Shaped to 0.3 per joint.
+    vpColVector qdot = r.qdot;
+    vistask::vs::shape_command(qdot, vpColVector(), 0.04, {vpColVector(7, 0.3), {}, {}});
+    for (unsigned i = 0; i < 7; ++i) EXPECT_LE(std::abs(qdot[i]), 0.3 + 1e-12);
   }
-}
-
-TEST(UvsLaw, SaturationKeepsDirection) {
-  std::mt19937 rng(8);
-  const vpMatrix J = random_matrix(12, 7, rng, 10.0);
-  const vpColVector e = random_vector(12, rng, 100.0);
-  const UvsResult free = UvsLaw().compute(J, e);
-  UvsParams p;
-  p.qdot_max = vpColVector(7, 1.0);
-  for (unsigned i = 0; i < 7; ++i) p.qdot_max[i] = 0.05 * (1.0 + i);
-  const UvsResult sat = UvsLaw(p).compute(J, e);
-  ASSERT_TRUE(sat.saturated);
-  double s = 0.0, worst = 0.0;
-  for (unsigned i = 0; i < 7; ++i) {
-    s = std::max(s, std::abs(free.qdot[i]) / p.qdot_max[i]);
-    worst = std::max(worst, std::abs(sat.qdot[i]) / p.qdot_max[i]);
-  }
-  EXPECT_NEAR(worst, 1.0, 1e-12);  // one joint exactly at its limit
-  EXPECT_LT((sat.qdot * s - free.qdot).frobeniusNorm(), 1e-12 * free.qdot.frobeniusNorm());
 }
 
 TEST(UvsLaw, AdaptiveGainFollowsVpAdaptiveGain) {
@@ -163,9 +147,6 @@ TEST(UvsLaw, InvalidInputGivesZero) {
   const UvsResult r = law.compute(J, vpColVector(4, 1.0));
   EXPECT_EQ(r.status, UvsStatus::InvalidInput);
   EXPECT_EQ(r.qdot.frobeniusNorm(), 0.0);
-  UvsParams p;
-  p.qdot_max = vpColVector(3, 1.0);
-  EXPECT_EQ(UvsLaw(p).compute(J, vpColVector(4, 1.0)).status, UvsStatus::InvalidInput);
 }
 
 TEST(UvsLaw, BadParamsThrowNamingTheValue) {
@@ -189,10 +170,6 @@ TEST(UvsLaw, BadParamsThrowNamingTheValue) {
   p = {};
   p.max_damping = -1.0;
   EXPECT_NE(message(p).find("max_damping = -1"), std::string::npos);
-  p = {};
-  p.qdot_max = vpColVector(3, 1.0);
-  p.qdot_max[2] = 0.0;
-  EXPECT_NE(message(p).find("qdot_max[2] = 0"), std::string::npos);
   EXPECT_THROW(UvsLaw{p}, vistask::Error);
 }
 
@@ -205,8 +182,7 @@ TEST(UvsLaw, RankParameterTruncatesStructuralNullDirections) {
   UvsParams p;
   p.lambda = 0.7;
   EXPECT_EQ(UvsLaw(p).compute(J, e).status, UvsStatus::Singular);  // full rank expected
-  p.rank = 6;
-  const UvsResult r = UvsLaw(p).compute(J, e);
+  const UvsResult r = UvsLaw(p).compute(J, e, 6);
   ASSERT_EQ(r.status, UvsStatus::Ok);
   EXPECT_NEAR(r.sigma_min, 12.0, 1e-9);
   EXPECT_NEAR(r.sigma_max, 900.0, 1e-9);
@@ -215,5 +191,5 @@ TEST(UvsLaw, RankParameterTruncatesStructuralNullDirections) {
   for (unsigned i = 0; i < 7; ++i) EXPECT_NEAR(r.qdot[i], expected[i], 1e-9 * (1 + std::abs(expected[i])));
   // A rank-6 matrix that loses a sixth direction is singular again.
   const vpMatrix J5 = with_singular_values(12, 7, {900.0, 400.0, 200.0, 60.0, 40.0, 0.0, 0.0}, rng);
-  EXPECT_EQ(UvsLaw(p).compute(J5, e).status, UvsStatus::Singular);
+  EXPECT_EQ(UvsLaw(p).compute(J5, e, 6).status, UvsStatus::Singular);
 }

@@ -18,12 +18,12 @@ using WrenchSensor = std::function<bool(vpColVector& wrench)>;
 
 struct AdmittanceParams {
   //! Virtual mass and inertia per axis [kg, kg m²], each > 0 (size 6).
-  vpColVector mass{6, 2.0};
+  vpColVector mass = vpColVector(6, 2.0);
   //! Damping per axis [N s/m, N m s/rad], each >= 0 (size 6).
-  vpColVector damping{6, 40.0};
+  vpColVector damping = vpColVector(6, 40.0);
   //! Stiffness per axis [N/m, N m/rad], each >= 0 (size 6); 0 lets the frame drift with
   //! the wrench (pure damping).
-  vpColVector stiffness{6, 0.0};
+  vpColVector stiffness = vpColVector(6, 0.0);
   //! Throws vistask::Error naming the bad value.
   void validate() const;
 };
@@ -44,7 +44,7 @@ class Admittance {
 
  private:
   AdmittanceParams params_;
-  vpColVector x_{6, 0.0}, v_{6, 0.0};
+  vpColVector x_ = vpColVector(6, 0.0), v_ = vpColVector(6, 0.0);
 };
 
 }  // namespace vistask::vs
