@@ -2,6 +2,7 @@
 // same 200 seeded start configurations (each joint within +-0.3 rad of the pre-grasp pose,
 // every feature visible) with 0.3 px pixel noise and a budget of 300 servo iterations:
 //   - Broyden UVS: no calibration at all (exploratory motions, then eq. 3.5 updates);
+//   - the same with the windowed least-squares estimator in place of Broyden's update;
 //   - calibrated IBVS with the true camera model (intrinsics and wMc);
 //   - calibrated IBVS with a wrong model: focal lengths +20% (left) and -20% (right), both
 //     camera poses off by 5 cm and 5 degrees.
@@ -60,7 +61,9 @@ void run(benchmark::State& state, const std::string& arm, int controller) {
     iterations.clear();
     errors_mm.clear();
     for (int t = 0; t < kTrials; ++t) {
-      const trials::TrialResult r = trials::run_trial(scene, q0[t], 0.3, 1000 + t, 300, model);
+      const trials::TrialResult r = trials::run_trial(
+          scene, q0[t], 0.3, 1000 + t, 300, model, 0.5,
+          controller == 3 ? vs::JacobianSource::WindowedLeastSquares : vs::JacobianSource::Broyden);
       if (r.converged()) {
         ++converged;
         iterations.push_back(static_cast<double>(r.iterations));
@@ -76,6 +79,7 @@ void run(benchmark::State& state, const std::string& arm, int controller) {
 }  // namespace
 
 BENCHMARK_CAPTURE(run, wam_broyden_uvs, std::string("wam"), 0)->Iterations(1)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(run, wam_windowed_least_squares, std::string("wam"), 3)->Iterations(1)->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(run, wam_ibvs_true_model, std::string("wam"), 1)->Iterations(1)->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(run, wam_ibvs_wrong_model, std::string("wam"), 2)->Iterations(1)->Unit(benchmark::kMillisecond);
 

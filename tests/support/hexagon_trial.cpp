@@ -1,6 +1,7 @@
 #include "hexagon_trial.hpp"
 
 #include <algorithm>
+#include <map>
 
 
 #include <vistask/robots/simulated_arm.hpp>
@@ -80,6 +81,7 @@ vs::ServoParams trial_params(const robots::HexagonScene& scene) {
   // when the error stops falling.
   p.broyden.alpha = 0.25;
   p.broyden.min_step = 0.02;
+  p.windowed.min_step = 0.02;
   p.exploration.samples = 4;
   p.exploration.steps.resize(scene.arm->dof());
   for (unsigned i = 0; i < scene.arm->dof(); ++i)
@@ -90,32 +92,28 @@ vs::ServoParams trial_params(const robots::HexagonScene& scene) {
 
 TrialResult run_trial(const robots::HexagonScene& scene, const vpColVector& q0, double noise_px,
                       unsigned seed, std::size_t budget, const std::optional<CameraModel>& model,
-                      double grasp_tolerance_px) {
+                      double grasp_tolerance_px, vs::JacobianSource estimator) {
   vs::ServoParams params = trial_params(scene);
   robots::SimulatedArm arm(scene.arm, vpHomogeneousMatrix(), params.dt);
   if (model) {
-    // Calibrated IBVS: the model's cameras (intrinsics, wMc) and marker depths, chained
-    // with the arm's Jacobian: dE/dq = sum_f (dE/dp_f) (-K L_x cVe) eJe.
+    // Calibrated IBVS (ViSP's EYETOHAND_L_cVe_eJe): the model's cameras (intrinsics, wMc)
+    // and the gripper markers' positions in e, chained with the arm's Jacobian.
     std::vector<vpCameraParameters> cams;
     std::vector<vpHomogeneousMatrix> wMc;
     for (const auto& c : model->rig.cameras()) {
       cams.push_back(c.intrinsics);
       wMc.push_back(c.pose);
     }
-    auto depth = [&scene, &arm, wMc](std::size_t c, const std::string& f) -> std::optional<double> {
-      for (const robots::Marker& m : scene.markers)
-        if (m.name == f && m.attachment == robots::Attachment::EndEffector)
-          return (wMc[c].inverse() * arm.wMe() * m.position)[2];
-      return std::nullopt;
-    };
-    const vs::FeatureMotion motion = vs::through_robot(
-        vs::eye_to_hand_points(cams, wMc, [&arm] { return arm.wMe(); }, depth),
-        [&arm](vpMatrix& eJe) {
-          arm.get_eJe(eJe);
-          return true;
-        });
+    std::map<std::string, vpTranslationVector> points_e;
+    for (const robots::Marker& m : scene.markers)
+      if (m.attachment == robots::Attachment::EndEffector) points_e[m.name] = m.position;
     params.source = vs::JacobianSource::Model;
-    params.model.features = motion;
+    params.model = vs::eye_to_hand_model(cams, wMc, points_e, [&arm] { return arm.wMe(); }, [&arm](vpMatrix& eJe) {
+      arm.get_eJe(eJe);
+      return true;
+    });
+  } else {
+    params.source = estimator;
   }
   arm.setPosition(vpRobot::JOINT_STATE, q0);
   robots::NoiseSource noise({noise_px, seed});

@@ -46,12 +46,14 @@ struct TrialResult {
 };
 
 //! Runs approach (to 2 px) then grasp (to grasp_tolerance_px) from q0 with `noise_px`
-//! pixel noise (seeded), at most `budget` servo iterations in all. Broyden UVS when `model` is empty, else the
-//! calibrated law with the model's Jacobian recomputed at every step.
+//! pixel noise (seeded), at most `budget` servo iterations in all. Uncalibrated with the
+//! given estimator when `model` is empty, else the calibrated law with the model's
+//! Jacobian recomputed at every step.
 TrialResult run_trial(const robots::HexagonScene& scene, const vpColVector& q0, double noise_px,
                       unsigned seed, std::size_t budget = 300,
                       const std::optional<CameraModel>& model = std::nullopt,
-                      double grasp_tolerance_px = 0.5);
+                      double grasp_tolerance_px = 0.5,
+                      vs::JacobianSource estimator = vs::JacobianSource::Broyden);
 
 //! Approach to 2 px, then grasp to grasp_tolerance_px (thesis eq. 3.8), 300 iterations each.
 vs::Sequence hexagon_sequence(const robots::HexagonScene& scene, double grasp_tolerance_px);

@@ -119,6 +119,7 @@ ExplorationResult explore_jacobian(Plant& plant, const tasks::Task& task,
     return result;
   }
   const unsigned m = e0.size();
+  result.cameras = views.camera_count();
   result.J.resize(m, static_cast<unsigned>(n), true);
   Explorer ex(plant, task, t0, n, params.samples, result);
   vpColVector q_home = q0;

@@ -160,4 +160,38 @@ FeatureMotion through_robot(FeatureMotion camera_motion, TwistJacobian cJq) {
   };
 }
 
+ModelJacobian eye_to_hand_model(std::vector<vpCameraParameters> cameras, std::vector<vpHomogeneousMatrix> wMc,
+                                std::map<std::string, vpTranslationVector> points_e,
+                                std::function<vpHomogeneousMatrix()> wMe, ArmJacobian eJe) {
+  auto depth = [wMc, points_e, wMe](std::size_t c, const std::string& f) -> std::optional<double> {
+    const auto it = points_e.find(f);
+    if (it == points_e.end() || c >= wMc.size()) return std::nullopt;
+    return (wMc[c].inverse() * wMe() * it->second)[2];
+  };
+  ModelJacobian model;
+  model.features = through_robot(eye_to_hand_points(std::move(cameras), std::move(wMc), wMe, depth),
+                                 [eJe](vpMatrix& J) { return eJe(J); });
+  model.frames = [eJe](const std::string& frame, vpMatrix& J) { return frame == "e" && eJe(J); };
+  return model;
+}
+
+ModelJacobian eye_in_hand_model(std::vector<vpCameraParameters> cameras, FeatureDepth depth,
+                                const vpHomogeneousMatrix& eMc, ArmJacobian eJe) {
+  const vpVelocityTwistMatrix cVe(eMc.inverse());
+  auto cJq = [cVe, eJe](vpMatrix& J) {
+    vpMatrix e;
+    if (!eJe(e)) return false;
+    J = cVe * e;
+    return true;
+  };
+  ModelJacobian model;
+  model.features = through_robot(eye_in_hand_points(std::move(cameras), std::move(depth)), cJq);
+  model.frames = [cJq, eJe](const std::string& frame, vpMatrix& J) {
+    if (frame == "c") return cJq(J);
+    if (frame == "e") return eJe(J);
+    return false;
+  };
+  return model;
+}
+
 }  // namespace vistask::vs

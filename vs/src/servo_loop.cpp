@@ -176,12 +176,8 @@ ExplorationStatus ServoLoop::initialise(const tasks::Task& task) {
   state_.has_prev = false;
   JacobianEstimator* est = estimator_for(params_.source == JacobianSource::Model ? JacobianSource::Broyden : params_.source);
   const ExplorationResult r = explore_jacobian(plant_, task, params_.exploration, params_.q_min, params_.q_max);
-  if (r.status == ExplorationStatus::Ok) {
-    // Exploration evaluates the task, so its camera count is the observation's.
-    tasks::Views views;
-    const std::size_t cameras = plant_.observe(views) ? views.camera_count() : state_.views.camera_count();
-    est->reset(r.J, stacked_rank(task, cameras, r.J.getCols()));  // finite: errors are finite
-  }
+  if (r.status == ExplorationStatus::Ok)
+    est->reset(r.J, stacked_rank(task, r.cameras, r.J.getCols()));  // finite: errors are finite
   return r.status;
 }
 

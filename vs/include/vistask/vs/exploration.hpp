@@ -53,6 +53,8 @@ struct ExplorationResult {
   std::size_t joint{0};
   //! Velocity commands sent (each one step of dt).
   std::size_t moves{0};
+  //! Cameras of the observations the task was evaluated on.
+  std::size_t cameras{0};
 };
 
 //! Explores around the current q: for each joint i, command δ_i/dt along i for one step,

@@ -7,11 +7,13 @@
 
 #include <cstddef>
 #include <functional>
+#include <map>
 #include <optional>
 #include <string>
 #include <vector>
 
 #include <visp3/core/vpCameraParameters.h>
+#include <visp3/core/vpHomogeneousMatrix.h>
 #include <visp3/core/vpImagePoint.h>
 #include <visp3/core/vpMatrix.h>
 
@@ -86,5 +88,25 @@ using TwistJacobian = std::function<bool(vpMatrix& J)>;
 //! A camera-twist feature motion carried into the robot's velocity space:
 //! J_f(q̇) = J_f(v_c) cJq (ViSP's EYEINHAND_L_cVe_eJe form for an arm).
 FeatureMotion through_robot(FeatureMotion camera_motion, TwistJacobian cJq);
+
+//! Reads the robot's end-effector Jacobian eJe (6 x dof, twist of e in e per joint rate);
+//! false when it cannot. For a vpRobot: [&robot](vpMatrix& J) { robot.get_eJe(J); return true; }.
+using ArmJacobian = std::function<bool(vpMatrix& eJe)>;
+
+//! Calibrated eye-to-hand IBVS in joint space (ViSP's EYETOHAND_L_cVe_eJe): the named
+//! features are points on the end-effector at known positions p_e [m] (in e), seen by
+//! fixed cameras of known intrinsics and poses wMc; their depths come from the same model
+//! at the current wMe. Other features (scene points) do not move. The model is what the
+//! caller believes, not the simulator's truth.
+ModelJacobian eye_to_hand_model(std::vector<vpCameraParameters> cameras, std::vector<vpHomogeneousMatrix> wMc,
+                                std::map<std::string, vpTranslationVector> points_e,
+                                std::function<vpHomogeneousMatrix()> wMe, ArmJacobian eJe);
+
+//! Calibrated eye-in-hand IBVS in joint space (ViSP's EYEINHAND_L_cVe_eJe): a camera at eMc
+//! on the end-effector, features at the depths `depth` gives (scene points), chained with
+//! cVe eJe. The frame part gives the twist of "c" (cVe eJe) and of "e" (eJe), for Cartesian
+//! terms such as a PBVS pose error.
+ModelJacobian eye_in_hand_model(std::vector<vpCameraParameters> cameras, FeatureDepth depth,
+                                const vpHomogeneousMatrix& eMc, ArmJacobian eJe);
 
 }  // namespace vistask::vs
