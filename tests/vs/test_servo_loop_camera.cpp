@@ -6,30 +6,11 @@
 #include <cmath>
 
 #include <gtest/gtest.h>
-#include <visp3/core/vpCameraParameters.h>
-#include <visp3/core/vpMeterPixelConversion.h>
-#include <visp3/core/vpPoint.h>
-#include <visp3/robot/vpSimulatorCamera.h>
+
+#include "camera_scene.hpp"
 
 using namespace vistask;
-
-namespace {
-
-const vpCameraParameters kCam(800.0, 800.0, 320.0, 240.0);
-
-std::vector<vpPoint> square() {
-  return {vpPoint(-0.1, -0.1, 0), vpPoint(0.1, -0.1, 0), vpPoint(0.1, 0.1, 0),
-          vpPoint(-0.1, 0.1, 0)};
-}
-
-vpImagePoint project(vpPoint P, const vpHomogeneousMatrix& cMo) {
-  P.track(cMo);  // vpPoint::project of the point in the camera frame
-  double u = 0, v = 0;
-  vpMeterPixelConversion::convertPoint(kCam, P.get_x(), P.get_y(), u, v);
-  return vpImagePoint(v, u);
-}
-
-}  // namespace
+using namespace vistask::vs::test;
 
 TEST(ServoLoopCamera, ConvergesWithVpSimulatorCamera) {
   const vpHomogeneousMatrix cdMo(0.0, 0.0, 0.75, 0.0, 0.0, 0.0);
@@ -40,22 +21,11 @@ TEST(ServoLoopCamera, ConvergesWithVpSimulatorCamera) {
   robot.setSamplingTime(0.04);
   robot.setPosition(wMo * cMo0.inverse());
 
-  const auto points = square();
-  std::vector<vpImagePoint> desired;
-  for (const auto& P : points) desired.push_back(project(P, cdMo));
-
-  vs::Observe observe = [&](tasks::Views& views) {
-    const vpHomogeneousMatrix cMo = robot.getPosition().inverse() * wMo;
-    views = tasks::Views(1);
-    for (std::size_t i = 0; i < points.size(); ++i) {
-      views[0].set("p" + std::to_string(i), project(points[i], cMo));
-      views[0].set("d" + std::to_string(i), desired[i]);
-    }
+  const vs::Observe observe = [&](tasks::Views& views) {
+    observe_square(robot, views);
     return true;
   };
-  tasks::Task task = tasks::point_to_point("p0", "d0");
-  for (int i = 1; i < 4; ++i)
-    task = task && tasks::point_to_point("p" + std::to_string(i), "d" + std::to_string(i));
+  const tasks::Task task = square_task(cdMo);
 
   vs::ServoParams p;
   p.mode = vs::CommandMode::CameraTwist;

@@ -1,0 +1,269 @@
+// The servo loop running the task model: DOF selection, moving and failing targets,
+// priority levels without rows, admittance, stage guards, events, time limits and
+// observers.
+
+#include <vistask/vs/servo_loop.hpp>
+
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+
+#include <gtest/gtest.h>
+
+#include <vistask/tasks/error.hpp>
+
+#include "camera_scene.hpp"
+#include "test_robot.hpp"
+
+using namespace vistask;
+using vistask::vs::ServoStatus;
+using vistask::vs::test::IntegratingArm;
+
+namespace {
+
+vpColVector vec(std::initializer_list<double> v) {
+  vpColVector out(static_cast<unsigned>(v.size()));
+  unsigned i = 0;
+  for (double x : v) out[i++] = x;
+  return out;
+}
+
+// The 4-joint test arm whose tip is seen by two cameras, and the tip at q_goal as a target.
+struct ArmFixture {
+  vpColVector q0 = vec({0.1, -0.2, 0.15, 0.05});
+  vpColVector q_goal = vec({0.3, 0.1, -0.05, 0.2});
+  IntegratingArm arm{q0, 0.04};
+  vs::Observe observe() {
+    return [this](tasks::Views& views) {
+      views = tasks::Views(2);
+      for (unsigned c = 0; c < 2; ++c) views[c].set("tip", vs::test::tip_px(arm.q(), c));
+      return true;
+    };
+  }
+  tasks::Target goal() const {
+    return tasks::Target::per_camera({vs::test::tip_px(q_goal, 0), vs::test::tip_px(q_goal, 1)});
+  }
+};
+
+// A free camera 4 cm and a few degrees off the desired view of the square.
+struct CameraFixture {
+  vpHomogeneousMatrix cdMo = vpHomogeneousMatrix(0.0, 0.0, 0.75, 0.0, 0.0, 0.0);
+  vpSimulatorCamera robot;
+  CameraFixture(const vpHomogeneousMatrix& offset = vpHomogeneousMatrix(0.03, -0.02, 0.04, 0, 0, 0)) {
+    robot.setSamplingTime(0.04);
+    robot.setPosition((offset * cdMo).inverse());  // wMc, object at the world origin
+  }
+  vs::Observe observe() {
+    return [this](tasks::Views& views) {
+      vs::test::observe_square(robot, views);
+      return true;
+    };
+  }
+  vs::ServoParams params() const {
+    vs::ServoParams p;
+    p.mode = vs::CommandMode::CameraTwist;
+    p.exploration.step = 0.005;
+    p.broyden.alpha = 0.5;
+    return p;
+  }
+};
+
+// Counts what an observer is shown.
+struct Counter final : vs::Observer {
+  int steps{0}, starts{0}, ends{0};
+  std::vector<std::string> stage_names;
+  void on_step(const vs::StepSummary&) override { ++steps; }
+  void on_stage_start(std::size_t, const vs::Stage& s) override {
+    ++starts;
+    stage_names.push_back(s.name);
+  }
+  void on_stage_end(std::size_t, const vs::Stage&, const vs::StageResult&) override { ++ends; }
+};
+
+}  // namespace
+
+TEST(DofSelection, ATaskRestrictedToTranslationsCommandsExactlyZeroRotation) {
+  CameraFixture f;
+  vs::ServoLoop loop(f.robot, f.observe(), f.params());
+  const vs::StageResult r =
+      loop.run({"translate", vs::test::square_task(f.cdMo).only(tasks::DofSelection::translations()), 0.3, 400});
+  EXPECT_EQ(r.status, ServoStatus::Converged) << r.reason;
+  std::size_t moving = 0;
+  for (const vs::TraceRow& row : loop.trace().rows()) {
+    ASSERT_EQ(row.qdot.size(), 6u);
+    for (unsigned i = 3; i < 6; ++i) EXPECT_EQ(row.qdot[i], 0.0) << "step " << row.iteration;
+    if (std::abs(row.qdot[0]) + std::abs(row.qdot[1]) + std::abs(row.qdot[2]) > 0) ++moving;
+  }
+  EXPECT_GT(moving, 10u);
+  // The 3D meaning: the camera translated back onto the desired pose.
+  const vpHomogeneousMatrix cdMc = f.cdMo * f.robot.getPosition();
+  EXPECT_LT(cdMc.getTranslationVector().frobeniusNorm(), 2e-3);
+}
+
+TEST(DofSelection, JointSelectionLeavesTheOtherJointsStill) {
+  ArmFixture f;
+  vs::ServoParams p;
+  p.law.lambda = 2.0;
+  vs::ServoLoop loop(f.arm, f.observe(), p);
+  loop.run({"three joints", tasks::point_to_target("tip", f.goal()).only(tasks::DofSelection::only({0, 1, 2})), 0.1, 400});
+  const double q3 = f.arm.q()[3];
+  for (const vs::TraceRow& row : loop.trace().rows()) {
+    ASSERT_EQ(row.qdot.size(), 4u);
+    EXPECT_EQ(row.qdot[3], 0.0);
+  }
+  EXPECT_EQ(q3, f.q0[3]);  // exploration moves it and brings it back exactly
+}
+
+TEST(ServoLoopBadInput, ATargetThatThrowsStopsTheRobotInTheSameCycle) {
+  for (const bool nan : {false, true}) {
+    ArmFixture f;
+    const tasks::Target good = f.goal();
+    const tasks::Target flaky = tasks::Target::moving(
+        [good, nan](std::size_t c, double t) -> std::optional<tasks::TargetSample> {
+          if (t > 1.0) {
+            if (!nan) throw std::runtime_error("tracker crashed");
+            return tasks::TargetSample{vpImagePoint(NAN, 0), std::nullopt};
+          }
+          tasks::TargetSample s;
+          good.sample(c, t, s);
+          return s;
+        },
+        "flaky", false);
+    vs::ServoParams p;
+    p.law.lambda = 0.5;
+    vs::ServoLoop loop(f.arm, f.observe(), p);
+    const vs::StageResult r = loop.run({"reach", tasks::point_to_target("tip", flaky), 1e-6, 400});
+    EXPECT_EQ(r.status, ServoStatus::FeaturesLost);
+    EXPECT_EQ(r.eval.status, tasks::EvalStatus::TargetInvalid);
+    EXPECT_NE(r.reason.find("point_to_target(tip, flaky)"), std::string::npos) << r.reason;
+    EXPECT_EQ(f.arm.last_velocity.frobeniusNorm(), 0.0);
+    EXPECT_EQ(loop.trace().rows().back().qdot.frobeniusNorm(), 0.0);
+  }
+}
+
+TEST(ServoLoopBadInput, APriorityLevelWithoutRowsStopsWithAReason) {
+  ArmFixture f;
+  vs::ServoLoop loop(f.arm, [](tasks::Views& views) {
+    views = tasks::Views(0);  // a rig without cameras: image levels have no rows
+    return true;
+  }, vs::ServoParams{});
+  const vs::StageResult r = loop.run({"reach", tasks::point_to_point("tip", "x"), 0.1, 10});
+  EXPECT_EQ(r.status, ServoStatus::FeaturesLost);
+  EXPECT_NE(r.reason.find("priority level 0 has no rows"), std::string::npos) << r.reason;
+  EXPECT_EQ(f.arm.last_velocity.frobeniusNorm(), 0.0);
+}
+
+TEST(Admittance, AWrenchDrivesTheDirectionVisionLeavesFree) {
+  // Hybrid control: vision may use every twist component but v_x; a constant 2 N push
+  // along the camera's x axis drives v_x through the admittance, at F / D = 2 / 40 =
+  // 0.05 m/s once the virtual mass has caught up. Vision keeps the square in view by the
+  // other components meanwhile (it cannot cancel a translation by rotating, only follow).
+  CameraFixture f{vpHomogeneousMatrix(0, 0, 0, vpMath::rad(2), 0, 0)};
+  vs::ServoParams p = f.params();
+  p.mode = vs::CommandMode::Admittance;
+  p.wrench = [](vpColVector& w) {
+    w = vpColVector(6, 0.0);
+    w[0] = 2.0;
+    return true;
+  };
+  vs::ServoLoop loop(f.robot, f.observe(), p);
+  const vs::Stage stage("hold", vs::test::square_task(f.cdMo).only(tasks::DofSelection::only({1, 2, 3, 4, 5})), 1e-9, 100);
+  const vs::StageResult r = loop.run(stage);
+  EXPECT_EQ(r.status, ServoStatus::IterationLimit) << r.reason;
+  const vs::TraceRow& before = loop.trace().rows()[loop.trace().size() - 2];
+  EXPECT_NEAR(before.qdot[0], 0.05, 1e-3);  // the admittance's steady twist, vision adds nothing
+  double x = 0.0;
+  for (const vs::TraceRow& row : loop.trace().rows())
+    if (row.qdot.size() == 6) x += row.qdot[0] * p.dt;
+  EXPECT_GT(x, 0.1);
+  // Vision turns the camera about its y axis to follow the square the push moves away.
+  EXPECT_GT(std::abs(before.qdot[4]), 1e-3);
+}
+
+TEST(Admittance, ANanWrenchStopsTheRobotInTheSameCycle) {
+  CameraFixture f;
+  vs::ServoParams p = f.params();
+  p.mode = vs::CommandMode::Admittance;
+  int reads = 0;
+  p.wrench = [&reads](vpColVector& w) {
+    w = vpColVector(6, 0.0);
+    if (++reads > 5) w[2] = NAN;
+    return true;
+  };
+  vs::ServoLoop loop(f.robot, f.observe(), p);
+  const vs::StageResult r = loop.run({"align", vs::test::square_task(f.cdMo), 0.3, 100});
+  EXPECT_EQ(r.status, ServoStatus::SensorError);
+  EXPECT_NE(r.reason.find("wrench"), std::string::npos) << r.reason;
+  EXPECT_EQ(r.iterations, 6u);
+  EXPECT_EQ(loop.trace().rows().back().qdot.frobeniusNorm(), 0.0);
+  vs::ServoParams no_sensor = f.params();
+  no_sensor.mode = vs::CommandMode::Admittance;
+  EXPECT_THROW(vs::ServoLoop(f.robot, f.observe(), no_sensor), vistask::Error);
+}
+
+TEST(StageLogic, GuardsEndAStageAndLetTheSequenceGoOn) {
+  ArmFixture f;
+  vs::ServoParams p;
+  p.law.lambda = 2.0;
+  vs::ServoLoop loop(f.arm, f.observe(), p);
+  auto counter = std::make_shared<Counter>();
+  loop.add_observer(counter);
+  vs::Stage near("near", tasks::point_to_target("tip", f.goal()), 1e-9, 400);
+  near.guards.push_back({"within 5 px", [](const vs::StepSummary& s) { return s.evaluated && s.rms_px < 5.0; }});
+  vs::Sequence seq;
+  seq.then(near).then({"fine", tasks::point_to_target("tip", f.goal()), 0.1, 400});
+  const vs::SequenceResult r = loop.run(seq);
+  ASSERT_EQ(r.stages.size(), 2u);
+  EXPECT_EQ(r.stages[0].exit, vs::StageExit::Guard);
+  EXPECT_EQ(r.stages[0].exit_name, "within 5 px");
+  EXPECT_EQ(r.stages[0].status, ServoStatus::Stopped);
+  EXPECT_LT(r.stages[0].rms_px, 5.0);
+  EXPECT_EQ(r.stages[1].exit, vs::StageExit::Converged);
+  EXPECT_EQ(r.status, ServoStatus::Converged);
+  EXPECT_EQ(counter->starts, 2);
+  EXPECT_EQ(counter->ends, 2);
+  EXPECT_EQ(counter->stage_names, (std::vector<std::string>{"near", "fine"}));
+  EXPECT_EQ(static_cast<std::size_t>(counter->steps), r.stages[0].iterations + r.stages[1].iterations);
+  // Trace rows carry the stage index.
+  EXPECT_EQ(loop.trace().rows().front().stage, 0u);
+  EXPECT_EQ(loop.trace().rows().back().stage, 1u);
+}
+
+TEST(StageLogic, EventsPostedBetweenStepsEndTheStagesThatListThem) {
+  ArmFixture f;
+  vs::ServoLoop loop(f.arm, f.observe(), vs::ServoParams{});
+  // An observer plays the user: a "cancel" click after the 5th step.
+  struct Clicker final : vs::Observer {
+    vs::ServoLoop* loop{nullptr};
+    void on_step(const vs::StepSummary& s) override {
+      if (s.stage_iteration == 5) loop->post("cancel");
+    }
+  };
+  auto clicker = std::make_shared<Clicker>();
+  clicker->loop = &loop;
+  loop.add_observer(clicker);
+  vs::Stage stage("reach", tasks::point_to_target("tip", f.goal()), 1e-9, 400);
+  stage.exit_events = {"cancel"};
+  const vs::StageResult r = loop.run(stage);
+  EXPECT_EQ(r.exit, vs::StageExit::Event);
+  EXPECT_EQ(r.exit_name, "cancel");
+  EXPECT_EQ(r.iterations, 5u);
+  EXPECT_EQ(f.arm.last_velocity.frobeniusNorm(), 0.0);
+  // An event the stage does not list is dropped, not kept for later.
+  loop.post("unrelated");
+  vs::Stage short_stage("short", tasks::point_to_target("tip", f.goal()), 1e-9, 3);
+  EXPECT_EQ(loop.run(short_stage).exit, vs::StageExit::IterationLimit);
+}
+
+TEST(StageLogic, ATimeLimitCountsTheStagesLoopTime) {
+  ArmFixture f;
+  vs::ServoLoop loop(f.arm, f.observe(), vs::ServoParams{});
+  vs::Stage stage("reach", tasks::point_to_target("tip", f.goal()), 1e-9, 1000);
+  stage.max_time = 1.0;
+  const vs::StageResult r = loop.run(stage);
+  EXPECT_EQ(r.status, ServoStatus::TimeLimit);
+  EXPECT_EQ(r.exit, vs::StageExit::TimeLimit);
+  // 16 exploratory moves and the steps, 0.04 s each, until 1 s had passed.
+  EXPECT_GE(loop.time(), 1.0);
+  EXPECT_LT(loop.time(), 1.0 + 2 * 0.04);
+}
