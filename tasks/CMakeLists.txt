@@ -7,5 +7,6 @@ vistask_add_module(tasks
     src/primitives.cpp
     src/target.cpp
     src/task.cpp
+    src/testing.cpp
     src/unit.cpp
   PUBLIC visp_core)
