@@ -1,5 +1,6 @@
 vistask_add_module(tasks
   SOURCES
+    src/conic.cpp
     src/decidability.cpp
     src/dof_selection.cpp
     src/image_line.cpp
