@@ -4,6 +4,7 @@ vistask_add_module(tasks
     src/decidability.cpp
     src/dof_selection.cpp
     src/image_line.cpp
+    src/joint.cpp
     src/polyline.cpp
     src/primitive.cpp
     src/primitives.cpp
