@@ -1,5 +1,6 @@
 vistask_add_module(tasks
   SOURCES
+    src/cartesian.cpp
     src/conic.cpp
     src/decidability.cpp
     src/dof_selection.cpp
