@@ -13,7 +13,9 @@ bool ends_with(const std::string& s, const std::string& tail) {
   return s.size() >= tail.size() && s.compare(s.size() - tail.size(), tail.size(), tail) == 0;
 }
 
-bool starts_with(const std::string& s, const std::string& head) { return s.compare(0, head.size(), head) == 0; }
+bool starts_with(const std::string& s, const std::string& head) {
+  return s.compare(0, head.size(), head) == 0;
+}
 
 void require_names(const std::string& term, const std::string& pose, const std::string& frame) {
   if (pose.empty()) throw Error(term + ": the pose name is empty");
@@ -21,7 +23,8 @@ void require_names(const std::string& term, const std::string& pose, const std::
 }
 
 // A pose aMb whose moving frame is b: its name ends with "M" + b.
-void require_child_frame(const std::string& term, const std::string& pose, const std::string& frame) {
+void require_child_frame(const std::string& term, const std::string& pose,
+                         const std::string& frame) {
   require_names(term, pose, frame);
   if (!ends_with(pose, "M" + frame) || pose.size() == frame.size() + 1)
     throw Error(term + ": the pose '" + pose + "' is not the pose of the frame '" + frame +
@@ -29,7 +32,8 @@ void require_child_frame(const std::string& term, const std::string& pose, const
 }
 
 // A pose cMo whose moving frame is c: its name starts with c + "M".
-void require_parent_frame(const std::string& term, const std::string& pose, const std::string& frame) {
+void require_parent_frame(const std::string& term, const std::string& pose,
+                          const std::string& frame) {
   require_names(term, pose, frame);
   if (!starts_with(pose, frame + "M") || pose.size() == frame.size() + 1)
     throw Error(term + ": the pose '" + pose + "' is not a pose in the frame '" + frame +
@@ -44,7 +48,8 @@ bool finite_pose(const vpHomogeneousMatrix& M) {
 }
 
 // The measured pose, or the status that says why it cannot be used.
-EvalResult read_pose(const EvalContext& ctx, const std::string& name, const vpHomogeneousMatrix*& M) {
+EvalResult read_pose(const EvalContext& ctx, const std::string& name,
+                     const vpHomogeneousMatrix*& M) {
   M = ctx.views.pose(name);
   if (M == nullptr) return EvalResult::with(EvalStatus::PoseMissing, name);
   if (!finite_pose(*M)) return EvalResult::degenerate(name);
@@ -58,7 +63,8 @@ std::string triple(double x, double y, double z) {
 }
 
 void unit_vector(const std::string& what, const vpColVector& v, double (&out)[3]) {
-  if (v.size() != 3) throw Error(what + " must have 3 coordinates, got " + std::to_string(v.size()));
+  if (v.size() != 3)
+    throw Error(what + " must have 3 coordinates, got " + std::to_string(v.size()));
   for (unsigned i = 0; i < 3; ++i)
     if (!std::isfinite(v[i])) throw Error(what + " " + triple(v[0], v[1], v[2]) + " is not finite");
   const double n = std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
@@ -91,7 +97,8 @@ bool same_matrix(const vpHomogeneousMatrix& a, const vpHomogeneousMatrix& b) {
 
 // ---- frame_position ------------------------------------------------------------------------
 
-FramePosition::FramePosition(std::string pose, std::string frame, const vpTranslationVector& t_desired)
+FramePosition::FramePosition(std::string pose, std::string frame,
+                             const vpTranslationVector& t_desired)
     : pose_(std::move(pose)), frame_(std::move(frame)), t_desired_(t_desired) {
   require_child_frame("frame_position", pose_, frame_);
   for (unsigned i = 0; i < 3; ++i)
@@ -101,7 +108,8 @@ FramePosition::FramePosition(std::string pose, std::string frame, const vpTransl
 }
 
 std::string FramePosition::name() const {
-  return "frame_position(" + pose_ + ", " + triple(t_desired_[0], t_desired_[1], t_desired_[2]) + " m)";
+  return "frame_position(" + pose_ + ", " + triple(t_desired_[0], t_desired_[1], t_desired_[2]) +
+         " m)";
 }
 
 EvalResult FramePosition::evaluate(const EvalContext& ctx, double* e) const {
@@ -124,8 +132,9 @@ EvalResult FramePosition::twist_jacobian(const EvalContext& ctx, double* J) cons
 
 bool FramePosition::same_as(const Primitive& other) const {
   const auto* o = dynamic_cast<const FramePosition*>(&other);
-  return o != nullptr && o->pose_ == pose_ && o->frame_ == frame_ && o->t_desired_[0] == t_desired_[0] &&
-         o->t_desired_[1] == t_desired_[1] && o->t_desired_[2] == t_desired_[2];
+  return o != nullptr && o->pose_ == pose_ && o->frame_ == frame_ &&
+         o->t_desired_[0] == t_desired_[0] && o->t_desired_[1] == t_desired_[1] &&
+         o->t_desired_[2] == t_desired_[2];
 }
 
 // ---- axis_alignment ------------------------------------------------------------------------
@@ -147,7 +156,8 @@ EvalResult AxisAlignment::evaluate(const EvalContext& ctx, double* e) const {
   const vpHomogeneousMatrix* aMb = nullptr;
   if (EvalResult r = read_pose(ctx, pose_, aMb); !r.ok()) return r;
   for (unsigned r = 0; r < 3; ++r)
-    e[r] = (*aMb)[r][0] * axis_[0] + (*aMb)[r][1] * axis_[1] + (*aMb)[r][2] * axis_[2] - direction_[r];
+    e[r] =
+        (*aMb)[r][0] * axis_[0] + (*aMb)[r][1] * axis_[1] + (*aMb)[r][2] * axis_[2] - direction_[r];
   return {};
 }
 
@@ -199,7 +209,8 @@ void theta_u_interaction(const vpThetaUVector& tu, double* L) {
     }
 }
 
-PoseTranslationError::PoseTranslationError(std::string pose, std::string frame, const vpHomogeneousMatrix& cdMo)
+PoseTranslationError::PoseTranslationError(std::string pose, std::string frame,
+                                           const vpHomogeneousMatrix& cdMo)
     : pose_(std::move(pose)), frame_(std::move(frame)), cdMo_(cdMo) {
   require_parent_frame("pose_translation_error", pose_, frame_);
   require_desired_pose("pose_translation_error(" + pose_ + ")", cdMo_);
@@ -234,7 +245,8 @@ bool PoseTranslationError::same_as(const Primitive& other) const {
   return o != nullptr && o->pose_ == pose_ && o->frame_ == frame_ && same_matrix(o->cdMo_, cdMo_);
 }
 
-PoseRotationError::PoseRotationError(std::string pose, std::string frame, const vpHomogeneousMatrix& cdMo)
+PoseRotationError::PoseRotationError(std::string pose, std::string frame,
+                                     const vpHomogeneousMatrix& cdMo)
     : pose_(std::move(pose)), frame_(std::move(frame)), cdMo_(cdMo) {
   require_parent_frame("pose_rotation_error", pose_, frame_);
   require_desired_pose("pose_rotation_error(" + pose_ + ")", cdMo_);
@@ -274,7 +286,8 @@ bool PoseRotationError::same_as(const Primitive& other) const {
 
 // ---- builders ------------------------------------------------------------------------------
 
-Task frame_position(const std::string& pose, const std::string& frame, const vpTranslationVector& t_desired) {
+Task frame_position(const std::string& pose, const std::string& frame,
+                    const vpTranslationVector& t_desired) {
   return Task(std::make_shared<FramePosition>(pose, frame, t_desired));
 }
 
@@ -283,15 +296,18 @@ Task axis_alignment(const std::string& pose, const std::string& frame, const vpC
   return Task(std::make_shared<AxisAlignment>(pose, frame, axis_b, direction_a));
 }
 
-Task pose_translation_error(const std::string& pose, const std::string& frame, const vpHomogeneousMatrix& cdMo) {
+Task pose_translation_error(const std::string& pose, const std::string& frame,
+                            const vpHomogeneousMatrix& cdMo) {
   return Task(std::make_shared<PoseTranslationError>(pose, frame, cdMo));
 }
 
-Task pose_rotation_error(const std::string& pose, const std::string& frame, const vpHomogeneousMatrix& cdMo) {
+Task pose_rotation_error(const std::string& pose, const std::string& frame,
+                         const vpHomogeneousMatrix& cdMo) {
   return Task(std::make_shared<PoseRotationError>(pose, frame, cdMo));
 }
 
-Task pose_error(const std::string& pose, const std::string& frame, const vpHomogeneousMatrix& cdMo) {
+Task pose_error(const std::string& pose, const std::string& frame,
+                const vpHomogeneousMatrix& cdMo) {
   return pose_translation_error(pose, frame, cdMo) && pose_rotation_error(pose, frame, cdMo);
 }
 

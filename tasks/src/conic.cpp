@@ -10,7 +10,9 @@ namespace vistask::tasks {
 
 namespace {
 
-bool finite(const vpImagePoint& p) { return std::isfinite(p.get_u()) && std::isfinite(p.get_v()); }
+bool finite(const vpImagePoint& p) {
+  return std::isfinite(p.get_u()) && std::isfinite(p.get_v());
+}
 
 // Eigenvalues of the symmetric [[a11, a12], [a12, a22]], the smaller first.
 void eigenvalues(double a11, double a12, double a22, double& lo, double& hi) {
@@ -47,11 +49,13 @@ void semi_axes(const std::string& where, double a11, double a12, double a22, dou
 ImageConic::ImageConic(double a11, double a12, double a22, double cu, double cv)
     : a11_(a11), a12_(a12), a22_(a22), cu_(cu), cv_(cv) {}
 
-ImageConic ImageConic::ellipse(const vpImagePoint& centre_px, double a_px, double b_px, double angle_rad) {
+ImageConic ImageConic::ellipse(const vpImagePoint& centre_px, double a_px, double b_px,
+                               double angle_rad) {
   std::ostringstream msg;
   msg << "ImageConic::ellipse: ";
   if (!finite(centre_px)) {
-    msg << "the centre (u=" << centre_px.get_u() << ", v=" << centre_px.get_v() << ") is not finite";
+    msg << "the centre (u=" << centre_px.get_u() << ", v=" << centre_px.get_v()
+        << ") is not finite";
     throw Error(msg.str());
   }
   if (!std::isfinite(angle_rad)) {
@@ -67,9 +71,10 @@ ImageConic ImageConic::ellipse(const vpImagePoint& centre_px, double a_px, doubl
   const double c = std::cos(angle_rad), s = std::sin(angle_rad);
   const double ia = 1.0 / (a_px * a_px), ib = 1.0 / (b_px * b_px);
   // A = R diag(1/a², 1/b²) Rᵀ, R the rotation by angle_rad in (u, v).
-  ImageConic conic(c * c * ia + s * s * ib, c * s * (ia - ib), s * s * ia + c * c * ib, centre_px.get_u(),
-                   centre_px.get_v());
-  semi_axes("ImageConic::ellipse", conic.a11_, conic.a12_, conic.a22_, conic.major_px_, conic.minor_px_);
+  ImageConic conic(c * c * ia + s * s * ib, c * s * (ia - ib), s * s * ia + c * c * ib,
+                   centre_px.get_u(), centre_px.get_v());
+  semi_axes("ImageConic::ellipse", conic.a11_, conic.a12_, conic.a22_, conic.major_px_,
+            conic.minor_px_);
   return conic;
 }
 
@@ -119,8 +124,9 @@ ImageConic ImageConic::from_matrix(const vpMatrix& C_in) {
   const double f_centre = k + b1 * cu + b2 * cv;
   if (!(f_centre < 0.0)) {
     std::ostringstream msg;
-    msg << where << ": C has no real point (an imaginary ellipse or a single point): at its centre (u="
-        << cu << ", v=" << cv << ") p̃ᵀ C p̃ = " << f_centre
+    msg << where
+        << ": C has no real point (an imaginary ellipse or a single point): at its centre (u=" << cu
+        << ", v=" << cv << ") p̃ᵀ C p̃ = " << f_centre
         << " has the sign of the 2x2 block, it must have the opposite sign";
     throw Error(msg.str());
   }
@@ -178,7 +184,8 @@ std::string ImageConic::describe() const {
 }
 
 bool operator==(const ImageConic& a, const ImageConic& b) {
-  return a.a11_ == b.a11_ && a.a12_ == b.a12_ && a.a22_ == b.a22_ && a.cu_ == b.cu_ && a.cv_ == b.cv_;
+  return a.a11_ == b.a11_ && a.a12_ == b.a12_ && a.a22_ == b.a22_ && a.cu_ == b.cu_ &&
+         a.cv_ == b.cv_;
 }
 
 // ---- PointOnConic --------------------------------------------------------------------------
@@ -191,7 +198,8 @@ PointOnConic::PointOnConic(std::string p, ImageConic conic)
 PointOnConic::PointOnConic(std::string p, std::vector<std::optional<ImageConic>> conics)
     : p_(std::move(p)), shared_(false), conics_(std::move(conics)) {
   if (p_.empty()) throw Error("point_on_conic: the feature name is empty");
-  if (conics_.empty()) throw Error("point_on_conic(" + p_ + "): the list of per-camera ellipses is empty");
+  if (conics_.empty())
+    throw Error("point_on_conic(" + p_ + "): the list of per-camera ellipses is empty");
   if (std::none_of(conics_.begin(), conics_.end(), [](const auto& x) { return x.has_value(); }))
     throw Error("point_on_conic(" + p_ + "): none of the " + std::to_string(conics_.size()) +
                 " cameras has an ellipse");
@@ -231,7 +239,8 @@ EvalResult PointOnConic::evaluate(const EvalContext& ctx, double* e) const {
   return {};
 }
 
-EvalResult PointOnConic::error_gradient(const EvalContext& ctx, const std::string& feature, double* d) const {
+EvalResult PointOnConic::error_gradient(const EvalContext& ctx, const std::string& feature,
+                                        double* d) const {
   d[0] = d[1] = 0.0;
   if (feature != p_) return {};
   ConicDistance cd;

@@ -35,7 +35,8 @@ void require_configuration(const std::string& term, const std::string& what, con
 }
 
 // The selected joints, all in order when `joints` is empty; throws on a bad index.
-std::vector<unsigned> selection(const std::string& term, std::vector<unsigned> joints, unsigned dof) {
+std::vector<unsigned> selection(const std::string& term, std::vector<unsigned> joints,
+                                unsigned dof) {
   if (joints.empty()) {
     joints.resize(dof);
     for (unsigned i = 0; i < dof; ++i) joints[i] = i;
@@ -55,8 +56,9 @@ std::vector<unsigned> selection(const std::string& term, std::vector<unsigned> j
 // JointsMissing unless q has `dof` entries, Degenerate for a non-finite selected entry.
 EvalResult check_readout(const vpColVector& q, unsigned dof, const std::vector<unsigned>& joints) {
   if (q.size() != dof)
-    return EvalResult::with(EvalStatus::JointsMissing,
-                            "q (size " + std::to_string(q.size()) + ", expected " + std::to_string(dof) + ")");
+    return EvalResult::with(
+        EvalStatus::JointsMissing,
+        "q (size " + std::to_string(q.size()) + ", expected " + std::to_string(dof) + ")");
   for (unsigned j : joints)
     if (!std::isfinite(q[j])) return EvalResult::degenerate("q[" + std::to_string(j) + "]");
   return {};
@@ -79,12 +81,13 @@ Posture::Posture(vpColVector q_desired, std::vector<unsigned> joints, std::vecto
   joints_ = selection("posture", std::move(joints), q_desired_.size());
   if (weights.empty()) weights.assign(joints_.size(), 1.0);
   if (weights.size() != joints_.size())
-    throw Error("posture: " + std::to_string(weights.size()) + " weights for " + std::to_string(joints_.size()) +
-                " selected joints");
+    throw Error("posture: " + std::to_string(weights.size()) + " weights for " +
+                std::to_string(joints_.size()) + " selected joints");
   for (std::size_t i = 0; i < weights.size(); ++i)
     if (!std::isfinite(weights[i]) || !(weights[i] > 0.0)) {
       std::ostringstream msg;
-      msg << "posture: the weight " << weights[i] << " of joint " << joints_[i] << " must be finite and positive";
+      msg << "posture: the weight " << weights[i] << " of joint " << joints_[i]
+          << " must be finite and positive";
       throw Error(msg.str());
     }
   weights_ = std::move(weights);
@@ -113,7 +116,8 @@ EvalResult Posture::joint_jacobian(const EvalContext& ctx, double* J) const {
 
 bool Posture::same_as(const Primitive& other) const {
   const auto* o = dynamic_cast<const Posture*>(&other);
-  return o != nullptr && same_values(o->q_desired_, q_desired_) && o->joints_ == joints_ && o->weights_ == weights_;
+  return o != nullptr && same_values(o->q_desired_, q_desired_) && o->joints_ == joints_ &&
+         o->weights_ == weights_;
 }
 
 // ---- joint centring ------------------------------------------------------------------------
@@ -123,12 +127,13 @@ JointCentring::JointCentring(vpColVector q_min, vpColVector q_max, std::vector<u
   require_configuration("joint_centring", "q_min", q_min_);
   require_configuration("joint_centring", "q_max", q_max_);
   if (q_min_.size() != q_max_.size())
-    throw Error("joint_centring: q_min has " + std::to_string(q_min_.size()) + " joints but q_max has " +
-                std::to_string(q_max_.size()));
+    throw Error("joint_centring: q_min has " + std::to_string(q_min_.size()) +
+                " joints but q_max has " + std::to_string(q_max_.size()));
   for (unsigned i = 0; i < q_min_.size(); ++i)
     if (!(q_max_[i] > q_min_[i])) {
       std::ostringstream msg;
-      msg << "joint_centring: joint " << i << " has q_max = " << q_max_[i] << " not above q_min = " << q_min_[i];
+      msg << "joint_centring: joint " << i << " has q_max = " << q_max_[i]
+          << " not above q_min = " << q_min_[i];
       throw Error(msg.str());
     }
   joints_ = selection("joint_centring", std::move(joints), q_min_.size());
@@ -163,16 +168,19 @@ EvalResult JointCentring::joint_jacobian(const EvalContext& ctx, double* J) cons
 
 bool JointCentring::same_as(const Primitive& other) const {
   const auto* o = dynamic_cast<const JointCentring*>(&other);
-  return o != nullptr && same_values(o->q_min_, q_min_) && same_values(o->q_max_, q_max_) && o->joints_ == joints_;
+  return o != nullptr && same_values(o->q_min_, q_min_) && same_values(o->q_max_, q_max_) &&
+         o->joints_ == joints_;
 }
 
 // ---- builders ------------------------------------------------------------------------------
 
-Task posture(const vpColVector& q_desired, std::vector<unsigned> joints, std::vector<double> weights) {
+Task posture(const vpColVector& q_desired, std::vector<unsigned> joints,
+             std::vector<double> weights) {
   return Task(std::make_shared<Posture>(q_desired, std::move(joints), std::move(weights)));
 }
 
-Task joint_centring(const vpColVector& q_min, const vpColVector& q_max, std::vector<unsigned> joints) {
+Task joint_centring(const vpColVector& q_min, const vpColVector& q_max,
+                    std::vector<unsigned> joints) {
   return Task(std::make_shared<JointCentring>(q_min, q_max, std::move(joints)));
 }
 

@@ -17,7 +17,9 @@ std::string pixel(const vpImagePoint& p) {
   return s.str();
 }
 
-bool finite(const vpImagePoint& p) { return std::isfinite(p.get_u()) && std::isfinite(p.get_v()); }
+bool finite(const vpImagePoint& p) {
+  return std::isfinite(p.get_u()) && std::isfinite(p.get_v());
+}
 
 }  // namespace
 
@@ -25,10 +27,12 @@ bool finite(const vpImagePoint& p) { return std::isfinite(p.get_u()) && std::isf
 
 ImagePolyline::ImagePolyline(std::vector<vpImagePoint> points_px) : points_(std::move(points_px)) {
   if (points_.size() < 2)
-    throw Error("ImagePolyline: a polyline needs at least 2 points, got " + std::to_string(points_.size()));
+    throw Error("ImagePolyline: a polyline needs at least 2 points, got " +
+                std::to_string(points_.size()));
   for (std::size_t i = 0; i < points_.size(); ++i)
     if (!finite(points_[i]))
-      throw Error("ImagePolyline: point " + std::to_string(i) + " " + pixel(points_[i]) + " is not finite");
+      throw Error("ImagePolyline: point " + std::to_string(i) + " " + pixel(points_[i]) +
+                  " is not finite");
   const std::size_t n = points_.size() - 1;
   du_.resize(n);
   dv_.resize(n);
@@ -40,7 +44,8 @@ ImagePolyline::ImagePolyline(std::vector<vpImagePoint> points_px) : points_(std:
     const double length = std::hypot(du, dv);
     if (!(length > kMinSegmentPx))
       throw Error("ImagePolyline: points " + std::to_string(i) + " and " + std::to_string(i + 1) +
-                  " coincide at " + pixel(points_[i]) + "; a path has no repeated consecutive points");
+                  " coincide at " + pixel(points_[i]) +
+                  "; a path has no repeated consecutive points");
     du_[i] = du / length;
     dv_[i] = dv / length;
     length_px_[i] = length;
@@ -139,12 +144,15 @@ vpImagePoint ImagePolyline::point_at(double arc_length_px) const {
   return p;
 }
 
-std::string ImagePolyline::describe() const { return std::to_string(points_.size()) + "-point path"; }
+std::string ImagePolyline::describe() const {
+  return std::to_string(points_.size()) + "-point path";
+}
 
 bool operator==(const ImagePolyline& a, const ImagePolyline& b) {
   if (a.points_.size() != b.points_.size()) return false;
   for (std::size_t i = 0; i < a.points_.size(); ++i)
-    if (a.points_[i].get_u() != b.points_[i].get_u() || a.points_[i].get_v() != b.points_[i].get_v())
+    if (a.points_[i].get_u() != b.points_[i].get_u() ||
+        a.points_[i].get_v() != b.points_[i].get_v())
       return false;
   return true;
 }
@@ -159,7 +167,8 @@ PointToPolyline::PointToPolyline(std::string p, ImagePolyline path)
 PointToPolyline::PointToPolyline(std::string p, std::vector<std::optional<ImagePolyline>> paths)
     : p_(std::move(p)), shared_(false), paths_(std::move(paths)) {
   if (p_.empty()) throw Error("point_to_polyline: the feature name is empty");
-  if (paths_.empty()) throw Error("point_to_polyline(" + p_ + "): the list of per-camera polylines is empty");
+  if (paths_.empty())
+    throw Error("point_to_polyline(" + p_ + "): the list of per-camera polylines is empty");
   if (std::none_of(paths_.begin(), paths_.end(), [](const auto& x) { return x.has_value(); }))
     throw Error("point_to_polyline(" + p_ + "): none of the " + std::to_string(paths_.size()) +
                 " cameras has a polyline");

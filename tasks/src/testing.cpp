@@ -52,12 +52,13 @@ class Checker {
     if (rows_ == 0) return fail("rows() is 0; a term has at least one row");
     const Space space = p_.space();
     const std::size_t cameras = space == Space::Image ? views_.camera_count() : 1;
-    if (space == Space::Image && cameras == 0) return fail("the views have no camera to evaluate the image term in");
+    if (space == Space::Image && cameras == 0)
+      return fail("the views have no camera to evaluate the image term in");
     const std::size_t constrained = p_.constrained_dof(space == Space::Image ? cameras : 1);
     const std::size_t limit = space == Space::Image ? rows_ * cameras : rows_;
     if (constrained > limit)
-      fail("constrained_dof() is " + std::to_string(constrained) + ", more than the " + std::to_string(limit) +
-           " rows");
+      fail("constrained_dof() is " + std::to_string(constrained) + ", more than the " +
+           std::to_string(limit) + " rows");
 
     for (std::size_t c = 0; c < cameras; ++c) {
       const EvalContext ctx{views_, space == Space::Image ? c : 0, options_.time, q_};
@@ -65,13 +66,14 @@ class Checker {
       std::vector<double> e0;
       if (!evaluate_ok(ctx, e0, "evaluate" + where)) continue;
       for (std::size_t i = 0; i < rows_; ++i)
-        if (!std::isfinite(e0[i])) fail("evaluate" + where + ": row " + std::to_string(i) + " is " + number(e0[i]));
+        if (!std::isfinite(e0[i]))
+          fail("evaluate" + where + ": row " + std::to_string(i) + " is " + number(e0[i]));
       std::vector<double> e1;
       if (evaluate_ok(ctx, e1, "evaluate (again)" + where))
         for (std::size_t i = 0; i < rows_; ++i)
           if (!(e1[i] == e0[i]) && std::isfinite(e0[i])) {
-            fail("evaluate" + where + " is not repeatable: row " + std::to_string(i) + " gave " + number(e0[i]) +
-                 " then " + number(e1[i]));
+            fail("evaluate" + where + " is not repeatable: row " + std::to_string(i) + " gave " +
+                 number(e0[i]) + " then " + number(e1[i]));
             break;
           }
       if (space == Space::Image) check_image(ctx, where);
@@ -89,7 +91,8 @@ class Checker {
   }
 
   // Calls f(out) guarded against exceptions and writes past `n` values; nothing when it threw.
-  std::optional<EvalResult> guarded(const std::string& what, std::size_t n, std::vector<double>& out,
+  std::optional<EvalResult> guarded(const std::string& what, std::size_t n,
+                                    std::vector<double>& out,
                                     const std::function<EvalResult(double*)>& f) {
     out.assign(n + kGuard, kSentinel);
     EvalResult r;
@@ -111,8 +114,10 @@ class Checker {
     return r;
   }
 
-  std::optional<EvalResult> evaluate(const EvalContext& ctx, std::vector<double>& e, const std::string& what) {
-    return located(guarded(what, rows_, e, [&](double* out) { return p_.evaluate(ctx, out); }), ctx);
+  std::optional<EvalResult> evaluate(const EvalContext& ctx, std::vector<double>& e,
+                                     const std::string& what) {
+    return located(guarded(what, rows_, e, [&](double* out) { return p_.evaluate(ctx, out); }),
+                   ctx);
   }
 
   // A primitive's result does not know its camera (Task fills it in); neither does ours.
@@ -126,7 +131,8 @@ class Checker {
     const auto r = evaluate(ctx, e, what);
     if (!r) return false;
     if (!r->ok()) {
-      fail(what + " gave " + r->message() + "; check_primitive needs inputs where the term is defined");
+      fail(what + " gave " + r->message() +
+           "; check_primitive needs inputs where the term is defined");
       return false;
     }
     return true;
@@ -134,7 +140,8 @@ class Checker {
 
   // Compares an analytic block (rows_ x cols, row-major) with its numeric estimate.
   void compare(const std::string& what, std::size_t cols, const std::vector<double>& analytic,
-               const std::vector<double>& numeric, const std::function<std::string(std::size_t)>& column) {
+               const std::vector<double>& numeric,
+               const std::function<std::string(std::size_t)>& column) {
     double scale = options_.unit_scale;
     for (std::size_t k = 0; k < rows_ * cols; ++k) {
       if (!std::isfinite(analytic[k]) || !std::isfinite(numeric[k])) {
@@ -154,7 +161,8 @@ class Checker {
       }
     }
     ++report_.blocks;
-    const std::string at = what + ", row " + std::to_string(worst / cols) + ", " + column(worst % cols);
+    const std::string at =
+        what + ", row " + std::to_string(worst / cols) + ", " + column(worst % cols);
     if (error >= report_.worst_relative_error) {
       report_.worst_relative_error = error;
       report_.worst = at;
@@ -165,8 +173,8 @@ class Checker {
   }
 
   // Central difference of evaluate() between two contexts, into column `col` of d (rows_ x cols).
-  bool difference(const EvalContext& plus, const EvalContext& minus, double h, std::size_t col, std::size_t cols,
-                  std::vector<double>& d, const std::string& what) {
+  bool difference(const EvalContext& plus, const EvalContext& minus, double h, std::size_t col,
+                  std::size_t cols, std::vector<double>& d, const std::string& what) {
     std::vector<double> ep, em;
     if (!evaluate_ok(plus, ep, "evaluate at +h for " + what)) return false;
     if (!evaluate_ok(minus, em, "evaluate at -h for " + what)) return false;
@@ -180,13 +188,15 @@ class Checker {
     for (const std::string& f : names) {
       const vpImagePoint* p = views_[c].find(f);
       if (p == nullptr) {
-        fail("feature '" + f + "' is not visible" + where + "; give views where every feature is visible");
+        fail("feature '" + f + "' is not visible" + where +
+             "; give views where every feature is visible");
         continue;
       }
       const std::string what = "error_gradient of '" + f + "'" + where;
       std::vector<double> analytic;
-      const auto r =
-          located(guarded(what, 2 * rows_, analytic, [&](double* d) { return p_.error_gradient(ctx, f, d); }), ctx);
+      const auto r = located(guarded(what, 2 * rows_, analytic,
+                                     [&](double* d) { return p_.error_gradient(ctx, f, d); }),
+                             ctx);
       if (r && !r->ok()) fail(what + " gave " + r->message());
       if (r && r->ok()) {
         std::vector<double> numeric(2 * rows_);
@@ -205,10 +215,12 @@ class Checker {
           }
           plus[c].set(f, pp);
           minus[c].set(f, pm);
-          done = difference({plus, c, ctx.time, q_}, {minus, c, ctx.time, q_}, h, static_cast<std::size_t>(axis),
-                            2, numeric, what);
+          done = difference({plus, c, ctx.time, q_}, {minus, c, ctx.time, q_}, h,
+                            static_cast<std::size_t>(axis), 2, numeric, what);
         }
-        if (done) compare(what, 2, analytic, numeric, [](std::size_t k) { return k == 0 ? "d/du" : "d/dv"; });
+        if (done)
+          compare(what, 2, analytic, numeric,
+                  [](std::size_t k) { return k == 0 ? "d/du" : "d/dv"; });
       }
       if (!options_.check_missing_inputs) continue;
       Views erased = views_;
@@ -217,9 +229,11 @@ class Checker {
       std::vector<double> e;
       if (const auto m = evaluate(ectx, e, "evaluate without '" + f + "'" + where)) {
         if (m->status != EvalStatus::FeatureMissing)
-          fail("evaluate without '" + f + "'" + where + " gave " + m->message() + ", not feature missing");
+          fail("evaluate without '" + f + "'" + where + " gave " + m->message() +
+               ", not feature missing");
         else if (m->feature != f)
-          fail("evaluate without '" + f + "'" + where + " named the missing feature '" + m->feature + "'");
+          fail("evaluate without '" + f + "'" + where + " named the missing feature '" +
+               m->feature + "'");
       }
       std::vector<double> d;
       if (const auto m = guarded(what + " without it", 2 * rows_, d,
@@ -232,8 +246,10 @@ class Checker {
     while (std::find(names.begin(), names.end(), other) != names.end()) other += "_";
     std::vector<double> d;
     const std::string what = "error_gradient of a feature the term does not read" + where;
-    if (const auto r = located(
-            guarded(what, 2 * rows_, d, [&](double* out) { return p_.error_gradient(ctx, other, out); }), ctx)) {
+    if (const auto r =
+            located(guarded(what, 2 * rows_, d,
+                            [&](double* out) { return p_.error_gradient(ctx, other, out); }),
+                    ctx)) {
       if (!r->ok())
         fail(what + " gave " + r->message());
       else if (std::any_of(d.begin(), d.end(), [](double x) { return x != 0.0; }))
@@ -242,16 +258,18 @@ class Checker {
   }
 
   void check_rate(const EvalContext& ctx, const std::string& where) {
-    const std::string what = std::string("error_rate") + where +
-                             (p_.time_varying() ? "" : " (the term does not declare itself time_varying)");
+    const std::string what =
+        std::string("error_rate") + where +
+        (p_.time_varying() ? "" : " (the term does not declare itself time_varying)");
     std::vector<double> analytic;
-    const auto r = located(guarded(what, rows_, analytic, [&](double* out) { return p_.error_rate(ctx, out); }), ctx);
+    const auto r = located(
+        guarded(what, rows_, analytic, [&](double* out) { return p_.error_rate(ctx, out); }), ctx);
     if (!r) return;
     if (!r->ok()) return fail(what + " gave " + r->message());
     const double h = step(ctx.time);
     std::vector<double> numeric(rows_);
-    if (difference({ctx.views, ctx.camera, ctx.time + h, q_}, {ctx.views, ctx.camera, ctx.time - h, q_}, h, 0, 1,
-                   numeric, what))
+    if (difference({ctx.views, ctx.camera, ctx.time + h, q_},
+                   {ctx.views, ctx.camera, ctx.time - h, q_}, h, 0, 1, numeric, what))
       compare(what, 1, analytic, numeric, [](std::size_t) { return "d/dt"; });
   }
 
@@ -260,12 +278,15 @@ class Checker {
     const std::string frame = p_.twist_frame();
     if (frame.empty()) fail("twist_frame() is empty for a Cartesian term");
     if (options_.moving_poses.empty())
-      return fail("a Cartesian term needs CheckOptions::moving_poses: the poses its frame's twist moves");
+      return fail(
+          "a Cartesian term needs CheckOptions::moving_poses: the poses its frame's twist moves");
     for (const MovingPose& m : options_.moving_poses)
-      if (views_.pose(m.name) == nullptr) return fail("the moving pose '" + m.name + "' is not in the views");
+      if (views_.pose(m.name) == nullptr)
+        return fail("the moving pose '" + m.name + "' is not in the views");
     const std::string what = "twist_jacobian against the twist of '" + frame + "'";
     std::vector<double> analytic;
-    const auto r = guarded(what, 6 * rows_, analytic, [&](double* J) { return p_.twist_jacobian(ctx, J); });
+    const auto r =
+        guarded(what, 6 * rows_, analytic, [&](double* J) { return p_.twist_jacobian(ctx, J); });
     if (r && r->status == EvalStatus::NotAvailable) {
       if (options_.require_jacobian) fail(what + " is not available");
     } else if (r && !r->ok()) {
@@ -291,9 +312,12 @@ class Checker {
             minus.set_pose(m.name, step_minus.inverse() * M);
           }
         }
-        done = difference({plus, 0, ctx.time, q_}, {minus, 0, ctx.time, q_}, h, k, 6, numeric, what);
+        done =
+            difference({plus, 0, ctx.time, q_}, {minus, 0, ctx.time, q_}, h, k, 6, numeric, what);
       }
-      if (done) compare(what, 6, analytic, numeric, [](std::size_t k) { return std::string(kTwistAxis[k]); });
+      if (done)
+        compare(what, 6, analytic, numeric,
+                [](std::size_t k) { return std::string(kTwistAxis[k]); });
     }
     if (!options_.check_missing_inputs) return;
     for (const MovingPose& m : options_.moving_poses) {
@@ -315,7 +339,8 @@ class Checker {
     const EvalContext ctx{views_, 0, options_.time, q_};
     const std::string what = "joint_jacobian";
     std::vector<double> analytic;
-    const auto r = guarded(what, rows_ * dof, analytic, [&](double* J) { return p_.joint_jacobian(ctx, J); });
+    const auto r =
+        guarded(what, rows_ * dof, analytic, [&](double* J) { return p_.joint_jacobian(ctx, J); });
     if (r && r->status == EvalStatus::NotAvailable) {
       if (options_.require_jacobian) fail(what + " is not available");
     } else if (r && !r->ok()) {
@@ -328,9 +353,12 @@ class Checker {
         vpColVector qp = q_, qm = q_;
         qp[j] += h;
         qm[j] -= h;
-        done = difference({views_, 0, ctx.time, qp}, {views_, 0, ctx.time, qm}, h, j, dof, numeric, what);
+        done = difference({views_, 0, ctx.time, qp}, {views_, 0, ctx.time, qm}, h, j, dof, numeric,
+                          what);
       }
-      if (done) compare(what, dof, analytic, numeric, [](std::size_t j) { return "d/dq[" + std::to_string(j) + "]"; });
+      if (done)
+        compare(what, dof, analytic, numeric,
+                [](std::size_t j) { return "d/dq[" + std::to_string(j) + "]"; });
     }
     if (!options_.check_missing_inputs) return;
     vpColVector longer(static_cast<unsigned>(dof + 1), 0.0);
@@ -338,14 +366,17 @@ class Checker {
     const vpColVector none;
     for (const vpColVector* bad : {static_cast<const vpColVector*>(&longer), &none}) {
       std::vector<double> e;
-      const std::string ewhat = "evaluate with a joint readout of size " + std::to_string(bad->size());
-      if (const auto s = evaluate({views_, 0, ctx.time, *bad}, e, ewhat); s && s->status != EvalStatus::JointsMissing)
+      const std::string ewhat =
+          "evaluate with a joint readout of size " + std::to_string(bad->size());
+      if (const auto s = evaluate({views_, 0, ctx.time, *bad}, e, ewhat);
+          s && s->status != EvalStatus::JointsMissing)
         fail(ewhat + " gave " + s->message() + ", not joints missing");
     }
   }
 
   void check_same_as() {
-    auto same = [&](const Primitive& a, const Primitive& b, const std::string& what) -> std::optional<bool> {
+    auto same = [&](const Primitive& a, const Primitive& b,
+                    const std::string& what) -> std::optional<bool> {
       try {
         return a.same_as(b);
       } catch (...) {

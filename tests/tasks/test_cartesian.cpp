@@ -20,9 +20,13 @@ namespace {
 
 const vpColVector kNoJoints;
 
-vpColVector vec(std::initializer_list<double> x) { return vpColVector(x); }
+vpColVector vec(std::initializer_list<double> x) {
+  return vpColVector(x);
+}
 
-EvalContext ctx(const Views& views) { return {views, 0, 0.0, kNoJoints}; }
+EvalContext ctx(const Views& views) {
+  return {views, 0, 0.0, kNoJoints};
+}
 
 Views with_pose(const std::string& name, const vpHomogeneousMatrix& M) {
   Views v(1);
@@ -40,8 +44,8 @@ struct PoseStream {
     double axis[3] = {n(rng), n(rng), n(rng)};
     const double norm = std::sqrt(axis[0] * axis[0] + axis[1] * axis[1] + axis[2] * axis[2]);
     const double angle = a(rng);
-    return vpHomogeneousMatrix(t(rng), t(rng), t(rng), angle * axis[0] / norm, angle * axis[1] / norm,
-                               angle * axis[2] / norm);
+    return vpHomogeneousMatrix(t(rng), t(rng), t(rng), angle * axis[0] / norm,
+                               angle * axis[1] / norm, angle * axis[2] / norm);
   }
 };
 
@@ -89,7 +93,8 @@ TEST(FramePosition, ErrorIsThePositionOffsetInTheReferenceFrame) {
   const vpHomogeneousMatrix at(0.4, -0.1, 0.6, 0.3, 1.2, -2.0);  // any orientation
   ASSERT_TRUE(term.evaluate(ctx(with_pose("wMe", at)), e).ok());
   for (double x : e) EXPECT_NEAR(x, 0.0, 1e-15);
-  ASSERT_TRUE(term.evaluate(ctx(with_pose("wMe", vpHomogeneousMatrix(0.5, 0.1, 0.3, 0, 0, 0))), e).ok());
+  ASSERT_TRUE(
+      term.evaluate(ctx(with_pose("wMe", vpHomogeneousMatrix(0.5, 0.1, 0.3, 0, 0, 0))), e).ok());
   EXPECT_NEAR(e[0], 0.1, 1e-15);
   EXPECT_NEAR(e[1], 0.2, 1e-15);
   EXPECT_NEAR(e[2], -0.3, 1e-15);
@@ -156,7 +161,9 @@ TEST(AxisAlignment, TwistJacobianMatchesPosePerturbationsAndHasRankTwo) {
     ASSERT_TRUE(r.ok) << r.message();
     EXPECT_LT(r.worst_relative_error, 1e-8);
     const vpMatrix J = twist_jacobian(term, views);
-    EXPECT_EQ(J.getCol(0).frobeniusNorm() + J.getCol(1).frobeniusNorm() + J.getCol(2).frobeniusNorm(), 0.0);
+    EXPECT_EQ(
+        J.getCol(0).frobeniusNorm() + J.getCol(1).frobeniusNorm() + J.getCol(2).frobeniusNorm(),
+        0.0);
     vpMatrix J_pinv;
     EXPECT_EQ(J.pseudoInverse(J_pinv, 1e-9), 2u);  // the rotation about the axis is free
   }
@@ -262,7 +269,9 @@ TEST(PoseError, TwistJacobiansMatchCameraMotionUnderTheChecker) {
   vt::CheckOptions wrong;
   wrong.moving_poses = {{"cMo", vt::PoseSide::Child}};
   const Views views = with_pose("cMo", vpHomogeneousMatrix(0.1, 0.2, 0.5, 0.3, 0.2, 0.1));
-  EXPECT_FALSE(vt::check_primitive(PoseTranslationError("cMo", "c", vpHomogeneousMatrix()), views, kNoJoints, wrong).ok);
+  EXPECT_FALSE(vt::check_primitive(PoseTranslationError("cMo", "c", vpHomogeneousMatrix()), views,
+                                   kNoJoints, wrong)
+                   .ok);
 }
 
 TEST(PoseError, ThetaUInteractionIsSmoothThroughZero) {
@@ -276,7 +285,8 @@ TEST(PoseError, ThetaUInteractionIsSmoothThroughZero) {
     f.buildFrom(copy);
     const vpMatrix Lv = f.interaction();
     for (unsigned r = 0; r < 3; ++r)
-      for (unsigned c = 0; c < 3; ++c) EXPECT_NEAR(L[3 * r + c], Lv[r][3 + c], 1e-12) << "angle " << angle;
+      for (unsigned c = 0; c < 3; ++c)
+        EXPECT_NEAR(L[3 * r + c], Lv[r][3 + c], 1e-12) << "angle " << angle;
   }
 }
 
@@ -300,7 +310,8 @@ TEST(PoseError, PbvsThroughTheTermsConvergesExponentially) {
     if (i == 0) e0 = e;
     if (i == 1000) {
       // After 1 s: e(0) e^-1, to the first order in dt of the Euler step.
-      for (unsigned k = 0; k < 6; ++k) EXPECT_NEAR(e[k], e0[k] * std::exp(-1.0), 2e-3 * e0.frobeniusNorm());
+      for (unsigned k = 0; k < 6; ++k)
+        EXPECT_NEAR(e[k], e0[k] * std::exp(-1.0), 2e-3 * e0.frobeniusNorm());
     }
     vpMatrix L(6, 6);
     for (std::size_t t = 0; t < 2; ++t) {
@@ -332,39 +343,62 @@ TEST(CartesianTerms, MissingOrInvalidPosesGiveStatuses) {
   vpHomogeneousMatrix nan;
   nan[1][3] = NAN;
   double e[3], J[18];
-  for (const Primitive* p : {static_cast<const Primitive*>(&position), static_cast<const Primitive*>(&axis),
-                             static_cast<const Primitive*>(&pt), static_cast<const Primitive*>(&pr)}) {
+  for (const Primitive* p :
+       {static_cast<const Primitive*>(&position), static_cast<const Primitive*>(&axis),
+        static_cast<const Primitive*>(&pt), static_cast<const Primitive*>(&pr)}) {
     const std::string pose = p == &position || p == &axis ? "wMe" : "cMo";
     const EvalResult missing = p->evaluate(ctx(none), e);
     EXPECT_EQ(missing.status, EvalStatus::PoseMissing) << p->name();
     EXPECT_EQ(missing.feature, pose);
     EXPECT_EQ(p->twist_jacobian(ctx(none), J).status, EvalStatus::PoseMissing);
-    EXPECT_EQ(p->evaluate(ctx(with_pose(pose, scaled)), e).status, EvalStatus::Degenerate) << p->name();
-    EXPECT_EQ(p->evaluate(ctx(with_pose(pose, nan)), e).status, EvalStatus::Degenerate) << p->name();
-    EXPECT_EQ(p->twist_jacobian(ctx(with_pose(pose, nan)), J).status, EvalStatus::Degenerate) << p->name();
+    EXPECT_EQ(p->evaluate(ctx(with_pose(pose, scaled)), e).status, EvalStatus::Degenerate)
+        << p->name();
+    EXPECT_EQ(p->evaluate(ctx(with_pose(pose, nan)), e).status, EvalStatus::Degenerate)
+        << p->name();
+    EXPECT_EQ(p->twist_jacobian(ctx(with_pose(pose, nan)), J).status, EvalStatus::Degenerate)
+        << p->name();
   }
   // Through a task: the message names the pose and the term.
   vpColVector rows;
-  const EvalResult r = frame_position("wMe", "e", vpTranslationVector(0, 0, 0)).evaluate(none, 0.0, kNoJoints, rows);
+  const EvalResult r =
+      frame_position("wMe", "e", vpTranslationVector(0, 0, 0)).evaluate(none, 0.0, kNoJoints, rows);
   EXPECT_EQ(r.message(), "pose missing: 'wMe' (frame_position(wMe, (0, 0, 0) m))");
 }
 
 TEST(CartesianTerms, ConstructionErrorsNameTheValue) {
   const vpTranslationVector zero(0, 0, 0);
-  expect_error([&] { FramePosition("wMe", "c", zero); }, "the pose 'wMe' is not the pose of the frame 'c'");
-  expect_error([&] { FramePosition("Me", "e", zero); }, "the pose 'Me' is not the pose of the frame 'e'");
+  expect_error([&] { FramePosition("wMe", "c", zero); },
+               "the pose 'wMe' is not the pose of the frame 'c'");
+  expect_error([&] { FramePosition("Me", "e", zero); },
+               "the pose 'Me' is not the pose of the frame 'e'");
   expect_error([&] { FramePosition("", "e", zero); }, "the pose name is empty");
-  expect_error([&] { FramePosition("wMe", "", zero); }, "frame_position(wMe): the frame name is empty");
-  expect_error([] { FramePosition("wMe", "e", vpTranslationVector(0, NAN, 0)); }, "desired position (0, nan, 0)");
-  expect_error([] { AxisAlignment("wMe", "e", vec({0, 0, 0}), vec({0, 0, 1})); }, "the axis of e is the zero vector");
-  expect_error([] { AxisAlignment("wMe", "e", vec({0, 1}), vec({0, 0, 1})); }, "must have 3 coordinates, got 2");
-  expect_error([] { AxisAlignment("wMe", "e", vec({0, 0, 1}), vec({0, INFINITY, 1})); }, "desired direction (0, inf, 1)");
+  expect_error([&] { FramePosition("wMe", "", zero); },
+               "frame_position(wMe): the frame name is empty");
+  expect_error([] { FramePosition("wMe", "e", vpTranslationVector(0, NAN, 0)); },
+               "desired position (0, nan, 0)");
+  expect_error(
+      [] {
+        AxisAlignment("wMe", "e", vec({0, 0, 0}), vec({0, 0, 1}));
+      },
+      "the axis of e is the zero vector");
+  expect_error(
+      [] {
+        AxisAlignment("wMe", "e", vec({0, 1}), vec({0, 0, 1}));
+      },
+      "must have 3 coordinates, got 2");
+  expect_error(
+      [] {
+        AxisAlignment("wMe", "e", vec({0, 0, 1}), vec({0, INFINITY, 1}));
+      },
+      "desired direction (0, inf, 1)");
   expect_error([] { PoseTranslationError("cMo", "e", vpHomogeneousMatrix()); },
                "the pose 'cMo' is not a pose in the frame 'e'");
-  expect_error([] { PoseRotationError("oMc", "c", vpHomogeneousMatrix()); }, "the pose 'oMc' is not a pose in the frame 'c'");
+  expect_error([] { PoseRotationError("oMc", "c", vpHomogeneousMatrix()); },
+               "the pose 'oMc' is not a pose in the frame 'c'");
   vpHomogeneousMatrix bad;
   bad[2][2] = 3.0;
-  expect_error([&] { PoseRotationError("cMo", "c", bad); }, "the desired pose cdMo is not a finite homogeneous matrix");
+  expect_error([&] { PoseRotationError("cMo", "c", bad); },
+               "the desired pose cdMo is not a finite homogeneous matrix");
   expect_error([&] { pose_error("cMo", "c", bad); }, "pose_translation_error(cMo)");
   // Multi-letter frames (a stereo camera "cl") follow the same spelling.
   EXPECT_NO_THROW(pose_error("clMt", "cl", vpHomogeneousMatrix()));

@@ -18,11 +18,15 @@ namespace vt = vistask::tasks::testing;
 
 namespace {
 
-vpImagePoint uv(double u, double v) { return vpImagePoint(v, u); }
+vpImagePoint uv(double u, double v) {
+  return vpImagePoint(v, u);
+}
 
 const vpColVector kNoJoints;
 
-EvalContext ctx(const Views& views, std::size_t camera = 0) { return {views, camera, 0.0, kNoJoints}; }
+EvalContext ctx(const Views& views, std::size_t camera = 0) {
+  return {views, camera, 0.0, kNoJoints};
+}
 
 Views one_camera(const vpImagePoint& p) {
   Views v(1);
@@ -33,7 +37,8 @@ Views one_camera(const vpImagePoint& p) {
 // The point of the ellipse at parameter phi.
 vpImagePoint on_ellipse(const vpImagePoint& c, double a, double b, double angle, double phi) {
   const double x = a * std::cos(phi), y = b * std::sin(phi);
-  return uv(c.get_u() + std::cos(angle) * x - std::sin(angle) * y, c.get_v() + std::sin(angle) * x + std::cos(angle) * y);
+  return uv(c.get_u() + std::cos(angle) * x - std::sin(angle) * y,
+            c.get_v() + std::sin(angle) * x + std::cos(angle) * y);
 }
 
 vpMatrix matrix(std::initializer_list<std::initializer_list<double>> rows) {
@@ -122,7 +127,8 @@ TEST(ImageConic, SampsonDistanceApproximatesTheDistanceNearAnEllipse) {
   const double a = 90, b = 45, angle = 0.4;
   const ImageConic e = ImageConic::ellipse(c, a, b, angle);
   std::vector<vpImagePoint> samples;
-  for (int i = 0; i < 200000; ++i) samples.push_back(on_ellipse(c, a, b, angle, 2 * M_PI * i / 200000.0));
+  for (int i = 0; i < 200000; ++i)
+    samples.push_back(on_ellipse(c, a, b, angle, 2 * M_PI * i / 200000.0));
   std::mt19937 rng(3);
   std::uniform_real_distribution<double> phi(0, 2 * M_PI), offset(-2, 2);
   for (int k = 0; k < 100; ++k) {
@@ -140,19 +146,58 @@ TEST(ImageConic, SampsonDistanceApproximatesTheDistanceNearAnEllipse) {
 }
 
 TEST(ImageConic, RefusesConicsThatAreNotRealNonDegenerateEllipses) {
-  expect_error([] { ImageConic::from_matrix(matrix({{1, 0, 0}, {0, -1, 0}, {0, 0, -1}})); }, "hyperbola, a parabola");
+  expect_error(
+      [] {
+        ImageConic::from_matrix(matrix({{1, 0, 0}, {0, -1, 0}, {0, 0, -1}}));
+      },
+      "hyperbola, a parabola");
   // v = u²: a parabola; u² = 1: a pair of parallel lines.
-  expect_error([] { ImageConic::from_matrix(matrix({{1, 0, 0}, {0, 0, -0.5}, {0, -0.5, 0}})); }, "not an ellipse");
-  expect_error([] { ImageConic::from_matrix(matrix({{1, 0, 0}, {0, 0, 0}, {0, 0, -1}})); }, "not an ellipse");
+  expect_error(
+      [] {
+        ImageConic::from_matrix(matrix({{1, 0, 0}, {0, 0, -0.5}, {0, -0.5, 0}}));
+      },
+      "not an ellipse");
+  expect_error(
+      [] {
+        ImageConic::from_matrix(matrix({{1, 0, 0}, {0, 0, 0}, {0, 0, -1}}));
+      },
+      "not an ellipse");
   // u² + v² + 1 = 0 has no real point; u² + v² = 0 is a single point.
-  expect_error([] { ImageConic::from_matrix(matrix({{1, 0, 0}, {0, 1, 0}, {0, 0, 1}})); }, "no real point");
-  expect_error([] { ImageConic::from_matrix(matrix({{1, 0, 0}, {0, 1, 0}, {0, 0, 0}})); }, "no real point");
-  expect_error([] { ImageConic::from_matrix(matrix({{1, 0, 0}, {0, 1, 0}, {0, 0, -1e-12}})); }, "degenerate (a point)");
-  expect_error([] { ImageConic::from_matrix(matrix({{1, 0, 0}, {0, 1e-14, 0}, {0, 0, -1}})); }, "degenerate (a line pair)");
-  expect_error([] { ImageConic::from_matrix(matrix({{1, 0.5, 0}, {0, 1, 0}, {0, 0, -1}})); },
-               "not symmetric: entry (0, 1) = 0.5 but (1, 0) = 0");
-  expect_error([] { ImageConic::from_matrix(matrix({{1, 0, 0}, {0, 1, 0}})); }, "must be 3x3, got 2x3");
-  expect_error([] { ImageConic::from_matrix(matrix({{1, 0, 0}, {0, NAN, 0}, {0, 0, -1}})); }, "entry (1, 1) = nan");
+  expect_error(
+      [] {
+        ImageConic::from_matrix(matrix({{1, 0, 0}, {0, 1, 0}, {0, 0, 1}}));
+      },
+      "no real point");
+  expect_error(
+      [] {
+        ImageConic::from_matrix(matrix({{1, 0, 0}, {0, 1, 0}, {0, 0, 0}}));
+      },
+      "no real point");
+  expect_error(
+      [] {
+        ImageConic::from_matrix(matrix({{1, 0, 0}, {0, 1, 0}, {0, 0, -1e-12}}));
+      },
+      "degenerate (a point)");
+  expect_error(
+      [] {
+        ImageConic::from_matrix(matrix({{1, 0, 0}, {0, 1e-14, 0}, {0, 0, -1}}));
+      },
+      "degenerate (a line pair)");
+  expect_error(
+      [] {
+        ImageConic::from_matrix(matrix({{1, 0.5, 0}, {0, 1, 0}, {0, 0, -1}}));
+      },
+      "not symmetric: entry (0, 1) = 0.5 but (1, 0) = 0");
+  expect_error(
+      [] {
+        ImageConic::from_matrix(matrix({{1, 0, 0}, {0, 1, 0}}));
+      },
+      "must be 3x3, got 2x3");
+  expect_error(
+      [] {
+        ImageConic::from_matrix(matrix({{1, 0, 0}, {0, NAN, 0}, {0, 0, -1}}));
+      },
+      "entry (1, 1) = nan");
   expect_error([] { ImageConic::from_matrix(vpMatrix(3, 3, 0.0)); }, "C is zero");
   expect_error([] { ImageConic::ellipse(uv(0, 0), -3, 5, 0); }, "semi-axis a = -3 px");
   expect_error([] { ImageConic::ellipse(uv(0, 0), 3, 1e-4, 0); }, "semi-axis b = 0.0001 px");
@@ -162,8 +207,9 @@ TEST(ImageConic, RefusesConicsThatAreNotRealNonDegenerateEllipses) {
 }
 
 TEST(PointOnConic, GradientMatchesFiniteDifferences) {
-  const std::vector<std::optional<ImageConic>> conics = {ImageConic::ellipse(uv(320, 240), 80, 35, 0.6),
-                                                         ImageConic::ellipse(uv(280, 250), 60, 60, 0.0)};
+  const std::vector<std::optional<ImageConic>> conics = {
+      ImageConic::ellipse(uv(320, 240), 80, 35, 0.6),
+      ImageConic::ellipse(uv(280, 250), 60, 60, 0.0)};
   const PointOnConic term("rim", conics);
   const PointOnConic equal("rim", conics);
   const PointOnConic different("rim", ImageConic::ellipse(uv(320, 240), 80, 35, 0.6));
@@ -196,7 +242,8 @@ TEST(PointOnConic, EvaluatesAndReportsStatuses) {
   ASSERT_TRUE(term.evaluate(ctx(one_camera(uv(160, 100))), &e).ok());
   EXPECT_NEAR(e, (60.0 * 60.0 - 2500.0) / 120.0, 1e-12);
   EXPECT_EQ(term.evaluate(ctx(one_camera(uv(100, 100))), &e).status, EvalStatus::Degenerate);
-  EXPECT_EQ(term.error_gradient(ctx(one_camera(uv(100, 100))), "rim", d).status, EvalStatus::Degenerate);
+  EXPECT_EQ(term.error_gradient(ctx(one_camera(uv(100, 100))), "rim", d).status,
+            EvalStatus::Degenerate);
   Views empty(1);
   const EvalResult m = term.evaluate(ctx(empty), &e);
   EXPECT_EQ(m.status, EvalStatus::FeatureMissing);
@@ -213,8 +260,10 @@ TEST(PointOnConic, EvaluatesAndReportsStatuses) {
   EXPECT_EQ(partial.evaluate(ctx(three, 2), &e).status, EvalStatus::TargetMissing);
 
   expect_error([&] { PointOnConic("", circle); }, "feature name is empty");
-  expect_error([] { PointOnConic("rim", std::vector<std::optional<ImageConic>>{}); }, "list of per-camera ellipses is empty");
-  expect_error([] { PointOnConic("rim", std::vector<std::optional<ImageConic>>{std::nullopt}); }, "none of the 1 cameras");
+  expect_error([] { PointOnConic("rim", std::vector<std::optional<ImageConic>>{}); },
+               "list of per-camera ellipses is empty");
+  expect_error([] { PointOnConic("rim", std::vector<std::optional<ImageConic>>{std::nullopt}); },
+               "none of the 1 cameras");
 }
 
 TEST(PointOnConic, TaskOnTheImageOfA3DCircle) {

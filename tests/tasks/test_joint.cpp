@@ -13,9 +13,13 @@ namespace vt = vistask::tasks::testing;
 
 namespace {
 
-vpColVector vec(std::initializer_list<double> x) { return vpColVector(x); }
+vpColVector vec(std::initializer_list<double> x) {
+  return vpColVector(x);
+}
 
-EvalContext ctx(const Views& views, const vpColVector& q) { return {views, 0, 0.0, q}; }
+EvalContext ctx(const Views& views, const vpColVector& q) {
+  return {views, 0, 0.0, q};
+}
 
 template <class F>
 void expect_error(F&& f, const std::string& part) {
@@ -104,7 +108,8 @@ TEST(Posture, WrongReadoutsGiveStatuses) {
   const EvalResult r = task.evaluate(views, 0.0, vec({1.0}), rows);
   EXPECT_EQ(r.status, EvalStatus::JointsMissing);
   EXPECT_EQ(r.term, term.name());
-  EXPECT_NE(r.message().find("joints missing: 'q (size 1, expected 7)'"), std::string::npos) << r.message();
+  EXPECT_NE(r.message().find("joints missing: 'q (size 1, expected 7)'"), std::string::npos)
+      << r.message();
 }
 
 TEST(Posture, ConstructionErrorsNameTheValue) {
@@ -114,7 +119,8 @@ TEST(Posture, ConstructionErrorsNameTheValue) {
   expect_error([] { Posture(kHome, {2, 4, 2}); }, "joint index 2 is selected twice");
   expect_error([] { Posture(kHome, {2, 4}, {1.0}); }, "1 weights for 2 selected joints");
   expect_error([] { Posture(kHome, {2, 4}, {1.0, -0.5}); }, "weight -0.5 of joint 4");
-  expect_error([] { Posture(kHome, {}, std::vector<double>(7, INFINITY)); }, "weight inf of joint 0");
+  expect_error([] { Posture(kHome, {}, std::vector<double>(7, INFINITY)); },
+               "weight inf of joint 0");
 }
 
 TEST(JointCentring, NormalisedOffsetFromTheRangeCentre) {
@@ -160,8 +166,16 @@ TEST(JointCentring, JacobianPassesTheChecker) {
 }
 
 TEST(JointCentring, ConstructionErrorsNameTheValue) {
-  expect_error([] { JointCentring(vec({0.0, 1.0}), vec({1.0})); }, "q_min has 2 joints but q_max has 1");
-  expect_error([] { JointCentring(vec({0.0, 1.0}), vec({1.0, 1.0})); }, "joint 1 has q_max = 1 not above q_min = 1");
+  expect_error(
+      [] {
+        JointCentring(vec({0.0, 1.0}), vec({1.0}));
+      },
+      "q_min has 2 joints but q_max has 1");
+  expect_error(
+      [] {
+        JointCentring(vec({0.0, 1.0}), vec({1.0, 1.0}));
+      },
+      "joint 1 has q_max = 1 not above q_min = 1");
   expect_error([] { JointCentring(vec({0.0, -INFINITY}), vec({1.0, 1.0})); }, "q_min[1] = -inf");
   expect_error([] { JointCentring(vpColVector(), vpColVector()); }, "q_min is empty");
   expect_error([] { JointCentring(kMin, kMax, {9}); }, "joint index 9 is out of range");

@@ -19,11 +19,15 @@ namespace vt = vistask::tasks::testing;
 
 namespace {
 
-vpImagePoint uv(double u, double v) { return vpImagePoint(v, u); }
+vpImagePoint uv(double u, double v) {
+  return vpImagePoint(v, u);
+}
 
 const vpColVector kNoJoints;
 
-EvalContext ctx(const Views& views, std::size_t camera = 0) { return {views, camera, 0.0, kNoJoints}; }
+EvalContext ctx(const Views& views, std::size_t camera = 0) {
+  return {views, camera, 0.0, kNoJoints};
+}
 
 Views one_camera(const vpImagePoint& p) {
   Views v(1);
@@ -33,10 +37,14 @@ Views one_camera(const vpImagePoint& p) {
 
 // Heading +u, then +v: a right turn on the screen (v points down), whose outer side is the
 // left of the path.
-ImagePolyline ell() { return ImagePolyline({uv(0, 0), uv(100, 0), uv(100, 50)}); }
+ImagePolyline ell() {
+  return ImagePolyline({uv(0, 0), uv(100, 0), uv(100, 50)});
+}
 
 // A sharp turn (about 150 degrees) and a gentle one.
-ImagePolyline zigzag() { return ImagePolyline({uv(0, 0), uv(200, 0), uv(40, 90), uv(160, 150)}); }
+ImagePolyline zigzag() {
+  return ImagePolyline({uv(0, 0), uv(200, 0), uv(40, 90), uv(160, 150)});
+}
 
 template <class F>
 void expect_error(F&& f, const std::string& part) {
@@ -53,7 +61,11 @@ void expect_error(F&& f, const std::string& part) {
 TEST(ImagePolyline, ConstructionRejectsShortOrRepeatedOrNonFinitePaths) {
   expect_error([] { ImagePolyline({uv(1, 2)}); }, "at least 2 points, got 1");
   expect_error([] { ImagePolyline({}); }, "got 0");
-  expect_error([] { ImagePolyline({uv(0, 0), uv(5, 5), uv(5, 5), uv(9, 0)}); }, "points 1 and 2 coincide at (u=5, v=5)");
+  expect_error(
+      [] {
+        ImagePolyline({uv(0, 0), uv(5, 5), uv(5, 5), uv(9, 0)});
+      },
+      "points 1 and 2 coincide at (u=5, v=5)");
   expect_error([] { ImagePolyline({uv(0, 0), uv(NAN, 5)}); }, "point 1 (u=nan");
   // A closed path repeats its first point at the end, which is allowed.
   EXPECT_NO_THROW(ImagePolyline({uv(0, 0), uv(10, 0), uv(10, 10), uv(0, 0)}));
@@ -174,7 +186,8 @@ TEST(ImagePolyline, SignedDistanceIsContinuousAroundInteriorVertices) {
     const PolylineProjection pp = path.project(p), pq = path.project(q);
     const std::size_t last = path.points().size() - 1;
     auto at_end = [&](const PolylineProjection& x) {
-      return x.at_vertex && (x.arc_length_px == 0.0 || (x.segment + 1 == last && x.segment_fraction == 1.0));
+      return x.at_vertex &&
+             (x.arc_length_px == 0.0 || (x.segment + 1 == last && x.segment_fraction == 1.0));
     };
     if (at_end(pp) || at_end(pq)) continue;
     // Points equidistant from two non-adjacent pieces of the path (its medial axis) may
@@ -203,15 +216,16 @@ TEST(PointToPolyline, GradientMatchesFiniteDifferencesEverywhere) {
   const std::vector<std::optional<ImagePolyline>> paths = {zigzag(), ell()};
   const PointToPolyline term("tip", paths);
   const PointToPolyline equal("tip", paths);
-  const PointToPolyline different("tip", std::vector<std::optional<ImagePolyline>>{zigzag(), zigzag()});
+  const PointToPolyline different("tip",
+                                  std::vector<std::optional<ImagePolyline>>{zigzag(), zigzag()});
   vt::CheckOptions options;
   options.equal = &equal;
   options.different = &different;
   const std::pair<vpImagePoint, vpImagePoint> cases[] = {
-      {uv(80, 12.5), uv(40, -7.5)},     // inside segments
-      {uv(218, -9), uv(121, -17)},      // beyond the corners
-      {uv(170, 161), uv(-12.5, 3)},     // beyond the ends
-      {uv(120, 70.25), uv(93, 31.5)},   // inside the turns
+      {uv(80, 12.5), uv(40, -7.5)},    // inside segments
+      {uv(218, -9), uv(121, -17)},     // beyond the corners
+      {uv(170, 161), uv(-12.5, 3)},    // beyond the ends
+      {uv(120, 70.25), uv(93, 31.5)},  // inside the turns
   };
   for (const auto& [a, b] : cases) {
     Views views(2);
@@ -287,9 +301,14 @@ TEST(PointToPolyline, StatusesForMissingInputs) {
 
 TEST(PointToPolyline, ConstructionErrorsNameTheValue) {
   expect_error([] { PointToPolyline("", ell()); }, "feature name is empty");
-  expect_error([] { PointToPolyline("tip", std::vector<std::optional<ImagePolyline>>{}); }, "list of per-camera polylines is empty");
-  expect_error([] { PointToPolyline("tip", std::vector<std::optional<ImagePolyline>>{std::nullopt, std::nullopt}); },
-               "none of the 2 cameras");
+  expect_error([] { PointToPolyline("tip", std::vector<std::optional<ImagePolyline>>{}); },
+               "list of per-camera polylines is empty");
+  expect_error(
+      [] {
+        PointToPolyline("tip",
+                        std::vector<std::optional<ImagePolyline>>{std::nullopt, std::nullopt});
+      },
+      "none of the 2 cameras");
 }
 
 TEST(PointToPolyline, APathClickedOnAProjectedCurveHoldsItsPoints) {
@@ -299,8 +318,9 @@ TEST(PointToPolyline, APathClickedOnAProjectedCurveHoldsItsPoints) {
   // the foot's progress is the image arc length to it.
   vpCameraParameters cam(600, 600, 320, 240);
   const vpHomogeneousMatrix cMw(0.02, -0.01, 0.8, 0.3, -0.2, 0.1);
-  const std::vector<vpColVector> corners_w = {vpColVector({-0.2, -0.1, 0.0}), vpColVector({0.15, -0.12, 0.0}),
-                                              vpColVector({0.18, 0.1, 0.0}), vpColVector({-0.05, 0.2, 0.0})};
+  const std::vector<vpColVector> corners_w = {
+      vpColVector({-0.2, -0.1, 0.0}), vpColVector({0.15, -0.12, 0.0}),
+      vpColVector({0.18, 0.1, 0.0}), vpColVector({-0.05, 0.2, 0.0})};
   auto project = [&](const vpColVector& X_w) {
     vpColVector Xh({X_w[0], X_w[1], X_w[2], 1.0});
     const vpColVector X_c = cMw * Xh;
@@ -316,19 +336,16 @@ TEST(PointToPolyline, APathClickedOnAProjectedCurveHoldsItsPoints) {
     for (double s : {0.1, 0.5, 0.85}) {
       const vpColVector X = (1 - s) * corners_w[leg] + s * corners_w[leg + 1];
       const vpImagePoint p = project(X);
+      Views views(1);
+      views[0].set("tool", p);
       double e = 1.0;
-      ASSERT_TRUE(term.evaluate(ctx([&] {
-                                  Views v(1);
-                                  v[0].set("tool", p);
-                                  return v;
-                                }()),
-                                &e)
-                      .ok());
+      ASSERT_TRUE(term.evaluate(ctx(views), &e).ok());
       EXPECT_NEAR(e, 0.0, 1e-9);
       const PolylineProjection proj = path.project(p);
       EXPECT_EQ(proj.segment, leg);
       double before = 0.0;
-      for (std::size_t i = 0; i < leg; ++i) before += vpImagePoint::distance(clicks[i], clicks[i + 1]);
+      for (std::size_t i = 0; i < leg; ++i)
+        before += vpImagePoint::distance(clicks[i], clicks[i + 1]);
       EXPECT_NEAR(proj.arc_length_px, before + vpImagePoint::distance(clicks[leg], p), 1e-9);
       EXPECT_NEAR(proj.progress, proj.arc_length_px / path.length_px(), 1e-15);
     }

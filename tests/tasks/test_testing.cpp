@@ -18,9 +18,13 @@ using vistask::tasks::testing::PoseSide;
 
 namespace {
 
-vpImagePoint uv(double u, double v) { return vpImagePoint(v, u); }
+vpImagePoint uv(double u, double v) {
+  return vpImagePoint(v, u);
+}
 
-bool contains(const std::string& s, const std::string& part) { return s.find(part) != std::string::npos; }
+bool contains(const std::string& s, const std::string& part) {
+  return s.find(part) != std::string::npos;
+}
 
 // Any failure of the report containing `part`.
 bool flagged(const CheckReport& r, const std::string& part) {
@@ -47,7 +51,8 @@ const vpColVector kNoJoints;
 // its analytic gradient; `sign` -1 gives the gradient with the wrong sign for p.
 class ScaledSquaredGap final : public Primitive {
  public:
-  explicit ScaledSquaredGap(double sign = 1.0, std::size_t wrong_camera = static_cast<std::size_t>(-1))
+  explicit ScaledSquaredGap(double sign = 1.0,
+                            std::size_t wrong_camera = static_cast<std::size_t>(-1))
       : sign_(sign), wrong_camera_(wrong_camera) {}
   std::string name() const override { return "scaled_squared_gap(p, a)"; }
   std::vector<std::string> features() const override { return {"p", "a"}; }
@@ -61,15 +66,19 @@ class ScaledSquaredGap final : public Primitive {
     e[0] = (du * du + dv * dv) / 100.0;
     return {};
   }
-  EvalResult error_gradient(const EvalContext& ctx, const std::string& f, double* d) const override {
+  EvalResult error_gradient(const EvalContext& ctx, const std::string& f,
+                            double* d) const override {
     d[0] = d[1] = 0.0;
     if (f != "p" && f != "a") return {};
     const vpImagePoint* p = ctx.view().find("p");
     const vpImagePoint* a = ctx.view().find("a");
     if (!p) return EvalResult::missing("p");
     if (!a) return EvalResult::missing("a");
-    const double s = (f == "p" ? 1.0 : -1.0) *
-                     (f == "p" && (wrong_camera_ == static_cast<std::size_t>(-1) || ctx.camera == wrong_camera_) ? sign_ : 1.0);
+    const double s =
+        (f == "p" ? 1.0 : -1.0) *
+        (f == "p" && (wrong_camera_ == static_cast<std::size_t>(-1) || ctx.camera == wrong_camera_)
+             ? sign_
+             : 1.0);
     d[0] = s * 2.0 * (p->get_u() - a->get_u()) / 100.0;
     d[1] = s * 2.0 * (p->get_v() - a->get_v()) / 100.0;
     return {};
@@ -108,13 +117,14 @@ TEST(CheckPrimitive, MovingTargetRateIsChecked) {
   const Views views = stereo();
   // A target moving on a circle, with and without its stated velocity.
   auto circle = [](bool with_velocity) {
-    return Target::moving([with_velocity](std::size_t camera, double t) -> std::optional<TargetSample> {
-      TargetSample s;
-      const double r = 40.0 + 10.0 * camera;
-      s.p_px = uv(300 + r * std::cos(t), 200 + r * std::sin(t));
-      if (with_velocity) s.velocity = ImageVelocity{-r * std::sin(t), r * std::cos(t)};
-      return s;
-    });
+    return Target::moving(
+        [with_velocity](std::size_t camera, double t) -> std::optional<TargetSample> {
+          TargetSample s;
+          const double r = 40.0 + 10.0 * camera;
+          s.p_px = uv(300 + r * std::cos(t), 200 + r * std::sin(t));
+          if (with_velocity) s.velocity = ImageVelocity{-r * std::sin(t), r * std::cos(t)};
+          return s;
+        });
   };
   CheckOptions options;
   options.time = 0.7;
@@ -201,7 +211,9 @@ class Throwing final : public Primitive {
  public:
   std::string name() const override { return "throwing"; }
   std::size_t rows() const override { return 1; }
-  EvalResult evaluate(const EvalContext&, double*) const override { throw std::runtime_error("boom"); }
+  EvalResult evaluate(const EvalContext&, double*) const override {
+    throw std::runtime_error("boom");
+  }
 };
 
 }  // namespace
@@ -209,7 +221,8 @@ class Throwing final : public Primitive {
 TEST(CheckPrimitive, FlagsGarbageRowsForMissingFeatures) {
   const CheckReport r = check_primitive(GarbageWhenMissing(), stereo(), kNoJoints);
   ASSERT_FALSE(r.ok);
-  EXPECT_TRUE(flagged(r, "evaluate without 'p' in camera 0 gave ok, not feature missing")) << r.message();
+  EXPECT_TRUE(flagged(r, "evaluate without 'p' in camera 0 gave ok, not feature missing"))
+      << r.message();
 }
 
 TEST(CheckPrimitive, FlagsWritesPastTheRows) {
@@ -250,7 +263,8 @@ TEST(CheckPrimitive, SameAsIsChecked) {
   options.different = &same;
   const CheckReport r = check_primitive(pp, views, kNoJoints, options);
   ASSERT_FALSE(r.ok);
-  EXPECT_TRUE(flagged(r, "same_as is true for the different primitive point_to_point(p, a)")) << r.message();
+  EXPECT_TRUE(flagged(r, "same_as is true for the different primitive point_to_point(p, a)"))
+      << r.message();
   // A user primitive keeping the default identity same_as is not equal to an equal copy.
   const ScaledSquaredGap a, b;
   CheckOptions equal;
@@ -281,7 +295,8 @@ class UserPosition final : public Primitive {
     const vpHomogeneousMatrix* M = ctx.views.pose("wMe");
     if (!M) return EvalResult::with(EvalStatus::PoseMissing, "wMe");
     for (unsigned r = 0; r < 3; ++r)
-      for (unsigned c = 0; c < 6; ++c) J[6 * r + c] = c < 3 ? (right_ ? (*M)[r][c] : (r == c ? 1.0 : 0.0)) : 0.0;
+      for (unsigned c = 0; c < 6; ++c)
+        J[6 * r + c] = c < 3 ? (right_ ? (*M)[r][c] : (r == c ? 1.0 : 0.0)) : 0.0;
     return {};
   }
   std::string twist_frame() const override { return "e"; }
@@ -350,4 +365,53 @@ TEST(CheckPrimitive, JointJacobianAgainstJointPerturbations) {
   const CheckReport no_q = check_primitive(UserProduct(true), views, kNoJoints);
   ASSERT_FALSE(no_q.ok);
   EXPECT_TRUE(flagged(no_q, "needs a joint readout")) << no_q.message();
+}
+
+namespace {
+
+// The vector between two objects seen by one camera, in the camera frame: e = c_t_o1 - c_t_o2.
+// Under the camera's twist (v, ω) in c each c_t_o moves by -v - ω × c_t_o, so
+// de/dt = -ω × e, J = [0₃ [e]×]: both poses move with the camera.
+class ObjectGap final : public Primitive {
+ public:
+  std::string name() const override { return "object_gap(cMo1, cMo2)"; }
+  Space space() const override { return Space::Cartesian; }
+  Unit unit() const override { return Unit::Metre; }
+  std::size_t rows() const override { return 3; }
+  EvalResult evaluate(const EvalContext& ctx, double* e) const override {
+    const vpHomogeneousMatrix* a = ctx.views.pose("cMo1");
+    const vpHomogeneousMatrix* b = ctx.views.pose("cMo2");
+    if (!a) return EvalResult::with(EvalStatus::PoseMissing, "cMo1");
+    if (!b) return EvalResult::with(EvalStatus::PoseMissing, "cMo2");
+    for (unsigned i = 0; i < 3; ++i) e[i] = (*a)[i][3] - (*b)[i][3];
+    return {};
+  }
+  EvalResult twist_jacobian(const EvalContext& ctx, double* J) const override {
+    double e[3];
+    if (EvalResult r = evaluate(ctx, e); !r.ok()) return r;
+    const double S[3][3] = {{0, -e[2], e[1]}, {e[2], 0, -e[0]}, {-e[1], e[0], 0}};
+    for (unsigned r = 0; r < 3; ++r)
+      for (unsigned c = 0; c < 3; ++c) {
+        J[6 * r + c] = 0.0;
+        J[6 * r + 3 + c] = S[r][c];
+      }
+    return {};
+  }
+  std::string twist_frame() const override { return "c"; }
+};
+
+}  // namespace
+
+TEST(CheckPrimitive, EveryPoseTheTwistMovesIsPerturbed) {
+  Views views(1);
+  views.set_pose("cMo1", vpHomogeneousMatrix(0.1, -0.2, 0.8, 0.3, 0.1, -0.4));
+  views.set_pose("cMo2", vpHomogeneousMatrix(-0.3, 0.1, 1.1, -0.2, 0.5, 0.2));
+  CheckOptions both;
+  both.moving_poses = {{"cMo1", PoseSide::Parent}, {"cMo2", PoseSide::Parent}};
+  const CheckReport r = check_primitive(ObjectGap(), views, kNoJoints, both);
+  EXPECT_TRUE(r.ok) << r.message();
+  // Moving one of them only is another motion (the objects moving apart), not the camera's.
+  CheckOptions one;
+  one.moving_poses = {{"cMo1", PoseSide::Parent}};
+  EXPECT_FALSE(check_primitive(ObjectGap(), views, kNoJoints, one).ok);
 }

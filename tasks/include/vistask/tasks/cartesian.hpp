@@ -149,15 +149,18 @@ void theta_u_interaction(const vpThetaUVector& tu, double* L);
 
 //! The position of frame `frame` ("e") from pose `pose` ("wMe") to t_desired [m] in the
 //! pose's reference frame, as a one-term task.
-Task frame_position(const std::string& pose, const std::string& frame, const vpTranslationVector& t_desired);
+Task frame_position(const std::string& pose, const std::string& frame,
+                    const vpTranslationVector& t_desired);
 //! Axis `axis_b` of frame `frame` (in that frame) aligned with `direction_a` (in the
 //! reference frame of `pose`), as a one-term task.
 Task axis_alignment(const std::string& pose, const std::string& frame, const vpColVector& axis_b,
                     const vpColVector& direction_a);
 //! The PBVS translation error c*t_c (Metre), as a one-term task.
-Task pose_translation_error(const std::string& pose, const std::string& frame, const vpHomogeneousMatrix& cdMo);
+Task pose_translation_error(const std::string& pose, const std::string& frame,
+                            const vpHomogeneousMatrix& cdMo);
 //! The PBVS rotation error θu(c*R_c) (Radian), as a one-term task.
-Task pose_rotation_error(const std::string& pose, const std::string& frame, const vpHomogeneousMatrix& cdMo);
+Task pose_rotation_error(const std::string& pose, const std::string& frame,
+                         const vpHomogeneousMatrix& cdMo);
 //! The full PBVS error as two stacked terms, translation then rotation: 3 rows in metres,
 //! then 3 in radians (convergence is judged per unit, so the pose error is not one term).
 Task pose_error(const std::string& pose, const std::string& frame, const vpHomogeneousMatrix& cdMo);

@@ -51,7 +51,8 @@ class ImageConic {
   //! from the u axis (toward +v) and semi-axis `b_px` across it. Throws vistask::Error
   //! naming a non-finite value, or a semi-axis below kMinSemiAxisPx or an axis ratio above
   //! kMaxAxisRatio.
-  static ImageConic ellipse(const vpImagePoint& centre_px, double a_px, double b_px, double angle_rad);
+  static ImageConic ellipse(const vpImagePoint& centre_px, double a_px, double b_px,
+                            double angle_rad);
   //! The conic of a 3x3 symmetric matrix C in homogeneous pixel coordinates, at any scale
   //! and sign. Throws vistask::Error naming the value when C is not 3x3, has a non-finite
   //! entry, is not symmetric (to 1e-9 of its largest entry), or is not a real ellipse: a
@@ -101,11 +102,14 @@ class PointOnConic final : public Primitive {
   std::string name() const override;
   std::vector<std::string> features() const override { return {p_}; }
   std::size_t rows() const override { return 1; }
-  std::size_t constrained_dof(std::size_t cameras) const override { return cameras > 1 ? 2 : cameras; }
+  std::size_t constrained_dof(std::size_t cameras) const override {
+    return cameras > 1 ? 2 : cameras;
+  }
   //! Degenerate at the ellipse's centre.
   EvalResult evaluate(const EvalContext& ctx, double* e) const override;
   //! ∇e = g/‖g‖ - f A g / (2‖g‖³) with g = A (p - c) = (C p̃)_{u,v} and A the 2x2 block of C.
-  EvalResult error_gradient(const EvalContext& ctx, const std::string& feature, double* d) const override;
+  EvalResult error_gradient(const EvalContext& ctx, const std::string& feature,
+                            double* d) const override;
   bool same_as(const Primitive& other) const override;
 
   //! The ellipse of a camera, or nullptr where there is none.

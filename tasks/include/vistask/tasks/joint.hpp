@@ -28,7 +28,8 @@ class Posture final : public Primitive {
   //! when empty). Throws vistask::Error naming an empty or non-finite q_desired, an index
   //! out of range or repeated, or a weight that is not finite and positive or a weight list
   //! of another size.
-  explicit Posture(vpColVector q_desired, std::vector<unsigned> joints = {}, std::vector<double> weights = {});
+  explicit Posture(vpColVector q_desired, std::vector<unsigned> joints = {},
+                   std::vector<double> weights = {});
   std::string name() const override;
   Space space() const override { return Space::Joint; }
   Unit unit() const override { return Unit::Radian; }
@@ -81,8 +82,10 @@ class JointCentring final : public Primitive {
 };
 
 //! Posture as a one-term task.
-Task posture(const vpColVector& q_desired, std::vector<unsigned> joints = {}, std::vector<double> weights = {});
+Task posture(const vpColVector& q_desired, std::vector<unsigned> joints = {},
+             std::vector<double> weights = {});
 //! Joint centring as a one-term task.
-Task joint_centring(const vpColVector& q_min, const vpColVector& q_max, std::vector<unsigned> joints = {});
+Task joint_centring(const vpColVector& q_min, const vpColVector& q_max,
+                    std::vector<unsigned> joints = {});
 
 }  // namespace vistask::tasks

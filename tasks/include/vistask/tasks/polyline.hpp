@@ -111,10 +111,13 @@ class PointToPolyline final : public Primitive {
   std::string name() const override;
   std::vector<std::string> features() const override { return {p_}; }
   std::size_t rows() const override { return 1; }
-  std::size_t constrained_dof(std::size_t cameras) const override { return cameras > 1 ? 2 : cameras; }
+  std::size_t constrained_dof(std::size_t cameras) const override {
+    return cameras > 1 ? 2 : cameras;
+  }
   EvalResult evaluate(const EvalContext& ctx, double* e) const override;
   //! The gradient of the file comment for p; zero for any other feature.
-  EvalResult error_gradient(const EvalContext& ctx, const std::string& feature, double* d) const override;
+  EvalResult error_gradient(const EvalContext& ctx, const std::string& feature,
+                            double* d) const override;
   bool same_as(const Primitive& other) const override;
 
   //! The projection of p onto the polyline of ctx.camera: the foot, its segment and its

@@ -44,7 +44,8 @@ namespace vistask::tasks::testing {
 //! step h along the twist ξ (expressed in the moving frame).
 enum class PoseSide {
   Child,   //!< b is the moving frame, a is fixed: aMb <- aMb exp(h ξ) (e.g. wMe, the twist of e)
-  Parent,  //!< a is the moving frame, b is fixed: aMb <- exp(h ξ)⁻¹ aMb (e.g. cMo, the camera's twist)
+  Parent,  //!< a is the moving frame, b is fixed: aMb <- exp(h ξ)⁻¹ aMb (e.g. cMo, the camera's
+           //!< twist)
 };
 
 //! A pose of the views that the twist moves.
