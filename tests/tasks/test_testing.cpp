@@ -168,7 +168,8 @@ class GarbageWhenMissing final : public Primitive {
   }
 };
 
-// Declares one row and writes two.
+// Declares one row and writes two. (Its gradient is analytic, so that only the checker's
+// guarded buffers ever see the overrun, not the library's numeric default.)
 class Overrun final : public Primitive {
  public:
   std::string name() const override { return "overrun(p)"; }
@@ -179,6 +180,14 @@ class Overrun final : public Primitive {
     if (!p) return EvalResult::missing("p");
     e[0] = p->get_u();
     e[1] = p->get_v();
+    return {};
+  }
+  EvalResult error_gradient(const EvalContext& ctx, const std::string& f,
+                            double* d) const override {
+    d[0] = d[1] = 0.0;
+    if (f != "p") return {};
+    if (!ctx.view().contains("p")) return EvalResult::missing("p");
+    d[0] = 1.0;
     return {};
   }
 };
