@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <visp3/core/vpExponentialMap.h>
+#include <visp3/core/vpVelocityTwistMatrix.h>
 #include <visp3/visual_features/vpFeatureThetaU.h>
 #include <visp3/visual_features/vpFeatureTranslation.h>
 
@@ -272,6 +273,33 @@ TEST(PoseError, TwistJacobiansMatchCameraMotionUnderTheChecker) {
   EXPECT_FALSE(vt::check_primitive(PoseTranslationError("cMo", "c", vpHomogeneousMatrix()), views,
                                    kNoJoints, wrong)
                    .ok);
+}
+
+TEST(PoseError, EyeToHandUsesTheCameraTwistRelativeToTheObject) {
+  // A fixed camera sees an object carried by the end-effector: under the end-effector's twist
+  // v_e, the errors move as under the camera twist v = -cVe v_e (cMe at the current pose).
+  const vpHomogeneousMatrix wMc(0.5, 0.0, 1.0, M_PI, 0.0, 0.0);
+  const vpHomogeneousMatrix eMo(0.0, 0.02, 0.1, 0.0, 0.0, 0.3);
+  const vpHomogeneousMatrix wMe(0.45, 0.05, 0.3, 0.2, -0.1, 0.4);
+  const vpHomogeneousMatrix cdMo(0.01, 0.0, 0.6, 0.0, 0.1, 0.0);
+  const vpColVector v_e = vec({0.02, -0.01, 0.03, 0.1, -0.2, 0.05});
+  const double h = 1e-6;
+  auto cMo_at = [&](double s) {
+    return wMc.inverse() * wMe * vpExponentialMap::direct(s * v_e) * eMo;
+  };
+  const vpHomogeneousMatrix cMe = wMc.inverse() * wMe;
+  const vpColVector v_c = -1.0 * (vpVelocityTwistMatrix(cMe) * v_e);
+  const PoseTranslationError t("cMo", "c", cdMo);
+  const PoseRotationError r("cMo", "c", cdMo);
+  for (const Primitive* p :
+       {static_cast<const Primitive*>(&t), static_cast<const Primitive*>(&r)}) {
+    double plus[3], minus[3];
+    ASSERT_TRUE(p->evaluate(ctx(with_pose("cMo", cMo_at(h))), plus).ok());
+    ASSERT_TRUE(p->evaluate(ctx(with_pose("cMo", cMo_at(-h))), minus).ok());
+    const vpColVector predicted = twist_jacobian(*p, with_pose("cMo", cMo_at(0))) * v_c;
+    for (unsigned i = 0; i < 3; ++i)
+      EXPECT_NEAR((plus[i] - minus[i]) / (2 * h), predicted[i], 1e-8);
+  }
 }
 
 TEST(PoseError, ThetaUInteractionIsSmoothThroughZero) {

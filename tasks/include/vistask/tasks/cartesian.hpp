@@ -12,7 +12,10 @@
 //! - frame_position and axis_alignment read aMb and take the twist of b expressed in b, a
 //!   fixed: aMb(t + dt) = aMb(t) exp(v dt).
 //! - pose_translation_error and pose_rotation_error read cMo and take the twist of the
-//!   camera c expressed in c, the object o fixed: cMo(t + dt) = exp(v dt)⁻¹ cMo(t).
+//!   camera c expressed in c, the object o fixed: cMo(t + dt) = exp(v dt)⁻¹ cMo(t). With a
+//!   fixed camera and the object carried by the arm (eye-to-hand), the same terms hold with
+//!   v the camera's twist relative to the object, v = -cVo v_o = -cVe eJe q̇ (ViSP's
+//!   EYETOHAND_L_cVe_eJe): cMo exp(v_o dt) = exp(v dt)⁻¹ cMo.
 //!
 //! Pose names are checked against the frame at construction, so that a Jacobian is never
 //! taken against the wrong frame: aMb must end with "M" + b, cMo must start with c + "M".
