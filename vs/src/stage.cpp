@@ -28,7 +28,7 @@ void Stage::validate() const {
     if (t && !(std::isfinite(*t) && *t > 0.0))
       throw Error(who + ": tolerance_" + tasks::to_string(u) + " " + num(*t) + " must be finite and positive");
   }
-  for (std::size_t l = 0; l < task.level_count(); ++l)
+  for (std::size_t l = 0; l < task.level_count() && l < converge_levels; ++l)
     for (const tasks::Term& term : task.level(l))
       if (!tolerance(term.primitive->unit()))
         throw Error(who + ": the term " + term.primitive->name() + " has rows in " +

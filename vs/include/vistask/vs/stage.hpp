@@ -48,7 +48,7 @@ struct Stage {
   //! Iterations allowed before the stage gives up (IterationLimit).
   std::size_t max_iterations{300};
   //! Tolerances of the rows in metres, radians and newtons. A stage whose task has rows of
-  //! a unit without a tolerance is refused.
+  //! a unit without a tolerance, in a level that judges convergence, is refused.
   std::optional<double> tolerance_m, tolerance_rad, tolerance_N;
   //! Levels that must be within tolerance for convergence (the first by default: lower
   //! levels act in its null-space and may be left unsatisfied).
