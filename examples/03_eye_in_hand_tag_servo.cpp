@@ -5,8 +5,10 @@
 //         dE/dq = -K L_x cVe eJe (ViSP's interaction matrix of a point at the depth given
 //         by the detected tag pose, EYEINHAND_L_cVe_eJe form);
 //   uvs   the same task, uncalibrated: exploratory motions, then Broyden (eq. 3.5);
-//   pbvs  position-based servoing through ViSP's vpServo on the tag pose:
-//         e = (c*t_c, theta u(c*R_c)) from the detected cMt and the desired c*Mt.
+//   pbvs  position-based servoing on the tag pose through the same loop: the Cartesian
+//         terms e = (c*t_c, theta u(c*R_c)) (tasks::pose_error) from the detected cMt and
+//         the desired c*Mt, with the calibrated Jacobian of ViSP's vpFeatureTranslation /
+//         vpFeatureThetaU chained with cVe eJe; the same joint limits and statuses.
 // Frames: w world (arm base), e flange, c camera (eMc fixed), t tag (detector's frame).
 // Images are rendered (robots::ImageRenderer, grey-level noise), the tag is detected by
 // perception::TagDetector. The goal is taught by showing, as on a real robot: the camera is
@@ -36,9 +38,6 @@
 #include <visp3/core/vpMath.h>
 #include <visp3/core/vpVelocityTwistMatrix.h>
 #include <visp3/io/vpImageIo.h>
-#include <visp3/visual_features/vpFeatureThetaU.h>
-#include <visp3/visual_features/vpFeatureTranslation.h>
-#include <visp3/vs/vpServo.h>
 
 #include <vistask/perception/tag_detector.hpp>
 #include <vistask/robots/arm_models.hpp>
@@ -47,6 +46,7 @@
 #include <vistask/robots/look_at.hpp>
 #include <vistask/robots/render_scene.hpp>
 #include <vistask/robots/simulated_arm.hpp>
+#include <vistask/tasks/cartesian.hpp>
 #include <vistask/tasks/error.hpp>
 #include <vistask/vs/interaction.hpp>
 #include <vistask/vs/servo_loop.hpp>
@@ -235,22 +235,18 @@ Outcome run(const std::string& law, const Options& o) {
   params.qdot_max = kinematics->qdot_max();
   params.q_min = kinematics->q_min();
   params.q_max = kinematics->q_max();
-  const vpVelocityTwistMatrix cVe(scene.camera.pose.inverse());
+  const vs::ArmJacobian eJe = [&arm](vpMatrix& J) {
+    arm.get_eJe(J);
+    return true;
+  };
   if (law == "ibvs") {
     params.law.singular_threshold = params.law.singular_floor;  // plain pseudo-inverse
     const auto corners = corners_t(scene.tag.size_m);
     auto depth = [&cMt, corners, corner_index](std::size_t, const std::string& f) -> std::optional<double> {
       return (cMt * corners[corner_index.at(f)])[2];
     };
-    const vs::FeatureMotion motion = vs::through_robot(
-        vs::eye_in_hand_points({cam}, depth), [&](vpMatrix& cJq) {
-          vpMatrix eJe;
-          arm.get_eJe(eJe);
-          cJq = cVe * eJe;
-          return true;
-        });
     params.source = vs::JacobianSource::Model;
-    params.model.features = motion;
+    params.model = vs::eye_in_hand_model({cam}, depth, scene.camera.pose, eJe);
   } else {
     // Detected tag corners are far less noisy (about 0.05 px) than the 0.3 px of the
     // hexagon trials: short secants are informative here.
@@ -265,57 +261,29 @@ Outcome run(const std::string& law, const Options& o) {
 
   Outcome out;
   vs::Trace trace;
+  vs::Stage stage(law, task, 0.05, 300);
   if (law == "pbvs") {
-    // vpServo: c*Mc from the detected cMt and the desired c*Mt (same tag frame).
-    const vpHomogeneousMatrix& cdMt = scene.cdMt;
-    vpServo servo;
-    servo.setServo(vpServo::EYEINHAND_L_cVe_eJe);
-    servo.setInteractionMatrixType(vpServo::CURRENT);
-    servo.setLambda(2.0);
-    servo.set_cVe(cVe);
-    vpFeatureTranslation t(vpFeatureTranslation::cdMc);
-    vpFeatureThetaU tu(vpFeatureThetaU::cdRc);
-    servo.addFeature(t);
-    servo.addFeature(tu);
-    arm.setRobotState(vpRobot::STATE_VELOCITY_CONTROL);
-    out.status = "IterationLimit";
-    for (; out.iterations < 300; ++out.iterations) {
-      tasks::Views views;
-      if (!observe(views)) {
-        arm.setVelocity(vpRobot::JOINT_STATE, vpColVector(6, 0.0));
-        out.status = "FeaturesLost";
-        break;
-      }
-      const vpHomogeneousMatrix cdMc = cdMt * cMt.inverse();
-      t.buildFrom(cdMc);
-      tu.buildFrom(cdMc);
-      vpMatrix eJe;
-      arm.get_eJe(eJe);
-      servo.set_eJe(eJe);
-      const vpColVector qdot = servo.computeControlLaw();
-      vs::TraceRow row;
-      row.iteration = out.iterations;
-      row.q = arm.q();
-      row.qdot = qdot;
-      row.views = views;
-      row.e = servo.getError();
-      row.norm_e = row.e.frobeniusNorm();
-      row.rms_px = row.norm_e;
-      trace.push_back(row);
-      if (servo.getError().frobeniusNorm() < 3e-4) {
-        arm.setVelocity(vpRobot::JOINT_STATE, vpColVector(6, 0.0));
-        out.status = "Converged";
-        break;
-      }
-      arm.setVelocity(vpRobot::JOINT_STATE, qdot);
-    }
-  } else {
-    vs::ServoLoop loop(arm, observe, params);
-    const vs::StageResult r = loop.run({law, task, 0.05, 300});
-    out.status = vs::to_string(r.status);
-    out.iterations = r.commands;
-    trace = loop.trace();
+    // The pose error e = (c*t_c, θu(c*R_c)) of the detected cMt against the taught c*Mt,
+    // through the same loop: the calibrated Jacobian [c*R_c 0; 0 L_θu] cVe eJe, λ = 2,
+    // converged when the RMS of each part's 3 rows is below 1.73e-4 (m, rad): each part's
+    // norm below 3e-4, as the vpServo loop this replaces stopped on its 6-row norm.
+    params.law.singular_threshold = params.law.singular_floor;  // plain pseudo-inverse
+    params.law.lambda = 2.0;
+    params.source = vs::JacobianSource::Model;
+    params.model = vs::eye_in_hand_model({cam}, {}, scene.camera.pose, eJe);
+    stage.task = tasks::pose_error("cMt", "c", scene.cdMt);
+    stage.tolerance_m = 1.73e-4;
+    stage.tolerance_rad = 1.73e-4;
   }
+  vs::ServoLoop loop(arm, [&](tasks::Views& views) {
+    if (!observe(views)) return false;
+    views.set_pose("cMt", cMt);
+    return true;
+  }, params);
+  const vs::StageResult r = loop.run(stage);
+  out.status = vs::to_string(r.status);
+  out.iterations = r.commands;
+  trace = loop.trace();
 
   // Errors at the end: detected corners, noise-free corners, and the camera pose.
   double sum = 0, sum_true = 0;
