@@ -12,6 +12,7 @@ vistask_add_module(vs
     src/servo_loop.cpp
     src/servo_status.cpp
     src/stage.cpp
+    src/state_machine.cpp
     src/trace.cpp
     src/uvs_law.cpp
     src/windowed_estimator.cpp

@@ -503,68 +503,68 @@ StageResult ServoLoop::end_stage(std::size_t index, const Stage& stage, StageRes
   return r;
 }
 
-StageResult ServoLoop::run_stage(std::size_t index, const Stage& stage) {
-  stage.validate();
-  begin_stage(index, stage);
-  StageResult result;
-  ServoStatus s = ServoStatus::Running;
-  for (;;) {
-    // External events reach the stage between steps; those it does not list are dropped.
-    bool by_event = false;
-    while (!events_.empty() && !by_event) {
-      const std::string ev = events_.front();
-      events_.pop_front();
-      if (std::find(stage.exit_events.begin(), stage.exit_events.end(), ev) != stage.exit_events.end()) {
-        by_event = true;
-        result.exit = StageExit::Event;
-        result.exit_name = ev;
-      }
-    }
-    if (by_event) {
-      s = stop_with(ServoStatus::Stopped, "event '" + result.exit_name + "'");
-      break;
-    }
-    if (result.iterations >= stage.max_iterations) {
-      s = stop_with(ServoStatus::IterationLimit, "no convergence in " + std::to_string(stage.max_iterations) + " iterations");
-      result.exit = StageExit::IterationLimit;
-      break;
-    }
-    if (stage.max_time && plant_.time() - state_.stage_start >= *stage.max_time) {
-      s = stop_with(ServoStatus::TimeLimit, "no convergence in " + detail::num(*stage.max_time) + " s");
-      result.exit = StageExit::TimeLimit;
-      break;
-    }
-    s = step(stage);
-    ++result.iterations;
-    if (s == ServoStatus::Running) ++result.commands;
-    if (state_.explored) result.exploration = state_.exploration;
-    if (s != ServoStatus::Running) {
-      result.exit = s == ServoStatus::Converged ? StageExit::Converged : StageExit::Failed;
-      break;
-    }
-    const Guard* held = nullptr;
-    for (const Guard& g : stage.guards) {
-      bool h = false;
-      try {
-        h = g.when(last_summary_);
-      } catch (...) {
-        h = false;
-      }
-      if (h) {
-        held = &g;
-        break;
-      }
-    }
-    if (held) {
-      s = stop_with(ServoStatus::Stopped, "guard '" + held->name + "'");
-      result.exit = StageExit::Guard;
-      result.exit_name = held->name;
-      break;
-    }
+// One step of a running stage, with its exits checked in order: an event it lists, its
+// iteration and time limits, the step's own status, then its guards. The result once it
+// has ended (active_result_ holds the running counts).
+std::optional<StageResult> ServoLoop::advance_stage(const Stage& stage) {
+  StageResult& result = active_result_;
+  auto finish = [&](ServoStatus s, StageExit exit, std::string name = {}) {
+    result.status = s;
+    result.exit = exit;
+    result.exit_name = std::move(name);
+    result.reason = state_.reason;
+    return std::optional<StageResult>(end_stage(state_.stage, stage, result));
+  };
+  // External events reach the stage between steps; those it does not list are dropped.
+  while (!events_.empty()) {
+    const std::string ev = events_.front();
+    events_.pop_front();
+    if (std::find(stage.exit_events.begin(), stage.exit_events.end(), ev) != stage.exit_events.end())
+      return finish(stop_with(ServoStatus::Stopped, "event '" + ev + "'"), StageExit::Event, ev);
   }
-  result.status = s;
-  result.reason = state_.reason;
-  return end_stage(index, stage, std::move(result));
+  if (result.iterations >= stage.max_iterations)
+    return finish(stop_with(ServoStatus::IterationLimit,
+                            "no convergence in " + std::to_string(stage.max_iterations) + " iterations"),
+                  StageExit::IterationLimit);
+  if (stage.max_time && plant_.time() - state_.stage_start >= *stage.max_time)
+    return finish(stop_with(ServoStatus::TimeLimit, "no convergence in " + detail::num(*stage.max_time) + " s"),
+                  StageExit::TimeLimit);
+  const ServoStatus s = step(stage);
+  ++result.iterations;
+  if (s == ServoStatus::Running) ++result.commands;
+  if (state_.explored) result.exploration = state_.exploration;
+  if (s != ServoStatus::Running) return finish(s, s == ServoStatus::Converged ? StageExit::Converged : StageExit::Failed);
+  for (const Guard& g : stage.guards) {
+    bool held = false;
+    try {
+      held = g.when(last_summary_);
+    } catch (...) {
+      held = false;
+    }
+    if (held) return finish(stop_with(ServoStatus::Stopped, "guard '" + g.name + "'"), StageExit::Guard, g.name);
+  }
+  return std::nullopt;
+}
+
+void ServoLoop::start(const Stage& stage, std::size_t index) {
+  stage.validate();
+  active_ = stage;
+  active_index_ = index;
+  active_result_ = StageResult{};
+  begin_stage(index, *active_);
+}
+
+std::optional<StageResult> ServoLoop::advance() {
+  if (!active_) return std::nullopt;
+  std::optional<StageResult> r = advance_stage(*active_);
+  if (r) active_.reset();
+  return r;
+}
+
+StageResult ServoLoop::run_stage(std::size_t index, const Stage& stage) {
+  start(stage, index);
+  for (;;)
+    if (std::optional<StageResult> r = advance()) return *r;
 }
 
 StageResult ServoLoop::run(const Stage& stage) { return run_stage(0, stage); }

@@ -9,6 +9,7 @@
 #include <cstddef>
 #include <deque>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -187,6 +188,15 @@ class ServoLoop {
   //! match.
   SequenceResult run(const Sequence& sequence);
 
+  //! Starts a stage to be stepped from outside (vs::StateMachine does): observers see it
+  //! start; it ends as run() would end it. Throws vistask::Error when the stage is invalid.
+  void start(const Stage& stage, std::size_t index = 0);
+  //! One step of the started stage: nothing while it runs, its result when it has ended
+  //! (the stage is then no longer active). Nothing either when no stage is active.
+  std::optional<StageResult> advance();
+  //! True while a started stage has not ended.
+  bool active() const { return active_.has_value(); }
+
   //! An external event (a gesture, a click). It is seen between steps: a running stage
   //! listing it in exit_events ends before its next step.
   void post(const std::string& event) { events_.push_back(event); }
@@ -215,6 +225,7 @@ class ServoLoop {
   void begin_stage(std::size_t index, const Stage& stage);
   StageResult end_stage(std::size_t index, const Stage& stage, StageResult r);
   StageResult run_stage(std::size_t index, const Stage& stage);
+  std::optional<StageResult> advance_stage(const Stage& stage);
   JacobianEstimator* estimator_for(JacobianSource s);
   bool fits(const JacobianEstimator& est, const tasks::Task& task, std::size_t camera_count) const;
 
@@ -229,6 +240,10 @@ class ServoLoop {
   std::vector<std::shared_ptr<Observer>> observers_;
   std::shared_ptr<TraceRecorder> recorder_;
   StepSummary last_summary_;
+  // The stage started by start(), its index and its running result.
+  std::optional<Stage> active_;
+  std::size_t active_index_{0};
+  StageResult active_result_;
   // Work storage of a step.
   vpMatrix J_, J_sel_;
   vpColVector e_sel_, de_sel_, wrench_;

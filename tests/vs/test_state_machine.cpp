@@ -1,0 +1,143 @@
+// A dialogue written on vs::StateMachine: reach a pre-grasp view, wait for the user's
+// "yes" (or "no", which goes back), then reach the goal; events arrive between steps.
+
+#include <vistask/vs/state_machine.hpp>
+
+#include <gtest/gtest.h>
+
+#include <vistask/tasks/error.hpp>
+
+#include "test_robot.hpp"
+
+using namespace vistask;
+using vistask::vs::StateMachine;
+
+namespace {
+
+vpColVector vec(std::initializer_list<double> v) {
+  vpColVector out(static_cast<unsigned>(v.size()));
+  unsigned i = 0;
+  for (double x : v) out[i++] = x;
+  return out;
+}
+
+struct Fixture {
+  vpColVector q0 = vec({0.1, -0.2, 0.15, 0.05});
+  vpColVector q_pre = vec({0.2, 0.0, 0.05, 0.1});
+  vpColVector q_goal = vec({0.3, 0.1, -0.05, 0.2});
+  vs::test::IntegratingArm arm{q0, 0.04};
+  vs::ServoLoop loop{arm, [this](tasks::Views& views) {
+                       views = tasks::Views(2);
+                       for (unsigned c = 0; c < 2; ++c) views[c].set("tip", vs::test::tip_px(arm.q(), c));
+                       return true;
+                     },
+                     [] {
+                       vs::ServoParams p;
+                       p.law.lambda = 2.0;
+                       return p;
+                     }()};
+  tasks::Target at(const vpColVector& q) const {
+    return tasks::Target::per_camera({vs::test::tip_px(q, 0), vs::test::tip_px(q, 1)});
+  }
+  StateMachine dialogue() const {
+    StateMachine m;
+    m.moving("approach", {"approach", tasks::point_to_target("tip", at(q_pre)), 0.2, 300})
+        .waiting("confirm")
+        .moving("grasp", {"grasp", tasks::point_to_target("tip", at(q_goal)), 0.1, 300})
+        .final_state("done")
+        .final_state("aborted")
+        .on("approach", "converged", "confirm")
+        .on("approach", "failed", "aborted")
+        .on("confirm", "yes", "grasp")
+        .on("confirm", "no", "approach")
+        .on("grasp", "converged", "done")
+        .on("grasp", "cancel", "approach");
+    return m;
+  }
+};
+
+double distance_px(const vpColVector& a, const vpColVector& b) {
+  return vpImagePoint::distance(vs::test::tip_px(a, 0), vs::test::tip_px(b, 0));
+}
+
+}  // namespace
+
+TEST(StateMachine, ADialogueOfStagesAndEvents) {
+  Fixture f;
+  StateMachine m = f.dialogue();
+  m.start("approach");
+  // 1000 steps: the approach converges, then "confirm" waits for the user's answer
+  // without moving the arm, which stays at the pre-grasp view.
+  EXPECT_EQ(m.run(f.loop, 1000), "confirm");
+  EXPECT_LT(distance_px(f.arm.q(), f.q_pre), 0.5);
+  EXPECT_EQ(f.arm.last_velocity.frobeniusNorm(), 0.0);
+  m.post("yes");
+  const StateMachine::StepResult r = m.step(f.loop);
+  ASSERT_TRUE(r.transition.has_value());
+  EXPECT_EQ(r.transition->to, "grasp");
+  EXPECT_EQ(m.run(f.loop, 1000), "done");
+  EXPECT_TRUE(m.finished());
+  EXPECT_LT(distance_px(f.arm.q(), f.q_goal), 0.3);
+  ASSERT_EQ(m.history().size(), 3u);
+  EXPECT_EQ(m.history()[0].trigger, "converged");
+  EXPECT_EQ(m.history()[1].trigger, "yes");
+  EXPECT_EQ(m.history()[2].trigger, "converged");
+}
+
+TEST(StateMachine, AnEventEndsAMovingStateAndStopsTheArm) {
+  Fixture f;
+  StateMachine m = f.dialogue();
+  m.start("grasp");
+  for (int k = 0; k < 30; ++k) m.step(f.loop);  // exploration, then a few servo steps
+  ASSERT_EQ(m.current(), "grasp");
+  m.post("unrelated");  // no transition: dropped
+  m.post("cancel");
+  const StateMachine::StepResult r = m.step(f.loop);
+  EXPECT_EQ(r.state, "approach");
+  ASSERT_TRUE(r.stage_result.has_value());
+  EXPECT_EQ(r.stage_result->exit, vs::StageExit::Event);
+  EXPECT_EQ(r.stage_result->exit_name, "cancel");
+  EXPECT_EQ(f.arm.last_velocity.frobeniusNorm(), 0.0);
+  // Back in "approach", which converges and waits again.
+  EXPECT_EQ(m.run(f.loop, 1000), "confirm");
+  m.post("no");
+  m.step(f.loop);
+  EXPECT_EQ(m.current(), "approach");
+}
+
+TEST(StateMachine, AFailedStageTakesItsFailureTransition) {
+  Fixture f;
+  StateMachine m;
+  m.moving("reach", {"reach", tasks::point_to_target("tip", f.at(f.q_goal)), 1e-9, 20})
+      .final_state("gave up")
+      .on("reach", "failed", "gave up");
+  m.start("reach");
+  EXPECT_EQ(m.run(f.loop, 1000), "gave up");
+  EXPECT_EQ(m.history().back().trigger, "failed");
+}
+
+TEST(StateMachine, BadMachinesAreRefusedByName) {
+  Fixture f;
+  auto message = [&](StateMachine m) {
+    try {
+      m.start("a");
+    } catch (const vistask::Error& e) {
+      return std::string(e.what());
+    }
+    return std::string("no throw");
+  };
+  EXPECT_NE(message(StateMachine()).find("no states"), std::string::npos);
+  StateMachine m;
+  m.waiting("a").on("a", "go", "nowhere");
+  EXPECT_NE(message(m).find("'nowhere'"), std::string::npos) << message(m);
+  StateMachine twice;
+  twice.waiting("a").waiting("b").on("a", "go", "b").on("a", "go", "a");
+  EXPECT_NE(message(twice).find("two transitions on 'go'"), std::string::npos) << message(twice);
+  StateMachine from_final;
+  from_final.final_state("a").on("a", "go", "a");
+  EXPECT_NE(message(from_final).find("final state 'a'"), std::string::npos) << message(from_final);
+  EXPECT_THROW(StateMachine().waiting("a").waiting("a"), vistask::Error);
+  StateMachine ok;
+  ok.waiting("a");
+  EXPECT_THROW(ok.start("b"), vistask::Error);
+}
