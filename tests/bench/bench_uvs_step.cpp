@@ -2,7 +2,8 @@
 //! One uncalibrated servo step — a Broyden update of Ĵ (thesis eq. 3.5) and the damped UVS
 //! law (thesis eq. 3.4) — for 12x7 and 16x7 Jacobians, side by side with ViSP's calibrated
 //! vpServo::computeControlLaw on 8 point features (16x6, EYEINHAND_CAMERA, current
-//! interaction matrix). Goal: <= 2 us per UVS step. Run:
+//! interaction matrix). Goal: <= 2 us per UVS step. Also the two-level step of a task with
+//! a posture in its null-space (goal <= 5 us) beside vpServo's secondary task. Run:
 //!   ./bench_uvs_step --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
 
 #include <random>
@@ -12,12 +13,14 @@
 #include <visp3/core/vpHomogeneousMatrix.h>
 #include <visp3/core/vpMath.h>
 #include <visp3/core/vpPoint.h>
+#include <visp3/core/vpVelocityTwistMatrix.h>
 #include <visp3/visual_features/vpFeatureBuilder.h>
 #include <visp3/visual_features/vpFeaturePoint.h>
 #include <visp3/vs/vpServo.h>
 
 #include <vistask/vs/broyden.hpp>
 #include <vistask/vs/command.hpp>
+#include <vistask/vs/priority_law.hpp>
 #include <vistask/vs/uvs_law.hpp>
 
 namespace {
@@ -185,6 +188,125 @@ void BM_VpServoComputeControlLaw(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_VpServoComputeControlLaw);
+
+// A two-level step (issue 9): a 16-row image task of rank 6 on a 7-joint arm, a 7-row
+// joint posture in its null-space (task >> posture). The Broyden update of the image rows,
+// the prioritised law and the command shaping.
+void BM_PriorityStep(benchmark::State& state) {
+  const unsigned m = 16, n = 7;
+  std::mt19937 rng(13);
+  std::normal_distribution<double> g(0.0, 1.0);
+  vpMatrix A(m, 6), B(6, n);
+  for (unsigned i = 0; i < m; ++i)
+    for (unsigned j = 0; j < 6; ++j) A[i][j] = 20.0 * g(rng);
+  for (unsigned i = 0; i < 6; ++i)
+    for (unsigned j = 0; j < n; ++j) B[i][j] = g(rng);
+  const vpMatrix J1 = A * B;
+  std::vector<vpColVector> dq, de, e;
+  for (int k = 0; k < kCycle; ++k) {
+    vpColVector q(n), s(m + n);
+    for (unsigned j = 0; j < n; ++j) q[j] = 0.01 * g(rng);
+    for (unsigned i = 0; i < m + n; ++i) s[i] = (i < m ? 20.0 : 0.3) * g(rng);
+    dq.push_back(q);
+    de.push_back(J1 * q);
+    e.push_back(s);
+  }
+  vistask::vs::BroydenEstimator broyden;
+  broyden.reset(J1, 6);
+  const vistask::vs::PriorityLaw law;
+  const std::vector<vistask::vs::LevelRows> levels = {{0, m, 6}, {m, n, n}};
+  const vistask::vs::CommandLimits limits{vpColVector(n, 1.0), {}, {}};
+  const vpColVector no_joints, no_rate;
+  vpMatrix J(m + n, n, 0.0);
+  for (unsigned j = 0; j < n; ++j) J[m + j][j] = 1.0;
+  vistask::vs::UvsResult out;
+  int k = 0;
+  for (auto _ : state) {
+    broyden.update(dq[k], de[k]);
+    const vpMatrix& Jb = broyden.jacobian();
+    for (unsigned i = 0; i < m; ++i)
+      for (unsigned j = 0; j < n; ++j) J[i][j] = Jb[i][j];
+    law.compute(J, e[k], no_rate, levels, out);
+    vistask::vs::shape_command(out.qdot, no_joints, 0.04, limits);
+    benchmark::DoNotOptimize(out.qdot.data);
+    k = (k + 1) % kCycle;
+  }
+  state.SetLabel("16+7 x 7");
+}
+BENCHMARK(BM_PriorityStep);
+
+// The law alone of the same two-level step.
+void BM_PriorityLaw(benchmark::State& state) {
+  const unsigned m = 16, n = 7;
+  std::mt19937 rng(13);
+  std::normal_distribution<double> g(0.0, 1.0);
+  vpMatrix J(m + n, n, 0.0);
+  for (unsigned i = 0; i < m; ++i)
+    for (unsigned j = 0; j < n; ++j) J[i][j] = 100.0 * g(rng);
+  for (unsigned j = 0; j < n; ++j) J[m + j][j] = 1.0;
+  vpColVector e(m + n);
+  for (unsigned i = 0; i < m + n; ++i) e[i] = g(rng);
+  const vistask::vs::PriorityLaw law;
+  const std::vector<vistask::vs::LevelRows> levels = {{0, m, 6}, {m, n, n}};
+  vistask::vs::UvsResult out;
+  for (auto _ : state) {
+    law.compute(J, e, vpColVector(), levels, out);
+    benchmark::DoNotOptimize(out.qdot.data);
+  }
+  state.SetLabel("16+7 x 7");
+}
+BENCHMARK(BM_PriorityLaw);
+
+// ViSP on the same rows: vpServo's EYEINHAND_L_cVe_eJe on 8 points (16 rows) of a 7-joint
+// arm, and its null-space secondary task (I − W⁺W) on a 7-row joint posture.
+void BM_VpServoTwoLevel(benchmark::State& state) {
+  const vpHomogeneousMatrix cMo(0.05, -0.03, 0.6, vpMath::rad(5), vpMath::rad(-3), vpMath::rad(10));
+  const vpHomogeneousMatrix cdMo(0.0, 0.0, 0.5, 0.0, 0.0, 0.0);
+  std::mt19937 rng(13);
+  std::normal_distribution<double> g(0.0, 1.0);
+  vpMatrix eJe(6, 7);
+  for (unsigned i = 0; i < 6; ++i)
+    for (unsigned j = 0; j < 7; ++j) eJe[i][j] = g(rng);
+  std::vector<vpPoint> points;
+  for (int i = 0; i < 8; ++i) {
+    const double a = vpMath::rad(45.0 * i);
+    points.emplace_back(0.1 * std::cos(a), 0.1 * std::sin(a), (i % 2) * 0.02);
+  }
+  std::vector<vpFeaturePoint> s(8), sd(8);
+  std::vector<double> x0(8), y0(8);
+  vpServo task;
+  task.setServo(vpServo::EYEINHAND_L_cVe_eJe);
+  task.setInteractionMatrixType(vpServo::CURRENT);
+  task.setLambda(0.5);
+  task.set_cVe(vpVelocityTwistMatrix());
+  task.set_eJe(eJe);
+  for (int i = 0; i < 8; ++i) {
+    points[i].track(cdMo);
+    vpFeatureBuilder::create(sd[i], points[i]);
+    points[i].track(cMo);
+    vpFeatureBuilder::create(s[i], points[i]);
+    x0[i] = s[i].get_x();
+    y0[i] = s[i].get_y();
+    task.addFeature(s[i], sd[i]);
+  }
+  vpColVector e2(7), de2dt(7);
+  for (unsigned j = 0; j < 7; ++j) e2[j] = 0.3 * g(rng);
+  int k = 0;
+  for (auto _ : state) {
+    const double d = 1e-4 * ((k & 7) - 3.5);
+    for (int i = 0; i < 8; ++i) {
+      s[i].set_x(x0[i] + d);
+      s[i].set_y(y0[i] - d);
+    }
+    vpColVector v = task.computeControlLaw();
+    de2dt = -0.5 * e2;
+    v += task.secondaryTask(e2, de2dt);
+    benchmark::DoNotOptimize(v.data);
+    ++k;
+  }
+  state.SetLabel("16+7 x 7");
+}
+BENCHMARK(BM_VpServoTwoLevel);
 
 }  // namespace
 

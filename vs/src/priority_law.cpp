@@ -15,36 +15,46 @@ namespace {
 using Mat = detail::SmallMat;
 using Vec = detail::SmallVec;
 
+// Each level works in the coordinates of what the levels above left free: an orthonormal
+// basis W (n x d) of the remaining null-space, N = W Wᵀ. With H = J_kᵀ J_k and
+// g = J_kᵀ (ė*_k − J_k q̇), the level's Gram matrix is Wᵀ H W (d x d) and its right-hand
+// side Wᵀ g; its kept eigenvectors U give the motion W U (...) and the next basis is W
+// times the eigenvectors it did not keep. Everything stays n x n (no heap for n <= 8).
 template <class M, class V>
 void compute_impl(const UvsParams& p, const detail::CMatMap& J, const detail::CVecMap& e,
                   const double* de_dt, const std::vector<LevelRows>& levels, UvsResult& out,
                   std::vector<LevelResult>* per_level) {
   const Eigen::Index n = J.cols();
-  M N = M::Identity(n, n);
+  M W = M::Identity(n, n);
   V qdot = V::Zero(n);
   if (per_level) per_level->assign(levels.size(), LevelResult{});
-  std::size_t used_total = 0;
+  Eigen::SelfAdjointEigenSolver<M> es(n);
   for (std::size_t k = 0; k < levels.size(); ++k) {
+    const Eigen::Index d = W.cols();
+    if (d == 0) break;  // nothing left for the levels below
     const LevelRows& L = levels[k];
     const Eigen::Index off = static_cast<Eigen::Index>(L.offset), m = static_cast<Eigen::Index>(L.rows);
     const auto Jk = J.middleRows(off, m);
-    // Desired rate of the level minus what the levels above already cause.
-    Eigen::VectorXd r = -out.gain * e.segment(off, m);
-    if (de_dt) r -= Eigen::Map<const Eigen::VectorXd>(de_dt + off, m);
-    r.noalias() -= Jk * qdot;
-    const Eigen::MatrixXd A = Jk * N;  // m x n
-    M G = A.transpose() * A;
-    const Eigen::SelfAdjointEigenSolver<M> es(G);
+    M H(n, n);
+    H.noalias() = Jk.transpose() * Jk;
+    // g = J_kᵀ (−λ e_k − ∂e_k/∂t) − H q̇: the level's desired rate minus what the levels
+    // above already cause, in joint space.
+    V g(n);
+    g.noalias() = Jk.transpose() * e.segment(off, m);
+    g *= -out.gain;
+    if (de_dt) g.noalias() -= Jk.transpose() * Eigen::Map<const Eigen::VectorXd>(de_dt + off, m);
+    g.noalias() -= H * qdot;
+    M G(d, d);
+    G.noalias() = W.transpose() * H * W;
+    es.compute(G);
     const auto& l = es.eigenvalues();  // ascending
-    const double lmax = std::max(l(n - 1), 0.0);
-    // Directions this level may use: its rank, what the levels above left, and not below
-    // the singular floor.
+    const double lmax = std::max(l(d - 1), 0.0);
     std::size_t want = L.rank > 0 ? L.rank : static_cast<std::size_t>(std::min<Eigen::Index>(m, n));
-    want = std::min<std::size_t>(want, static_cast<std::size_t>(n) - std::min<std::size_t>(used_total, n));
-    Eigen::Index first = n - static_cast<Eigen::Index>(want);
+    want = std::min<std::size_t>(want, static_cast<std::size_t>(d));
+    Eigen::Index first = d - static_cast<Eigen::Index>(want);
     const double floor2 = p.singular_floor * p.singular_floor * lmax;
-    while (first < n && !(l(first) > floor2 && l(first) > 0.0)) ++first;
-    const std::size_t used = static_cast<std::size_t>(n - first);
+    while (first < d && !(l(first) > floor2 && l(first) > 0.0)) ++first;
+    const std::size_t used = static_cast<std::size_t>(d - first);
     if (used == 0 || !(lmax > 0.0)) {
       if (k == 0) {
         out.sigma_max = std::sqrt(lmax);
@@ -64,13 +74,17 @@ void compute_impl(const UvsParams& p, const detail::CMatMap& J, const detail::CV
       const double mu_max = p.max_damping * smax;
       mu2 = (1.0 - t * t) * mu_max * mu_max;
     }
-    const V b = A.transpose() * r;
-    for (Eigen::Index i = first; i < n; ++i) {
-      const auto v = es.eigenvectors().col(i);
-      qdot.noalias() += v * (v.dot(b) / (std::max(l(i), 0.0) + mu2));
-      N.noalias() -= v * v.transpose();
+    V b(d);
+    b.noalias() = W.transpose() * g;
+    V z = V::Zero(d);
+    for (Eigen::Index i = first; i < d; ++i) {
+      const auto u = es.eigenvectors().col(i);
+      z.noalias() += u * (u.dot(b) / (std::max(l(i), 0.0) + mu2));
     }
-    used_total += used;
+    qdot.noalias() += W * z;
+    // The next levels keep the directions this one did not use.
+    const M rest = W * es.eigenvectors().leftCols(first);
+    W = rest;
     if (k == 0) {
       out.sigma_max = smax;
       out.sigma_min = smin;

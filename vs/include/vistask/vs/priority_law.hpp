@@ -9,7 +9,9 @@
 //! with V_k the right singular vectors of J_k N_{k−1} kept by the level's rank. Because V_k
 //! spans a subspace of range(N_{k−1}), N_k stays an exact orthogonal projector whatever the
 //! damping μ_k of each level, so a lower level never moves the rows of a higher one (to
-//! round-off), even where damping is on.
+//! round-off), even where damping is on. Each level is solved in an orthonormal basis of
+//! what the levels above left free, so its eigen-decomposition is only as large as that
+//! null-space.
 
 #include <cstddef>
 #include <vector>
