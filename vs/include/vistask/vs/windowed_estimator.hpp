@@ -18,9 +18,9 @@ namespace vistask::vs {
 
 struct WindowedParams {
   //! Pairs kept, >= 1.
-  std::size_t window{12};
+  std::size_t window{6};
   //! ρ relative to the mean ‖Δq‖² of the window, > 0: the pull towards the previous Ĵ.
-  double regularisation{0.1};
+  double regularisation{1.0};
   //! ‖Δq‖ below which a pair is not kept [rad or m], >= 0.
   double min_step{0.02};
   //! Condition number σ_1 / σ_rank above which an update is rejected if it is worse than
