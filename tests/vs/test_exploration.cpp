@@ -11,7 +11,7 @@ using namespace vistask;
 namespace {
 vs::Observe observer(vs::test::IntegratingArm& arm, const vpColVector& goal) {
   return [&arm, goal](tasks::Views& v) {
-    vs::test::fill_views(arm.q(), goal, v);
+    vs::test::fill_views(arm.q(), v);
     return true;
   };
 }
@@ -23,17 +23,17 @@ TEST(Exploration, OneSidedAtJointLimitsAndForward) {
   vs::test::IntegratingArm arm(q0, 0.04);
   vs::Plant plant(arm, observer(arm, goal), vpRobot::JOINT_STATE, 0.04);
   vs::ExplorationParams ep;
-  const auto r = vs::explore_jacobian(plant, tasks::point_to_point("tip", "target"), ep, q_min, q_max);
+  const auto r = vs::explore_jacobian(plant, vs::test::reach(goal), ep, q_min, q_max);
   ASSERT_EQ(r.status, vs::ExplorationStatus::Ok);
   EXPECT_EQ(r.moves, 3u * 4u + 2u);  // joint 1 one-sided
   ep.central = false;
-  const auto f = vs::explore_jacobian(plant, tasks::point_to_point("tip", "target"), ep);
+  const auto f = vs::explore_jacobian(plant, vs::test::reach(goal), ep);
   ASSERT_EQ(f.status, vs::ExplorationStatus::Ok);
   EXPECT_EQ(f.moves, 8u);
   EXPECT_LT((f.J - r.J).frobeniusNorm(), 0.05 * r.J.frobeniusNorm());
   q_min[2] = -0.001;
   q_max[2] = 0.001;
-  EXPECT_EQ(vs::explore_jacobian(plant, tasks::point_to_point("tip", "target"), ep, q_min, q_max)
+  EXPECT_EQ(vs::explore_jacobian(plant, vs::test::reach(goal), ep, q_min, q_max)
                 .status,
             vs::ExplorationStatus::JointLimit);
 }
@@ -45,7 +45,7 @@ TEST(Exploration, MissingFeatureAndNoObservation) {
   EXPECT_EQ(vs::explore_jacobian(plant, tasks::point_to_point("tip", "nowhere"), {}).status,
             vs::ExplorationStatus::FeaturesLost);
   vs::Plant blind(arm, [](tasks::Views&) { return false; }, vpRobot::JOINT_STATE, 0.04);
-  EXPECT_EQ(vs::explore_jacobian(blind, tasks::point_to_point("tip", "target"), {}).status,
+  EXPECT_EQ(vs::explore_jacobian(blind, vs::test::reach(goal), {}).status,
             vs::ExplorationStatus::FeaturesLost);
 }
 

@@ -2,7 +2,7 @@
 //! \file test_robot.hpp
 //! A tiny deterministic arm for the servo tests: joints integrate the commanded velocity
 //! (q += q̇ dt), and two cameras see a robot feature "tip", a 3D point moved by a mildly
-//! nonlinear map of q, and a fixed "target".
+//! nonlinear map of q; its goal is a tasks::Target.
 
 #include <cmath>
 #include <string>
@@ -10,7 +10,7 @@
 #include <visp3/core/vpMatrix.h>
 #include <visp3/robot/vpRobotSimulator.h>
 
-#include <vistask/tasks/views.hpp>
+#include <vistask/tasks/task.hpp>
 
 namespace vistask::vs::test {
 
@@ -72,13 +72,18 @@ inline vpImagePoint tip_px(const vpColVector& q, unsigned c) {
   return vpImagePoint(240.0 + 800.0 * p[1] / p[2], 320.0 + 800.0 * p[0] / p[2]);  // (i = v, j = u)
 }
 
-//! Views of the arm at q: "tip" and "target" in two cameras; the target is the tip at q_goal.
-inline void fill_views(const vpColVector& q, const vpColVector& q_goal, tasks::Views& views) {
+//! Views of the arm at q: "tip" in two cameras.
+inline void fill_views(const vpColVector& q, tasks::Views& views) {
   views = tasks::Views(2);
-  for (unsigned c = 0; c < 2; ++c) {
-    views[c].set("tip", tip_px(q, c));
-    views[c].set("target", tip_px(q_goal, c));
-  }
+  for (unsigned c = 0; c < 2; ++c) views[c].set("tip", tip_px(q, c));
 }
+
+//! The tip's pixels at q_goal, as a target.
+inline tasks::Target goal_target(const vpColVector& q_goal) {
+  return tasks::Target::per_camera({tip_px(q_goal, 0), tip_px(q_goal, 1)});
+}
+
+//! The tip onto its pixels at q_goal.
+inline tasks::Task reach(const vpColVector& q_goal) { return tasks::point_to_target("tip", goal_target(q_goal)); }
 
 }  // namespace vistask::vs::test

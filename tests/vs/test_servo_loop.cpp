@@ -30,7 +30,7 @@ struct Fixture {
   int observations{0};
   vs::Observe observe() {
     return [this](tasks::Views& views) {
-      vs::test::fill_views(arm.q(), q_goal, views);
+      vs::test::fill_views(arm.q(), views);
       if (hide_tip_after >= 0 && observations >= hide_tip_after) views[1].erase("tip");
       ++observations;
       return true;
@@ -45,7 +45,7 @@ TEST(ServoLoop, ConvergesOnPointToPoint) {
   ServoParams p;
   p.law.lambda = 2.0;
   ServoLoop loop(f.arm, f.observe(), p);
-  vs::Stage stage{"reach", tasks::point_to_point("tip", "target"), 0.1, 400};
+  vs::Stage stage{"reach", vs::test::reach(f.q_goal), 0.1, 400};
   const vs::StageResult r = loop.run(stage);
   EXPECT_EQ(r.status, ServoStatus::Converged) << vs::to_string(r.status);
   EXPECT_LT(r.rms_px, 0.1);
@@ -67,7 +67,7 @@ TEST(ServoLoop, ConvergesOnPointToPoint) {
 TEST(ServoLoop, ExplorationMatchesFiniteDifferences) {
   Fixture f;
   vs::Plant plant(f.arm, f.observe(), vpRobot::JOINT_STATE, 0.04);
-  const tasks::Task task = tasks::point_to_point("tip", "target");
+  const tasks::Task task = vs::test::reach(f.q_goal);
   vs::ExplorationParams ep;
   ep.step = 1e-3;
   const vs::ExplorationResult r = vs::explore_jacobian(plant, task, ep);
@@ -93,7 +93,7 @@ TEST(ServoLoop, FeatureLostMidRunStopsWithZeroCommand) {
   ServoParams p;
   p.law.lambda = 0.5;
   ServoLoop loop(f.arm, f.observe(), p);
-  const tasks::Task task = tasks::point_to_point("tip", "target");
+  const tasks::Task task = vs::test::reach(f.q_goal);
   f.hide_tip_after = 30;  // exploration takes 17 observations; then a dozen servo steps
   ServoStatus s = ServoStatus::Running;
   int steps = 0;
@@ -113,7 +113,7 @@ TEST(ServoLoop, FeatureLostDuringExplorationReported) {
   Fixture f;
   f.hide_tip_after = 5;
   ServoLoop loop(f.arm, f.observe(), ServoParams{});
-  EXPECT_EQ(loop.initialise(tasks::point_to_point("tip", "target")),
+  EXPECT_EQ(loop.initialise(vs::test::reach(f.q_goal)),
             vs::ExplorationStatus::FeaturesLost);
   EXPECT_LT((f.arm.q() - f.q0).frobeniusNorm(), 1e-12);  // driven back to the start
   EXPECT_EQ(f.arm.last_velocity.frobeniusNorm(), 0.0);
@@ -126,7 +126,7 @@ TEST(ServoLoop, JointLimitsAreNeverExceeded) {
   p.q_min = vec({-1.0, -1.0, -1.0, -1.0});
   p.q_max = vec({0.2, 1.0, 1.0, 1.0});  // the goal needs q0 = 0.3
   ServoLoop loop(f.arm, f.observe(), p);
-  const vs::StageResult r = loop.run({"reach", tasks::point_to_point("tip", "target"), 0.1, 400});
+  const vs::StageResult r = loop.run({"reach", vs::test::reach(f.q_goal), 0.1, 400});
   EXPECT_EQ(r.status, ServoStatus::JointLimit) << vs::to_string(r.status);
   for (const auto& row : loop.trace().rows())
     for (unsigned i = 0; i < 4; ++i) {
@@ -145,7 +145,7 @@ TEST(ServoLoop, VelocityLimitsHold) {
   p.qdot_max = vec({0.4, 0.4, 0.3, 0.3});
   p.exploration.step = 0.01;
   ServoLoop loop(f.arm, f.observe(), p);
-  const vs::StageResult r = loop.run({"reach", tasks::point_to_point("tip", "target"), 0.1, 400});
+  const vs::StageResult r = loop.run({"reach", vs::test::reach(f.q_goal), 0.1, 400});
   EXPECT_EQ(r.status, ServoStatus::Converged);
   bool saturated = false;
   for (const auto& row : loop.trace().rows())
@@ -162,8 +162,8 @@ TEST(ServoLoop, SequenceKeepsJacobianAcrossStages) {
   p.law.lambda = 2.0;
   ServoLoop loop(f.arm, f.observe(), p);
   vs::Sequence seq;
-  seq.then({"approach", tasks::point_to_point("tip", "target"), 5.0, 300})
-      .then({"close", tasks::point_to_point("tip", "target"), 0.05, 300});
+  seq.then({"approach", vs::test::reach(f.q_goal), 5.0, 300})
+      .then({"close", vs::test::reach(f.q_goal), 0.05, 300});
   const vs::SequenceResult r = loop.run(seq);
   ASSERT_EQ(r.stages.size(), 2u);
   EXPECT_EQ(r.status, ServoStatus::Converged);

@@ -35,14 +35,11 @@ struct ArmFixture {
   IntegratingArm arm{q0, 0.04};
   vs::Observe observe() {
     return [this](tasks::Views& views) {
-      views = tasks::Views(2);
-      for (unsigned c = 0; c < 2; ++c) views[c].set("tip", vs::test::tip_px(arm.q(), c));
+      vs::test::fill_views(arm.q(), views);
       return true;
     };
   }
-  tasks::Target goal() const {
-    return tasks::Target::per_camera({vs::test::tip_px(q_goal, 0), vs::test::tip_px(q_goal, 1)});
-  }
+  tasks::Target goal() const { return vs::test::goal_target(q_goal); }
 };
 
 // A free camera 4 cm and a few degrees off the desired view of the square.

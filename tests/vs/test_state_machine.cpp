@@ -27,8 +27,7 @@ struct Fixture {
   vpColVector q_goal = vec({0.3, 0.1, -0.05, 0.2});
   vs::test::IntegratingArm arm{q0, 0.04};
   vs::ServoLoop loop{arm, [this](tasks::Views& views) {
-                       views = tasks::Views(2);
-                       for (unsigned c = 0; c < 2; ++c) views[c].set("tip", vs::test::tip_px(arm.q(), c));
+                       vs::test::fill_views(arm.q(), views);
                        return true;
                      },
                      [] {
@@ -36,9 +35,7 @@ struct Fixture {
                        p.law.lambda = 2.0;
                        return p;
                      }()};
-  tasks::Target at(const vpColVector& q) const {
-    return tasks::Target::per_camera({vs::test::tip_px(q, 0), vs::test::tip_px(q, 1)});
-  }
+  tasks::Target at(const vpColVector& q) const { return vs::test::goal_target(q); }
   StateMachine dialogue() const {
     StateMachine m;
     m.moving("approach", {"approach", tasks::point_to_target("tip", at(q_pre)), 0.2, 300})

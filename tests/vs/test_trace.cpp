@@ -78,8 +78,8 @@ TEST(Trace, ServoLoopTraceRoundTrip) {
   vs::ServoParams p;
   p.law.lambda = 2.0;
   vs::ServoLoop loop(
-      arm, [&](tasks::Views& v) { vs::test::fill_views(arm.q(), goal, v); return true; }, p);
-  const auto r = loop.run({"reach", tasks::point_to_point("tip", "target"), 0.1, 200});
+      arm, [&](tasks::Views& v) { vs::test::fill_views(arm.q(), v); return true; }, p);
+  const auto r = loop.run({"reach", vs::test::reach(goal), 0.1, 200});
   ASSERT_EQ(r.status, vs::ServoStatus::Converged);
   const std::string path = ::testing::TempDir() + "/vistask_loop_trace.csv";
   loop.trace().write_csv(path);
