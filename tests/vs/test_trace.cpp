@@ -85,7 +85,9 @@ TEST(Trace, ServoLoopTraceRoundTrip) {
   loop.trace().write_csv(path);
   const auto lines = lines_of(path);
   ASSERT_EQ(lines.size(), 1u + r.iterations);
-  EXPECT_EQ(split(lines[0]).size(), 5u + 4 + 4 + 4 + 2 * 2 * 2);
+  // iter..rms_px, q0..q3, qdot0..qdot3, e0..e3, and u, v of the one feature (the tip) in
+  // each of the two cameras.
+  EXPECT_EQ(split(lines[0]).size(), 5u + 4 + 4 + 4 + 2 * 2);
   EXPECT_EQ(split(lines.back())[2], "Converged");
   EXPECT_NEAR(std::stod(split(lines.back())[4]), r.rms_px, 1e-9);
 }
