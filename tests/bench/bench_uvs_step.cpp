@@ -77,25 +77,37 @@ BENCHMARK(BM_UvsStep)->Args({12, 7})->Args({16, 7});
 
 // The same step with the task's rank 6 on a rank-6 Jacobian, as a 6-DOF task gives the
 // 7-joint WAM (the eigen-decomposition path of the law).
+// A seeded rank-6 map J (m x 7) as a 6-DOF task gives a 7-joint arm, exact secants
+// Δe = J Δq, and errors of m image rows (scale 20 px) plus `extra` rows (scale 0.3).
+struct RankSix {
+  vpMatrix J;
+  std::vector<vpColVector> dq, de, e;
+  RankSix(unsigned m, unsigned extra, unsigned seed) {
+    const unsigned n = 7;
+    std::mt19937 rng(seed);
+    std::normal_distribution<double> g(0.0, 1.0);
+    vpMatrix A(m, 6), B(6, n);
+    for (unsigned i = 0; i < m; ++i)
+      for (unsigned j = 0; j < 6; ++j) A[i][j] = 20.0 * g(rng);
+    for (unsigned i = 0; i < 6; ++i)
+      for (unsigned j = 0; j < n; ++j) B[i][j] = g(rng);
+    J = A * B;
+    for (int k = 0; k < kCycle; ++k) {
+      vpColVector q(n), s(m + extra);
+      for (unsigned j = 0; j < n; ++j) q[j] = 0.01 * g(rng);
+      for (unsigned i = 0; i < m + extra; ++i) s[i] = (i < m ? 20.0 : 0.3) * g(rng);
+      dq.push_back(q);
+      de.push_back(J * q);
+      e.push_back(s);
+    }
+  }
+};
+
 void BM_UvsStepRank6(benchmark::State& state) {
   const unsigned m = static_cast<unsigned>(state.range(0)), n = 7;
-  std::mt19937 rng(11);
-  std::normal_distribution<double> g(0.0, 1.0);
-  vpMatrix A(m, 6), B(6, n);
-  for (unsigned i = 0; i < m; ++i)
-    for (unsigned j = 0; j < 6; ++j) A[i][j] = 20.0 * g(rng);
-  for (unsigned i = 0; i < 6; ++i)
-    for (unsigned j = 0; j < n; ++j) B[i][j] = g(rng);
-  const vpMatrix J = A * B;
-  std::vector<vpColVector> dq, de, e;
-  for (int k = 0; k < kCycle; ++k) {
-    vpColVector q(n), s(m);
-    for (unsigned j = 0; j < n; ++j) q[j] = 0.01 * g(rng);
-    for (unsigned i = 0; i < m; ++i) s[i] = 20.0 * g(rng);
-    dq.push_back(q);
-    de.push_back(J * q);
-    e.push_back(s);
-  }
+  const RankSix p(m, 0, 11);
+  const vpMatrix& J = p.J;
+  const std::vector<vpColVector>&dq = p.dq, &de = p.de, &e = p.e;
   vistask::vs::BroydenEstimator broyden;
   broyden.reset(J, 6);
   const vistask::vs::UvsLaw law;
@@ -194,23 +206,9 @@ BENCHMARK(BM_VpServoComputeControlLaw);
 // the prioritised law and the command shaping.
 void BM_PriorityStep(benchmark::State& state) {
   const unsigned m = 16, n = 7;
-  std::mt19937 rng(13);
-  std::normal_distribution<double> g(0.0, 1.0);
-  vpMatrix A(m, 6), B(6, n);
-  for (unsigned i = 0; i < m; ++i)
-    for (unsigned j = 0; j < 6; ++j) A[i][j] = 20.0 * g(rng);
-  for (unsigned i = 0; i < 6; ++i)
-    for (unsigned j = 0; j < n; ++j) B[i][j] = g(rng);
-  const vpMatrix J1 = A * B;
-  std::vector<vpColVector> dq, de, e;
-  for (int k = 0; k < kCycle; ++k) {
-    vpColVector q(n), s(m + n);
-    for (unsigned j = 0; j < n; ++j) q[j] = 0.01 * g(rng);
-    for (unsigned i = 0; i < m + n; ++i) s[i] = (i < m ? 20.0 : 0.3) * g(rng);
-    dq.push_back(q);
-    de.push_back(J1 * q);
-    e.push_back(s);
-  }
+  const RankSix p(m, n, 13);
+  const vpMatrix& J1 = p.J;
+  const std::vector<vpColVector>&dq = p.dq, &de = p.de, &e = p.e;
   vistask::vs::BroydenEstimator broyden;
   broyden.reset(J1, 6);
   const vistask::vs::PriorityLaw law;

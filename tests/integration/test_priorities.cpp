@@ -40,17 +40,8 @@ class NullSpaceWatch final : public vs::Observer {
   NullSpaceWatch(const tasks::Task& task, const robots::HexagonScene& scene, const vs::ServoParams& params,
                  PriorityRun& run)
       : task_(task), law_(params.law), run_(run) {
-    std::vector<vpCameraParameters> cams;
-    std::vector<vpHomogeneousMatrix> wMc;
-    for (const auto& c : scene.rig.cameras()) {
-      cams.push_back(c.intrinsics);
-      wMc.push_back(c.pose);
-    }
-    std::map<std::string, vpTranslationVector> points_e;
-    for (const robots::Marker& m : scene.markers)
-      if (m.attachment == robots::Attachment::EndEffector) points_e[m.name] = m.position;
     const auto arm = scene.arm;
-    model_ = vs::eye_to_hand_model(cams, wMc, points_e, [this, arm] { return arm->fMe(q_); }, [this, arm](vpMatrix& eJe) {
+    model_ = trials::calibrated_model(scene, {scene.rig}, [this, arm] { return arm->fMe(q_); }, [this, arm](vpMatrix& eJe) {
       const vpRotationMatrix eRf = arm->fMe(q_).getRotationMatrix().inverse();
       eJe = vpVelocityTwistMatrix(vpTranslationVector(0, 0, 0), eRf) * arm->fJe(q_);
       return true;
@@ -92,17 +83,8 @@ PriorityRun servo(bool with_posture) {
   vs::ServoParams params = trials::trial_params(scene);
   robots::SimulatedArm arm(scene.arm, vpHomogeneousMatrix(), params.dt);
   arm.setPosition(vpRobot::JOINT_STATE, scene.q_pregrasp);
-  std::vector<vpCameraParameters> cams;
-  std::vector<vpHomogeneousMatrix> wMc;
-  for (const auto& c : scene.rig.cameras()) {
-    cams.push_back(c.intrinsics);
-    wMc.push_back(c.pose);
-  }
-  std::map<std::string, vpTranslationVector> points_e;
-  for (const robots::Marker& m : scene.markers)
-    if (m.attachment == robots::Attachment::EndEffector) points_e[m.name] = m.position;
   params.source = vs::JacobianSource::Model;
-  params.model = vs::eye_to_hand_model(cams, wMc, points_e, [&arm] { return arm.wMe(); }, [&arm](vpMatrix& eJe) {
+  params.model = trials::calibrated_model(scene, {scene.rig}, [&arm] { return arm.wMe(); }, [&arm](vpMatrix& eJe) {
     arm.get_eJe(eJe);
     return true;
   });

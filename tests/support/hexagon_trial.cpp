@@ -69,6 +69,20 @@ vpColVector random_start(const robots::HexagonScene& scene, std::mt19937& rng, d
   }
 }
 
+vs::ModelJacobian calibrated_model(const robots::HexagonScene& scene, const CameraModel& model,
+                                   std::function<vpHomogeneousMatrix()> wMe, vs::ArmJacobian eJe) {
+  std::vector<vpCameraParameters> cams;
+  std::vector<vpHomogeneousMatrix> wMc;
+  for (const auto& c : model.rig.cameras()) {
+    cams.push_back(c.intrinsics);
+    wMc.push_back(c.pose);
+  }
+  std::map<std::string, vpTranslationVector> points_e;
+  for (const robots::Marker& m : scene.markers)
+    if (m.attachment == robots::Attachment::EndEffector) points_e[m.name] = m.position;
+  return vs::eye_to_hand_model(cams, wMc, points_e, std::move(wMe), std::move(eJe));
+}
+
 vs::ServoParams trial_params(const robots::HexagonScene& scene) {
   vs::ServoParams p;
   p.dt = 0.04;
@@ -96,19 +110,9 @@ TrialResult run_trial(const robots::HexagonScene& scene, const vpColVector& q0, 
   vs::ServoParams params = trial_params(scene);
   robots::SimulatedArm arm(scene.arm, vpHomogeneousMatrix(), params.dt);
   if (model) {
-    // Calibrated IBVS (ViSP's EYETOHAND_L_cVe_eJe): the model's cameras (intrinsics, wMc)
-    // and the gripper markers' positions in e, chained with the arm's Jacobian.
-    std::vector<vpCameraParameters> cams;
-    std::vector<vpHomogeneousMatrix> wMc;
-    for (const auto& c : model->rig.cameras()) {
-      cams.push_back(c.intrinsics);
-      wMc.push_back(c.pose);
-    }
-    std::map<std::string, vpTranslationVector> points_e;
-    for (const robots::Marker& m : scene.markers)
-      if (m.attachment == robots::Attachment::EndEffector) points_e[m.name] = m.position;
+    // Calibrated IBVS (ViSP's EYETOHAND_L_cVe_eJe) through the model's cameras.
     params.source = vs::JacobianSource::Model;
-    params.model = vs::eye_to_hand_model(cams, wMc, points_e, [&arm] { return arm.wMe(); }, [&arm](vpMatrix& eJe) {
+    params.model = calibrated_model(scene, *model, [&arm] { return arm.wMe(); }, [&arm](vpMatrix& eJe) {
       arm.get_eJe(eJe);
       return true;
     });

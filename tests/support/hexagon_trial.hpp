@@ -58,6 +58,12 @@ TrialResult run_trial(const robots::HexagonScene& scene, const vpColVector& q0, 
 //! Approach to 2 px, then grasp to grasp_tolerance_px (thesis eq. 3.8), 300 iterations each.
 vs::Sequence hexagon_sequence(const robots::HexagonScene& scene, double grasp_tolerance_px);
 
+//! The calibrated eye-to-hand model of the scene's gripper markers (vs::eye_to_hand_model)
+//! as seen by the cameras of `model` (the true rig, or a wrong one), at the pose wMe and
+//! with the arm Jacobian eJe the callables give.
+vs::ModelJacobian calibrated_model(const robots::HexagonScene& scene, const CameraModel& model,
+                                   std::function<vpHomogeneousMatrix()> wMe, vs::ArmJacobian eJe);
+
 //! The servo parameters of the trials (01_hexagon_grasp uses the same).
 vs::ServoParams trial_params(const robots::HexagonScene& scene);
 

@@ -13,21 +13,14 @@
 #include <vistask/tasks/error.hpp>
 #include <vistask/tasks/testing.hpp>
 
+#include "task_test_helpers.hpp"
+
 using namespace vistask::tasks;
+using namespace vistask::tasks::test;
 // gtest has its own ::testing, which `using namespace` would make ambiguous.
 namespace vt = vistask::tasks::testing;
 
 namespace {
-
-const vpColVector kNoJoints;
-
-vpColVector vec(std::initializer_list<double> x) {
-  return vpColVector(x);
-}
-
-EvalContext ctx(const Views& views) {
-  return {views, 0, 0.0, kNoJoints};
-}
 
 Views with_pose(const std::string& name, const vpHomogeneousMatrix& M) {
   Views v(1);
@@ -49,16 +42,6 @@ struct PoseStream {
                                angle * axis[1] / norm, angle * axis[2] / norm);
   }
 };
-
-template <class F>
-void expect_error(F&& f, const std::string& part) {
-  try {
-    f();
-    FAIL() << "expected vistask::Error containing '" << part << "'";
-  } catch (const vistask::Error& e) {
-    EXPECT_NE(std::string(e.what()).find(part), std::string::npos) << e.what();
-  }
-}
 
 // The 3 x 6 twist Jacobian of a Cartesian term as a vpMatrix.
 vpMatrix twist_jacobian(const Primitive& p, const Views& views) {

@@ -12,21 +12,14 @@
 #include <vistask/tasks/error.hpp>
 #include <vistask/tasks/testing.hpp>
 
+#include "task_test_helpers.hpp"
+
 using namespace vistask::tasks;
+using namespace vistask::tasks::test;
 // gtest has its own ::testing, which `using namespace` would make ambiguous.
 namespace vt = vistask::tasks::testing;
 
 namespace {
-
-vpImagePoint uv(double u, double v) {
-  return vpImagePoint(v, u);
-}
-
-const vpColVector kNoJoints;
-
-EvalContext ctx(const Views& views, std::size_t camera = 0) {
-  return {views, camera, 0.0, kNoJoints};
-}
 
 Views one_camera(const vpImagePoint& p) {
   Views v(1);
@@ -50,16 +43,6 @@ vpMatrix matrix(std::initializer_list<std::initializer_list<double>> rows) {
     ++r;
   }
   return M;
-}
-
-template <class F>
-void expect_error(F&& f, const std::string& part) {
-  try {
-    f();
-    FAIL() << "expected vistask::Error containing '" << part << "'";
-  } catch (const vistask::Error& e) {
-    EXPECT_NE(std::string(e.what()).find(part), std::string::npos) << e.what();
-  }
 }
 
 }  // namespace

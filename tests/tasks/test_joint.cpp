@@ -7,29 +7,14 @@
 #include <vistask/tasks/error.hpp>
 #include <vistask/tasks/testing.hpp>
 
+#include "task_test_helpers.hpp"
+
 using namespace vistask::tasks;
+using namespace vistask::tasks::test;
 // gtest has its own ::testing, which `using namespace` would make ambiguous.
 namespace vt = vistask::tasks::testing;
 
 namespace {
-
-vpColVector vec(std::initializer_list<double> x) {
-  return vpColVector(x);
-}
-
-EvalContext ctx(const Views& views, const vpColVector& q) {
-  return {views, 0, 0.0, q};
-}
-
-template <class F>
-void expect_error(F&& f, const std::string& part) {
-  try {
-    f();
-    FAIL() << "expected vistask::Error containing '" << part << "'";
-  } catch (const vistask::Error& e) {
-    EXPECT_NE(std::string(e.what()).find(part), std::string::npos) << e.what();
-  }
-}
 
 // A WAM-like 7-joint configuration and its limits [rad].
 const vpColVector kHome = vec({0.0, -0.5, 0.2, 1.6, 0.0, 0.3, -0.1});
@@ -47,12 +32,12 @@ TEST(Posture, ErrorIsTheOffsetFromTheDesiredConfiguration) {
   EXPECT_TRUE(all.features().empty());
   const Views views;
   double e[7];
-  ASSERT_TRUE(all.evaluate(ctx(views, kHome), e).ok());
+  ASSERT_TRUE(all.evaluate(ctx_q(views, kHome), e).ok());
   for (double x : e) EXPECT_EQ(x, 0.0);
   vpColVector q = kHome;
   q[3] += 0.25;
   q[6] -= 0.5;
-  ASSERT_TRUE(all.evaluate(ctx(views, q), e).ok());
+  ASSERT_TRUE(all.evaluate(ctx_q(views, q), e).ok());
   for (unsigned i = 0; i < 7; ++i) EXPECT_NEAR(e[i], q[i] - kHome[i], 1e-15);
 
   // A selection with weights: rows in the order given.
@@ -60,11 +45,11 @@ TEST(Posture, ErrorIsTheOffsetFromTheDesiredConfiguration) {
   EXPECT_EQ(some.rows(), 2u);
   EXPECT_EQ(some.name(), "posture((0, -0.5, 0.2, 1.6, 0, 0.3, -0.1), joints {6, 3})");
   double s[2];
-  ASSERT_TRUE(some.evaluate(ctx(views, q), s).ok());
+  ASSERT_TRUE(some.evaluate(ctx_q(views, q), s).ok());
   EXPECT_NEAR(s[0], 2.0 * -0.5, 1e-15);
   EXPECT_NEAR(s[1], 0.5 * 0.25, 1e-15);
   double J[2 * 7];
-  ASSERT_TRUE(some.joint_jacobian(ctx(views, q), J).ok());
+  ASSERT_TRUE(some.joint_jacobian(ctx_q(views, q), J).ok());
   for (unsigned i = 0; i < 2; ++i)
     for (unsigned j = 0; j < 7; ++j)
       EXPECT_EQ(J[7 * i + j], (i == 0 && j == 6) ? 2.0 : (i == 1 && j == 3) ? 0.5 : 0.0);
@@ -90,18 +75,18 @@ TEST(Posture, WrongReadoutsGiveStatuses) {
   const Posture term(kHome);
   const Views views;
   double e[7], J[49];
-  const EvalResult short_q = term.evaluate(ctx(views, vec({0.0, 0.1})), e);
+  const EvalResult short_q = term.evaluate(ctx_q(views, vec({0.0, 0.1})), e);
   EXPECT_EQ(short_q.status, EvalStatus::JointsMissing);
   EXPECT_EQ(short_q.feature, "q (size 2, expected 7)");
-  EXPECT_EQ(term.joint_jacobian(ctx(views, vpColVector()), J).status, EvalStatus::JointsMissing);
+  EXPECT_EQ(term.joint_jacobian(ctx_q(views, vpColVector()), J).status, EvalStatus::JointsMissing);
   vpColVector q = kHome;
   q[4] = NAN;
-  const EvalResult nan = term.evaluate(ctx(views, q), e);
+  const EvalResult nan = term.evaluate(ctx_q(views, q), e);
   EXPECT_EQ(nan.status, EvalStatus::Degenerate);
   EXPECT_EQ(nan.feature, "q[4]");
   // A joint the term does not select may be anything.
   double s[1];
-  EXPECT_TRUE(Posture(kHome, {2}).evaluate(ctx(views, q), s).ok());
+  EXPECT_TRUE(Posture(kHome, {2}).evaluate(ctx_q(views, q), s).ok());
   // Through a task: the status names the term, e is zero.
   const Task task = posture(kHome);
   vpColVector rows;
@@ -129,21 +114,21 @@ TEST(JointCentring, NormalisedOffsetFromTheRangeCentre) {
   EXPECT_EQ(term.unit(), Unit::Radian);
   const Views views;
   double e[7];
-  ASSERT_TRUE(term.evaluate(ctx(views, kMin), e).ok());
+  ASSERT_TRUE(term.evaluate(ctx_q(views, kMin), e).ok());
   for (double x : e) EXPECT_NEAR(x, -1.0, 1e-15);
-  ASSERT_TRUE(term.evaluate(ctx(views, kMax), e).ok());
+  ASSERT_TRUE(term.evaluate(ctx_q(views, kMax), e).ok());
   for (double x : e) EXPECT_NEAR(x, 1.0, 1e-15);
-  ASSERT_TRUE(term.evaluate(ctx(views, 0.5 * (kMin + kMax)), e).ok());
+  ASSERT_TRUE(term.evaluate(ctx_q(views, 0.5 * (kMin + kMax)), e).ok());
   for (double x : e) EXPECT_NEAR(x, 0.0, 1e-15);
   // A quarter of the way from the lower limit: -0.5, whatever the range.
-  ASSERT_TRUE(term.evaluate(ctx(views, 0.75 * kMin + 0.25 * kMax), e).ok());
+  ASSERT_TRUE(term.evaluate(ctx_q(views, 0.75 * kMin + 0.25 * kMax), e).ok());
   for (double x : e) EXPECT_NEAR(x, -0.5, 1e-15);
   // A selection.
   const JointCentring wrist(kMin, kMax, {4, 5, 6});
   EXPECT_EQ(wrist.rows(), 3u);
   EXPECT_EQ(wrist.constrained_dof(1), 3u);
   double w[3];
-  ASSERT_TRUE(wrist.evaluate(ctx(views, kHome), w).ok());
+  ASSERT_TRUE(wrist.evaluate(ctx_q(views, kHome), w).ok());
   EXPECT_NEAR(w[0], (0.0 - (-1.75)) / 3.05, 1e-15);
   EXPECT_NEAR(w[1], 0.3 / 1.6, 1e-15);
   EXPECT_NEAR(w[2], -0.1 / 2.2, 1e-15);
@@ -162,7 +147,7 @@ TEST(JointCentring, JacobianPassesTheChecker) {
   EXPECT_LT(r.worst_relative_error, 1e-9);
   const Views none;
   double e[3];
-  EXPECT_EQ(term.evaluate(ctx(none, vec({0.0})), e).status, EvalStatus::JointsMissing);
+  EXPECT_EQ(term.evaluate(ctx_q(none, vec({0.0})), e).status, EvalStatus::JointsMissing);
 }
 
 TEST(JointCentring, ConstructionErrorsNameTheValue) {

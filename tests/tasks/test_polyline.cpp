@@ -13,21 +13,14 @@
 #include <vistask/tasks/image_line.hpp>
 #include <vistask/tasks/testing.hpp>
 
+#include "task_test_helpers.hpp"
+
 using namespace vistask::tasks;
+using namespace vistask::tasks::test;
 // gtest has its own ::testing, which `using namespace` would make ambiguous.
 namespace vt = vistask::tasks::testing;
 
 namespace {
-
-vpImagePoint uv(double u, double v) {
-  return vpImagePoint(v, u);
-}
-
-const vpColVector kNoJoints;
-
-EvalContext ctx(const Views& views, std::size_t camera = 0) {
-  return {views, camera, 0.0, kNoJoints};
-}
 
 Views one_camera(const vpImagePoint& p) {
   Views v(1);
@@ -44,16 +37,6 @@ ImagePolyline ell() {
 // A sharp turn (about 150 degrees) and a gentle one.
 ImagePolyline zigzag() {
   return ImagePolyline({uv(0, 0), uv(200, 0), uv(40, 90), uv(160, 150)});
-}
-
-template <class F>
-void expect_error(F&& f, const std::string& part) {
-  try {
-    f();
-    FAIL() << "expected vistask::Error containing '" << part << "'";
-  } catch (const vistask::Error& e) {
-    EXPECT_NE(std::string(e.what()).find(part), std::string::npos) << e.what();
-  }
 }
 
 }  // namespace

@@ -5,6 +5,7 @@
 //! nonlinear map of q; its goal is a tasks::Target.
 
 #include <cmath>
+#include <initializer_list>
 #include <string>
 
 #include <visp3/core/vpMatrix.h>
@@ -13,6 +14,14 @@
 #include <vistask/tasks/task.hpp>
 
 namespace vistask::vs::test {
+
+//! A vector from a list.
+inline vpColVector vec(std::initializer_list<double> v) {
+  vpColVector out(static_cast<unsigned>(v.size()));
+  unsigned i = 0;
+  for (double x : v) out[i++] = x;
+  return out;
+}
 
 class IntegratingArm : public vpRobotSimulator {
  public:

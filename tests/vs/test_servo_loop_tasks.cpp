@@ -16,17 +16,11 @@
 #include "test_robot.hpp"
 
 using namespace vistask;
+using vistask::vs::test::vec;
 using vistask::vs::ServoStatus;
 using vistask::vs::test::IntegratingArm;
 
 namespace {
-
-vpColVector vec(std::initializer_list<double> v) {
-  vpColVector out(static_cast<unsigned>(v.size()));
-  unsigned i = 0;
-  for (double x : v) out[i++] = x;
-  return out;
-}
 
 // The 4-joint test arm whose tip is seen by two cameras, and the tip at q_goal as a target.
 struct ArmFixture {

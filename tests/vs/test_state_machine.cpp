@@ -10,16 +10,10 @@
 #include "test_robot.hpp"
 
 using namespace vistask;
+using vistask::vs::test::vec;
 using vistask::vs::StateMachine;
 
 namespace {
-
-vpColVector vec(std::initializer_list<double> v) {
-  vpColVector out(static_cast<unsigned>(v.size()));
-  unsigned i = 0;
-  for (double x : v) out[i++] = x;
-  return out;
-}
 
 struct Fixture {
   vpColVector q0 = vec({0.1, -0.2, 0.15, 0.05});
