@@ -258,3 +258,26 @@ TEST(StageLogic, ATimeLimitCountsTheStagesLoopTime) {
   EXPECT_GE(loop.time(), 1.0);
   EXPECT_LT(loop.time(), 1.0 + 2 * 0.04);
 }
+
+TEST(StageLogic, PerStageSettingsOverrideTheLoopsGainAndSource) {
+  auto iterations = [](std::optional<double> gain) {
+    ArmFixture f;
+    vs::ServoParams p;
+    p.law.lambda = 1.0;
+    vs::ServoLoop loop(f.arm, f.observe(), p);
+    vs::Stage stage("reach", tasks::point_to_target("tip", f.goal()), 0.1, 600);
+    stage.settings.gain = gain;
+    const vs::StageResult r = loop.run(stage);
+    EXPECT_EQ(r.status, ServoStatus::Converged) << r.reason;
+    return r.iterations;
+  };
+  EXPECT_LT(3 * iterations(4.0), iterations(std::nullopt));  // λ = 4 for this stage only
+  // A stage asking for the calibrated model of a loop that has none stops with a reason.
+  ArmFixture f;
+  vs::ServoLoop loop(f.arm, f.observe(), vs::ServoParams{});
+  vs::Stage stage("model", tasks::point_to_target("tip", f.goal()), 0.1, 10);
+  stage.settings.source = vs::JacobianSource::Model;
+  const vs::StageResult r = loop.run(stage);
+  EXPECT_EQ(r.status, ServoStatus::RobotError);
+  EXPECT_NE(r.reason.find("asks for the model"), std::string::npos) << r.reason;
+}

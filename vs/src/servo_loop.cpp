@@ -128,6 +128,7 @@ ServoLoop::ServoLoop(vpRobot& robot, Observe observe, ServoParams params)
       windowed_(params_.windowed),
       law_(params_.law),
       unit_law_(with_gain(params_.law, 1.0)),
+      priority_(params_.law),
       admittance_(params_.admittance),
       recorder_(std::make_shared<TraceRecorder>()) {
   if (const auto* sim = dynamic_cast<const vpRobotSimulator*>(&robot)) {
@@ -435,13 +436,16 @@ ServoStatus ServoLoop::step(const Stage& stage) {
   sv.task = &stage.task;
   for (tasks::Unit u : kUnits) sv.tolerance[u] = stage.tolerance(u);
   sv.converge_levels = stage.converge_levels;
+  // The loop's laws, or laws of the stage's own gain.
   std::optional<UvsLaw> law;
   std::optional<PriorityLaw> priority;
-  const UvsParams p = stage.settings.gain ? with_gain(params_.law, *stage.settings.gain) : params_.law;
-  law.emplace(p);
-  priority.emplace(p);
-  sv.law = &*law;
-  sv.priority = &*priority;
+  if (stage.settings.gain) {
+    const UvsParams p = with_gain(params_.law, *stage.settings.gain);
+    law.emplace(p);
+    priority.emplace(p);
+  }
+  sv.law = law ? &*law : &law_;
+  sv.priority = priority ? &*priority : &priority_;
   sv.source = stage.settings.source.value_or(params_.source);
   if (sv.source == JacobianSource::Model && params_.model.empty())
     return stop_with(ServoStatus::RobotError, "stage '" + stage.name + "' asks for the model, which is empty");

@@ -234,6 +234,7 @@ class ServoLoop {
   BroydenEstimator broyden_;
   WindowedEstimator windowed_;
   UvsLaw law_, unit_law_;
+  PriorityLaw priority_;
   Admittance admittance_;
   ServoState state_;
   std::deque<std::string> events_;
