@@ -205,12 +205,12 @@ ServoStatus ServoLoop::stop_with(ServoStatus s, std::string reason) {
 // The estimator's Ĵ for this step: exploration when it does not fit the task or the error
 // has stalled, then the update from the motion since the start of the secant. Running when
 // Ĵ is ready, else the stopping status.
-ServoStatus ServoLoop::estimate(const tasks::Task& task, JacobianEstimator& est) {
+ServoStatus ServoLoop::estimate(const tasks::Task& task, JacobianEstimator& est, double progress) {
   ServoState& st = state_;
-  const double rms_now = tasks::rms(st.e);
+  const double rms_now = progress;
   const bool same = st.has_prev && task == st.prev_task;
-  // Stall watch: when the error has not fallen below stall_ratio x its best value for
-  // stall_steps steps of the same task, Ĵ no longer describes the motion (Broyden cannot
+  // Stall watch: when the error (the progress measure, in tolerances) has not fallen below
+  // stall_ratio x its best value for stall_steps steps of the same task, Ĵ no longer describes the motion (Broyden cannot
   // learn the directions it does not move along): explore again.
   bool stalled = false;
   if (params_.stall_steps > 0) {
@@ -291,6 +291,7 @@ ServoStatus ServoLoop::step_impl(const StageView& sv) {
 
   // Convergence, unit by unit over the levels that judge it.
   const std::vector<tasks::RowInfo> rows = task.row_info(cameras);
+  double progress = 0.0;
   {
     const tasks::PerUnit<double> rms = tasks::rms_per_unit(st.e, rows, sv.converge_levels);
     bool converged = true;
@@ -300,6 +301,10 @@ ServoStatus ServoLoop::step_impl(const StageView& sv) {
       if (has_rows) converged = converged && sv.tolerance[u] && rms[u] < *sv.tolerance[u];
     }
     if (converged) return stop_with(ServoStatus::Converged);
+    // Progress for the stall watch, comparable across units: the largest RMS-to-tolerance
+    // ratio of the units that judge convergence.
+    for (tasks::Unit u : kUnits)
+      if (sv.tolerance[u] && rms[u] > 0.0) progress = std::max(progress, rms[u] / *sv.tolerance[u]);
   }
 
   // Moving targets: ∂e/∂t now, and its integral since the secant's start (trapezoid).
@@ -328,7 +333,7 @@ ServoStatus ServoLoop::step_impl(const StageView& sv) {
     if (!r.ok()) return stop_with(ServoStatus::FeaturesLost, r.message());
   } else {
     JacobianEstimator& est = *estimator_for(sv.source);
-    const ServoStatus s = estimate(task, est);
+    const ServoStatus s = estimate(task, est, progress);
     if (s != ServoStatus::Running) return stop_with(s, "exploration: " + to_string(st.exploration));
     J_ = est.jacobian();
     bool known = false;

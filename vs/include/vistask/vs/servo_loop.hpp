@@ -70,7 +70,9 @@ struct ServoParams {
   //! caused (dynamic Broyden, Piepmeier, Lipkin & McMurray 2004), instead of Δe.
   bool dynamic_update{true};
   //! Re-explore when the error has not fallen below stall_ratio times its best value for
-  //! this many steps of the same task; 0 never re-explores (estimators only).
+  //! this many steps of the same task; 0 never re-explores (estimators only). The error is
+  //! measured in tolerances: the largest RMS-to-tolerance ratio over the units that judge
+  //! convergence, so pixels and metres are never added.
   std::size_t stall_steps{0};
   //! Progress that resets the stall watch, in (0, 1].
   double stall_ratio{0.9};
@@ -220,7 +222,7 @@ class ServoLoop {
  private:
   struct StageView;
   ServoStatus step_impl(const StageView& stage);
-  ServoStatus estimate(const tasks::Task& task, JacobianEstimator& estimator);
+  ServoStatus estimate(const tasks::Task& task, JacobianEstimator& estimator, double progress);
   ServoStatus stop_with(ServoStatus s, std::string reason = {});
   void begin_stage(std::size_t index, const Stage& stage);
   StageResult end_stage(std::size_t index, const Stage& stage, StageResult r);
