@@ -21,3 +21,6 @@ add_subdirectory(tools)
 vistask_add_example(05_uvs_eye_in_hand_dots)
 target_link_libraries(05_uvs_eye_in_hand_dots PRIVATE vistask::perception)
 vistask_add_example(06_tabletop_objects)
+# Tasks, the loop and the simulation only (no perception).
+add_executable(07_grasp_dialogue 07_grasp_dialogue.cpp)
+target_link_libraries(07_grasp_dialogue PRIVATE vistask::vs vistask::robots CLI11::CLI11 vistask_warnings)

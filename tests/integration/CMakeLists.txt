@@ -26,3 +26,10 @@ if(TARGET 06_tabletop_objects)
   set_tests_properties(example_06_tabletop_objects PROPERTIES
     PASS_REGULAR_EXPRESSION "fast path: Ok.*8 of 8 objects [^\n]* 0 spurious.*PCL reference: Ok.*8 of 8 objects [^\n]* 0 spurious")
 endif()
+
+# Example 07: the dialogue says no, then yes, and grasps.
+if(TARGET 07_grasp_dialogue)
+  add_test(NAME example_07_grasp_dialogue COMMAND 07_grasp_dialogue --answers no,yes)
+  set_tests_properties(example_07_grasp_dialogue PROPERTIES
+    PASS_REGULAR_EXPRESSION "confirm  --no--> approach.*confirm  --yes--> grasp.*07_grasp_dialogue: done")
+endif()

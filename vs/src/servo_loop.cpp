@@ -570,6 +570,14 @@ std::optional<StageResult> ServoLoop::advance() {
   return r;
 }
 
+bool ServoLoop::hold() {
+  if (plant_.dof() == 0) {
+    vpColVector q;
+    if (!plant_.read(q)) return false;
+  }
+  return plant_.stop();
+}
+
 StageResult ServoLoop::run_stage(std::size_t index, const Stage& stage) {
   start(stage, index);
   for (;;)

@@ -130,6 +130,8 @@ StateMachine::StepResult StateMachine::step(ServoLoop& loop) {
     }
   }
   if (!state->stage) {
+    // Waiting: the arm holds still for one step while the loop's time goes on.
+    if (!loop.hold()) out.status = ServoStatus::RobotError;
     out.state = current_;
     return out;
   }

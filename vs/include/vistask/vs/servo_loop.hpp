@@ -198,6 +198,9 @@ class ServoLoop {
   std::optional<StageResult> advance();
   //! True while a started stage has not ended.
   bool active() const { return active_.has_value(); }
+  //! One step of zero velocity: the robot holds still for dt and the loop's time goes on
+  //! (a dialogue waiting for the user). False when the robot refused (never throws).
+  bool hold();
 
   //! An external event (a gesture, a click). It is seen between steps: a running stage
   //! listing it in exit_events ends before its next step.

@@ -35,7 +35,7 @@ class StateMachine {
     //! The transition taken during the step, if any.
     std::optional<Transition> transition;
     //! The servo status of the step (Running while a stage moves; Stopped in a waiting
-    //! state and when a stage was ended).
+    //! state and when a stage was ended; RobotError when the robot refused to hold).
     ServoStatus status{ServoStatus::Stopped};
     //! The result of the stage that ended during the step, if one did.
     std::optional<StageResult> stage_result;
@@ -60,7 +60,8 @@ class StateMachine {
   void post(const std::string& event) { events_.push_back(event); }
   //! One step: the pending events first (an event with a transition from the current state
   //! ends its stage and takes the transition; others are dropped), then one servo step of
-  //! the current state's stage. Never throws.
+  //! the current state's stage, or one step holding still (ServoLoop::hold) in a waiting
+  //! state. Never throws.
   StepResult step(ServoLoop& loop);
   //! Steps until a final state, or max_steps; returns the state reached.
   std::string run(ServoLoop& loop, std::size_t max_steps);

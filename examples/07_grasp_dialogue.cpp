@@ -1,0 +1,102 @@
+// 07_grasp_dialogue — the hexagon grasp of thesis Fig. 3.7B written as a dialogue on
+// vs::StateMachine, the way the interfaces write theirs: the robot approaches, asks, and
+// grasps only when the user says yes.
+//
+//   approach --converged--> confirm --yes--> grasp --converged--> done
+//       ^                      |               |
+//       +---------no-----------+               +--cancel--> approach
+//   approach / grasp --failed--> aborted
+//
+// "approach" and "grasp" are stages of composed image tasks (thesis eq. 3.8 with the
+// pre-grasp and the grasp targets), run by Broyden UVS on the simulated WAM with two
+// eye-to-hand cameras and 0.1 px of noise. "confirm" is a waiting state: the arm holds
+// still until an event arrives. The user is scripted here (--answers, one answer each time
+// the robot asks, posted a few steps after it starts waiting); a real front end posts the
+// events of a gesture or a click the same way, between steps. Each transition is printed.
+//
+// Usage: 07_grasp_dialogue [--answers no,yes] [--seed N]
+
+#include <cstdio>
+#include <memory>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+
+#include <vistask/robots/hexagon_scene.hpp>
+#include <vistask/robots/simulated_arm.hpp>
+#include <vistask/vs/state_machine.hpp>
+
+using namespace vistask;
+
+int main(int argc, char** argv) {
+  CLI::App app{"The hexagon grasp as a dialogue of stages and events"};
+  std::string answers = "no,yes";
+  unsigned seed = 1;
+  app.add_option("--answers", answers, "the user's answers, in order (yes / no)");
+  app.add_option("--seed", seed, "seed of the pixel noise");
+  CLI11_PARSE(app, argc, argv);
+  std::vector<std::string> script;
+  std::stringstream list(answers);
+  for (std::string a; std::getline(list, a, ',');) script.push_back(a);
+
+  const robots::HexagonScene scene = robots::make_hexagon_scene("wam");
+  vs::ServoParams params;
+  params.law.lambda = 3.0;
+  params.qdot_max = scene.arm->qdot_max();
+  params.q_min = scene.arm->q_min();
+  params.q_max = scene.arm->q_max();
+  params.broyden.alpha = 0.25;
+  params.broyden.min_step = 0.02;
+  params.exploration.samples = 4;
+  params.exploration.step = 0.01;
+  params.stall_steps = 15;
+  robots::SimulatedArm arm(scene.arm, vpHomogeneousMatrix(), params.dt);
+  arm.setPosition(vpRobot::JOINT_STATE, scene.q_pregrasp);
+  robots::NoiseSource noise({0.1, seed});
+  vs::ServoLoop loop(arm, [&](tasks::Views& v) {
+    v = scene.rig.project(arm.wMe(), scene.markers, &noise);
+    return true;
+  }, params);
+
+  vs::StateMachine dialogue;
+  dialogue.moving("approach", {"approach", scene.approach_task(), 2.0, 300})
+      .waiting("confirm")
+      .moving("grasp", {"grasp", scene.grasp_task(), 0.25, 300})
+      .final_state("done")
+      .final_state("aborted")
+      .on("approach", "converged", "confirm")
+      .on("confirm", "yes", "grasp")
+      .on("confirm", "no", "approach")
+      .on("grasp", "converged", "done")
+      .on("grasp", "cancel", "approach")
+      .on("approach", "failed", "aborted")
+      .on("grasp", "failed", "aborted");
+  dialogue.start("approach");
+
+  std::size_t answered = 0, waited = 0, steps = 0;
+  while (!dialogue.finished() && steps < 3000) {
+    // The scripted user answers 10 steps (0.4 s) after the robot starts asking.
+    if (dialogue.current() == "confirm" && ++waited == 10) {
+      waited = 0;
+      if (answered == script.size()) break;
+      std::printf("  user: %s\n", script[answered].c_str());
+      dialogue.post(script[answered++]);
+    }
+    const vs::StateMachine::StepResult r = dialogue.step(loop);
+    ++steps;
+    if (r.transition) {
+      const char* how = r.stage_result ? vs::to_string(r.stage_result->status).c_str() : "";
+      std::printf("%6.2f s  %-8s --%s--> %-8s %s\n", loop.time(), r.transition->from.c_str(),
+                  r.transition->trigger.c_str(), r.transition->to.c_str(), how);
+      if (r.transition->to == "confirm")
+        std::printf("  robot: at the pre-grasp pose, gripper points within %.1f mm of it; grasp?\n",
+                    1e3 * scene.approach_error_m(arm.wMe()));
+    }
+  }
+  const bool done = dialogue.current() == "done";
+  std::printf("07_grasp_dialogue: %s after %zu steps; gripper points within %.2f mm of their grasp goals\n",
+              dialogue.current().c_str(), steps, 1e3 * scene.gripper_error_m(arm.wMe()));
+  return done ? 0 : 1;
+}
