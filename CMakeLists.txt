@@ -43,6 +43,7 @@ if(VISTASK_SANITIZE)
   target_compile_definitions(vistask_warnings INTERFACE EIGEN_MALLOC_ALREADY_ALIGNED=1)
 endif()
 
+add_subdirectory(core)
 add_subdirectory(tasks)
 add_subdirectory(vs)
 add_subdirectory(robots)

@@ -39,6 +39,7 @@
 #include <visp3/visual_features/vpFeatureTranslation.h>
 #include <visp3/vs/vpServo.h>
 
+#include <vistask/core/error.hpp>
 #include <vistask/perception/tag_detector.hpp>
 #include <vistask/robots/arm_models.hpp>
 #include <vistask/robots/hexagon_scene.hpp>
@@ -46,7 +47,6 @@
 #include <vistask/robots/look_at.hpp>
 #include <vistask/robots/render_scene.hpp>
 #include <vistask/robots/simulated_arm.hpp>
-#include <vistask/tasks/error.hpp>
 #include <vistask/vs/interaction.hpp>
 #include <vistask/vs/servo_loop.hpp>
 

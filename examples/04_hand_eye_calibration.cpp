@@ -32,6 +32,7 @@
 #include <visp3/core/vpPoint.h>
 #include <visp3/vision/vpPose.h>
 
+#include <vistask/core/error.hpp>
 #include <vistask/perception/calibration_poses.hpp>
 #include <vistask/perception/hand_eye.hpp>
 #include <vistask/perception/tag_detector.hpp>
@@ -42,7 +43,6 @@
 #include <vistask/robots/look_at.hpp>
 #include <vistask/robots/render_scene.hpp>
 #include <vistask/robots/simulated_arm.hpp>
-#include <vistask/tasks/error.hpp>
 
 #include "common/hand_eye_bench.hpp"
 

@@ -21,7 +21,7 @@ vistask_add_module(perception
     src/normals.cpp
     src/octree_map.cpp
     src/snapping.cpp
-  PUBLIC vistask::tasks visp_core visp_detection visp_blob
+  PUBLIC vistask::core vistask::tasks visp_core visp_detection visp_blob
   PRIVATE visp_io visp_vision opencv_core opencv_imgproc opencv_calib3d ${PCL_LIBRARIES} ${OCTOMAP_LIBRARIES})
 target_include_directories(vistask_perception SYSTEM PRIVATE ${PCL_INCLUDE_DIRS} ${OCTOMAP_INCLUDE_DIRS})
 target_compile_definitions(vistask_perception PRIVATE ${PCL_DEFINITIONS})

@@ -16,7 +16,7 @@ vistask_add_module(robots
     src/rgbd_frame.cpp
     src/rgbd_sensor.cpp
     src/tabletop_scene.cpp
-  PUBLIC vistask::tasks visp_core visp_robot
+  PUBLIC vistask::core vistask::tasks visp_core visp_robot
   PRIVATE PkgConfig::APRILTAG)
 
 # The RGB-D sensor's per-pixel passes use no floating-point exceptions; without trapping math

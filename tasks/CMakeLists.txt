@@ -5,4 +5,4 @@ vistask_add_module(tasks
     src/primitives.cpp
     src/task.cpp
     src/sequence.cpp
-  PUBLIC visp_core)
+  PUBLIC vistask::core visp_core)

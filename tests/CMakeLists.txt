@@ -10,6 +10,7 @@ function(vistask_add_test name)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
 endfunction()
 
+add_subdirectory(core)
 add_subdirectory(tasks)
 add_subdirectory(vs)
 add_subdirectory(robots)

@@ -10,7 +10,7 @@
 #include <visp3/core/vpImageDraw.h>
 #include <visp3/io/vpImageIo.h>
 
-#include <vistask/tasks/error.hpp>
+#include <vistask/core/error.hpp>
 #include <vistask/tasks/image_line.hpp>
 
 namespace vistask::examples {

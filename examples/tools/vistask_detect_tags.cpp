@@ -30,9 +30,9 @@
 
 #include <visp3/core/vpPoseVector.h>
 
+#include <vistask/core/error.hpp>
 #include <vistask/perception/image_io.hpp>
 #include <vistask/perception/tag_detector.hpp>
-#include <vistask/tasks/error.hpp>
 
 using namespace vistask;
 using perception::TagFamily;

@@ -19,9 +19,9 @@
 
 #include <CLI/CLI.hpp>
 
+#include <vistask/core/error.hpp>
 #include <vistask/perception/pcd_io.hpp>
 #include <vistask/perception/tabletop.hpp>
-#include <vistask/tasks/error.hpp>
 
 using namespace vistask;
 

@@ -6,7 +6,7 @@
 #include <exception>
 #include <set>
 
-#include <vistask/tasks/error.hpp>
+#include <vistask/core/error.hpp>
 
 namespace vistask::perception {
 

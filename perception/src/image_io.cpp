@@ -6,7 +6,7 @@
 #include <visp3/core/vpXmlParserCamera.h>
 #include <visp3/io/vpImageIo.h>
 
-#include <vistask/tasks/error.hpp>
+#include <vistask/core/error.hpp>
 
 namespace vistask::perception {
 

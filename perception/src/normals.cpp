@@ -10,7 +10,7 @@
 #include <pcl/point_types.h>
 #include <Eigen/Eigenvalues>
 
-#include <vistask/tasks/error.hpp>
+#include <vistask/core/error.hpp>
 
 namespace vistask::perception {
 

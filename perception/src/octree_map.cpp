@@ -14,7 +14,7 @@
 
 #include <octomap/OcTree.h>
 
-#include <vistask/tasks/error.hpp>
+#include <vistask/core/error.hpp>
 
 namespace vistask::perception {
 

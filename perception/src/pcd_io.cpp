@@ -8,8 +8,8 @@
 #include <pcl/conversions.h>
 #include <pcl/io/pcd_io.h>
 
+#include <vistask/core/error.hpp>
 #include <vistask/perception/pcl_cloud.hpp>
-#include <vistask/tasks/error.hpp>
 
 namespace vistask::perception {
 

@@ -5,7 +5,7 @@
 #include <cstdio>
 #include <vector>
 
-#include <vistask/tasks/error.hpp>
+#include <vistask/core/error.hpp>
 
 namespace vistask::perception {
 

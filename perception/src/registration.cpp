@@ -6,7 +6,7 @@
 
 #include <Eigen/Geometry>
 
-#include <vistask/tasks/error.hpp>
+#include <vistask/core/error.hpp>
 
 namespace vistask::perception {
 

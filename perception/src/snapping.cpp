@@ -4,7 +4,7 @@
 #include <cmath>
 #include <sstream>
 
-#include <vistask/tasks/error.hpp>
+#include <vistask/core/error.hpp>
 
 namespace vistask::perception {
 

@@ -11,7 +11,7 @@
 #include <visp3/core/vpThetaUVector.h>
 #include <visp3/vision/vpPose.h>
 
-#include <vistask/tasks/error.hpp>
+#include <vistask/core/error.hpp>
 
 namespace vistask::perception {
 

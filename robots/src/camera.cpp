@@ -3,7 +3,7 @@
 #include <cmath>
 #include <string>
 
-#include <vistask/tasks/error.hpp>
+#include <vistask/core/error.hpp>
 
 namespace vistask::robots {
 

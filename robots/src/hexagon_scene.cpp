@@ -6,9 +6,9 @@
 
 #include <visp3/core/vpThetaUVector.h>
 
+#include <vistask/core/error.hpp>
 #include <vistask/robots/arm_models.hpp>
 #include <vistask/robots/look_at.hpp>
-#include <vistask/tasks/error.hpp>
 
 namespace vistask::robots {
 

@@ -10,7 +10,7 @@
 #include <visp3/core/vpColVector.h>
 #include <visp3/robot/vpImageSimulator.h>
 
-#include <vistask/tasks/error.hpp>
+#include <vistask/core/error.hpp>
 
 namespace vistask::robots {
 namespace {

@@ -2,7 +2,7 @@
 
 #include <visp3/core/vpRotationMatrix.h>
 
-#include <vistask/tasks/error.hpp>
+#include <vistask/core/error.hpp>
 
 namespace vistask::robots {
 

@@ -2,7 +2,7 @@
 
 #include <cmath>
 
-#include <vistask/tasks/error.hpp>
+#include <vistask/core/error.hpp>
 
 namespace vistask::robots {
 

@@ -10,8 +10,7 @@
 #include <apriltag/tag25h9.h>
 #include <apriltag/tag36h11.h>
 
-
-#include <vistask/tasks/error.hpp>
+#include <vistask/core/error.hpp>
 
 namespace vistask::robots {
 namespace {

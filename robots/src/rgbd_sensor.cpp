@@ -6,7 +6,7 @@
 #include <string>
 #include <vector>
 
-#include <vistask/tasks/error.hpp>
+#include <vistask/core/error.hpp>
 
 // Noise model. Axial noise of a Kinect v1 grows quadratically with depth,
 //   sigma_z(z) = 0.0012 + 0.0019 (z - 0.4)^2  [m],

@@ -9,8 +9,8 @@
 #include <visp3/core/vpMath.h>
 #include <visp3/core/vpTranslationVector.h>
 
+#include <vistask/core/error.hpp>
 #include <vistask/robots/look_at.hpp>
-#include <vistask/tasks/error.hpp>
 
 namespace vistask::robots {
 namespace {

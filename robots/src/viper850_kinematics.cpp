@@ -4,7 +4,7 @@
 
 #include <visp3/core/vpRotationMatrix.h>
 
-#include <vistask/tasks/error.hpp>
+#include <vistask/core/error.hpp>
 
 namespace vistask::robots {
 

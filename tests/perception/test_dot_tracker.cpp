@@ -10,12 +10,12 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <vistask/core/error.hpp>
 #include <vistask/robots/arm_models.hpp>
 #include <vistask/robots/camera.hpp>
 #include <vistask/robots/hexagon_scene.hpp>
 #include <vistask/robots/image_renderer.hpp>
 #include <vistask/robots/simulated_arm.hpp>
-#include <vistask/tasks/error.hpp>
 #include <vistask/tasks/primitives.hpp>
 #include <vistask/vs/servo_loop.hpp>
 

@@ -15,11 +15,11 @@
 #include <visp3/core/vpPoint.h>
 #include <visp3/vision/vpPose.h>
 
+#include <vistask/core/error.hpp>
 #include <vistask/perception/calibration_poses.hpp>
 #include <vistask/perception/hand_eye.hpp>
 #include <vistask/robots/look_at.hpp>
 #include <vistask/robots/render_scene.hpp>
-#include <vistask/tasks/error.hpp>
 
 #include "test_helpers.hpp"
 

@@ -10,7 +10,7 @@
 #include <visp3/core/vpXmlParserCamera.h>
 #include <visp3/io/vpImageIo.h>
 
-#include <vistask/tasks/error.hpp>
+#include <vistask/core/error.hpp>
 
 #include "test_helpers.hpp"
 

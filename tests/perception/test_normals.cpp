@@ -10,8 +10,8 @@
 
 #include <visp3/core/vpMath.h>
 
+#include <vistask/core/error.hpp>
 #include <vistask/robots/rgbd_sensor.hpp>
-#include <vistask/tasks/error.hpp>
 
 #include "surface_clouds.hpp"
 

@@ -6,7 +6,7 @@
 
 #include <gtest/gtest.h>
 
-#include <vistask/tasks/error.hpp>
+#include <vistask/core/error.hpp>
 
 using namespace vistask;
 using perception::QuadRefinement;

@@ -9,12 +9,12 @@
 
 #include <gtest/gtest.h>
 
+#include <vistask/core/error.hpp>
 #include <vistask/perception/cloud.hpp>
 #include <vistask/perception/octree_map.hpp>
 #include <vistask/perception/tabletop.hpp>
 #include <vistask/robots/rgbd_sensor.hpp>
 #include <vistask/robots/tabletop_scene.hpp>
-#include <vistask/tasks/error.hpp>
 
 #include "surface_clouds.hpp"
 

@@ -18,9 +18,9 @@
 #include <visp3/core/vpRotationMatrix.h>
 #include <visp3/core/vpTranslationVector.h>
 
+#include <vistask/core/error.hpp>
 #include <vistask/robots/rgbd_sensor.hpp>
 #include <vistask/robots/tabletop_scene.hpp>
-#include <vistask/tasks/error.hpp>
 
 #include "test_helpers.hpp"
 

@@ -17,7 +17,7 @@
 #include <visp3/core/vpPoseVector.h>
 #include <visp3/io/vpImageIo.h>
 
-#include <vistask/tasks/error.hpp>
+#include <vistask/core/error.hpp>
 
 #include "tag_render.hpp"
 

@@ -6,8 +6,8 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <vistask/core/error.hpp>
 #include <vistask/robots/look_at.hpp>
-#include <vistask/tasks/error.hpp>
 
 using namespace vistask::robots;
 using ::testing::HasSubstr;

@@ -8,7 +8,7 @@
 
 #include <visp3/core/vpRxyzVector.h>
 
-#include <vistask/tasks/error.hpp>
+#include <vistask/core/error.hpp>
 
 #include "kinematics_check.hpp"
 

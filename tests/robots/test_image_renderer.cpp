@@ -13,9 +13,9 @@
 #include <visp3/core/vpThetaUVector.h>
 #include <visp3/detection/vpDetectorAprilTag.h>
 
+#include <vistask/core/error.hpp>
 #include <vistask/perception/quad_refinement.hpp>
 #include <vistask/perception/tag_detector.hpp>
-#include <vistask/tasks/error.hpp>
 
 using namespace vistask::robots;
 namespace perception = vistask::perception;

@@ -4,7 +4,7 @@
 
 #include <visp3/core/vpMatrix.h>
 
-#include <vistask/tasks/error.hpp>
+#include <vistask/core/error.hpp>
 
 using namespace vistask::robots;
 

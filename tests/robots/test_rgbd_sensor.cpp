@@ -11,9 +11,9 @@
 #include <gtest/gtest.h>
 #include <visp3/core/vpMath.h>
 
+#include <vistask/core/error.hpp>
 #include <vistask/robots/rgbd_frame.hpp>
 #include <vistask/robots/tabletop_scene.hpp>
-#include <vistask/tasks/error.hpp>
 
 using namespace vistask::robots;
 

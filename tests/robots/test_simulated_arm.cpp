@@ -9,8 +9,8 @@
 
 #include <visp3/core/vpPoseVector.h>
 
+#include <vistask/core/error.hpp>
 #include <vistask/robots/arm_models.hpp>
-#include <vistask/tasks/error.hpp>
 
 #include "kinematics_check.hpp"
 

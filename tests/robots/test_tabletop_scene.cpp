@@ -10,8 +10,8 @@
 #include <gtest/gtest.h>
 #include <visp3/core/vpMath.h>
 
+#include <vistask/core/error.hpp>
 #include <vistask/robots/rgbd_sensor.hpp>
-#include <vistask/tasks/error.hpp>
 
 using namespace vistask::robots;
 
