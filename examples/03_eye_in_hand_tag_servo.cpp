@@ -25,7 +25,6 @@
 #include <cmath>
 #include <cstdio>
 #include <limits>
-#include <random>
 #include <optional>
 #include <string>
 
@@ -40,6 +39,7 @@
 #include <visp3/vs/vpServo.h>
 
 #include <vistask/core/error.hpp>
+#include <vistask/core/random.hpp>
 #include <vistask/perception/tag_detector.hpp>
 #include <vistask/robots/arm_models.hpp>
 #include <vistask/robots/hexagon_scene.hpp>
@@ -124,15 +124,15 @@ class CornerNoise {
   CornerNoise(double sigma, unsigned seed) : sigma_(sigma), rng_(seed) {}
   void apply(perception::TagDetection& tag, const vpCameraParameters& cam, double size) {
     if (sigma_ == 0.0) return;
-    std::normal_distribution<double> g(0.0, sigma_);
-    for (auto& c : tag.corners_px) c = vpImagePoint(c.get_i() + g(rng_), c.get_j() + g(rng_));
+    for (auto& c : tag.corners_px)
+      c = vpImagePoint(c.get_i() + rng_.normal(0.0, sigma_), c.get_j() + rng_.normal(0.0, sigma_));
     if (const auto p = perception::tag_pose_from_corners(tag.corners_px, cam, size, tag.cMt))
       tag.cMt = p->cMt;
   }
 
  private:
   double sigma_;
-  std::mt19937 rng_;
+  Rng rng_;
 };
 
 // Teach by showing: the camera at the desired pose, `frames` rendered views; the desired

@@ -20,12 +20,12 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <random>
 #include <string>
 
 #include <CLI/CLI.hpp>
 #include <visp3/core/vpThetaUVector.h>
 
+#include <vistask/core/random.hpp>
 #include <vistask/perception/dot_tracker.hpp>
 #include <vistask/robots/arm_models.hpp>
 #include <vistask/robots/camera.hpp>
@@ -128,12 +128,11 @@ int main(int argc, char** argv) {
   for (const auto& d : dots) desired.set(d.name + "*", *tracker.cog(d.name));
 
   // The start: q_goal perturbed, with every dot at least 40 px inside the image.
-  std::mt19937 rng(seed);
-  std::uniform_real_distribution<double> perturb(-0.12, 0.12);
+  Rng rng(seed);
   vpColVector q_start;
   for (int attempt = 0;; ++attempt) {
     q_start = q_goal;
-    for (unsigned i = 0; i < q_start.size(); ++i) q_start[i] += perturb(rng);
+    for (unsigned i = 0; i < q_start.size(); ++i) q_start[i] += rng.uniform(-0.12, 0.12);
     if (all_inside(cam, arm_model->fMe(q_start), dots, 40.0)) break;
     if (attempt == 1000) {
       std::printf("no start configuration with every dot in view\n");

@@ -10,7 +10,6 @@
 #include <cmath>
 #include <functional>
 #include <optional>
-#include <random>
 #include <vector>
 
 #include <visp3/core/vpCameraParameters.h>
@@ -20,6 +19,7 @@
 #include <visp3/core/vpPoint.h>
 #include <visp3/vision/vpPose.h>
 
+#include <vistask/core/random.hpp>
 #include <vistask/perception/calibration_poses.hpp>
 #include <vistask/perception/hand_eye.hpp>
 #include <vistask/perception/tag_detector.hpp>
@@ -71,7 +71,7 @@ class Bench {
       : arm_(robots::viper850()),
         renderer_(render_params(seed)),
         detector_(detector_params()),
-        corner_noise_(seed + 1000u),
+        corner_noise_(seed + 1000u),  // the stream of the published hand-eye figures
         corner_sigma_(corner_noise_px) {
     arm_.init();
     camera_.intrinsics = intrinsics;
@@ -176,7 +176,6 @@ class Bench {
     perception::TargetView view;
     const double h = tag_size / 2.0;
     const double X[4][2] = {{-h, -h}, {h, -h}, {h, h}, {-h, h}};  // tag_detector.hpp order
-    std::normal_distribution<double> n(0.0, 1.0);
     vpPose pose;
     std::optional<vpHomogeneousMatrix> cMb;
     for (const auto& d : tags) {
@@ -189,8 +188,8 @@ class Bench {
       for (int k = 0; k < 4; ++k) {
         vpPoint P(o[0] + X[k][0], o[1] + X[k][1], 0.0);
         double x = 0.0, y = 0.0;
-        const vpImagePoint ip(d.corners_px[k].get_i() + corner_sigma_ * n(corner_noise_),
-                              d.corners_px[k].get_j() + corner_sigma_ * n(corner_noise_));
+        const vpImagePoint ip(d.corners_px[k].get_i() + corner_sigma_ * corner_noise_.normal(),
+                              d.corners_px[k].get_j() + corner_sigma_ * corner_noise_.normal());
         vpPixelMeterConversion::convertPoint(intrinsics, ip, x, y);
         P.set_x(x);
         P.set_y(y);
@@ -212,7 +211,7 @@ class Bench {
   std::vector<std::array<double, 2>> board_offset_;
   robots::ImageRenderer renderer_;
   perception::TagDetector detector_;
-  std::mt19937 corner_noise_;
+  Rng corner_noise_;
   double corner_sigma_;
   vpColVector q_nominal_;
   vpColVector q_;

@@ -1,13 +1,13 @@
 #include <vistask/perception/calibration_poses.hpp>
 
 #include <cmath>
-#include <random>
 #include <string>
 
 #include <visp3/core/vpRotationMatrix.h>
 #include <visp3/core/vpTranslationVector.h>
 
 #include <vistask/core/error.hpp>
+#include <vistask/core/random.hpp>
 
 namespace vistask::perception {
 
@@ -29,10 +29,10 @@ void CalibrationPoseParams::validate() const {
 std::vector<vpHomogeneousMatrix> calibration_poses(const vpHomogeneousMatrix& look_target_w,
                                                    const CalibrationPoseParams& params) {
   params.validate();
-  std::mt19937 rng(params.seed);
-  std::uniform_real_distribution<double> unit(-1.0, 1.0);
+  Rng rng(params.seed);
+  auto unit = [&rng] { return rng.uniform(-1.0, 1.0); };
   const double golden_angle = M_PI * (3.0 - std::sqrt(5.0));
-  const double azimuth0 = M_PI * unit(rng);
+  const double azimuth0 = M_PI * unit();
   const vpRotationMatrix wRo = look_target_w.getRotationMatrix();
   const vpTranslationVector o_w = look_target_w.getTranslationVector();
   const double cos_max = std::cos(params.max_tilt_rad);
@@ -47,8 +47,8 @@ std::vector<vpHomogeneousMatrix> calibration_poses(const vpHomogeneousMatrix& lo
     const vpTranslationVector d_o(sin_tilt * std::cos(azimuth), sin_tilt * std::sin(azimuth),
                                   cos_tilt);
     const vpTranslationVector d_w = wRo * d_o;  // from the target towards the viewpoint
-    const double r = params.radius * (1.0 + params.radius_jitter * unit(rng));
-    const double roll = params.max_roll_rad * unit(rng);
+    const double r = params.radius * (1.0 + params.radius_jitter * unit());
+    const double roll = params.max_roll_rad * unit();
 
     // z_v towards the target, x_v the target's x made orthogonal to z_v.
     const vpTranslationVector z = d_w * -1.0;

@@ -14,6 +14,8 @@
 #include <Eigen/Eigenvalues>
 #include <opencv2/imgproc.hpp>
 
+#include <vistask/core/random.hpp>
+
 #include "tabletop_common.hpp"
 
 namespace vistask::perception {
@@ -50,21 +52,6 @@ std::size_t grow(const OrganisedCloud& cloud, std::vector<std::int32_t>& compone
   }
   return tail;
 }
-
-//! SplitMix64 (Steele, Lea, Flood 2014): a small, fast, seedable generator.
-struct SplitMix64 {
-  std::uint64_t state;
-  std::uint64_t next() {
-    std::uint64_t z = (state += 0x9E3779B97F4A7C15ull);
-    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
-    z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
-    return z ^ (z >> 31);
-  }
-  //! Uniform in [0, n).
-  std::uint32_t below(std::uint32_t n) {
-    return static_cast<std::uint32_t>(((next() >> 32) * static_cast<std::uint64_t>(n)) >> 32);
-  }
-};
 
 using Point2 = std::array<float, 2>;
 
@@ -155,7 +142,7 @@ TabletopResult TabletopSegmenter::segment(const OrganisedCloud& cloud) {
   result.status = TabletopStatus::NoPlane;
 
   // The table: the highest accepted plane (see TabletopParams::max_plane_searches).
-  SplitMix64 rng{params_.seed};
+  FastRng rng(params_.seed);
   bool found = false;
   detail::Plane plane;
   std::size_t plane_inliers = 0;

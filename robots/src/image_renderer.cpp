@@ -195,7 +195,7 @@ void RenderParams::validate() const {
 
 ImageRenderer::ImageRenderer(const RenderParams& params) : params_(params) {
   params_.validate();
-  rng_.seed(params_.seed);
+  rng_ = Rng(params_.seed);
   if (params_.noise_sigma > 0.0) normal_table_ = make_normal_table();
 }
 
@@ -324,10 +324,10 @@ bool ImageRenderer::draw_background(const Camera& camera, const vpHomogeneousMat
   const int ny = static_cast<int>(std::ceil(plane.height / plane.cell_m)) + 1;
   const bool noise = plane.texture == BackgroundTexture::Noise;
   if (noise) {
-    std::mt19937 rng(plane.seed);
-    std::uniform_real_distribution<float> grey(plane.dark_grey, plane.light_grey);
+    Rng rng(plane.seed);
+    const float lo = plane.dark_grey, hi = plane.light_grey;
     noise_texture_.resize(static_cast<std::size_t>(nx) * ny);
-    for (float& g : noise_texture_) g = grey(rng);
+    for (float& g : noise_texture_) g = rng.uniform(lo, hi);
   }
   const float dark = plane.dark_grey, light = plane.light_grey;
   const double inv_cell = 1.0 / plane.cell_m;

@@ -20,7 +20,7 @@ NoiseSource::NoiseSource(const PixelNoise& params) : params_(params), rng_(param
 
 double NoiseSource::draw_px() {
   if (params_.sigma_px == 0.0) return 0.0;
-  return params_.sigma_px * normal_(rng_);
+  return params_.sigma_px * rng_.normal();
 }
 
 vpImagePoint NoiseSource::perturb(const vpImagePoint& p_px) {

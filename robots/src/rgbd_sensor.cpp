@@ -7,6 +7,7 @@
 #include <vector>
 
 #include <vistask/core/error.hpp>
+#include <vistask/core/random.hpp>
 
 // Noise model. Axial noise of a Kinect v1 grows quadratically with depth,
 //   sigma_z(z) = 0.0012 + 0.0019 (z - 0.4)^2  [m],
@@ -44,15 +45,6 @@ inline double dot(const V3& a, const V3& b) {
 
 // --- random numbers ------------------------------------------------------------------------
 
-//! SplitMix64 (Steele, Lea, Flood, "Fast splittable pseudorandom number generators",
-//! OOPSLA 2014): one 64-bit output per call, advances the state.
-inline std::uint64_t splitmix64(std::uint64_t& state) {
-  std::uint64_t z = (state += 0x9e3779b97f4a7c15ULL);
-  z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
-  z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
-  return z ^ (z >> 31);
-}
-
 //! Tables of the 128-layer ziggurat for the standard normal: G. Marsaglia, W. W. Tsang,
 //! "The Ziggurat Method for Generating Random Variables", J. Stat. Softw. 5(8), 2000, for
 //! 24-bit signed abscissae (m1 = 2^23) so that one 32-bit word makes one draw.
@@ -88,26 +80,26 @@ const ZigguratTables& ziggurat_tables() {
   return tables;
 }
 
-//! Standard normal draws from a seeded SplitMix64 stream by the ziggurat method. Each 64-bit
+//! Standard normal draws from a seeded SplitMix64 engine by the ziggurat method. Each 64-bit
 //! output gives two 32-bit words; in each, the layer index (bits 0-6) and the signed 24-bit
 //! abscissa (bits 8-31) are disjoint, which avoids the correlation between them that Doornik
 //! (2005) found in the original.
 class NormalStream {
  public:
-  explicit NormalStream(std::uint64_t state) : state_(state), t_(ziggurat_tables()) {}
+  explicit NormalStream(std::uint64_t state) : bits_(state), t_(ziggurat_tables()) {}
 
   //! n draws into g, in order.
   void fill(float* g, unsigned n) {
     unsigned j = 0;
     while (j + 1 < n) {
-      const std::uint64_t bits = splitmix64(state_);
+      const std::uint64_t bits = bits_();
       g[j++] = static_cast<float>(from_word(static_cast<std::uint32_t>(bits)));
       g[j++] = static_cast<float>(from_word(static_cast<std::uint32_t>(bits >> 32)));
     }
     if (j < n) g[j] = static_cast<float>(next());
   }
 
-  double next() { return from_word(static_cast<std::uint32_t>(splitmix64(state_))); }
+  double next() { return from_word(static_cast<std::uint32_t>(bits_())); }
 
  private:
   double from_word(std::uint32_t w) {
@@ -130,7 +122,7 @@ class NormalStream {
       }
       const double x = hz * t_.wn[iz];
       if (t_.fn[iz] + uniform() * (t_.fn[iz - 1] - t_.fn[iz]) < std::exp(-0.5 * x * x)) return x;
-      const std::uint32_t w = static_cast<std::uint32_t>(splitmix64(state_));
+      const std::uint32_t w = static_cast<std::uint32_t>(bits_());
       hz = static_cast<std::int32_t>(w >> 8) - 8388608;
       iz = w & 127u;
       if ((hz < 0 ? -hz : hz) < t_.kn[iz]) return hz * t_.wn[iz];
@@ -138,18 +130,11 @@ class NormalStream {
   }
 
   //! Uniform in (0, 1).
-  double uniform() { return (static_cast<double>(splitmix64(state_) >> 11) + 0.5) * 0x1.0p-53; }
+  double uniform() { return (static_cast<double>(bits_() >> 11) + 0.5) * 0x1.0p-53; }
 
-  std::uint64_t state_;
+  SplitMix64 bits_;
   const ZigguratTables& t_;
 };
-
-//! The stream of frame n of a sensor seeded with seed.
-std::uint64_t frame_stream_state(std::uint64_t seed, std::uint64_t frame) {
-  std::uint64_t s = seed;
-  std::uint64_t mixed = splitmix64(s) ^ (frame * 0xd1b54a32d192ed03ULL);
-  return splitmix64(mixed);
-}
 
 // --- scene preparation -----------------------------------------------------------------------
 
@@ -802,7 +787,8 @@ void RgbdSensor::render(const RgbdScene& scene, const vpHomogeneousMatrix& wMk, 
     if (np.discontinuity_px > 0) {
       row_min_max(b, np.discontinuity_px, ws.hmin.data(), ws.hmax.data());
     }
-    NormalStream normal(frame_stream_state(params_.seed, frame_index_));
+    // Frame n draws from its own sub-stream of the seed.
+    NormalStream normal(derive_seed(params_.seed, frame_index_));
     measure(b, np, ws.hmin.data(), ws.hmax.data(), params_.intrinsics.get_px(), normal,
             ws.row_lo.data(), ws.row_hi.data(), ws.row_g.data(), frame.depth.bitmap);
   } else {

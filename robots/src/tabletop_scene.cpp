@@ -3,13 +3,13 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
-#include <random>
 #include <string>
 
 #include <visp3/core/vpMath.h>
 #include <visp3/core/vpTranslationVector.h>
 
 #include <vistask/core/error.hpp>
+#include <vistask/core/random.hpp>
 #include <vistask/robots/look_at.hpp>
 
 namespace vistask::robots {
@@ -181,10 +181,8 @@ void TabletopSceneParams::validate() const {
 
 TabletopScene random_tabletop(std::uint64_t seed, const TabletopSceneParams& params) {
   params.validate();
-  std::mt19937_64 rng(seed);
-  auto uniform = [&rng](double a, double b) {
-    return std::uniform_real_distribution<double>(a, b)(rng);
-  };
+  Rng64 rng(seed);
+  auto uniform = [&rng](double a, double b) { return rng.uniform(a, b); };
   const double size_hi = std::nextafter(params.max_object_size, 1e300);
   auto draw_size = [&]() {
     return std::min(params.max_object_size, uniform(params.min_object_size, size_hi));
@@ -208,14 +206,14 @@ TabletopScene random_tabletop(std::uint64_t seed, const TabletopSceneParams& par
   table.colour = vpRGBa(181, 140, 95, 255);
   out.scene.solids.push_back(table);
 
-  const int count = std::uniform_int_distribution<int>(params.min_objects, params.max_objects)(rng);
+  const int count = rng.uniform_int(params.min_objects, params.max_objects);
   const double hue0 = uniform(0.0, 1.0);
   std::vector<Footprint> placed;
   for (int k = 0; k < count; ++k) {
     for (int attempt = 0; attempt < kAttempts; ++attempt) {
       SceneSolid s;
       const Shape shapes[3] = {Shape::Box, Shape::Cylinder, Shape::Sphere};
-      s.shape = shapes[std::uniform_int_distribution<int>(0, 2)(rng)];
+      s.shape = shapes[rng.uniform_int(0, 2)];
       Footprint f;
       double height = 0.0;
       switch (s.shape) {

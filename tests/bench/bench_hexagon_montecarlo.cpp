@@ -13,7 +13,6 @@
 #include <algorithm>
 #include <cmath>
 #include <optional>
-#include <random>
 #include <string>
 #include <vector>
 
@@ -29,7 +28,7 @@ namespace {
 constexpr int kTrials = 200;
 
 std::vector<vpColVector> start_configurations(const robots::HexagonScene& scene) {
-  std::mt19937 rng(20261214);
+  Rng rng(20261214);
   std::vector<vpColVector> q0;
   for (int t = 0; t < kTrials; ++t) q0.push_back(trials::random_start(scene, rng, 0.3));
   return q0;

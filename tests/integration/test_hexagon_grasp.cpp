@@ -1,8 +1,6 @@
 // The hexagon grasp of thesis Fig. 3.7B end to end: a seeded Monte-Carlo over start
 // configurations with pixel noise, and convergence in 3D on every arm.
 
-#include <random>
-
 #include <gtest/gtest.h>
 
 #include "hexagon_trial.hpp"
@@ -11,7 +9,7 @@ using namespace vistask;
 
 TEST(HexagonGrasp, MonteCarloBroydenUvsConverges) {
   const robots::HexagonScene scene = robots::make_hexagon_scene("wam");
-  std::mt19937 rng(20261214);
+  Rng rng(20261214);
   const int trials = 200;
   int converged = 0;
   for (int t = 0; t < trials; ++t) {

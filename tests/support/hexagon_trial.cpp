@@ -22,14 +22,13 @@ CameraModel perturbed_model(const robots::CameraRig& rig, const std::vector<doub
   return {robots::CameraRig(cams, rig.z_min())};
 }
 
-vpColVector random_start(const robots::HexagonScene& scene, std::mt19937& rng, double spread) {
-  std::uniform_real_distribution<double> offset(-spread, spread);
+vpColVector random_start(const robots::HexagonScene& scene, Rng& rng, double spread) {
   const vpColVector lo = scene.arm->q_min(), hi = scene.arm->q_max();
   for (;;) {
     vpColVector q = scene.q_pregrasp;
     bool inside = true;
     for (unsigned i = 0; i < q.size(); ++i) {
-      q[i] += offset(rng);
+      q[i] += rng.uniform(-spread, spread);
       inside = inside && q[i] > lo[i] && q[i] < hi[i];
     }
     if (!inside) continue;

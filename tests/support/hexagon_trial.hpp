@@ -6,11 +6,11 @@
 
 #include <cstddef>
 #include <optional>
-#include <random>
 #include <vector>
 
 #include <visp3/core/vpHomogeneousMatrix.h>
 
+#include <vistask/core/random.hpp>
 #include <vistask/robots/camera_rig.hpp>
 #include <vistask/robots/hexagon_scene.hpp>
 #include <vistask/vs/servo_loop.hpp>
@@ -29,7 +29,7 @@ CameraModel perturbed_model(const robots::CameraRig& rig, const std::vector<doub
 
 //! A start configuration with each joint within +-spread of q_pregrasp, inside the joint
 //! limits, with every marker visible in every camera (drawn again until it is).
-vpColVector random_start(const robots::HexagonScene& scene, std::mt19937& rng, double spread = 0.3);
+vpColVector random_start(const robots::HexagonScene& scene, Rng& rng, double spread = 0.3);
 
 struct TrialResult {
   vs::ServoStatus status{vs::ServoStatus::Running};

@@ -5,7 +5,6 @@
 
 #include <map>
 #include <optional>
-#include <random>
 #include <utility>
 #include <vector>
 
@@ -14,6 +13,7 @@
 #include <visp3/core/vpMatrix.h>
 #include <visp3/core/vpRGBa.h>
 
+#include <vistask/core/random.hpp>
 #include <vistask/robots/camera.hpp>
 #include <vistask/robots/render_scene.hpp>
 
@@ -104,7 +104,7 @@ class ImageRenderer {
   const vpImage<unsigned char>& texture(TagFamily family, int id);
 
   RenderParams params_;
-  std::mt19937 rng_;
+  Rng rng_;
   std::vector<float> normal_table_;  // quantiles of N(0, 1), indexed by 16 random bits
   unsigned width_{0}, height_{0};
   std::vector<float> frame_;    // the image being composed [grey levels], row-major

@@ -2,9 +2,9 @@
 //! \file pixel_noise.hpp
 //! Seeded Gaussian pixel noise for simulated observations.
 
-#include <random>
-
 #include <visp3/core/vpImagePoint.h>
+
+#include <vistask/core/random.hpp>
 
 namespace vistask::robots {
 
@@ -34,8 +34,7 @@ class NoiseSource {
 
  private:
   PixelNoise params_;
-  std::mt19937 rng_;
-  std::normal_distribution<double> normal_{0.0, 1.0};
+  Rng rng_;
 };
 
 }  // namespace vistask::robots

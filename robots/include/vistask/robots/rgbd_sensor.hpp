@@ -57,8 +57,9 @@ struct RgbdSensorParams {
   //! Kinect-like: f = 525 px, principal point at the image centre.
   vpCameraParameters intrinsics{525.0, 525.0, 319.5, 239.5};
   DepthNoiseParams noise;
-  //! Seed of the depth noise; frame n of a sensor draws from (seed, n): one normal variate
-  //! per pixel, in raster order, whether the pixel has depth or not.
+  //! Seed of the depth noise; frame n of a sensor draws from the sub-stream
+  //! derive_seed(seed, n) (vistask/core/random.hpp): one normal variate per pixel, in
+  //! raster order, whether the pixel has depth or not.
   std::uint64_t seed{1};
   //! Colour shading: Lambertian, from a directional light towards light_w (in w, need not
   //! be unit), plus an ambient fraction in [0, 1]: c = colour (ambient + (1 - ambient)
