@@ -39,12 +39,12 @@
 #include <visp3/vs/vpServo.h>
 
 #include <vistask/core/error.hpp>
+#include <vistask/core/look_at.hpp>
 #include <vistask/core/random.hpp>
 #include <vistask/perception/tag_detector.hpp>
 #include <vistask/robots/arm_models.hpp>
 #include <vistask/robots/hexagon_scene.hpp>
 #include <vistask/robots/image_renderer.hpp>
-#include <vistask/robots/look_at.hpp>
 #include <vistask/robots/render_scene.hpp>
 #include <vistask/robots/simulated_arm.hpp>
 #include <vistask/vs/interaction.hpp>
@@ -93,7 +93,7 @@ Scene make_scene() {
   s.wall.width = 1.2;
   s.wall.height = 1.0;
   // Desired: 0.35 m in front of the tag, looking at it; start: off by 6 cm and 12 degrees.
-  s.wMc_desired = robots::look_at(centre - vpTranslationVector(0.35, 0, 0), centre);
+  s.wMc_desired = look_at(centre - vpTranslationVector(0.35, 0, 0), centre);
   const vpHomogeneousMatrix offset(0.04, -0.03, -0.03, vpMath::rad(6), vpMath::rad(-8), vpMath::rad(10));
   s.wMe_start = s.wMc_desired * offset * s.camera.pose.inverse();
   s.desired_px = *robots::project_tag_corners(s.camera, s.wMc_desired * s.camera.pose.inverse(), s.tag);

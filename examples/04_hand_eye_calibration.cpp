@@ -40,7 +40,6 @@
 #include <vistask/robots/camera.hpp>
 #include <vistask/robots/hexagon_scene.hpp>
 #include <vistask/robots/image_renderer.hpp>
-#include <vistask/robots/look_at.hpp>
 #include <vistask/robots/render_scene.hpp>
 #include <vistask/robots/simulated_arm.hpp>
 

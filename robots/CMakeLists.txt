@@ -5,7 +5,6 @@ vistask_add_module(robots
     src/arm_models.cpp
     src/simulated_arm.cpp
     src/camera.cpp
-    src/look_at.cpp
     src/marker.cpp
     src/pixel_noise.cpp
     src/camera_rig.cpp

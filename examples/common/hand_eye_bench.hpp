@@ -19,6 +19,7 @@
 #include <visp3/core/vpPoint.h>
 #include <visp3/vision/vpPose.h>
 
+#include <vistask/core/look_at.hpp>
 #include <vistask/core/random.hpp>
 #include <vistask/perception/calibration_poses.hpp>
 #include <vistask/perception/hand_eye.hpp>
@@ -27,7 +28,6 @@
 #include <vistask/robots/camera.hpp>
 #include <vistask/robots/hexagon_scene.hpp>
 #include <vistask/robots/image_renderer.hpp>
-#include <vistask/robots/look_at.hpp>
 #include <vistask/robots/render_scene.hpp>
 #include <vistask/robots/simulated_arm.hpp>
 
@@ -84,7 +84,7 @@ class Bench {
       tag_.attachment = robots::Attachment::World;
       tag_.pose = vpHomogeneousMatrix(0.55, 0.05, 0.0, M_PI, 0.0, 0.0);  // flat, face up
     } else {
-      camera_.pose = robots::look_at(eye_w, target_w);
+      camera_.pose = look_at(eye_w, target_w);
       tag_.attachment = robots::Attachment::EndEffector;
       tag_.pose = eMt_doc_true;
     }
@@ -120,7 +120,7 @@ class Bench {
       // camera; the tag moves laterally with the viewer so the views spread in the image.
       p.radius = 0.6;
       const vpTranslationVector P = target_w;
-      const vpHomogeneousMatrix wMo = robots::look_at(P, eye_w);  // z_o towards the eye
+      const vpHomogeneousMatrix wMo = look_at(P, eye_w);  // z_o towards the eye
       const vpTranslationVector axis_end = P + wMo.getRotationMatrix().getCol(2) * p.radius;
       for (const auto& wMv : perception::calibration_poses(wMo, p)) {
         const vpTranslationVector shift = (wMv.getTranslationVector() - axis_end) * 0.3;

@@ -8,6 +8,7 @@
 
 #include <vistask/core/error.hpp>
 #include <vistask/core/random.hpp>
+#include <vistask/core/rotation.hpp>
 
 namespace vistask::perception {
 
@@ -57,13 +58,8 @@ std::vector<vpHomogeneousMatrix> calibration_poses(const vpHomogeneousMatrix& lo
     vpTranslationVector x = x_o - z * x_dot_z;
     x = x * (1.0 / x.frobeniusNorm());
     const vpTranslationVector y = vpTranslationVector::cross(z, x);
-    vpRotationMatrix wRv;
-    for (unsigned i = 0; i < 3; ++i) {
-      wRv[i][0] = x[i];
-      wRv[i][1] = y[i];
-      wRv[i][2] = z[i];
-    }
-    wRv = wRv * vpRotationMatrix(0.0, 0.0, roll);  // theta-u: roll about z_v
+    // theta-u: roll about z_v
+    const vpRotationMatrix wRv = rotation_from_axes(x, y, z) * vpRotationMatrix(0.0, 0.0, roll);
     poses.emplace_back(o_w + d_w * r, wRv);
   }
   return poses;

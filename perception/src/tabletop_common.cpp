@@ -13,6 +13,7 @@
 #include <visp3/core/vpTranslationVector.h>
 
 #include <vistask/core/error.hpp>
+#include <vistask/core/rotation.hpp>
 
 namespace vistask::perception {
 
@@ -235,13 +236,10 @@ TabletopObject describe_object(const OrganisedCloud& cloud, std::vector<std::uin
   const Eigen::Vector3d box_centre = foot + centre.x() * e1 + centre.y() * e2 + 0.5 * hmax * n;
   const Eigen::Vector3d top = foot + hmax * n;
 
-  vpRotationMatrix R;
-  for (unsigned r = 0; r < 3; ++r) {
-    R[r][0] = xb[r];
-    R[r][1] = yb[r];
-    R[r][2] = zb[r];
-  }
-  obj.kMb.buildFrom(vpTranslationVector(box_centre.x(), box_centre.y(), box_centre.z()), R);
+  const vpRotationMatrix kRb = rotation_from_axes(vpTranslationVector(xb.x(), xb.y(), xb.z()),
+                                                  vpTranslationVector(yb.x(), yb.y(), yb.z()),
+                                                  vpTranslationVector(zb.x(), zb.y(), zb.z()));
+  obj.kMb.buildFrom(vpTranslationVector(box_centre.x(), box_centre.y(), box_centre.z()), kRb);
   obj.centroid = vpColVector{c.x(), c.y(), c.z()};
   obj.extents = vpColVector{length, breadth, hmax};
   obj.top_point = vpColVector{top.x(), top.y(), top.z()};

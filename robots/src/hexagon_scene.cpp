@@ -7,8 +7,9 @@
 #include <visp3/core/vpThetaUVector.h>
 
 #include <vistask/core/error.hpp>
+#include <vistask/core/look_at.hpp>
+#include <vistask/core/rotation.hpp>
 #include <vistask/robots/arm_models.hpp>
-#include <vistask/robots/look_at.hpp>
 
 namespace vistask::robots {
 
@@ -40,13 +41,7 @@ vpHomogeneousMatrix grasp_pose(const HexagonSceneParams& p) {
   vpTranslationVector y = p.closing_w - z * dot(p.closing_w, z);
   y = normalised(y, "closing_w (after removing its approach component)");
   const vpTranslationVector x = cross(y, z);
-  vpRotationMatrix R;
-  for (unsigned i = 0; i < 3; ++i) {
-    R[i][0] = x[i];
-    R[i][1] = y[i];
-    R[i][2] = z[i];
-  }
-  return vpHomogeneousMatrix(p.grasp_w, R);
+  return vpHomogeneousMatrix(p.grasp_w, rotation_from_axes(x, y, z));
 }
 
 Marker at_e(const std::string& name, double x, double y, double z) {

@@ -9,8 +9,8 @@
 #include <visp3/core/vpTranslationVector.h>
 
 #include <vistask/core/error.hpp>
+#include <vistask/core/look_at.hpp>
 #include <vistask/core/random.hpp>
-#include <vistask/robots/look_at.hpp>
 
 namespace vistask::robots {
 namespace {

@@ -55,7 +55,7 @@ const vistask::test::AnalyticFrame& next_frame() {
 //! A frame from another pose, 25 cm to the side.
 const vistask::test::AnalyticFrame& moved_frame() {
   static const vistask::test::AnalyticFrame f =
-      kinect_frame(vistask::test::look_at({-1.0, 0.25, 1.5}, {0.0, 0.0, 0.75}), 0);
+      kinect_frame(vistask::look_at({-1.0, 0.25, 1.5}, {0.0, 0.0, 0.75}), 0);
   return f;
 }
 

@@ -1,3 +1,3 @@
 vistask_add_test(test_core
-  SOURCES test_error.cpp test_random.cpp
+  SOURCES test_error.cpp test_random.cpp test_rotation.cpp test_look_at.cpp
   LIBS vistask::core)

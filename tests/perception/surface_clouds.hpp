@@ -17,6 +17,7 @@
 
 #include <visp3/core/vpHomogeneousMatrix.h>
 
+#include <vistask/core/look_at.hpp>
 #include <vistask/perception/cloud.hpp>
 #include <vistask/perception/tabletop.hpp>
 #include <vistask/robots/rgbd_scene.hpp>
@@ -161,26 +162,6 @@ inline AnalyticFrame render_analytic(const robots::RgbdScene& scene, const vpHom
     }
   }
   return f;
-}
-
-//! A sensor pose looking from eye_w at target_w, with the image's down direction as close
-//! as possible to -z_w (the world's z is up).
-inline vpHomogeneousMatrix look_at(const std::array<double, 3>& eye_w,
-                                   const std::array<double, 3>& target_w) {
-  double z[3] = {target_w[0] - eye_w[0], target_w[1] - eye_w[1], target_w[2] - eye_w[2]};
-  const double nz = std::sqrt(z[0] * z[0] + z[1] * z[1] + z[2] * z[2]);
-  for (double& c : z) c /= nz;
-  // x = z ^ up_w points right when y points down.
-  double x[3] = {z[1] * 1.0 - z[2] * 0.0, z[2] * 0.0 - z[0] * 1.0, 0.0};
-  const double nx = std::sqrt(x[0] * x[0] + x[1] * x[1]);
-  for (double& c : x) c /= nx;
-  const double y[3] = {z[1] * x[2] - z[2] * x[1], z[2] * x[0] - z[0] * x[2],
-                       z[0] * x[1] - z[1] * x[0]};
-  vpHomogeneousMatrix M;
-  for (int i = 0; i < 3; ++i) {
-    M[i][0] = x[i], M[i][1] = y[i], M[i][2] = z[i], M[i][3] = eye_w[i];
-  }
-  return M;
 }
 
 //! The TabletopObject of a box standing upright (z_o up) seen from wMk, from its ground

@@ -16,9 +16,9 @@
 #include <visp3/vision/vpPose.h>
 
 #include <vistask/core/error.hpp>
+#include <vistask/core/look_at.hpp>
 #include <vistask/perception/calibration_poses.hpp>
 #include <vistask/perception/hand_eye.hpp>
-#include <vistask/robots/look_at.hpp>
 #include <vistask/robots/render_scene.hpp>
 
 #include "test_helpers.hpp"
@@ -117,7 +117,7 @@ TEST(HandEye, ExactEyeInHandRecoversEMc) {
 }
 
 TEST(HandEye, ExactEyeToHandRecoversWMcAndEMt) {
-  const vpHomogeneousMatrix wMc = robots::look_at(eye_w, target_w);
+  const vpHomogeneousMatrix wMc = look_at(eye_w, target_w);
   const vpHomogeneousMatrix eMt = eMt_doc_true;
   std::vector<perception::HandEyeSample> samples;
   for (const auto& wMe : synthetic_wMe(10)) samples.push_back({wMe, wMc.inverse() * wMe * eMt});
@@ -272,7 +272,7 @@ TEST(HandEyeRefinement, BeatsTheClosedFormOnNoisyImages) {
 }
 
 TEST(HandEyeRefinement, EyeToHandRecoversWMcAndEMt) {
-  const vpHomogeneousMatrix wMc = robots::look_at(eye_w, target_w);
+  const vpHomogeneousMatrix wMc = look_at(eye_w, target_w);
   const vpHomogeneousMatrix eMt = eMt_doc_true * robots::visp_tag_frame();
   std::mt19937 rng(9);
   std::vector<perception::HandEyeSample> samples;
@@ -282,7 +282,7 @@ TEST(HandEyeRefinement, EyeToHandRecoversWMcAndEMt) {
   p.radius = 0.5;
   p.max_tilt_rad = vpMath::rad(30.0);
   // Tag orientations facing the camera, spread around the direction towards it.
-  const vpHomogeneousMatrix wMo = robots::look_at(target_w, eye_w);
+  const vpHomogeneousMatrix wMo = look_at(target_w, eye_w);
   for (const auto& wMv : perception::calibration_poses(wMo, p)) {
     const vpHomogeneousMatrix wMt(target_w, wMv.getRotationMatrix());
     const vpHomogeneousMatrix wMe = wMt * eMt.inverse();

@@ -16,11 +16,11 @@
 #include "surface_clouds.hpp"
 
 using namespace vistask::perception;
+using vistask::look_at;
 using vistask::robots::RgbdScene;
 using vistask::robots::SceneSolid;
 using vistask::robots::Shape;
 using vistask::test::AnalyticFrame;
-using vistask::test::look_at;
 using vistask::test::render_analytic;
 
 namespace {

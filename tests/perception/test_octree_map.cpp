@@ -204,8 +204,7 @@ TEST(OctreeMap, RebuildingEqualsAFreshBuild) {
     sensor.seed = seed;
     frames.push_back(render_analytic(t.scene, t.wMk, sensor));
   }
-  frames.push_back(
-      render_analytic(t.scene, vistask::test::look_at({-0.8, 0.5, 1.4}, {0, 0, 0.75})));
+  frames.push_back(render_analytic(t.scene, vistask::look_at({-0.8, 0.5, 1.4}, {0, 0, 0.75})));
   frames.push_back(frames[0]);
   frames.back().cloud = nan_cloud(640, 480);  // nothing seen
   const int sequence[] = {0, 1, 2, 0, 3, 1, 4, 2, 1, 0, 3, 3, 0};

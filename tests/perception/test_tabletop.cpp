@@ -19,11 +19,13 @@
 #include <visp3/core/vpTranslationVector.h>
 
 #include <vistask/core/error.hpp>
+#include <vistask/core/look_at.hpp>
 #include <vistask/robots/rgbd_sensor.hpp>
 #include <vistask/robots/tabletop_scene.hpp>
 
 #include "test_helpers.hpp"
 
+using vistask::look_at;
 using vistask::perception::testing::error_of;
 using namespace vistask::perception;
 namespace robots = vistask::robots;
@@ -45,22 +47,6 @@ struct Synthetic {
   vpImage<std::uint16_t> label;
   vpHomogeneousMatrix wMk;
 };
-
-// The sensor pose at eye looking at target, x_k horizontal (z_w up).
-vpHomogeneousMatrix look_at(const vpColVector& eye, const vpColVector& target) {
-  vpColVector z = target - eye;
-  z.normalize();
-  vpColVector x = vpColVector::crossProd(z, vpColVector{0.0, 0.0, 1.0});
-  x.normalize();
-  const vpColVector y = vpColVector::crossProd(z, x);
-  vpRotationMatrix R;
-  for (unsigned r = 0; r < 3; ++r) {
-    R[r][0] = x[r];
-    R[r][1] = y[r];
-    R[r][2] = z[r];
-  }
-  return vpHomogeneousMatrix(vpTranslationVector(eye[0], eye[1], eye[2]), R);
-}
 
 // Ray parameter of the first hit of o + t d (in the solid's frame), or +inf.
 double hit(const Solid& s, const double o[3], const double d[3]) {
@@ -149,7 +135,8 @@ Solid box_on_table(std::uint16_t id, double x, double y, double sx, double sy, d
 }
 
 vpHomogeneousMatrix default_view() {
-  return look_at(vpColVector{0.0, -0.7, kTableTop + 0.7}, vpColVector{0.0, 0.0, kTableTop});
+  return look_at(vpTranslationVector(0.0, -0.7, kTableTop + 0.7),
+                 vpTranslationVector(0.0, 0.0, kTableTop));
 }
 
 // The expected normal in k: z_w expressed in k.
@@ -408,7 +395,8 @@ TEST(TabletopBadInput, AWallOnlyIsNoPlane) {
   // A wall 1.5 m ahead, seen from a sensor looking 20 degrees down: no horizontal plane.
   const std::vector<Solid> wall{
       {Solid::Box, 3, vpHomogeneousMatrix(0.0, 1.5, 1.0, 0.0, 0.0, 0.0), 6.0, 0.02, 6.0}};
-  const vpHomogeneousMatrix wMk = look_at(vpColVector{0, 0, 1.2}, vpColVector{0, 1.5, 0.65});
+  const vpHomogeneousMatrix wMk =
+      look_at(vpTranslationVector(0, 0, 1.2), vpTranslationVector(0, 1.5, 0.65));
   const Synthetic s = cast(wall, wMk, 0.0015);
   ASSERT_GT(s.cloud.valid_count(), s.cloud.points.size() * 9 / 10);
   const TabletopParams p = params_for(s);
@@ -484,8 +472,8 @@ TEST(TabletopSynthetic, AnObjectCutByTheImageBorderKeepsItsVisiblePart) {
   // A tall box close to the sensor, its base below the image's bottom edge: the table under
   // its top face is out of view, so the prism over the visible table's hull alone would cut
   // it; with the intrinsics, points over unseen table are kept.
-  const vpHomogeneousMatrix wMk =
-      look_at(vpColVector{0.0, -0.45, kTableTop + 0.45}, vpColVector{0.0, 0.05, kTableTop});
+  const vpHomogeneousMatrix wMk = look_at(vpTranslationVector(0.0, -0.45, kTableTop + 0.45),
+                                          vpTranslationVector(0.0, 0.05, kTableTop));
   const std::vector<Solid> boxes{box_on_table(10, 0.0, -0.22, 0.12, 0.08, 0.18),
                                  box_on_table(11, 0.15, 0.15, 0.08, 0.08, 0.08)};
   const Synthetic s = cast(table_scene(boxes), wMk, 0.0015);
@@ -752,7 +740,8 @@ TEST(TabletopBadInput, SensorWallOnlyIsNoPlane) {
   wall.wMo = vpHomogeneousMatrix(0.0, 1.2, 1.0, M_PI / 2, 0.0, 0.0);  // the x-z plane of w
   wall.size = {{4.0, 3.0, 0.0}};
   scene.solids.push_back(wall);
-  const vpHomogeneousMatrix wMk = look_at(vpColVector{0, 0, 1.2}, vpColVector{0, 1.2, 0.76});
+  const vpHomogeneousMatrix wMk =
+      look_at(vpTranslationVector(0, 0, 1.2), vpTranslationVector(0, 1.2, 0.76));
   robots::RgbdSensor sensor;
   const robots::RgbdFrame frame = sensor.render(scene, wMk);
   const OrganisedCloud cloud = cloud_from_depth(frame.depth, frame.colour, frame.intrinsics);

@@ -5,7 +5,6 @@ vistask_add_test(test_robots
     test_arm_models.cpp
     test_simulated_arm.cpp
     test_camera.cpp
-    test_look_at.cpp
     test_pixel_noise.cpp
     test_camera_rig.cpp
     test_image_renderer.cpp

@@ -7,10 +7,11 @@
 #include <gtest/gtest.h>
 
 #include <vistask/core/error.hpp>
-#include <vistask/robots/look_at.hpp>
+#include <vistask/core/look_at.hpp>
 
 using namespace vistask::robots;
 using ::testing::HasSubstr;
+using vistask::look_at;
 
 namespace {
 

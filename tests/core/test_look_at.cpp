@@ -1,12 +1,16 @@
-#include <vistask/robots/look_at.hpp>
+#include <vistask/core/look_at.hpp>
 
+#include <string>
+
+#include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
 #include <visp3/core/vpMatrix.h>
 
 #include <vistask/core/error.hpp>
 
-using namespace vistask::robots;
+using ::testing::HasSubstr;
+using vistask::look_at;
 
 namespace {
 vpTranslationVector in_camera(const vpHomogeneousMatrix& wMc, const vpTranslationVector& p_w) {
@@ -34,4 +38,19 @@ TEST(LookAt, RejectsDegenerateInput) {
   const vpTranslationVector p(1, 2, 3);
   EXPECT_THROW(look_at(p, p), vistask::Error);
   EXPECT_THROW(look_at(vpTranslationVector(0, 0, 2), vpTranslationVector(0, 0, 0)), vistask::Error);
+}
+
+TEST(LookAt, ErrorsNameTheBadValues) {
+  auto message_of = [](const vpTranslationVector& eye, const vpTranslationVector& target) {
+    try {
+      look_at(eye, target);
+    } catch (const vistask::Error& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  EXPECT_THAT(message_of(vpTranslationVector(1, 2, 3), vpTranslationVector(1, 2, 3)),
+              HasSubstr("eye (1, 2, 3) and target (1, 2, 3) coincide"));
+  EXPECT_THAT(message_of(vpTranslationVector(0, 0, 2), vpTranslationVector(0, 0, 0)),
+              HasSubstr("up_w (0, 0, 1) is parallel to the viewing direction (0, 0, -1)"));
 }
