@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
 #include <exception>
 #include <set>
 
@@ -12,17 +11,12 @@ namespace vistask::perception {
 
 namespace {
 
-std::string str(double x) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%g", x);
-  return buf;
-}
-
 void check_range(const char* name, double value, double lo, bool lo_open, double hi) {
   const bool ok = std::isfinite(value) && (lo_open ? value > lo : value >= lo) && value <= hi;
   if (!ok)
-    throw Error(std::string("DotTrackerParams: ") + name + " = " + str(value) + " is outside " +
-                (lo_open ? "(" : "[") + str(lo) + ", " + str(hi) + "]");
+    throw Error(std::string("DotTrackerParams: ") + name + " = " + format_value(value) +
+                " is outside " + (lo_open ? "(" : "[") + format_value(lo) + ", " +
+                format_value(hi) + "]");
 }
 
 bool inside(const vpImage<unsigned char>& I, const vpImagePoint& p) {
@@ -49,7 +43,7 @@ void DotTrackerParams::validate() const {
               1.0);
   if (max_jump_px == 0) throw Error("DotTrackerParams: max_jump_px = 0 must be positive");
   if (!std::isfinite(min_separation_px) || min_separation_px < 0.0)
-    throw Error("DotTrackerParams: min_separation_px = " + str(min_separation_px) +
+    throw Error("DotTrackerParams: min_separation_px = " + format_value(min_separation_px) +
                 " must be finite and >= 0");
 }
 

@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
 #include <vector>
 
 #include <vistask/core/error.hpp>
@@ -39,28 +38,23 @@ struct Line {
   double c;
 };
 
-std::string str(double x) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%g", x);
-  return buf;
-}
-
 }  // namespace
 
 void QuadRefinementParams::validate() const {
   const std::string who = "QuadRefinementParams: ";
   auto positive = [&](double x, const char* name) {
-    if (!(x > 0.0) || !std::isfinite(x)) throw Error(who + name + " = " + str(x) + " is not > 0");
+    if (!(x > 0.0) || !std::isfinite(x))
+      throw Error(who + name + " = " + format_value(x) + " is not > 0");
   };
   positive(cells_across, "cells_across");
   positive(max_half_width_px, "max_half_width_px");
   positive(min_cell_px, "min_cell_px");
   positive(max_shift_px, "max_shift_px");
   if (!(end_margin >= 0.0 && end_margin < 0.5))
-    throw Error(who + "end_margin = " + str(end_margin) + " is not in [0, 0.5)");
+    throw Error(who + "end_margin = " + format_value(end_margin) + " is not in [0, 0.5)");
   if (max_profiles < 4) throw Error(who + "max_profiles = " + std::to_string(max_profiles) + " is below 4");
   if (!(min_contrast >= 0.0) || !std::isfinite(min_contrast))
-    throw Error(who + "min_contrast = " + str(min_contrast) + " is not >= 0");
+    throw Error(who + "min_contrast = " + format_value(min_contrast) + " is not >= 0");
 }
 
 std::string to_string(QuadRefinement r) {

@@ -1,7 +1,6 @@
 #include <vistask/perception/tag_detector.hpp>
 
 #include <cmath>
-#include <cstdio>
 #include <limits>
 #include <string>
 
@@ -55,13 +54,6 @@ bool is_known(TagPoseMethod method) {
 bool is_valid(const vpCameraParameters& cam) {
   return cam.get_px() > 0.0 && cam.get_py() > 0.0 && std::isfinite(cam.get_px()) &&
          std::isfinite(cam.get_py()) && std::isfinite(cam.get_u0()) && std::isfinite(cam.get_v0());
-}
-
-std::string str(double x) {
-  // std::to_string prints 6 decimals, which hides small values such as 1e-9.
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%g", x);
-  return buf;
 }
 
 }  // namespace
@@ -141,16 +133,19 @@ void TagDetectorParams::validate() const {
                 std::to_string(static_cast<int>(pose_method)) + " is not a TagPoseMethod");
   }
   if (!(tag_size > 0.0) || !std::isfinite(tag_size)) {
-    throw Error("TagDetectorParams: tag_size = " + str(tag_size) + " m is not a positive length");
+    throw Error("TagDetectorParams: tag_size = " + format_value(tag_size) +
+                " m is not a positive length");
   }
   if (!(decimation >= 1.0) || !std::isfinite(decimation)) {
-    throw Error("TagDetectorParams: decimation = " + str(decimation) + " is not a number >= 1");
+    throw Error("TagDetectorParams: decimation = " + format_value(decimation) +
+                " is not a number >= 1");
   }
   if (threads < 1) {
     throw Error("TagDetectorParams: threads = " + std::to_string(threads) + " is below 1");
   }
   if (!(flip_ratio >= 1.0) || !std::isfinite(flip_ratio)) {
-    throw Error("TagDetectorParams: flip_ratio = " + str(flip_ratio) + " is not a number >= 1");
+    throw Error("TagDetectorParams: flip_ratio = " + format_value(flip_ratio) +
+                " is not a number >= 1");
   }
   refinement.validate();
 }

@@ -19,8 +19,6 @@ bool finite(const vpTranslationVector& v) {
   return std::isfinite(v[0]) && std::isfinite(v[1]) && std::isfinite(v[2]);
 }
 
-std::string str(double x) { return std::to_string(x); }
-
 //! A libapriltag family, destroyed with its own function.
 struct FamilyDeleter {
   TagFamily family;
@@ -53,7 +51,7 @@ void DotMarker::validate() const {
     throw Error(who + "normal is zero or not finite");
   }
   if (!(radius_m > 0.0) || !std::isfinite(radius_m)) {
-    throw Error(who + "radius_m = " + str(radius_m) + " is not a positive number");
+    throw Error(who + "radius_m = " + format_value(radius_m) + " is not a positive number");
   }
 }
 
@@ -84,7 +82,7 @@ void TagMarker::validate() const {
                 std::to_string(layout.ids - 1) + "]");
   }
   if (!(size_m > 0.0) || !std::isfinite(size_m)) {
-    throw Error(who + "size_m = " + str(size_m) + " is not a positive number");
+    throw Error(who + "size_m = " + format_value(size_m) + " is not a positive number");
   }
   if (!pose.isAnHomogeneousMatrix()) throw Error(who + "pose is not a rigid transform");
 }
@@ -147,16 +145,17 @@ vpImage<unsigned char> tag_bitmap(TagFamily family, int id) {
 void BackgroundPlane::validate() const {
   const std::string who = "BackgroundPlane: ";
   if (!(width > 0.0) || !std::isfinite(width)) {
-    throw Error(who + "width = " + str(width) + " is not a positive number");
+    throw Error(who + "width = " + format_value(width) + " is not a positive number");
   }
   if (!(height > 0.0) || !std::isfinite(height)) {
-    throw Error(who + "height = " + str(height) + " is not a positive number");
+    throw Error(who + "height = " + format_value(height) + " is not a positive number");
   }
   if (!(cell_m > 0.0) || !std::isfinite(cell_m)) {
-    throw Error(who + "cell_m = " + str(cell_m) + " is not a positive number");
+    throw Error(who + "cell_m = " + format_value(cell_m) + " is not a positive number");
   }
   if (width / cell_m > 4096.0 || height / cell_m > 4096.0) {
-    throw Error(who + "cell_m = " + str(cell_m) + " gives more than 4096 cells along a side");
+    throw Error(who + "cell_m = " + format_value(cell_m) +
+                " gives more than 4096 cells along a side");
   }
   if (dark_grey > light_grey) {
     throw Error(who + "dark_grey = " + std::to_string(dark_grey) + " is above light_grey = " +

@@ -540,10 +540,6 @@ VISTASK_NOINLINE void measure(const Buffers& b, const DepthNoiseParams& np, cons
   }
 }
 
-std::string num(double v) {
-  return std::to_string(v);
-}
-
 }  // namespace
 
 // --- parameters ----------------------------------------------------------------------------
@@ -551,22 +547,22 @@ std::string num(double v) {
 void DepthNoiseParams::validate() const {
   auto nonneg = [](double v) { return std::isfinite(v) && v >= 0.0; };
   if (!nonneg(axial_a))
-    throw Error("DepthNoiseParams: axial_a = " + num(axial_a) + " m is not >= 0");
+    throw Error("DepthNoiseParams: axial_a = " + format_value(axial_a) + " m is not >= 0");
   if (!nonneg(axial_b)) {
-    throw Error("DepthNoiseParams: axial_b = " + num(axial_b) + " 1/m is not >= 0");
+    throw Error("DepthNoiseParams: axial_b = " + format_value(axial_b) + " 1/m is not >= 0");
   }
   if (!std::isfinite(axial_z0)) {
-    throw Error("DepthNoiseParams: axial_z0 = " + num(axial_z0) + " m is not finite");
+    throw Error("DepthNoiseParams: axial_z0 = " + format_value(axial_z0) + " m is not finite");
   }
   if (!nonneg(disparity_step_px)) {
-    throw Error("DepthNoiseParams: disparity_step_px = " + num(disparity_step_px) +
+    throw Error("DepthNoiseParams: disparity_step_px = " + format_value(disparity_step_px) +
                 " px is not >= 0");
   }
   if (disparity_step_px > 0.0 && !(std::isfinite(baseline_m) && baseline_m > 0.0)) {
-    throw Error("DepthNoiseParams: baseline_m = " + num(baseline_m) + " m is not > 0");
+    throw Error("DepthNoiseParams: baseline_m = " + format_value(baseline_m) + " m is not > 0");
   }
   if (!(grazing_angle_deg > 0.0 && grazing_angle_deg <= 90.0)) {
-    throw Error("DepthNoiseParams: grazing_angle_deg = " + num(grazing_angle_deg) +
+    throw Error("DepthNoiseParams: grazing_angle_deg = " + format_value(grazing_angle_deg) +
                 " is not in (0, 90]");
   }
   if (discontinuity_px < 0 || discontinuity_px > 64) {
@@ -574,14 +570,15 @@ void DepthNoiseParams::validate() const {
                 " is not in [0, 64]");
   }
   if (!(std::isfinite(discontinuity_m) && discontinuity_m > 0.0)) {
-    throw Error("DepthNoiseParams: discontinuity_m = " + num(discontinuity_m) + " m is not > 0");
+    throw Error("DepthNoiseParams: discontinuity_m = " + format_value(discontinuity_m) +
+                " m is not > 0");
   }
   if (!nonneg(min_range_m)) {
-    throw Error("DepthNoiseParams: min_range_m = " + num(min_range_m) + " m is not >= 0");
+    throw Error("DepthNoiseParams: min_range_m = " + format_value(min_range_m) + " m is not >= 0");
   }
   if (!(max_range_m > min_range_m) || std::isnan(max_range_m)) {
-    throw Error("DepthNoiseParams: max_range_m = " + num(max_range_m) +
-                " m is not above min_range_m = " + num(min_range_m) + " m");
+    throw Error("DepthNoiseParams: max_range_m = " + format_value(max_range_m) +
+                " m is not above min_range_m = " + format_value(min_range_m) + " m");
   }
 }
 
@@ -596,23 +593,24 @@ void RgbdSensorParams::validate() const {
   const vpCameraParameters& K = intrinsics;
   if (!(std::isfinite(K.get_px()) && K.get_px() > 0.0 && std::isfinite(K.get_py()) &&
         K.get_py() > 0.0)) {
-    throw Error("RgbdSensorParams: intrinsics px = " + num(K.get_px()) +
-                ", py = " + num(K.get_py()) + " are not finite positive focal lengths");
+    throw Error("RgbdSensorParams: intrinsics px = " + format_value(K.get_px()) +
+                ", py = " + format_value(K.get_py()) + " are not finite positive focal lengths");
   }
   if (!(std::isfinite(K.get_u0()) && std::isfinite(K.get_v0()))) {
-    throw Error("RgbdSensorParams: intrinsics u0 = " + num(K.get_u0()) +
-                ", v0 = " + num(K.get_v0()) + " are not finite");
+    throw Error("RgbdSensorParams: intrinsics u0 = " + format_value(K.get_u0()) +
+                ", v0 = " + format_value(K.get_v0()) + " are not finite");
   }
   if (K.get_projModel() != vpCameraParameters::perspectiveProjWithoutDistortion) {
     throw Error("RgbdSensorParams: intrinsics with distortion are not supported");
   }
   const double l2 = light_w[0] * light_w[0] + light_w[1] * light_w[1] + light_w[2] * light_w[2];
   if (!(std::isfinite(l2) && l2 > 0.0)) {
-    throw Error("RgbdSensorParams: light_w = (" + num(light_w[0]) + ", " + num(light_w[1]) + ", " +
-                num(light_w[2]) + ") is not a finite non-zero direction");
+    throw Error("RgbdSensorParams: light_w = (" + format_value(light_w[0]) + ", " +
+                format_value(light_w[1]) + ", " + format_value(light_w[2]) +
+                ") is not a finite non-zero direction");
   }
   if (!(ambient >= 0.0 && ambient <= 1.0)) {
-    throw Error("RgbdSensorParams: ambient = " + num(ambient) + " is not in [0, 1]");
+    throw Error("RgbdSensorParams: ambient = " + format_value(ambient) + " is not in [0, 1]");
   }
   noise.validate();
 }

@@ -124,10 +124,6 @@ double distance_to_solid(const SceneSolid& s, const vpTranslationVector& e_w) {
   }
 }
 
-std::string num(double v) {
-  return std::to_string(v);
-}
-
 }  // namespace
 
 void TabletopSceneParams::validate() const {
@@ -136,45 +132,50 @@ void TabletopSceneParams::validate() const {
                 std::to_string(max_objects) + "] is not a range within [0, 1000]");
   }
   if (!(std::isfinite(min_object_size) && min_object_size > 0.0)) {
-    throw Error("TabletopSceneParams: min_object_size = " + num(min_object_size) + " m is not > 0");
+    throw Error("TabletopSceneParams: min_object_size = " + format_value(min_object_size) +
+                " m is not > 0");
   }
   if (!(std::isfinite(max_object_size) && max_object_size >= min_object_size)) {
-    throw Error("TabletopSceneParams: max_object_size = " + num(max_object_size) +
-                " m is not >= min_object_size = " + num(min_object_size) + " m");
+    throw Error("TabletopSceneParams: max_object_size = " + format_value(max_object_size) +
+                " m is not >= min_object_size = " + format_value(min_object_size) + " m");
   }
   if (!(std::isfinite(table_length) && table_length > 0.0)) {
-    throw Error("TabletopSceneParams: table_length = " + num(table_length) + " m is not > 0");
+    throw Error("TabletopSceneParams: table_length = " + format_value(table_length) +
+                " m is not > 0");
   }
   if (!(std::isfinite(table_width) && table_width > 0.0)) {
-    throw Error("TabletopSceneParams: table_width = " + num(table_width) + " m is not > 0");
+    throw Error("TabletopSceneParams: table_width = " + format_value(table_width) +
+                " m is not > 0");
   }
   if (!(std::isfinite(table_height) && table_height > 0.0)) {
-    throw Error("TabletopSceneParams: table_height = " + num(table_height) + " m is not > 0");
+    throw Error("TabletopSceneParams: table_height = " + format_value(table_height) +
+                " m is not > 0");
   }
   // A box of the largest size, in any yaw, must fit inside the table's margins.
   const double diag = std::sqrt(2.0) * max_object_size;
   if (min_objects > 0 && diag + 2 * kMargin > std::min(table_length, table_width)) {
-    throw Error("TabletopSceneParams: max_object_size = " + num(max_object_size) +
-                " m does not fit on a table of " + num(table_length) + " x " + num(table_width) +
-                " m");
+    throw Error("TabletopSceneParams: max_object_size = " + format_value(max_object_size) +
+                " m does not fit on a table of " + format_value(table_length) + " x " +
+                format_value(table_width) + " m");
   }
   if (!(std::isfinite(min_distance) && min_distance > kAimRadius)) {
-    throw Error("TabletopSceneParams: min_distance = " + num(min_distance) + " m is not > " +
-                num(kAimRadius) + " m");
+    throw Error("TabletopSceneParams: min_distance = " + format_value(min_distance) +
+                " m is not > " + format_value(kAimRadius) + " m");
   }
   if (!(std::isfinite(max_distance) && max_distance >= min_distance)) {
-    throw Error("TabletopSceneParams: max_distance = " + num(max_distance) +
-                " m is not >= min_distance = " + num(min_distance) + " m");
+    throw Error("TabletopSceneParams: max_distance = " + format_value(max_distance) +
+                " m is not >= min_distance = " + format_value(min_distance) + " m");
   }
   if (!(std::isfinite(min_object_range) && min_object_range >= 0.0)) {
-    throw Error("TabletopSceneParams: min_object_range = " + num(min_object_range) +
+    throw Error("TabletopSceneParams: min_object_range = " + format_value(min_object_range) +
                 " m is not finite and >= 0");
   }
   if (!(min_tilt_deg > 0.0 && min_tilt_deg < 90.0)) {
-    throw Error("TabletopSceneParams: min_tilt_deg = " + num(min_tilt_deg) + " is not in (0, 90)");
+    throw Error("TabletopSceneParams: min_tilt_deg = " + format_value(min_tilt_deg) +
+                " is not in (0, 90)");
   }
   if (!(max_tilt_deg >= min_tilt_deg && max_tilt_deg < 90.0)) {
-    throw Error("TabletopSceneParams: max_tilt_deg = " + num(max_tilt_deg) +
+    throw Error("TabletopSceneParams: max_tilt_deg = " + format_value(max_tilt_deg) +
                 " is not in [min_tilt_deg, 90)");
   }
 }
@@ -261,7 +262,7 @@ TabletopScene random_tabletop(std::uint64_t seed, const TabletopSceneParams& par
   if (static_cast<int>(out.object_ids.size()) < params.min_objects) {
     throw Error("random_tabletop: seed " + std::to_string(seed) + ": could not place " +
                 std::to_string(params.min_objects) + " objects of up to " +
-                num(params.max_object_size) + " m on the table");
+                format_value(params.max_object_size) + " m on the table");
   }
 
   // Sensor: aimed at a point T near the table centre C, the optical axis tilt degrees below
@@ -272,7 +273,7 @@ TabletopScene random_tabletop(std::uint64_t seed, const TabletopSceneParams& par
     if (attempt == kAttempts) {
       throw Error("random_tabletop: seed " + std::to_string(seed) + ": no sensor pose of " +
                   std::to_string(kAttempts) + " keeps the objects min_object_range = " +
-                  num(params.min_object_range) + " m away");
+                  format_value(params.min_object_range) + " m away");
     }
     const double distance =
         uniform(params.min_distance, std::nextafter(params.max_distance, 1e300));
