@@ -35,7 +35,6 @@
 #include <vistask/perception/tag_detector.hpp>
 
 using namespace vistask;
-using perception::TagFamily;
 using perception::TagPoseMethod;
 
 int main(int argc, char** argv) {

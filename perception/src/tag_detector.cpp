@@ -16,26 +16,19 @@ namespace vistask::perception {
 
 namespace {
 
-const char* name_of(TagFamily family) {
+bool is_known(TagFamily family) {
   switch (family) {
     case TagFamily::Tag36h11:
-      return "Tag36h11";
     case TagFamily::Tag25h9:
-      return "Tag25h9";
     case TagFamily::Tag16h5:
-      return "Tag16h5";
     case TagFamily::TagCircle21h7:
-      return "TagCircle21h7";
     case TagFamily::TagCircle49h12:
-      return "TagCircle49h12";
     case TagFamily::TagCustom48h12:
-      return "TagCustom48h12";
     case TagFamily::TagStandard41h12:
-      return "TagStandard41h12";
     case TagFamily::TagStandard52h13:
-      return "TagStandard52h13";
+      return true;
   }
-  return nullptr;
+  return false;
 }
 
 bool is_known(TagPoseMethod method) {
@@ -119,13 +112,12 @@ vpDetectorAprilTag::vpPoseEstimationMethod to_visp(TagPoseMethod method) {
 }
 
 void TagDetectorParams::validate() const {
-  const char* family_name = name_of(family);
-  if (family_name == nullptr) {
+  if (!is_known(family)) {
     throw Error("TagDetectorParams: family = " + std::to_string(static_cast<int>(family)) +
                 " is not a TagFamily");
   }
   if (!is_available(family)) {
-    throw Error(std::string("TagDetectorParams: family = ") + family_name +
+    throw Error("TagDetectorParams: family = " + to_string(family) +
                 " is not built into this ViSP (VISP_HAVE_APRILTAG_BIG_FAMILY is off)");
   }
   if (!is_known(pose_method)) {

@@ -27,6 +27,8 @@ struct FamilyDeleter {
       case TagFamily::Tag36h11: tag36h11_destroy(f); break;
       case TagFamily::Tag25h9: tag25h9_destroy(f); break;
       case TagFamily::Tag16h5: tag16h5_destroy(f); break;
+      default:
+        break;  // never created (make_family)
     }
   }
 };
@@ -37,8 +39,15 @@ std::unique_ptr<apriltag_family_t, FamilyDeleter> make_family(TagFamily family) 
     case TagFamily::Tag36h11: f = tag36h11_create(); break;
     case TagFamily::Tag25h9: f = tag25h9_create(); break;
     case TagFamily::Tag16h5: f = tag16h5_create(); break;
+    default:
+      break;  // no layout (tag_layout)
   }
   return {f, FamilyDeleter{family}};
+}
+
+std::string no_layout(TagFamily family) {
+  return "family " + to_string(family) +
+         " is not drawn by the renderer (it draws tag36h11, tag25h9 and tag16h5)";
 }
 
 }  // namespace
@@ -60,23 +69,15 @@ TagLayout tag_layout(TagFamily family) {
     case TagFamily::Tag36h11: return {10, 8, 587};
     case TagFamily::Tag25h9: return {9, 7, 35};
     case TagFamily::Tag16h5: return {8, 6, 30};
+    default:
+      return {};
   }
-  return {};
-}
-
-std::string to_string(TagFamily family) {
-  switch (family) {
-    case TagFamily::Tag36h11: return "tag36h11";
-    case TagFamily::Tag25h9: return "tag25h9";
-    case TagFamily::Tag16h5: return "tag16h5";
-  }
-  return "unknown";
 }
 
 void TagMarker::validate() const {
   const std::string who = "TagMarker " + to_string(family) + " id " + std::to_string(id) + ": ";
   const TagLayout layout = tag_layout(family);
-  if (layout.ids == 0) throw Error("TagMarker: unknown family");
+  if (layout.ids == 0) throw Error(who + no_layout(family));
   if (id < 0 || id >= layout.ids) {
     throw Error(who + "id = " + std::to_string(id) + " is outside [0, " +
                 std::to_string(layout.ids - 1) + "]");
@@ -120,6 +121,7 @@ std::optional<std::array<vpImagePoint, 4>> project_tag_corners(const Camera& cam
 
 vpImage<unsigned char> tag_bitmap(TagFamily family, int id) {
   const TagLayout layout = tag_layout(family);
+  if (layout.ids == 0) throw Error("tag_bitmap: " + no_layout(family));
   if (id < 0 || id >= layout.ids) {
     throw Error("tag_bitmap: " + to_string(family) + " id = " + std::to_string(id) +
                 " is outside [0, " + std::to_string(layout.ids - 1) + "]");

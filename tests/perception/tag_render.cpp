@@ -20,7 +20,7 @@ vpImage<unsigned char> render_tag36h11(int id, double tag_size, const vpHomogene
   camera.mount = robots::Mount::EyeToHand;
   robots::TagMarker tag;
   tag.id = id;
-  tag.family = robots::TagFamily::Tag36h11;
+  tag.family = TagFamily::Tag36h11;
   tag.size_m = tag_size;
   tag.attachment = robots::Attachment::World;
   tag.pose = cMt * robots::visp_tag_frame().inverse();

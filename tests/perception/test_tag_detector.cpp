@@ -23,6 +23,7 @@
 
 using namespace vistask::perception;
 using ::testing::HasSubstr;
+using vistask::TagFamily;
 using vistask::perception::testing::render_tag36h11;
 
 namespace {
@@ -212,7 +213,7 @@ TEST(TagDetectorParams, ValidateNamesTheBadValue) {
   if (!is_available(TagFamily::TagStandard41h12)) {
     q = p;
     q.family = TagFamily::TagStandard41h12;
-    EXPECT_THAT(message_of(q), HasSubstr("TagStandard41h12"));
+    EXPECT_THAT(message_of(q), HasSubstr("tagStandard41h12"));
   }
   EXPECT_THROW(TagDetector{q}, vistask::Error);
 }

@@ -20,6 +20,7 @@
 using namespace vistask::robots;
 namespace perception = vistask::perception;
 using ::testing::HasSubstr;
+using vistask::TagFamily;
 
 namespace {
 
@@ -602,6 +603,10 @@ TEST(TagBitmap, HasTheFamilyLayout) {
   }
   EXPECT_EQ(tag_bitmap(TagFamily::Tag16h5, 29).getWidth(), 8u);
   EXPECT_THAT(message_of([] { tag_bitmap(TagFamily::Tag25h9, 35); }), HasSubstr("id = 35"));
+  // A family the detector knows but the renderer does not draw.
+  EXPECT_EQ(tag_layout(TagFamily::TagCircle21h7).ids, 0);
+  EXPECT_THAT(message_of([] { tag_bitmap(TagFamily::TagCircle21h7, 0); }),
+              HasSubstr("family tagCircle21h7 is not drawn"));
 }
 
 TEST(ImageRenderer, BadParametersThrowNamingTheValue) {
@@ -633,6 +638,10 @@ TEST(ImageRenderer, BadParametersThrowNamingTheValue) {
   tag.id = 0;
   tag.size_m = 0;
   EXPECT_THAT(message_of([&] { tag.validate(); }), HasSubstr("size_m"));
+  tag.size_m = 0.05;
+  tag.family = TagFamily::TagStandard41h12;
+  EXPECT_THAT(message_of([&] { tag.validate(); }),
+              HasSubstr("family tagStandard41h12 is not drawn"));
 
   BackgroundPlane plane;
   plane.width = 0;

@@ -35,22 +35,11 @@
 #include <visp3/core/vpImagePoint.h>
 #include <visp3/detection/vpDetectorAprilTag.h>
 
+#include <vistask/core/tag_family.hpp>
 #include <vistask/perception/quad_refinement.hpp>
 #include <vistask/perception/tag_pose_choice.hpp>
 
 namespace vistask::perception {
-
-//! AprilTag families (vpDetectorAprilTag::vpAprilTagFamily, without the deprecated ones).
-enum class TagFamily {
-  Tag36h11,          //!< TAG_36h11, the recommended family
-  Tag25h9,           //!< TAG_25h9
-  Tag16h5,           //!< TAG_16h5
-  TagCircle21h7,     //!< TAG_CIRCLE21h7
-  TagCircle49h12,    //!< TAG_CIRCLE49h12 (only when ViSP was built with the big families)
-  TagCustom48h12,    //!< TAG_CUSTOM48h12 (idem)
-  TagStandard41h12,  //!< TAG_STANDARD41h12 (idem)
-  TagStandard52h13,  //!< TAG_STANDARD52h13 (idem)
-};
 
 //! Tag pose estimation methods (vpDetectorAprilTag::vpPoseEstimationMethod).
 enum class TagPoseMethod {

@@ -12,6 +12,7 @@
 #include <visp3/core/vpImagePoint.h>
 #include <visp3/core/vpTranslationVector.h>
 
+#include <vistask/core/tag_family.hpp>
 #include <vistask/robots/camera.hpp>
 #include <vistask/robots/marker.hpp>
 
@@ -37,13 +38,6 @@ struct DotMarker {
   void validate() const;
 };
 
-//! AprilTag families whose bitmaps libapriltag provides.
-enum class TagFamily {
-  Tag36h11,  //!< 10x10 cells, black square 8x8 (587 ids)
-  Tag25h9,   //!< 9x9 cells, black square 7x7 (35 ids)
-  Tag16h5,   //!< 8x8 cells, black square 6x6 (30 ids)
-};
-
 //! Layout of a family's bitmap, in cells.
 struct TagLayout {
   //! Cells across the whole bitmap, white border included (10 for 36h11).
@@ -54,11 +48,9 @@ struct TagLayout {
   int ids{0};
 };
 
-//! The bitmap layout of a family.
+//! The bitmap layout of a family the renderer draws (tag36h11, tag25h9, tag16h5: square
+//! tags whose black square is inside a one-cell white border); all zero for the others.
 TagLayout tag_layout(TagFamily family);
-
-//! The family's name as libapriltag spells it, e.g. "tag36h11".
-std::string to_string(TagFamily family);
 
 //! A printed AprilTag. Its frame t has "document" axes: origin at the centre of the tag,
 //! x along the bitmap's columns (right), y along its rows (down), z = x × y into the
@@ -107,7 +99,8 @@ std::optional<std::array<vpImagePoint, 4>> project_tag_corners(const Camera& cam
                                                                const TagMarker& tag);
 
 //! The tag's bitmap from libapriltag, white border included (total_cells squared, one
-//! pixel per cell, 0 or 255). Throws vistask::Error when the id is outside the family.
+//! pixel per cell, 0 or 255). Throws vistask::Error when the renderer does not draw the
+//! family (tag_layout) or the id is outside it.
 vpImage<unsigned char> tag_bitmap(TagFamily family, int id);
 
 //! How a background plane is textured.
