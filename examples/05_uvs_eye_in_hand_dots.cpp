@@ -35,6 +35,8 @@
 #include <vistask/tasks/primitives.hpp>
 #include <vistask/vs/servo_loop.hpp>
 
+#include "common/dot_views.hpp"
+
 using namespace vistask;
 
 namespace {
@@ -165,9 +167,9 @@ int main(int argc, char** argv) {
 
   vs::ServoLoop loop(arm, [&](tasks::Views& views) {
     renderer.render(cam, arm.wMe(), dots, {}, std::nullopt, I);
-    tracker.track(I);
+    const perception::TrackResult tracked = tracker.track(I);
     views = tasks::Views(1);
-    tracker.fill(views[0]);
+    examples::fill_view(tracked, views[0]);
     for (const auto& [name, p] : desired.points()) views[0].set(name, p);
     return true;
   }, params);

@@ -1,7 +1,8 @@
 # vistask::perception: tags, dots and hand-eye calibration on ViSP; clouds, tabletop
-# objects, normals and octree rays on PCL and OctoMap. vistask::tasks is linked for
-# vistask::Error and tasks::CameraView. PCL and OctoMap stay private: their headers are
-# included from this module's .cpp files only.
+# objects, normals and octree rays on PCL and OctoMap. It does not link vistask::tasks: its
+# results are its own types (the dot tracker's named points go into tasks::Views above both
+# modules, e.g. examples/common/dot_views.hpp). PCL and OctoMap stay private: their headers
+# are included from this module's .cpp files only.
 vistask_add_module(perception
   SOURCES
     src/tag_pose_choice.cpp
@@ -21,7 +22,7 @@ vistask_add_module(perception
     src/normals.cpp
     src/octree_map.cpp
     src/snapping.cpp
-  PUBLIC vistask::core vistask::tasks visp_core visp_detection visp_blob
+  PUBLIC vistask::core visp_core visp_detection visp_blob
   PRIVATE visp_io visp_vision opencv_core opencv_imgproc opencv_calib3d ${PCL_LIBRARIES} ${OCTOMAP_LIBRARIES})
 target_include_directories(vistask_perception SYSTEM PRIVATE ${PCL_INCLUDE_DIRS} ${OCTOMAP_INCLUDE_DIRS})
 target_compile_definitions(vistask_perception PRIVATE ${PCL_DEFINITIONS})

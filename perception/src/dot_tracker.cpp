@@ -60,7 +60,7 @@ void DotTracker::configure(vpDot2& blob) const {
 }
 
 TrackResult DotTracker::init(const vpImage<unsigned char>& I,
-                             const std::vector<std::pair<std::string, vpImagePoint>>& seeds) {
+                             const std::vector<NamedPoint>& seeds) {
   std::set<std::string> names;
   for (const auto& s : seeds) {
     if (s.first.empty()) throw Error("DotTracker::init: empty dot name");
@@ -122,15 +122,6 @@ TrackResult DotTracker::track(const vpImage<unsigned char>& I) {
   return result();
 }
 
-void DotTracker::fill(tasks::CameraView& view) const {
-  for (const Dot& d : dots_) {
-    if (d.tracked)
-      view.set(d.name, d.cog);
-    else
-      view.erase(d.name);
-  }
-}
-
 std::optional<vpImagePoint> DotTracker::cog(const std::string& name) const {
   for (const Dot& d : dots_)
     if (d.name == name && d.tracked) return d.cog;
@@ -141,7 +132,7 @@ TrackResult DotTracker::result() const {
   TrackResult r;
   for (const Dot& d : dots_) {
     if (d.tracked)
-      ++r.tracked;
+      r.tracked.emplace_back(d.name, d.cog);
     else
       r.lost.push_back(d.name);
   }

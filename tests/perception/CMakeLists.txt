@@ -20,6 +20,8 @@ vistask_add_test(test_perception
   LIBS vistask::perception vistask::robots vistask::vs visp_robot visp_io apriltag::apriltag apriltag::apriltag-utils)
 target_compile_definitions(test_perception PRIVATE
   VISTASK_VISP_IMAGES_DIR="${VISTASK_VISP_IMAGES_DIR}")
+# The adapter from tracked dots to tasks::Views that example 05 uses (header-only).
+target_include_directories(test_perception PRIVATE ${PROJECT_SOURCE_DIR}/examples)
 
 # The command-line tool on ViSP's sample photo (examples/tools/vistask_detect_tags.cpp).
 set(apriltag_sample ${VISTASK_VISP_IMAGES_DIR}/AprilTag/AprilTag.pgm)

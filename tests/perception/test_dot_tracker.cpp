@@ -19,6 +19,8 @@
 #include <vistask/tasks/primitives.hpp>
 #include <vistask/vs/servo_loop.hpp>
 
+#include "common/dot_views.hpp"
+
 using namespace vistask;
 using perception::DotTracker;
 using perception::DotTrackerParams;
@@ -144,7 +146,7 @@ TEST(DotTracker, CogsWithinATenthOfAPixelWithoutNoise) {
   DotTracker t;
   const TrackResult init = t.init(render(r, dots), seeds_of(dots));
   ASSERT_TRUE(init.ok());
-  EXPECT_EQ(init.tracked, 4u);
+  EXPECT_EQ(init.tracked.size(), 4u);
   const double at_init = worst_error(t, dots);
   const TrackResult tr = t.track(render(r, dots));
   ASSERT_TRUE(tr.ok());
@@ -191,15 +193,22 @@ TEST(DotTracker, KeepsIdentitiesOverMovingFrames) {
   DotTracker t;
   ASSERT_TRUE(t.init(render(r, scene(0)), seeds_of(scene(0))).ok());
   double worst = 0.0;
+  TrackResult tr;
   for (int k = 1; k <= 60; ++k) {
     const auto dots = scene(k);
-    const TrackResult tr = t.track(render(r, dots));
+    tr = t.track(render(r, dots));
     ASSERT_TRUE(tr.ok()) << "frame " << k;
     worst = std::max(worst, worst_error(t, dots));
   }
   EXPECT_LT(worst, 0.3);
+  // The named points, in name order, are the tracker's cogs.
+  ASSERT_EQ(tr.tracked.size(), 3u);
+  EXPECT_EQ(tr.tracked[0].first, "left");
+  EXPECT_EQ(tr.tracked[1].first, "orbit");
+  EXPECT_EQ(tr.tracked[2].first, "right");
+  for (const auto& [name, p] : tr.tracked) EXPECT_EQ(p, *t.cog(name)) << name;
   tasks::CameraView view;
-  t.fill(view);
+  examples::fill_view(tr, view);
   EXPECT_EQ(view.size(), 3u);
   EXPECT_NEAR(view.find("right")->get_u(), 140.0 + 180.0, 0.3);
 }
@@ -219,14 +228,14 @@ TEST(DotTracker, ADotLeavingTheImageIsLostAndTheOthersContinue) {
   }
   ASSERT_FALSE(tr.ok());
   EXPECT_THAT(tr.lost, ElementsAre("leaving"));
-  EXPECT_EQ(tr.tracked, 1u);
+  EXPECT_EQ(tr.tracked.size(), 1u);
   // Lost for good until re-init, even when the dot comes back; the other one continues.
   tr = t.track(render(r, scene(0)));
   EXPECT_THAT(tr.lost, ElementsAre("leaving"));
   EXPECT_LT(vpImagePoint::distance(*t.cog("stay"), pixel(300.0, 240.0)), 0.1);
   tasks::CameraView view;
   view.set("leaving", pixel(1, 1));  // a stale value is erased
-  t.fill(view);
+  examples::fill_view(tr, view);
   EXPECT_FALSE(view.contains("leaving"));
   EXPECT_TRUE(view.contains("stay"));
 }
@@ -241,7 +250,7 @@ TEST(DotTracker, AnOccludedDotIsLostAndNotSwappedForItsNeighbour) {
   dots.erase(dots.begin());  // "a" occluded
   const TrackResult tr = t.track(render(r, dots));
   EXPECT_THAT(tr.lost, ElementsAre("a"));
-  EXPECT_EQ(tr.tracked, 2u);
+  EXPECT_EQ(tr.tracked.size(), 2u);
   EXPECT_LT(worst_error(t, dots), 0.1);
 }
 
@@ -252,9 +261,9 @@ TEST(DotTracker, NeverThrowsOnEmptyImagesOrBadSeeds) {
   // Seeds off the image or on the background: lost, not thrown.
   TrackResult tr = t.init(render(r, dots), {{"off", pixel(-5, 10)}, {"bg", pixel(20, 20)}, {"a", pixel(150, 121)}});
   EXPECT_THAT(tr.lost, ElementsAre("bg", "off"));
-  EXPECT_EQ(tr.tracked, 1u);
+  EXPECT_EQ(tr.tracked.size(), 1u);
   tr = t.track(vpImage<unsigned char>());
-  EXPECT_EQ(tr.tracked, 0u);
+  EXPECT_EQ(tr.tracked.size(), 0u);
   EXPECT_EQ(tr.lost.size(), 3u);
 }
 
@@ -343,9 +352,9 @@ ServoOutcome run_dots_servo(const vpColVector& offset, int occlude_after, std::s
   vs::ServoLoop loop(arm, [&](tasks::Views& views) {
     if (occlude_after > 0 && ++observations == occlude_after) scene.erase(scene.begin() + 2);
     renderer.render(s.cam, arm.wMe(), scene, {}, std::nullopt, I);
-    tracker.track(I);
+    const TrackResult tracked = tracker.track(I);
     views = tasks::Views(1);
-    tracker.fill(views[0]);
+    examples::fill_view(tracked, views[0]);
     for (const auto& [name, p] : desired.points()) views[0].set(name, p);
     return true;
   }, params);

@@ -1,7 +1,7 @@
 #pragma once
 //! \file dot_tracker.hpp
-//! Dot tracking with ViSP's vpDot2 that turns images into Views, keeping each feature's
-//! identity across frames and reporting loss.
+//! Dot tracking with ViSP's vpDot2 that turns images into named image points, keeping each
+//! dot's identity across frames and reporting loss.
 //!
 //! Each named dot is a vpDot2 initialised at a seed pixel inside the dot. Every frame,
 //! track() moves each dot with vpDot2::track and reads its centre of gravity (the area
@@ -22,9 +22,10 @@
 #include <visp3/core/vpImage.h>
 #include <visp3/core/vpImagePoint.h>
 
-#include <vistask/tasks/views.hpp>
-
 namespace vistask::perception {
+
+//! A named image point: a dot's name and its pixel position [px].
+using NamedPoint = std::pair<std::string, vpImagePoint>;
 
 //! Configuration of a DotTracker (the vpDot2 setters of the same names).
 struct DotTrackerParams {
@@ -54,8 +55,8 @@ struct DotTrackerParams {
 
 //! Result of DotTracker::init or DotTracker::track.
 struct TrackResult {
-  //! Dots tracked after the call.
-  std::size_t tracked{0};
+  //! The dots tracked after the call, each with its cog [px], in name order.
+  std::vector<NamedPoint> tracked;
   //! Names of the dots not tracked after the call (lost now or earlier, or not
   //! initialised), in name order.
   std::vector<std::string> lost;
@@ -75,15 +76,10 @@ class DotTracker {
   //! (vpDot2::initTracking). A dot whose initialisation fails (the seed is outside the
   //! image or not on a dot) is reported lost. Throws vistask::Error on an empty or
   //! repeated name; image problems never throw.
-  TrackResult init(const vpImage<unsigned char>& I,
-                   const std::vector<std::pair<std::string, vpImagePoint>>& seeds);
+  TrackResult init(const vpImage<unsigned char>& I, const std::vector<NamedPoint>& seeds);
 
   //! Tracks every dot still tracked in the next image. Never throws.
   TrackResult track(const vpImage<unsigned char>& I);
-
-  //! Sets the cog of each tracked dot under its name in `view` (and erases the lost
-  //! ones from it, so that a stale position never survives). Never throws.
-  void fill(tasks::CameraView& view) const;
 
   //! The cog of a tracked dot [px], or nothing when it is lost or unknown.
   std::optional<vpImagePoint> cog(const std::string& name) const;
