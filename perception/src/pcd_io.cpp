@@ -9,7 +9,8 @@
 #include <pcl/io/pcd_io.h>
 
 #include <vistask/core/error.hpp>
-#include <vistask/perception/pcl_cloud.hpp>
+
+#include "pcl_cloud.hpp"
 
 namespace vistask::perception {
 

@@ -1,4 +1,4 @@
-#include <vistask/perception/pcl_cloud.hpp>
+#include "pcl_cloud.hpp"
 
 #include <cmath>
 #include <limits>

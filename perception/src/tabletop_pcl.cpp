@@ -26,8 +26,7 @@
 #include <pcl/segmentation/sac_segmentation.h>
 #include <pcl/surface/convex_hull.h>
 
-#include <vistask/perception/pcl_cloud.hpp>
-
+#include "pcl_cloud.hpp"
 #include "tabletop_common.hpp"
 
 namespace vistask::perception {

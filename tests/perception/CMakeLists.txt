@@ -43,7 +43,8 @@ if(TARGET vistask_detect_tags)
 endif()
 
 # Organised clouds, PCD files and tabletop objects (a separate executable: PCL headers are
-# slow to compile and only test_cloud.cpp includes them, through pcl_cloud.hpp).
+# slow to compile and only test_cloud.cpp includes them, through perception's private
+# src/pcl_cloud.hpp).
 vistask_add_test(test_tabletop
   SOURCES
     test_cloud.cpp
@@ -51,6 +52,7 @@ vistask_add_test(test_tabletop
     test_tabletop.cpp
   LIBS vistask::perception vistask::robots ${PCL_LIBRARIES})
 target_include_directories(test_tabletop SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
+target_include_directories(test_tabletop PRIVATE ${PROJECT_SOURCE_DIR}/perception/src)
 target_compile_definitions(test_tabletop PRIVATE ${PCL_DEFINITIONS})
 
 # The PCD tool (examples/tools/vistask_tabletop_pcd.cpp) on a cloud written by the test

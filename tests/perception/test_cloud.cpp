@@ -1,5 +1,4 @@
 #include <vistask/perception/cloud.hpp>
-#include <vistask/perception/pcl_cloud.hpp>
 
 #include <cmath>
 #include <limits>
@@ -9,6 +8,8 @@
 #include <gtest/gtest.h>
 
 #include <vistask/core/error.hpp>
+
+#include "pcl_cloud.hpp"  // perception's private PCL conversions
 
 using namespace vistask::perception;
 using ::testing::HasSubstr;

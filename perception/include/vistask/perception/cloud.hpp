@@ -2,7 +2,8 @@
 //! \file cloud.hpp
 //! Organised point clouds: one 3D point per pixel of a depth image, in the sensor frame k,
 //! NaN where depth is missing. This is vistask's own light type so that headers need not
-//! include PCL; pcl_cloud.hpp converts to and from pcl::PointCloud<pcl::PointXYZRGB>.
+//! include PCL (perception converts to and from pcl::PointCloud<pcl::PointXYZRGB> inside,
+//! src/pcl_cloud.hpp).
 
 #include <cmath>
 #include <cstdint>

@@ -1,9 +1,8 @@
 #pragma once
 //! \file pcl_cloud.hpp
 //! Conversions between vistask's OrganisedCloud and pcl::PointCloud<pcl::PointXYZRGB>.
-//! This header includes PCL: include it only where you use PCL yourself (and add PCL's
-//! include directories and libraries to your target); the rest of vistask's headers do not
-//! need PCL.
+//! Private to perception (PCL types stay inside the module, which links PCL privately):
+//! the PCL reference of the tabletop path and the PCD files use it.
 
 #include <pcl/point_cloud.h>
 #include <pcl/point_types.h>
