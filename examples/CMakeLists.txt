@@ -2,8 +2,9 @@ find_package(CLI11 REQUIRED)
 
 add_library(vistask_example_support STATIC common/report.cpp)
 target_include_directories(vistask_example_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+# visp_vs: examples 02 and 03 run ViSP's vpServo beside vistask's laws.
 target_link_libraries(vistask_example_support PUBLIC vistask::vs vistask::robots
-                      vistask::perception visp_vision visp_io
+                      vistask::perception visp_vs visp_vision visp_io
                       PRIVATE vistask_warnings)
 
 function(vistask_add_example name)

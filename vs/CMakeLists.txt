@@ -9,5 +9,5 @@ vistask_add_module(vs
     src/trace.cpp
     src/servo_loop.cpp
     src/interaction.cpp
-  PUBLIC vistask::tasks visp_core visp_robot visp_vs visp_visual_features
-  PRIVATE Eigen3::Eigen)
+  PUBLIC vistask::core vistask::tasks visp_core visp_robot
+  PRIVATE visp_visual_features Eigen3::Eigen)
