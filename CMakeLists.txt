@@ -57,10 +57,10 @@ if(VISTASK_BUILD_TESTS)
   add_subdirectory(tests)
 endif()
 
-# ---- install and package config: find_package(vistask) with exported targets ----
+# ---- install and package config: find_package(vistask [COMPONENTS ...]) ----
+# Each module installs its own targets file (cmake/VistaskModule.cmake); the config loads
+# those of the asked components and finds only their dependencies.
 include(CMakePackageConfigHelpers)
-install(TARGETS vistask_warnings EXPORT vistaskTargets)
-install(EXPORT vistaskTargets NAMESPACE vistask:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/vistask)
 configure_package_config_file(cmake/vistaskConfig.cmake.in
   ${CMAKE_CURRENT_BINARY_DIR}/vistaskConfig.cmake
   INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/vistask)

@@ -2,7 +2,9 @@
 # One module = one library vistask_<module>, exported as vistask::<module>, with its public
 # headers under <module>/include/vistask/<module>/ and the project's warnings on its own
 # sources only. INTERFACE makes a header-only module (no SOURCES, no PRIVATE; PUBLIC links
-# become its interface).
+# become its interface). Each module has its own export set and targets file,
+# vistask_<module>Targets.cmake, so that find_package(vistask COMPONENTS ...) loads a
+# component's target without the others' (cmake/vistaskConfig.cmake.in).
 function(vistask_add_module module)
   cmake_parse_arguments(M "INTERFACE" "" "SOURCES;PUBLIC;PRIVATE" ${ARGN})
   set(target vistask_${module})
@@ -29,7 +31,9 @@ function(vistask_add_module module)
     target_link_libraries(${target} PUBLIC ${M_PUBLIC}
                           PRIVATE ${M_PRIVATE} $<BUILD_INTERFACE:vistask_warnings>)
   endif()
-  install(TARGETS ${target} EXPORT vistaskTargets
+  install(TARGETS ${target} EXPORT vistask_${module}Targets
     ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
+  install(EXPORT vistask_${module}Targets NAMESPACE vistask::
+    FILE vistask_${module}Targets.cmake DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/vistask)
   install(DIRECTORY include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 endfunction()

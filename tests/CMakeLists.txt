@@ -26,6 +26,15 @@ add_test(NAME consumer_find_package
           "-DFLAGS=${VISTASK_SANITIZE_FLAGS}"
           -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run.cmake)
 set_tests_properties(consumer_find_package PROPERTIES TIMEOUT 600)
+# A tasks-only user: find_package(vistask COMPONENTS tasks vs) searches for none of the
+# packages of robots and perception (nor DART).
+add_test(NAME consumer_find_package_tasks_vs
+  COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR}
+          -DSOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR}/consumer/tasks_vs
+          -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/consumer_tasks_vs
+          "-DFLAGS=${VISTASK_SANITIZE_FLAGS}" "-DFORBIDDEN_PACKAGES=PCL;octomap;DART"
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run.cmake)
+set_tests_properties(consumer_find_package_tasks_vs PROPERTIES TIMEOUT 600)
 if(VISTASK_BUILD_BENCHMARKS)
   add_subdirectory(bench)
 endif()
