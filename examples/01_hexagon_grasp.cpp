@@ -23,8 +23,8 @@
 #include <CLI/CLI.hpp>
 #include <visp3/robot/vpSimulatorCamera.h>
 
-#include <vistask/robots/hexagon_scene.hpp>
-#include <vistask/robots/simulated_arm.hpp>
+#include <vistask/robots/arms/simulated_arm.hpp>
+#include <vistask/robots/scenes/hexagon_scene.hpp>
 #include <vistask/vs/servo_loop.hpp>
 
 #include "common/report.hpp"

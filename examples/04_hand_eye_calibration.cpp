@@ -36,12 +36,12 @@
 #include <vistask/perception/calibration_poses.hpp>
 #include <vistask/perception/hand_eye.hpp>
 #include <vistask/perception/tag_detector.hpp>
-#include <vistask/robots/arm_models.hpp>
-#include <vistask/robots/camera.hpp>
-#include <vistask/robots/hexagon_scene.hpp>
-#include <vistask/robots/image_renderer.hpp>
-#include <vistask/robots/render_scene.hpp>
-#include <vistask/robots/simulated_arm.hpp>
+#include <vistask/robots/arms/arm_models.hpp>
+#include <vistask/robots/arms/simulated_arm.hpp>
+#include <vistask/robots/cameras/camera.hpp>
+#include <vistask/robots/cameras/image_renderer.hpp>
+#include <vistask/robots/cameras/render_scene.hpp>
+#include <vistask/robots/scenes/hexagon_scene.hpp>
 
 #include "common/hand_eye_bench.hpp"
 

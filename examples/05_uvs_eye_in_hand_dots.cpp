@@ -27,11 +27,11 @@
 
 #include <vistask/core/random.hpp>
 #include <vistask/perception/dot_tracker.hpp>
-#include <vistask/robots/arm_models.hpp>
-#include <vistask/robots/camera.hpp>
-#include <vistask/robots/hexagon_scene.hpp>
-#include <vistask/robots/image_renderer.hpp>
-#include <vistask/robots/simulated_arm.hpp>
+#include <vistask/robots/arms/arm_models.hpp>
+#include <vistask/robots/arms/simulated_arm.hpp>
+#include <vistask/robots/cameras/camera.hpp>
+#include <vistask/robots/cameras/image_renderer.hpp>
+#include <vistask/robots/scenes/hexagon_scene.hpp>
 #include <vistask/tasks/primitives.hpp>
 #include <vistask/vs/servo_loop.hpp>
 

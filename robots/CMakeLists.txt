@@ -1,24 +1,28 @@
+# vistask::robots, the simulated world, by wing: arms/ (kinematic models, the inverse
+# kinematics, the simulated vpRobot), cameras/ (cameras and rigs, markers, pixel noise,
+# rendered images), rgbd/ (the RGB-D sensor and its scenes of primitives), scenes/ (the
+# hexagon grasp and the random tabletops).
 vistask_add_module(robots
   SOURCES
-    src/dh_kinematics.cpp
-    src/viper850_kinematics.cpp
-    src/arm_models.cpp
-    src/simulated_arm.cpp
-    src/camera.cpp
-    src/marker.cpp
-    src/pixel_noise.cpp
-    src/camera_rig.cpp
-    src/hexagon_scene.cpp
-    src/render_scene.cpp
-    src/image_renderer.cpp
-    src/rgbd_scene.cpp
-    src/rgbd_frame.cpp
-    src/rgbd_sensor.cpp
-    src/tabletop_scene.cpp
+    src/arms/dh_kinematics.cpp
+    src/arms/viper850_kinematics.cpp
+    src/arms/arm_models.cpp
+    src/arms/simulated_arm.cpp
+    src/cameras/camera.cpp
+    src/cameras/marker.cpp
+    src/cameras/pixel_noise.cpp
+    src/cameras/camera_rig.cpp
+    src/cameras/render_scene.cpp
+    src/cameras/image_renderer.cpp
+    src/rgbd/rgbd_scene.cpp
+    src/rgbd/rgbd_frame.cpp
+    src/rgbd/rgbd_sensor.cpp
+    src/scenes/hexagon_scene.cpp
+    src/scenes/tabletop_scene.cpp
   PUBLIC vistask::core vistask::tasks visp_core visp_robot
   PRIVATE PkgConfig::APRILTAG)
 
 # The RGB-D sensor's per-pixel passes use no floating-point exceptions; without trapping math
 # the compiler may vectorise their branch-free selects.
-set_source_files_properties(src/rgbd_sensor.cpp PROPERTIES
+set_source_files_properties(src/rgbd/rgbd_sensor.cpp PROPERTIES
   COMPILE_OPTIONS "$<$<CXX_COMPILER_ID:GNU,Clang>:-fno-trapping-math>")

@@ -7,7 +7,7 @@
 #include <utility>
 #include <vector>
 
-#include <vistask/robots/camera.hpp>
+#include <vistask/robots/cameras/camera.hpp>
 #include <vistask/vs/trace.hpp>
 
 namespace vistask::examples {

@@ -13,7 +13,7 @@
 #include <benchmark/benchmark.h>
 
 #include <vistask/perception/normals.hpp>
-#include <vistask/robots/rgbd_sensor.hpp>
+#include <vistask/robots/rgbd/rgbd_sensor.hpp>
 
 #include "../perception/surface_clouds.hpp"
 

@@ -18,7 +18,7 @@
 #include <vistask/perception/octree_map.hpp>
 #include <vistask/perception/snapping.hpp>
 #include <vistask/perception/tabletop.hpp>
-#include <vistask/robots/rgbd_sensor.hpp>
+#include <vistask/robots/rgbd/rgbd_sensor.hpp>
 
 #include "../perception/surface_clouds.hpp"
 

@@ -13,7 +13,7 @@
 #include <visp3/core/vpHomogeneousMatrix.h>
 #include <visp3/core/vpMath.h>
 
-#include <vistask/robots/image_renderer.hpp>
+#include <vistask/robots/cameras/image_renderer.hpp>
 
 namespace {
 

@@ -10,8 +10,8 @@
 
 #include <benchmark/benchmark.h>
 
-#include <vistask/robots/rgbd_sensor.hpp>
-#include <vistask/robots/tabletop_scene.hpp>
+#include <vistask/robots/rgbd/rgbd_sensor.hpp>
+#include <vistask/robots/scenes/tabletop_scene.hpp>
 
 namespace {
 

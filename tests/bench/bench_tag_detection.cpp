@@ -14,8 +14,8 @@
 #include <visp3/core/vpMath.h>
 
 #include <vistask/perception/tag_detector.hpp>
-#include <vistask/robots/image_renderer.hpp>
-#include <vistask/robots/render_scene.hpp>
+#include <vistask/robots/cameras/image_renderer.hpp>
+#include <vistask/robots/cameras/render_scene.hpp>
 
 using namespace vistask;
 

@@ -2,7 +2,7 @@
 // grasp task, evaluates it on simulated views of a WAM, and takes one Broyden update.
 #include <cstdio>
 
-#include <vistask/robots/hexagon_scene.hpp>
+#include <vistask/robots/scenes/hexagon_scene.hpp>
 #include <vistask/vs/broyden.hpp>
 
 int main() {

@@ -6,7 +6,7 @@
 
 #include <gtest/gtest.h>
 
-#include <vistask/robots/simulated_arm.hpp>
+#include <vistask/robots/arms/simulated_arm.hpp>
 
 #include "hexagon_trial.hpp"
 

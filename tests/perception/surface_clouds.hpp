@@ -20,7 +20,7 @@
 #include <vistask/core/look_at.hpp>
 #include <vistask/perception/cloud.hpp>
 #include <vistask/perception/tabletop.hpp>
-#include <vistask/robots/rgbd_scene.hpp>
+#include <vistask/robots/rgbd/rgbd_scene.hpp>
 
 namespace vistask::test {
 

@@ -1,8 +1,8 @@
 #include "tag_render.hpp"
 
-#include <vistask/robots/camera.hpp>
-#include <vistask/robots/image_renderer.hpp>
-#include <vistask/robots/render_scene.hpp>
+#include <vistask/robots/cameras/camera.hpp>
+#include <vistask/robots/cameras/image_renderer.hpp>
+#include <vistask/robots/cameras/render_scene.hpp>
 
 namespace vistask::perception::testing {
 

@@ -19,7 +19,7 @@
 #include <vistask/core/look_at.hpp>
 #include <vistask/perception/calibration_poses.hpp>
 #include <vistask/perception/hand_eye.hpp>
-#include <vistask/robots/render_scene.hpp>
+#include <vistask/robots/cameras/render_scene.hpp>
 
 #include "test_helpers.hpp"
 

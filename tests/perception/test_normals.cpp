@@ -11,7 +11,7 @@
 #include <visp3/core/vpMath.h>
 
 #include <vistask/core/error.hpp>
-#include <vistask/robots/rgbd_sensor.hpp>
+#include <vistask/robots/rgbd/rgbd_sensor.hpp>
 
 #include "surface_clouds.hpp"
 

@@ -13,8 +13,8 @@
 #include <vistask/perception/cloud.hpp>
 #include <vistask/perception/octree_map.hpp>
 #include <vistask/perception/tabletop.hpp>
-#include <vistask/robots/rgbd_sensor.hpp>
-#include <vistask/robots/tabletop_scene.hpp>
+#include <vistask/robots/rgbd/rgbd_sensor.hpp>
+#include <vistask/robots/scenes/tabletop_scene.hpp>
 
 #include "surface_clouds.hpp"
 

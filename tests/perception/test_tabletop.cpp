@@ -20,8 +20,8 @@
 
 #include <vistask/core/error.hpp>
 #include <vistask/core/look_at.hpp>
-#include <vistask/robots/rgbd_sensor.hpp>
-#include <vistask/robots/tabletop_scene.hpp>
+#include <vistask/robots/rgbd/rgbd_sensor.hpp>
+#include <vistask/robots/scenes/tabletop_scene.hpp>
 
 #include "test_helpers.hpp"
 

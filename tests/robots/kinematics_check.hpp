@@ -9,7 +9,7 @@
 #include <visp3/core/vpRotationMatrix.h>
 #include <visp3/core/vpThetaUVector.h>
 
-#include <vistask/robots/kinematics.hpp>
+#include <vistask/robots/arms/kinematics.hpp>
 
 namespace vistask::robots::testing {
 

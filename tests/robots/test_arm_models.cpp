@@ -1,4 +1,4 @@
-#include <vistask/robots/arm_models.hpp>
+#include <vistask/robots/arms/arm_models.hpp>
 
 #include <random>
 

@@ -1,5 +1,5 @@
-#include <vistask/robots/camera.hpp>
-#include <vistask/robots/marker.hpp>
+#include <vistask/robots/cameras/camera.hpp>
+#include <vistask/robots/cameras/marker.hpp>
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>

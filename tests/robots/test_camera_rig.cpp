@@ -1,4 +1,4 @@
-#include <vistask/robots/camera_rig.hpp>
+#include <vistask/robots/cameras/camera_rig.hpp>
 
 #include <cmath>
 #include <random>

@@ -1,4 +1,4 @@
-#include <vistask/robots/dh_kinematics.hpp>
+#include <vistask/robots/arms/dh_kinematics.hpp>
 
 #include <random>
 #include <string>

@@ -1,5 +1,5 @@
-#include <vistask/robots/image_renderer.hpp>
-#include <vistask/robots/render_scene.hpp>
+#include <vistask/robots/cameras/image_renderer.hpp>
+#include <vistask/robots/cameras/render_scene.hpp>
 
 #include <algorithm>
 #include <array>

@@ -1,4 +1,4 @@
-#include <vistask/robots/pixel_noise.hpp>
+#include <vistask/robots/cameras/pixel_noise.hpp>
 
 #include <cmath>
 

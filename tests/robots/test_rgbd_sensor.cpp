@@ -1,4 +1,4 @@
-#include <vistask/robots/rgbd_sensor.hpp>
+#include <vistask/robots/rgbd/rgbd_sensor.hpp>
 
 #include <algorithm>
 #include <atomic>
@@ -12,8 +12,8 @@
 #include <visp3/core/vpMath.h>
 
 #include <vistask/core/error.hpp>
-#include <vistask/robots/rgbd_frame.hpp>
-#include <vistask/robots/tabletop_scene.hpp>
+#include <vistask/robots/rgbd/rgbd_frame.hpp>
+#include <vistask/robots/scenes/tabletop_scene.hpp>
 
 using namespace vistask::robots;
 

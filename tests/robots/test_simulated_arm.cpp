@@ -1,4 +1,4 @@
-#include <vistask/robots/simulated_arm.hpp>
+#include <vistask/robots/arms/simulated_arm.hpp>
 
 #include <memory>
 #include <random>
@@ -10,7 +10,7 @@
 #include <visp3/core/vpPoseVector.h>
 
 #include <vistask/core/error.hpp>
-#include <vistask/robots/arm_models.hpp>
+#include <vistask/robots/arms/arm_models.hpp>
 
 #include "kinematics_check.hpp"
 

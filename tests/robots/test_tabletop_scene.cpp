@@ -1,4 +1,4 @@
-#include <vistask/robots/tabletop_scene.hpp>
+#include <vistask/robots/scenes/tabletop_scene.hpp>
 
 #include <algorithm>
 #include <cmath>
@@ -11,7 +11,7 @@
 #include <visp3/core/vpMath.h>
 
 #include <vistask/core/error.hpp>
-#include <vistask/robots/rgbd_sensor.hpp>
+#include <vistask/robots/rgbd/rgbd_sensor.hpp>
 
 using namespace vistask::robots;
 

@@ -1,4 +1,4 @@
-#include <vistask/robots/viper850_kinematics.hpp>
+#include <vistask/robots/arms/viper850_kinematics.hpp>
 
 #include <random>
 

@@ -2,8 +2,7 @@
 
 #include <algorithm>
 
-
-#include <vistask/robots/simulated_arm.hpp>
+#include <vistask/robots/arms/simulated_arm.hpp>
 #include <vistask/vs/interaction.hpp>
 
 namespace vistask::trials {

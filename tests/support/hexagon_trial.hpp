@@ -11,8 +11,8 @@
 #include <visp3/core/vpHomogeneousMatrix.h>
 
 #include <vistask/core/random.hpp>
-#include <vistask/robots/camera_rig.hpp>
-#include <vistask/robots/hexagon_scene.hpp>
+#include <vistask/robots/cameras/camera_rig.hpp>
+#include <vistask/robots/scenes/hexagon_scene.hpp>
 #include <vistask/vs/servo_loop.hpp>
 
 namespace vistask::trials {

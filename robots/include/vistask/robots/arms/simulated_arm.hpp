@@ -1,0 +1,87 @@
+#pragma once
+//! \file arms/simulated_arm.hpp
+//! A simulated arm behind ViSP's robot interface: commanded joint velocities are
+//! integrated over a fixed step, deterministically, within joint speed and position
+//! limits. No threads, no clock: each setVelocity() advances the simulation by one step.
+
+#include <memory>
+
+#include <visp3/robot/vpRobotSimulator.h>
+
+#include <vistask/robots/arms/kinematics.hpp>
+
+namespace vistask::robots {
+
+//! A vpRobotSimulator for any ArmKinematics. Frames: w world, f robot base (vpRobot's
+//! REFERENCE_FRAME), e end-effector.
+class SimulatedArm : public vpRobotSimulator {
+ public:
+  //! \param kinematics the arm model (must not be null, else vistask::Error).
+  //! \param wMf pose of the robot base in the world.
+  //! \param sampling_time the integration step [s], positive.
+  //! The joints start at 0, or at the middle of their range where 0 is outside it.
+  explicit SimulatedArm(std::shared_ptr<const ArmKinematics> kinematics,
+                        const vpHomogeneousMatrix& wMf = vpHomogeneousMatrix(),
+                        double sampling_time = 0.04);
+
+  // ---- vpRobot interface ----
+  //! Resets the joints to the initial configuration and clears the limit flag.
+  void init() override;
+  //! Jacobian of the end-effector twist expressed in e (6 x dof).
+  void get_eJe(vpMatrix& J_ee) override;
+  //! Jacobian of the end-effector twist expressed in f (6 x dof).
+  void get_fJe(vpMatrix& J_fe) override;
+  //! JOINT_STATE: joint displacement since the previous call. Other frames: vistask::Error.
+  void getDisplacement(const vpRobot::vpControlFrameType frame, vpColVector& d) override;
+  //! JOINT_STATE: q. REFERENCE_FRAME: fMe as a vpPoseVector (t, theta u). Other frames:
+  //! vistask::Error.
+  void getPosition(const vpRobot::vpControlFrameType frame, vpColVector& position) override;
+  //! JOINT_STATE only: sets q; throws vistask::Error naming the joint when outside its
+  //! limits, or on a wrong size or frame.
+  void setPosition(const vpRobot::vpControlFrameType frame, const vpColVector& q) override;
+  //! One simulation step, only in STATE_VELOCITY_CONTROL (otherwise ignored).
+  //! JOINT_STATE: qdot (rad/s); END_EFFECTOR_FRAME: twist v_e (m/s, rad/s) in e;
+  //! REFERENCE_FRAME: twist in f; both mapped by the Jacobian pseudo-inverse. The joint
+  //! velocity is scaled down as a whole until every joint is within qdot_max (keeping its
+  //! direction), integrated over the sampling time and clamped to the joint limits.
+  //! Throws vistask::Error for another frame or a wrong size (configuration errors).
+  void setVelocity(const vpRobot::vpControlFrameType frame, const vpColVector& vel) override;
+  //! Leaving velocity control zeroes the last applied velocity.
+  vpRobot::vpRobotStateType setRobotState(const vpRobot::vpRobotStateType state) override;
+  //! Sets the integration step [s]; throws vistask::Error when not positive.
+  void setSamplingTime(const double& delta_t) override;
+
+  // ---- plain accessors ----
+  //! Joint positions (dim dof, rad).
+  const vpColVector& q() const { return q_; }
+  //! Joint velocity applied at the last step, after saturation (rad/s).
+  const vpColVector& qdot() const { return qdot_; }
+  //! True when the last step clamped at least one joint to its position limit.
+  bool joint_limit_reached() const { return joint_limit_reached_; }
+  //! True when the last step had to scale the commanded velocity down.
+  bool velocity_saturated() const { return velocity_saturated_; }
+  //! Pose of the end-effector in the world: wMf * fMe(q).
+  vpHomogeneousMatrix wMe() const;
+  //! Pose of the end-effector in the base frame.
+  vpHomogeneousMatrix fMe() const;
+  //! Pose of the robot base in the world.
+  const vpHomogeneousMatrix& wMf() const { return wMf_; }
+  //! The arm model.
+  const ArmKinematics& kinematics() const { return *kinematics_; }
+  //! The arm model, shared.
+  const std::shared_ptr<const ArmKinematics>& kinematics_ptr() const { return kinematics_; }
+
+ private:
+  void step(const vpColVector& qdot_command);
+
+  std::shared_ptr<const ArmKinematics> kinematics_;
+  vpHomogeneousMatrix wMf_;
+  vpColVector q_;
+  vpColVector q_initial_;
+  vpColVector q_last_displacement_;
+  vpColVector qdot_;
+  bool joint_limit_reached_{false};
+  bool velocity_saturated_{false};
+};
+
+}  // namespace vistask::robots
