@@ -43,6 +43,7 @@
 #include <vistask/core/random.hpp>
 #include <vistask/perception/tag_detector.hpp>
 #include <vistask/robots/arms/arm_models.hpp>
+#include <vistask/robots/arms/kinematics.hpp>
 #include <vistask/robots/arms/simulated_arm.hpp>
 #include <vistask/robots/cameras/image_renderer.hpp>
 #include <vistask/robots/cameras/render_scene.hpp>

@@ -7,6 +7,7 @@ vistask_add_module(robots
     src/arms/dh_kinematics.cpp
     src/arms/viper850_kinematics.cpp
     src/arms/arm_models.cpp
+    src/arms/kinematics.cpp
     src/arms/simulated_arm.cpp
     src/cameras/camera.cpp
     src/cameras/marker.cpp

@@ -25,6 +25,7 @@
 #include <vistask/perception/hand_eye.hpp>
 #include <vistask/perception/tag_detector.hpp>
 #include <vistask/robots/arms/arm_models.hpp>
+#include <vistask/robots/arms/kinematics.hpp>
 #include <vistask/robots/arms/simulated_arm.hpp>
 #include <vistask/robots/cameras/camera.hpp>
 #include <vistask/robots/cameras/image_renderer.hpp>

@@ -3,6 +3,7 @@ vistask_add_test(test_robots
     test_dh_kinematics.cpp
     test_viper850_kinematics.cpp
     test_arm_models.cpp
+    test_kinematics.cpp
     test_simulated_arm.cpp
     test_camera.cpp
     test_pixel_noise.cpp

@@ -1,8 +1,10 @@
 #pragma once
 //! \file arms/kinematics.hpp
 //! The kinematic model of a serial arm: forward kinematics, geometric Jacobian and joint
-//! limits. A model is a const value; the joint state lives in the robot (SimulatedArm).
+//! limits, and the inverse kinematics on any such model. A model is a const value; the
+//! joint state lives in the robot (SimulatedArm).
 
+#include <optional>
 #include <string>
 
 #include <visp3/core/vpColVector.h>
@@ -33,5 +35,13 @@ class ArmKinematics {
   //! Joint speed limits, positive (dim dof, rad/s).
   virtual vpColVector qdot_max() const = 0;
 };
+
+//! Joints reaching wMe_desired (the end-effector pose in the base frame) by damped
+//! Gauss-Newton steps from q_seed within the joint limits; a redundant arm's null space is
+//! pulled towards the middle of the joint ranges. Nothing when the pose error stays above
+//! 1e-6 m / 1e-6 rad.
+std::optional<vpColVector> solve_ik(const ArmKinematics& arm,
+                                    const vpHomogeneousMatrix& wMe_desired,
+                                    const vpColVector& q_seed, unsigned max_iterations = 500);
 
 }  // namespace vistask::robots

@@ -108,10 +108,4 @@ HexagonScene make_hexagon_scene(std::shared_ptr<const ArmKinematics> arm,
 //! Ready-made scenes: "wam", "jaco" and "viper850", each in its arm's workspace.
 HexagonScene make_hexagon_scene(const std::string& arm_name);
 
-//! Joints reaching wMe_desired by damped Gauss-Newton steps from q_seed within the joint
-//! limits; nothing when the pose error stays above 1e-6 m / 1e-6 rad.
-std::optional<vpColVector> solve_ik(const ArmKinematics& arm,
-                                    const vpHomogeneousMatrix& wMe_desired,
-                                    const vpColVector& q_seed, unsigned max_iterations = 500);
-
 }  // namespace vistask::robots
