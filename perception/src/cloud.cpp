@@ -59,14 +59,14 @@ void cloud_from_depth(const vpImage<float>& depth, const vpImage<vpRGBa>& colour
   }
 }
 
-std::optional<vpColVector> point_at(const OrganisedCloud& cloud, int u, int v) {
+std::optional<vpTranslationVector> point_at(const OrganisedCloud& cloud, int u, int v) {
   if (u < 0 || v < 0 || static_cast<unsigned>(u) >= cloud.width ||
       static_cast<unsigned>(v) >= cloud.height)
     return std::nullopt;
   const std::size_t i = static_cast<std::size_t>(v) * cloud.width + static_cast<std::size_t>(u);
   if (i >= cloud.points.size() || !cloud.points[i].valid()) return std::nullopt;
   const CloudPoint& p = cloud.points[i];
-  return vpColVector{p.x, p.y, p.z};
+  return vpTranslationVector(p.x, p.y, p.z);
 }
 
 }  // namespace vistask::perception

@@ -245,7 +245,7 @@ TEST(Snapping, SimulatedKinectRayAtEachVisibleTopPointSnapsToItsObject) {
       const SceneSolid& solid = *t.scene.find(t.object_ids[k]);
       const vpColVector top = vistask::test::top_of(solid);
       const vpColVector top_k = t.wMk.inverse() * vpColVector({top[0], top[1], top[2], 1.0});
-      const auto px = pixel_of(frame, vpColVector({top_k[0], top_k[1], top_k[2]}));
+      const auto px = pixel_of(frame, vpTranslationVector(top_k[0], top_k[1], top_k[2]));
       if (!px || (*px)[0] < 0 || (*px)[1] < 0 || (*px)[0] > frame.width() - 1 ||
           (*px)[1] > frame.height() - 1)
         continue;

@@ -107,7 +107,7 @@ vpColVector ray(const vpCameraParameters& K, double u, double v) {
   return d;
 }
 
-vpColVector to_frame(const vpHomogeneousMatrix& aMb, const vpColVector& p_b) {
+vpColVector to_frame(const vpHomogeneousMatrix& aMb, const vpTranslationVector& p_b) {
   vpColVector p(3);
   for (unsigned r = 0; r < 3; ++r) {
     p[r] = aMb[r][0] * p_b[0] + aMb[r][1] * p_b[1] + aMb[r][2] * p_b[2] + aMb[r][3];
@@ -200,9 +200,7 @@ TEST(RgbdSensor, FrontoParallelPlaneHasExactDepthAndPixelsRoundTrip) {
   EXPECT_FALSE(point_at(f, -1, 0).has_value());
   EXPECT_FALSE(point_at(f, 640, 0).has_value());
   EXPECT_FALSE(point_at(f, 0, 480).has_value());
-  vpColVector behind(3);
-  behind[2] = -1.0;
-  EXPECT_FALSE(pixel_of(f, behind).has_value());
+  EXPECT_FALSE(pixel_of(f, vpTranslationVector(0.0, 0.0, -1.0)).has_value());
 }
 
 TEST(RgbdSensor, TiltedPlanePointsLieOnThePlaneFromBothSides) {
@@ -398,7 +396,7 @@ TEST(RgbdSensor, NearestSolidWinsWhateverTheOrder) {
 
 TEST(RgbdSensor, ColourIsLambertianFromTheLight) {
   RgbdSensorParams params = exact_params();
-  params.light_w = {{0.0, 0.0, 1.0}};
+  params.light_w = vpTranslationVector(0.0, 0.0, 1.0);
   params.ambient = 0.2;
   RgbdSensor sensor(params);
   const vpRGBa colour(200, 100, 50, 255);
@@ -689,10 +687,7 @@ TEST(RgbdSensor, OtherImageSizesAndIntrinsics) {
   const RgbdFrame f = RgbdSensor(params).render(scene, vpHomogeneousMatrix());
   ASSERT_EQ(f.width(), 160u);
   ASSERT_EQ(f.height(), 120u);
-  vpColVector c(3);
-  c[0] = 0.2;
-  c[1] = 0.1;
-  c[2] = 1.5 - 0.1;  // the sphere's nearest point
+  const vpTranslationVector c(0.2, 0.1, 1.5 - 0.1);  // the sphere's nearest point
   const auto px = pixel_of(f, c);
   ASSERT_TRUE(px.has_value());
   EXPECT_NEAR((*px)[0], 81.0 + 140.0 * 0.2 / 1.4, 1e-9);
@@ -738,9 +733,10 @@ TEST(RgbdSensor, InvalidParametersAreNamed) {
   expect_throw_naming([&] { RgbdSensor s(with([](RgbdSensorParams& p) { p.ambient = 1.5; })); },
                       "ambient = 1.5");
   expect_throw_naming(
-      [&] { RgbdSensor s(with([](RgbdSensorParams& p) {
-              p.light_w = {{0, 0, 0}};
-            })); }, "light_w");
+      [&] {
+        RgbdSensor s(with([](RgbdSensorParams& p) { p.light_w = vpTranslationVector(0, 0, 0); }));
+      },
+      "light_w");
   // Noise parameters are checked even when the noise is off.
   expect_throw_naming(
       [&] {

@@ -210,10 +210,8 @@ TEST(TabletopScene, InvariantsHoldOverManySeeds) {
     const long table_px =
         std::count(frame.label.bitmap, frame.label.bitmap + frame.label.getSize(), t.table_id);
     EXPECT_GT(table_px, static_cast<long>(frame.label.getSize() / 10));
-    vpColVector c_w(4);
-    c_w[2] = params.table_height;
-    c_w[3] = 1.0;
-    const vpColVector c_k = t.wMk.inverse() * c_w;
+    const vpTranslationVector c_k =
+        t.wMk.inverse() * vpTranslationVector(0.0, 0.0, params.table_height);
     const auto px = pixel_of(frame, c_k);
     ASSERT_TRUE(px.has_value());
     EXPECT_GE((*px)[0], 0.0);

@@ -4,7 +4,7 @@
 
 namespace vistask::robots {
 
-std::optional<vpColVector> point_at(const RgbdFrame& frame, int u, int v) {
+std::optional<vpTranslationVector> point_at(const RgbdFrame& frame, int u, int v) {
   if (u < 0 || v < 0 || u >= static_cast<int>(frame.width()) ||
       v >= static_cast<int>(frame.height())) {
     return std::nullopt;
@@ -12,15 +12,12 @@ std::optional<vpColVector> point_at(const RgbdFrame& frame, int u, int v) {
   const double z = frame.depth[static_cast<unsigned>(v)][static_cast<unsigned>(u)];
   if (!std::isfinite(z)) return std::nullopt;
   const vpCameraParameters& K = frame.intrinsics;
-  vpColVector p(3);
-  p[0] = z * (u - K.get_u0()) / K.get_px();
-  p[1] = z * (v - K.get_v0()) / K.get_py();
-  p[2] = z;
-  return p;
+  return vpTranslationVector(z * (u - K.get_u0()) / K.get_px(), z * (v - K.get_v0()) / K.get_py(),
+                             z);
 }
 
-std::optional<std::array<double, 2>> pixel_of(const RgbdFrame& frame, const vpColVector& p_k) {
-  if (p_k.size() < 3) return std::nullopt;
+std::optional<std::array<double, 2>> pixel_of(const RgbdFrame& frame,
+                                              const vpTranslationVector& p_k) {
   const double z = p_k[2];
   if (!(z > 0.0) || !std::isfinite(p_k[0]) || !std::isfinite(p_k[1]) || !std::isfinite(z)) {
     return std::nullopt;

@@ -11,9 +11,9 @@
 #include <vector>
 
 #include <visp3/core/vpCameraParameters.h>
-#include <visp3/core/vpColVector.h>
 #include <visp3/core/vpImage.h>
 #include <visp3/core/vpRGBa.h>
+#include <visp3/core/vpTranslationVector.h>
 
 namespace vistask::perception {
 
@@ -52,6 +52,6 @@ void cloud_from_depth(const vpImage<float>& depth, const vpImage<vpRGBa>& colour
                       const vpCameraParameters& intrinsics, OrganisedCloud& cloud);
 
 //! The point at pixel (u, v), nullopt outside the grid or where depth is missing.
-std::optional<vpColVector> point_at(const OrganisedCloud& cloud, int u, int v);
+std::optional<vpTranslationVector> point_at(const OrganisedCloud& cloud, int u, int v);
 
 }  // namespace vistask::perception

@@ -9,10 +9,10 @@
 #include <optional>
 
 #include <visp3/core/vpCameraParameters.h>
-#include <visp3/core/vpColVector.h>
 #include <visp3/core/vpHomogeneousMatrix.h>
 #include <visp3/core/vpImage.h>
 #include <visp3/core/vpRGBa.h>
+#include <visp3/core/vpTranslationVector.h>
 
 namespace vistask::robots {
 
@@ -34,9 +34,10 @@ struct RgbdFrame {
 
 //! The 3D point seen at integer pixel (u, v), in k: depth(v, u) * (x, y, 1) with (x, y) the
 //! normalised coordinates of the pixel. nullopt outside the image or where depth is NaN.
-std::optional<vpColVector> point_at(const RgbdFrame& frame, int u, int v);
+std::optional<vpTranslationVector> point_at(const RgbdFrame& frame, int u, int v);
 
 //! The pixel (u, v) where the point p_k (in k, z > 0) projects; nullopt behind the sensor.
-std::optional<std::array<double, 2>> pixel_of(const RgbdFrame& frame, const vpColVector& p_k);
+std::optional<std::array<double, 2>> pixel_of(const RgbdFrame& frame,
+                                              const vpTranslationVector& p_k);
 
 }  // namespace vistask::robots

@@ -4,13 +4,13 @@
 //! RgbdScene, with a depth noise model that grows quadratically with depth, disparity
 //! quantisation, and missing depth at discontinuities and grazing angles. Seeded.
 
-#include <array>
 #include <cstdint>
 #include <memory>
 
 #include <visp3/core/vpCameraParameters.h>
 #include <visp3/core/vpHomogeneousMatrix.h>
 #include <visp3/core/vpRGBa.h>
+#include <visp3/core/vpTranslationVector.h>
 
 #include <vistask/robots/rgbd/rgbd_frame.hpp>
 #include <vistask/robots/rgbd/rgbd_scene.hpp>
@@ -64,7 +64,7 @@ struct RgbdSensorParams {
   //! Colour shading: Lambertian, from a directional light towards light_w (in w, need not
   //! be unit), plus an ambient fraction in [0, 1]: c = colour (ambient + (1 - ambient)
   //! max(0, n . l)).
-  std::array<double, 3> light_w{{0.3, 0.2, 1.0}};
+  vpTranslationVector light_w{0.3, 0.2, 1.0};
   double ambient{0.35};
   //! Colour of pixels that see nothing.
   vpRGBa background{0, 0, 0, 255};
