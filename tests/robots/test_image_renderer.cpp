@@ -14,6 +14,7 @@
 #include <visp3/detection/vpDetectorAprilTag.h>
 
 #include <vistask/core/error.hpp>
+#include <vistask/core/rotation.hpp>
 #include <vistask/perception/quad_refinement.hpp>
 #include <vistask/perception/tag_detector.hpp>
 
@@ -92,13 +93,7 @@ vpHomogeneousMatrix disc_frame(const vpTranslationVector& c, vpTranslationVector
   vpTranslationVector x = vpTranslationVector::cross(a, n);
   x = x / x.frobeniusNorm();
   const vpTranslationVector y = vpTranslationVector::cross(n, x);
-  vpRotationMatrix R;
-  for (unsigned r = 0; r < 3; ++r) {
-    R[r][0] = x[r];
-    R[r][1] = y[r];
-    R[r][2] = n[r];
-  }
-  return vpHomogeneousMatrix(c, R);
+  return vpHomogeneousMatrix(c, vistask::rotation_from_axes(x, y, n));
 }
 
 vpImage<unsigned char> render_grey(ImageRenderer& renderer, const std::vector<DotMarker>& dots,
