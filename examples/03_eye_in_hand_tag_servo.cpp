@@ -28,7 +28,6 @@
 #include <cstdio>
 #include <limits>
 #include <map>
-#include <random>
 #include <optional>
 #include <string>
 
@@ -39,15 +38,17 @@
 #include <visp3/core/vpVelocityTwistMatrix.h>
 #include <visp3/io/vpImageIo.h>
 
+#include <vistask/core/error.hpp>
+#include <vistask/core/look_at.hpp>
+#include <vistask/core/random.hpp>
 #include <vistask/perception/tag_detector.hpp>
-#include <vistask/robots/arm_models.hpp>
-#include <vistask/robots/hexagon_scene.hpp>
-#include <vistask/robots/image_renderer.hpp>
-#include <vistask/robots/look_at.hpp>
-#include <vistask/robots/render_scene.hpp>
-#include <vistask/robots/simulated_arm.hpp>
+#include <vistask/robots/arms/arm_models.hpp>
+#include <vistask/robots/arms/kinematics.hpp>
+#include <vistask/robots/arms/simulated_arm.hpp>
+#include <vistask/robots/cameras/image_renderer.hpp>
+#include <vistask/robots/cameras/render_scene.hpp>
+#include <vistask/robots/scenes/hexagon_scene.hpp>
 #include <vistask/tasks/cartesian.hpp>
-#include <vistask/tasks/error.hpp>
 #include <vistask/vs/interaction.hpp>
 #include <vistask/vs/servo_loop.hpp>
 
@@ -94,7 +95,7 @@ Scene make_scene() {
   s.wall.width = 1.2;
   s.wall.height = 1.0;
   // Desired: 0.35 m in front of the tag, looking at it; start: off by 6 cm and 12 degrees.
-  s.wMc_desired = robots::look_at(centre - vpTranslationVector(0.35, 0, 0), centre);
+  s.wMc_desired = look_at(centre - vpTranslationVector(0.35, 0, 0), centre);
   const vpHomogeneousMatrix offset(0.04, -0.03, -0.03, vpMath::rad(6), vpMath::rad(-8), vpMath::rad(10));
   s.wMe_start = s.wMc_desired * offset * s.camera.pose.inverse();
   s.desired_px = *robots::project_tag_corners(s.camera, s.wMc_desired * s.camera.pose.inverse(), s.tag);
@@ -125,15 +126,15 @@ class CornerNoise {
   CornerNoise(double sigma, unsigned seed) : sigma_(sigma), rng_(seed) {}
   void apply(perception::TagDetection& tag, const vpCameraParameters& cam, double size) {
     if (sigma_ == 0.0) return;
-    std::normal_distribution<double> g(0.0, sigma_);
-    for (auto& c : tag.corners_px) c = vpImagePoint(c.get_i() + g(rng_), c.get_j() + g(rng_));
+    for (auto& c : tag.corners_px)
+      c = vpImagePoint(c.get_i() + rng_.normal(0.0, sigma_), c.get_j() + rng_.normal(0.0, sigma_));
     if (const auto p = perception::tag_pose_from_corners(tag.corners_px, cam, size, tag.cMt))
       tag.cMt = p->cMt;
   }
 
  private:
   double sigma_;
-  std::mt19937 rng_;
+  Rng rng_;
 };
 
 // Teach by showing: the camera at the desired pose, `frames` rendered views; the desired

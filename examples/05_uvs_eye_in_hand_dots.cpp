@@ -21,20 +21,22 @@
 #include <cmath>
 #include <cstdio>
 #include <map>
-#include <random>
 #include <string>
 
 #include <CLI/CLI.hpp>
 #include <visp3/core/vpThetaUVector.h>
 
+#include <vistask/core/random.hpp>
 #include <vistask/perception/dot_tracker.hpp>
-#include <vistask/robots/arm_models.hpp>
-#include <vistask/robots/camera.hpp>
-#include <vistask/robots/hexagon_scene.hpp>
-#include <vistask/robots/image_renderer.hpp>
-#include <vistask/robots/simulated_arm.hpp>
+#include <vistask/robots/arms/arm_models.hpp>
+#include <vistask/robots/arms/simulated_arm.hpp>
+#include <vistask/robots/cameras/camera.hpp>
+#include <vistask/robots/cameras/image_renderer.hpp>
+#include <vistask/robots/scenes/hexagon_scene.hpp>
 #include <vistask/tasks/primitives.hpp>
 #include <vistask/vs/servo_loop.hpp>
+
+#include "common/dot_views.hpp"
 
 using namespace vistask;
 
@@ -129,12 +131,11 @@ int main(int argc, char** argv) {
   for (const auto& d : dots) desired.emplace(d.name, tasks::Target::fixed(*tracker.cog(d.name)));
 
   // The start: q_goal perturbed, with every dot at least 40 px inside the image.
-  std::mt19937 rng(seed);
-  std::uniform_real_distribution<double> perturb(-0.12, 0.12);
+  Rng rng(seed);
   vpColVector q_start;
   for (int attempt = 0;; ++attempt) {
     q_start = q_goal;
-    for (unsigned i = 0; i < q_start.size(); ++i) q_start[i] += perturb(rng);
+    for (unsigned i = 0; i < q_start.size(); ++i) q_start[i] += rng.uniform(-0.12, 0.12);
     if (all_inside(cam, arm_model->fMe(q_start), dots, 40.0)) break;
     if (attempt == 1000) {
       std::printf("no start configuration with every dot in view\n");
@@ -165,9 +166,9 @@ int main(int argc, char** argv) {
 
   vs::ServoLoop loop(arm, [&](tasks::Views& views) {
     renderer.render(cam, arm.wMe(), dots, {}, std::nullopt, I);
-    tracker.track(I);
+    const perception::TrackResult tracked = tracker.track(I);
     views = tasks::Views(1);
-    tracker.fill(views[0]);
+    examples::fill_view(tracked, views[0]);
     return true;
   }, params);
 

@@ -24,8 +24,8 @@
 
 #include <CLI/CLI.hpp>
 
-#include <vistask/robots/hexagon_scene.hpp>
-#include <vistask/robots/simulated_arm.hpp>
+#include <vistask/robots/scenes/hexagon_scene.hpp>
+#include <vistask/robots/arms/simulated_arm.hpp>
 #include <vistask/vs/state_machine.hpp>
 
 using namespace vistask;

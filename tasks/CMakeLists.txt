@@ -13,4 +13,4 @@ vistask_add_module(tasks
     src/task.cpp
     src/testing.cpp
     src/unit.cpp
-  PUBLIC visp_core)
+  PUBLIC vistask::core visp_core)

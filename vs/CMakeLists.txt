@@ -16,5 +16,5 @@ vistask_add_module(vs
     src/trace.cpp
     src/uvs_law.cpp
     src/windowed_estimator.cpp
-  PUBLIC vistask::tasks visp_core visp_robot visp_vs visp_visual_features
-  PRIVATE Eigen3::Eigen)
+  PUBLIC vistask::core vistask::tasks visp_core visp_robot
+  PRIVATE visp_visual_features Eigen3::Eigen)

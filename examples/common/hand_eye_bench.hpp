@@ -10,7 +10,6 @@
 #include <cmath>
 #include <functional>
 #include <optional>
-#include <random>
 #include <vector>
 
 #include <visp3/core/vpCameraParameters.h>
@@ -20,16 +19,18 @@
 #include <visp3/core/vpPoint.h>
 #include <visp3/vision/vpPose.h>
 
+#include <vistask/core/look_at.hpp>
+#include <vistask/core/random.hpp>
 #include <vistask/perception/calibration_poses.hpp>
 #include <vistask/perception/hand_eye.hpp>
 #include <vistask/perception/tag_detector.hpp>
-#include <vistask/robots/arm_models.hpp>
-#include <vistask/robots/camera.hpp>
-#include <vistask/robots/hexagon_scene.hpp>
-#include <vistask/robots/image_renderer.hpp>
-#include <vistask/robots/look_at.hpp>
-#include <vistask/robots/render_scene.hpp>
-#include <vistask/robots/simulated_arm.hpp>
+#include <vistask/robots/arms/arm_models.hpp>
+#include <vistask/robots/arms/kinematics.hpp>
+#include <vistask/robots/arms/simulated_arm.hpp>
+#include <vistask/robots/cameras/camera.hpp>
+#include <vistask/robots/cameras/image_renderer.hpp>
+#include <vistask/robots/cameras/render_scene.hpp>
+#include <vistask/robots/scenes/hexagon_scene.hpp>
 
 namespace vistask::examples {
 
@@ -71,7 +72,7 @@ class Bench {
       : arm_(robots::viper850()),
         renderer_(render_params(seed)),
         detector_(detector_params()),
-        corner_noise_(seed + 1000u),
+        corner_noise_(seed + 1000u),  // the stream of the published hand-eye figures
         corner_sigma_(corner_noise_px) {
     arm_.init();
     camera_.intrinsics = intrinsics;
@@ -84,7 +85,7 @@ class Bench {
       tag_.attachment = robots::Attachment::World;
       tag_.pose = vpHomogeneousMatrix(0.55, 0.05, 0.0, M_PI, 0.0, 0.0);  // flat, face up
     } else {
-      camera_.pose = robots::look_at(eye_w, target_w);
+      camera_.pose = look_at(eye_w, target_w);
       tag_.attachment = robots::Attachment::EndEffector;
       tag_.pose = eMt_doc_true;
     }
@@ -120,7 +121,7 @@ class Bench {
       // camera; the tag moves laterally with the viewer so the views spread in the image.
       p.radius = 0.6;
       const vpTranslationVector P = target_w;
-      const vpHomogeneousMatrix wMo = robots::look_at(P, eye_w);  // z_o towards the eye
+      const vpHomogeneousMatrix wMo = look_at(P, eye_w);  // z_o towards the eye
       const vpTranslationVector axis_end = P + wMo.getRotationMatrix().getCol(2) * p.radius;
       for (const auto& wMv : perception::calibration_poses(wMo, p)) {
         const vpTranslationVector shift = (wMv.getTranslationVector() - axis_end) * 0.3;
@@ -176,7 +177,6 @@ class Bench {
     perception::TargetView view;
     const double h = tag_size / 2.0;
     const double X[4][2] = {{-h, -h}, {h, -h}, {h, h}, {-h, h}};  // tag_detector.hpp order
-    std::normal_distribution<double> n(0.0, 1.0);
     vpPose pose;
     std::optional<vpHomogeneousMatrix> cMb;
     for (const auto& d : tags) {
@@ -189,8 +189,8 @@ class Bench {
       for (int k = 0; k < 4; ++k) {
         vpPoint P(o[0] + X[k][0], o[1] + X[k][1], 0.0);
         double x = 0.0, y = 0.0;
-        const vpImagePoint ip(d.corners_px[k].get_i() + corner_sigma_ * n(corner_noise_),
-                              d.corners_px[k].get_j() + corner_sigma_ * n(corner_noise_));
+        const vpImagePoint ip(d.corners_px[k].get_i() + corner_sigma_ * corner_noise_.normal(),
+                              d.corners_px[k].get_j() + corner_sigma_ * corner_noise_.normal());
         vpPixelMeterConversion::convertPoint(intrinsics, ip, x, y);
         P.set_x(x);
         P.set_y(y);
@@ -212,7 +212,7 @@ class Bench {
   std::vector<std::array<double, 2>> board_offset_;
   robots::ImageRenderer renderer_;
   perception::TagDetector detector_;
-  std::mt19937 corner_noise_;
+  Rng corner_noise_;
   double corner_sigma_;
   vpColVector q_nominal_;
   vpColVector q_;

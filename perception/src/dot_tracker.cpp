@@ -2,27 +2,21 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
 #include <exception>
 #include <set>
 
-#include <vistask/tasks/error.hpp>
+#include <vistask/core/error.hpp>
 
 namespace vistask::perception {
 
 namespace {
 
-std::string str(double x) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%g", x);
-  return buf;
-}
-
 void check_range(const char* name, double value, double lo, bool lo_open, double hi) {
   const bool ok = std::isfinite(value) && (lo_open ? value > lo : value >= lo) && value <= hi;
   if (!ok)
-    throw Error(std::string("DotTrackerParams: ") + name + " = " + str(value) + " is outside " +
-                (lo_open ? "(" : "[") + str(lo) + ", " + str(hi) + "]");
+    throw Error(std::string("DotTrackerParams: ") + name + " = " + format_value(value) +
+                " is outside " + (lo_open ? "(" : "[") + format_value(lo) + ", " +
+                format_value(hi) + "]");
 }
 
 bool inside(const vpImage<unsigned char>& I, const vpImagePoint& p) {
@@ -49,7 +43,7 @@ void DotTrackerParams::validate() const {
               1.0);
   if (max_jump_px == 0) throw Error("DotTrackerParams: max_jump_px = 0 must be positive");
   if (!std::isfinite(min_separation_px) || min_separation_px < 0.0)
-    throw Error("DotTrackerParams: min_separation_px = " + str(min_separation_px) +
+    throw Error("DotTrackerParams: min_separation_px = " + format_value(min_separation_px) +
                 " must be finite and >= 0");
 }
 
@@ -66,7 +60,7 @@ void DotTracker::configure(vpDot2& blob) const {
 }
 
 TrackResult DotTracker::init(const vpImage<unsigned char>& I,
-                             const std::vector<std::pair<std::string, vpImagePoint>>& seeds) {
+                             const std::vector<NamedPoint>& seeds) {
   std::set<std::string> names;
   for (const auto& s : seeds) {
     if (s.first.empty()) throw Error("DotTracker::init: empty dot name");
@@ -128,15 +122,6 @@ TrackResult DotTracker::track(const vpImage<unsigned char>& I) {
   return result();
 }
 
-void DotTracker::fill(tasks::CameraView& view) const {
-  for (const Dot& d : dots_) {
-    if (d.tracked)
-      view.set(d.name, d.cog);
-    else
-      view.erase(d.name);
-  }
-}
-
 std::optional<vpImagePoint> DotTracker::cog(const std::string& name) const {
   for (const Dot& d : dots_)
     if (d.name == name && d.tracked) return d.cog;
@@ -147,7 +132,7 @@ TrackResult DotTracker::result() const {
   TrackResult r;
   for (const Dot& d : dots_) {
     if (d.tracked)
-      ++r.tracked;
+      r.tracked.emplace_back(d.name, d.cog);
     else
       r.lost.push_back(d.name);
   }

@@ -8,8 +8,9 @@
 #include <pcl/conversions.h>
 #include <pcl/io/pcd_io.h>
 
-#include <vistask/perception/pcl_cloud.hpp>
-#include <vistask/tasks/error.hpp>
+#include <vistask/core/error.hpp>
+
+#include "pcl_cloud.hpp"
 
 namespace vistask::perception {
 

@@ -1,7 +1,6 @@
 #include <vistask/perception/tag_detector.hpp>
 
 #include <cmath>
-#include <cstdio>
 #include <limits>
 #include <string>
 
@@ -11,32 +10,25 @@
 #include <visp3/core/vpThetaUVector.h>
 #include <visp3/vision/vpPose.h>
 
-#include <vistask/tasks/error.hpp>
+#include <vistask/core/error.hpp>
 
 namespace vistask::perception {
 
 namespace {
 
-const char* name_of(TagFamily family) {
+bool is_known(TagFamily family) {
   switch (family) {
     case TagFamily::Tag36h11:
-      return "Tag36h11";
     case TagFamily::Tag25h9:
-      return "Tag25h9";
     case TagFamily::Tag16h5:
-      return "Tag16h5";
     case TagFamily::TagCircle21h7:
-      return "TagCircle21h7";
     case TagFamily::TagCircle49h12:
-      return "TagCircle49h12";
     case TagFamily::TagCustom48h12:
-      return "TagCustom48h12";
     case TagFamily::TagStandard41h12:
-      return "TagStandard41h12";
     case TagFamily::TagStandard52h13:
-      return "TagStandard52h13";
+      return true;
   }
-  return nullptr;
+  return false;
 }
 
 bool is_known(TagPoseMethod method) {
@@ -55,13 +47,6 @@ bool is_known(TagPoseMethod method) {
 bool is_valid(const vpCameraParameters& cam) {
   return cam.get_px() > 0.0 && cam.get_py() > 0.0 && std::isfinite(cam.get_px()) &&
          std::isfinite(cam.get_py()) && std::isfinite(cam.get_u0()) && std::isfinite(cam.get_v0());
-}
-
-std::string str(double x) {
-  // std::to_string prints 6 decimals, which hides small values such as 1e-9.
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%g", x);
-  return buf;
 }
 
 }  // namespace
@@ -127,13 +112,12 @@ vpDetectorAprilTag::vpPoseEstimationMethod to_visp(TagPoseMethod method) {
 }
 
 void TagDetectorParams::validate() const {
-  const char* family_name = name_of(family);
-  if (family_name == nullptr) {
+  if (!is_known(family)) {
     throw Error("TagDetectorParams: family = " + std::to_string(static_cast<int>(family)) +
                 " is not a TagFamily");
   }
   if (!is_available(family)) {
-    throw Error(std::string("TagDetectorParams: family = ") + family_name +
+    throw Error("TagDetectorParams: family = " + to_string(family) +
                 " is not built into this ViSP (VISP_HAVE_APRILTAG_BIG_FAMILY is off)");
   }
   if (!is_known(pose_method)) {
@@ -141,16 +125,19 @@ void TagDetectorParams::validate() const {
                 std::to_string(static_cast<int>(pose_method)) + " is not a TagPoseMethod");
   }
   if (!(tag_size > 0.0) || !std::isfinite(tag_size)) {
-    throw Error("TagDetectorParams: tag_size = " + str(tag_size) + " m is not a positive length");
+    throw Error("TagDetectorParams: tag_size = " + format_value(tag_size) +
+                " m is not a positive length");
   }
   if (!(decimation >= 1.0) || !std::isfinite(decimation)) {
-    throw Error("TagDetectorParams: decimation = " + str(decimation) + " is not a number >= 1");
+    throw Error("TagDetectorParams: decimation = " + format_value(decimation) +
+                " is not a number >= 1");
   }
   if (threads < 1) {
     throw Error("TagDetectorParams: threads = " + std::to_string(threads) + " is below 1");
   }
   if (!(flip_ratio >= 1.0) || !std::isfinite(flip_ratio)) {
-    throw Error("TagDetectorParams: flip_ratio = " + str(flip_ratio) + " is not a number >= 1");
+    throw Error("TagDetectorParams: flip_ratio = " + format_value(flip_ratio) +
+                " is not a number >= 1");
   }
   refinement.validate();
 }

@@ -1,6 +1,6 @@
 #include <vistask/tasks/dof_selection.hpp>
 
-#include <vistask/tasks/error.hpp>
+#include <vistask/core/error.hpp>
 
 namespace vistask::tasks {
 

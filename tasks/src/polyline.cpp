@@ -5,7 +5,7 @@
 #include <limits>
 #include <sstream>
 
-#include <vistask/tasks/error.hpp>
+#include <vistask/core/error.hpp>
 
 namespace vistask::tasks {
 

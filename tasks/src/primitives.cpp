@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include <vistask/tasks/error.hpp>
+#include <vistask/core/error.hpp>
 #include <vistask/tasks/image_line.hpp>
 
 namespace vistask::tasks {

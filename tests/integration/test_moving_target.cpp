@@ -21,7 +21,7 @@
 #include <visp3/core/vpPoint.h>
 #include <visp3/robot/vpSimulatorCamera.h>
 
-#include <vistask/robots/pixel_noise.hpp>
+#include <vistask/robots/cameras/pixel_noise.hpp>
 #include <vistask/vs/servo_loop.hpp>
 
 using namespace vistask;

@@ -15,7 +15,7 @@
 #include <gtest/gtest.h>
 #include <visp3/core/vpVelocityTwistMatrix.h>
 
-#include <vistask/robots/simulated_arm.hpp>
+#include <vistask/robots/arms/simulated_arm.hpp>
 #include <vistask/tasks/joint.hpp>
 #include <vistask/vs/servo_loop.hpp>
 

@@ -8,7 +8,7 @@
 
 #include <gtest/gtest.h>
 
-#include <vistask/robots/simulated_arm.hpp>
+#include <vistask/robots/arms/simulated_arm.hpp>
 #include <vistask/vs/servo_loop.hpp>
 
 #include "hexagon_trial.hpp"

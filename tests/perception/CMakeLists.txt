@@ -20,6 +20,8 @@ vistask_add_test(test_perception
   LIBS vistask::perception vistask::robots vistask::vs visp_robot visp_io apriltag::apriltag apriltag::apriltag-utils)
 target_compile_definitions(test_perception PRIVATE
   VISTASK_VISP_IMAGES_DIR="${VISTASK_VISP_IMAGES_DIR}")
+# The adapter from tracked dots to tasks::Views that example 05 uses (header-only).
+target_include_directories(test_perception PRIVATE ${PROJECT_SOURCE_DIR}/examples)
 
 # The command-line tool on ViSP's sample photo (examples/tools/vistask_detect_tags.cpp).
 set(apriltag_sample ${VISTASK_VISP_IMAGES_DIR}/AprilTag/AprilTag.pgm)
@@ -41,7 +43,8 @@ if(TARGET vistask_detect_tags)
 endif()
 
 # Organised clouds, PCD files and tabletop objects (a separate executable: PCL headers are
-# slow to compile and only test_cloud.cpp includes them, through pcl_cloud.hpp).
+# slow to compile and only test_cloud.cpp includes them, through perception's private
+# src/pcl_cloud.hpp).
 vistask_add_test(test_tabletop
   SOURCES
     test_cloud.cpp
@@ -49,6 +52,7 @@ vistask_add_test(test_tabletop
     test_tabletop.cpp
   LIBS vistask::perception vistask::robots ${PCL_LIBRARIES})
 target_include_directories(test_tabletop SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
+target_include_directories(test_tabletop PRIVATE ${PROJECT_SOURCE_DIR}/perception/src)
 target_compile_definitions(test_tabletop PRIVATE ${PCL_DEFINITIONS})
 
 # The PCD tool (examples/tools/vistask_tabletop_pcd.cpp) on a cloud written by the test

@@ -1,8 +1,8 @@
 #include "tag_render.hpp"
 
-#include <vistask/robots/camera.hpp>
-#include <vistask/robots/image_renderer.hpp>
-#include <vistask/robots/render_scene.hpp>
+#include <vistask/robots/cameras/camera.hpp>
+#include <vistask/robots/cameras/image_renderer.hpp>
+#include <vistask/robots/cameras/render_scene.hpp>
 
 namespace vistask::perception::testing {
 
@@ -20,7 +20,7 @@ vpImage<unsigned char> render_tag36h11(int id, double tag_size, const vpHomogene
   camera.mount = robots::Mount::EyeToHand;
   robots::TagMarker tag;
   tag.id = id;
-  tag.family = robots::TagFamily::Tag36h11;
+  tag.family = TagFamily::Tag36h11;
   tag.size_m = tag_size;
   tag.attachment = robots::Attachment::World;
   tag.pose = cMt * robots::visp_tag_frame().inverse();

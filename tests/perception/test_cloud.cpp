@@ -1,5 +1,4 @@
 #include <vistask/perception/cloud.hpp>
-#include <vistask/perception/pcl_cloud.hpp>
 
 #include <cmath>
 #include <limits>
@@ -8,7 +7,9 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
-#include <vistask/tasks/error.hpp>
+#include <vistask/core/error.hpp>
+
+#include "pcl_cloud.hpp"  // perception's private PCL conversions
 
 using namespace vistask::perception;
 using ::testing::HasSubstr;

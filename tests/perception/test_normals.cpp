@@ -10,17 +10,17 @@
 
 #include <visp3/core/vpMath.h>
 
-#include <vistask/robots/rgbd_sensor.hpp>
-#include <vistask/tasks/error.hpp>
+#include <vistask/core/error.hpp>
+#include <vistask/robots/rgbd/rgbd_sensor.hpp>
 
 #include "surface_clouds.hpp"
 
 using namespace vistask::perception;
+using vistask::look_at;
 using vistask::robots::RgbdScene;
 using vistask::robots::SceneSolid;
 using vistask::robots::Shape;
 using vistask::test::AnalyticFrame;
-using vistask::test::look_at;
 using vistask::test::render_analytic;
 
 namespace {

@@ -9,12 +9,12 @@
 
 #include <gtest/gtest.h>
 
+#include <vistask/core/error.hpp>
 #include <vistask/perception/cloud.hpp>
 #include <vistask/perception/octree_map.hpp>
 #include <vistask/perception/tabletop.hpp>
-#include <vistask/robots/rgbd_sensor.hpp>
-#include <vistask/robots/tabletop_scene.hpp>
-#include <vistask/tasks/error.hpp>
+#include <vistask/robots/rgbd/rgbd_sensor.hpp>
+#include <vistask/robots/scenes/tabletop_scene.hpp>
 
 #include "surface_clouds.hpp"
 
@@ -245,7 +245,7 @@ TEST(Snapping, SimulatedKinectRayAtEachVisibleTopPointSnapsToItsObject) {
       const SceneSolid& solid = *t.scene.find(t.object_ids[k]);
       const vpColVector top = vistask::test::top_of(solid);
       const vpColVector top_k = t.wMk.inverse() * vpColVector({top[0], top[1], top[2], 1.0});
-      const auto px = pixel_of(frame, vpColVector({top_k[0], top_k[1], top_k[2]}));
+      const auto px = pixel_of(frame, vpTranslationVector(top_k[0], top_k[1], top_k[2]));
       if (!px || (*px)[0] < 0 || (*px)[1] < 0 || (*px)[0] > frame.width() - 1 ||
           (*px)[1] > frame.height() - 1)
         continue;

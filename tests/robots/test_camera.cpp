@@ -1,10 +1,10 @@
-#include <vistask/robots/camera.hpp>
-#include <vistask/robots/marker.hpp>
+#include <vistask/robots/cameras/camera.hpp>
+#include <vistask/robots/cameras/marker.hpp>
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
-#include <vistask/tasks/error.hpp>
+#include <vistask/core/error.hpp>
 
 #include "kinematics_check.hpp"
 

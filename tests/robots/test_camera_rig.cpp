@@ -1,4 +1,4 @@
-#include <vistask/robots/camera_rig.hpp>
+#include <vistask/robots/cameras/camera_rig.hpp>
 
 #include <cmath>
 #include <random>
@@ -6,11 +6,12 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
-#include <vistask/robots/look_at.hpp>
-#include <vistask/tasks/error.hpp>
+#include <vistask/core/error.hpp>
+#include <vistask/core/look_at.hpp>
 
 using namespace vistask::robots;
 using ::testing::HasSubstr;
+using vistask::look_at;
 
 namespace {
 

@@ -1,4 +1,4 @@
-#include <vistask/robots/dh_kinematics.hpp>
+#include <vistask/robots/arms/dh_kinematics.hpp>
 
 #include <random>
 #include <string>
@@ -8,7 +8,7 @@
 
 #include <visp3/core/vpRxyzVector.h>
 
-#include <vistask/tasks/error.hpp>
+#include <vistask/core/error.hpp>
 
 #include "kinematics_check.hpp"
 

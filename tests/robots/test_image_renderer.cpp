@@ -1,5 +1,5 @@
-#include <vistask/robots/image_renderer.hpp>
-#include <vistask/robots/render_scene.hpp>
+#include <vistask/robots/cameras/image_renderer.hpp>
+#include <vistask/robots/cameras/render_scene.hpp>
 
 #include <algorithm>
 #include <array>
@@ -13,13 +13,15 @@
 #include <visp3/core/vpThetaUVector.h>
 #include <visp3/detection/vpDetectorAprilTag.h>
 
+#include <vistask/core/error.hpp>
+#include <vistask/core/rotation.hpp>
 #include <vistask/perception/quad_refinement.hpp>
 #include <vistask/perception/tag_detector.hpp>
-#include <vistask/tasks/error.hpp>
 
 using namespace vistask::robots;
 namespace perception = vistask::perception;
 using ::testing::HasSubstr;
+using vistask::TagFamily;
 
 namespace {
 
@@ -91,13 +93,7 @@ vpHomogeneousMatrix disc_frame(const vpTranslationVector& c, vpTranslationVector
   vpTranslationVector x = vpTranslationVector::cross(a, n);
   x = x / x.frobeniusNorm();
   const vpTranslationVector y = vpTranslationVector::cross(n, x);
-  vpRotationMatrix R;
-  for (unsigned r = 0; r < 3; ++r) {
-    R[r][0] = x[r];
-    R[r][1] = y[r];
-    R[r][2] = n[r];
-  }
-  return vpHomogeneousMatrix(c, R);
+  return vpHomogeneousMatrix(c, vistask::rotation_from_axes(x, y, n));
 }
 
 vpImage<unsigned char> render_grey(ImageRenderer& renderer, const std::vector<DotMarker>& dots,
@@ -602,6 +598,10 @@ TEST(TagBitmap, HasTheFamilyLayout) {
   }
   EXPECT_EQ(tag_bitmap(TagFamily::Tag16h5, 29).getWidth(), 8u);
   EXPECT_THAT(message_of([] { tag_bitmap(TagFamily::Tag25h9, 35); }), HasSubstr("id = 35"));
+  // A family the detector knows but the renderer does not draw.
+  EXPECT_EQ(tag_layout(TagFamily::TagCircle21h7).ids, 0);
+  EXPECT_THAT(message_of([] { tag_bitmap(TagFamily::TagCircle21h7, 0); }),
+              HasSubstr("family tagCircle21h7 is not drawn"));
 }
 
 TEST(ImageRenderer, BadParametersThrowNamingTheValue) {
@@ -633,6 +633,10 @@ TEST(ImageRenderer, BadParametersThrowNamingTheValue) {
   tag.id = 0;
   tag.size_m = 0;
   EXPECT_THAT(message_of([&] { tag.validate(); }), HasSubstr("size_m"));
+  tag.size_m = 0.05;
+  tag.family = TagFamily::TagStandard41h12;
+  EXPECT_THAT(message_of([&] { tag.validate(); }),
+              HasSubstr("family tagStandard41h12 is not drawn"));
 
   BackgroundPlane plane;
   plane.width = 0;

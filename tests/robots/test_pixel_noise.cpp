@@ -1,10 +1,10 @@
-#include <vistask/robots/pixel_noise.hpp>
+#include <vistask/robots/cameras/pixel_noise.hpp>
 
 #include <cmath>
 
 #include <gtest/gtest.h>
 
-#include <vistask/tasks/error.hpp>
+#include <vistask/core/error.hpp>
 
 using namespace vistask::robots;
 

@@ -1,4 +1,4 @@
-#include <vistask/robots/tabletop_scene.hpp>
+#include <vistask/robots/scenes/tabletop_scene.hpp>
 
 #include <algorithm>
 #include <cmath>
@@ -10,8 +10,8 @@
 #include <gtest/gtest.h>
 #include <visp3/core/vpMath.h>
 
-#include <vistask/robots/rgbd_sensor.hpp>
-#include <vistask/tasks/error.hpp>
+#include <vistask/core/error.hpp>
+#include <vistask/robots/rgbd/rgbd_sensor.hpp>
 
 using namespace vistask::robots;
 
@@ -210,10 +210,8 @@ TEST(TabletopScene, InvariantsHoldOverManySeeds) {
     const long table_px =
         std::count(frame.label.bitmap, frame.label.bitmap + frame.label.getSize(), t.table_id);
     EXPECT_GT(table_px, static_cast<long>(frame.label.getSize() / 10));
-    vpColVector c_w(4);
-    c_w[2] = params.table_height;
-    c_w[3] = 1.0;
-    const vpColVector c_k = t.wMk.inverse() * c_w;
+    const vpTranslationVector c_k =
+        t.wMk.inverse() * vpTranslationVector(0.0, 0.0, params.table_height);
     const auto px = pixel_of(frame, c_k);
     ASSERT_TRUE(px.has_value());
     EXPECT_GE((*px)[0], 0.0);

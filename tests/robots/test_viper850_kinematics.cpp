@@ -1,11 +1,11 @@
-#include <vistask/robots/viper850_kinematics.hpp>
+#include <vistask/robots/arms/viper850_kinematics.hpp>
 
 #include <random>
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
-#include <vistask/tasks/error.hpp>
+#include <vistask/core/error.hpp>
 
 #include "kinematics_check.hpp"
 

@@ -11,7 +11,7 @@
 #include <visp3/core/vpImagePoint.h>
 
 #include <vistask/tasks/context.hpp>
-#include <vistask/tasks/error.hpp>
+#include <vistask/core/error.hpp>
 
 namespace vistask::tasks::test {
 

@@ -10,7 +10,7 @@
 #include <visp3/visual_features/vpFeatureThetaU.h>
 #include <visp3/visual_features/vpFeatureTranslation.h>
 
-#include <vistask/tasks/error.hpp>
+#include <vistask/core/error.hpp>
 #include <vistask/tasks/testing.hpp>
 
 #include "task_test_helpers.hpp"

@@ -9,7 +9,7 @@
 #include <visp3/core/vpHomogeneousMatrix.h>
 #include <visp3/core/vpMeterPixelConversion.h>
 
-#include <vistask/tasks/error.hpp>
+#include <vistask/core/error.hpp>
 #include <vistask/tasks/testing.hpp>
 
 #include "task_test_helpers.hpp"

@@ -10,7 +10,7 @@
 
 #include <gtest/gtest.h>
 
-#include <vistask/tasks/error.hpp>
+#include <vistask/core/error.hpp>
 
 #include "camera_scene.hpp"
 #include "test_robot.hpp"

@@ -5,7 +5,7 @@
 
 #include <gtest/gtest.h>
 
-#include <vistask/tasks/error.hpp>
+#include <vistask/core/error.hpp>
 
 #include "test_robot.hpp"
 

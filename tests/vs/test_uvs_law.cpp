@@ -7,7 +7,7 @@
 #include <gtest/gtest.h>
 #include <visp3/vs/vpAdaptiveGain.h>
 
-#include <vistask/tasks/error.hpp>
+#include <vistask/core/error.hpp>
 
 using vistask::vs::AdaptiveGain;
 using vistask::vs::UvsLaw;

@@ -3,7 +3,7 @@
 #include <cmath>
 #include <limits>
 
-#include <vistask/tasks/error.hpp>
+#include <vistask/core/error.hpp>
 
 #include "detail.hpp"
 

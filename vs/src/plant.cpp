@@ -4,7 +4,7 @@
 #include <cmath>
 #include <exception>
 
-#include <vistask/tasks/error.hpp>
+#include <vistask/core/error.hpp>
 #include <vistask/vs/command.hpp>
 
 #include "detail.hpp"

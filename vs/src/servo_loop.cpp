@@ -5,7 +5,7 @@
 
 #include <visp3/robot/vpRobotSimulator.h>
 
-#include <vistask/tasks/error.hpp>
+#include <vistask/core/error.hpp>
 
 #include "detail.hpp"
 

@@ -2,7 +2,7 @@
 
 #include <cctype>
 
-#include <vistask/tasks/error.hpp>
+#include <vistask/core/error.hpp>
 
 namespace vistask::vs {
 

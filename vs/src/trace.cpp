@@ -5,7 +5,7 @@
 #include <map>
 #include <utility>
 
-#include <vistask/tasks/error.hpp>
+#include <vistask/core/error.hpp>
 
 namespace vistask::vs {
 

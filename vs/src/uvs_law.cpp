@@ -5,7 +5,7 @@
 #include <limits>
 #include <vector>
 
-#include <vistask/tasks/error.hpp>
+#include <vistask/core/error.hpp>
 
 #include "detail.hpp"
 
