@@ -1,5 +1,5 @@
 // Built against an installed vistask through find_package(vistask COMPONENTS tasks vs):
-// a point-to-point task on one camera and one step of the UVS law, q̇ = −λ Ĵ⁺ e, with a
+// a point-to-target task on one camera and one step of the UVS law, q̇ = −λ Ĵ⁺ e, with a
 // known Jacobian, without robots or perception.
 #include <cmath>
 #include <cstdio>
@@ -10,14 +10,13 @@
 
 int main() {
   using namespace vistask;
-  const tasks::Task task = tasks::point_to_point("tip", "goal");
+  const tasks::Task task = tasks::point_to_target("tip", tasks::Target::fixed(vpImagePoint(190.0, 320.0)));
   tasks::Views views(1);
   views[0].set("tip", vpImagePoint(200.0, 300.0));  // (i, j) = (v, u)
-  views[0].set("goal", vpImagePoint(190.0, 320.0));
   vpColVector e;
   if (!task.evaluate(views, e).ok() || e.size() != 2) return 1;
 
-  // Two joints moving the tip by (2 px, 0) and (0, 4 px) per radian; e = goal − tip, so
+  // Two joints moving the tip by (2 px, 0) and (0, 4 px) per radian; e = target − tip, so
   // J_e_q = ∂e/∂q is minus that.
   vpMatrix J_e_q(2, 2);
   J_e_q[0][0] = -2.0;
