@@ -20,8 +20,8 @@
 #include <memory>
 #include <string>
 
-#include <CLI/CLI.hpp>
 #include <visp3/robot/vpSimulatorCamera.h>
+#include <CLI/CLI.hpp>
 
 #include <vistask/robots/arms/simulated_arm.hpp>
 #include <vistask/robots/scenes/hexagon_scene.hpp>
@@ -87,14 +87,18 @@ int main(int argc, char** argv) {
   auto wMe = [&] { return sim_arm ? sim_arm->wMe() : sim_body->getPosition(); };
 
   const std::vector<robots::Marker> markers = scene.markers;
-  vs::ServoLoop loop(*robot, [&](tasks::Views& views) {
-    views = scene.rig.project(wMe(), markers, &noise);
-    return true;
-  }, params);
+  vs::ServoLoop loop(
+      *robot,
+      [&](tasks::Views& views) {
+        views = scene.rig.project(wMe(), markers, &noise);
+        return true;
+      },
+      params);
 
   // Approach to 2 px, then close the gap to 0.25 px RMS.
   vs::Sequence sequence;
-  sequence.then({"approach", scene.approach_task(), 2.0, 300}).then({"grasp", scene.grasp_task(), 0.25, 300});
+  sequence.then({"approach", scene.approach_task(), 2.0, 300})
+      .then({"grasp", scene.grasp_task(), 0.25, 300});
   sequence.validate(scene.feature_names());
   std::printf("01_hexagon_grasp on %s, %zu cameras, %.2f px noise, task decidability: %s\n",
               arm.c_str(), scene.rig.size(), noise_px,
@@ -103,9 +107,11 @@ int main(int argc, char** argv) {
   for (std::size_t i = 0; i < sequence.size() && ok; ++i) {
     const vs::StageResult r = loop.run(sequence[i]);
     const double err_3d = i == 0 ? scene.approach_error_m(wMe()) : scene.gripper_error_m(wMe());
-    std::printf("  stage %-8s %-10s %3zu iterations, rms(e) = %.3f px, gripper points within %.2f mm of their 3D goals\n",
-                sequence[i].name.c_str(), vs::to_string(r.status).c_str(), r.iterations, r.rms_px,
-                1e3 * err_3d);
+    std::printf(
+        "  stage %-8s %-10s %3zu iterations, rms(e) = %.3f px, gripper points within %.2f mm of "
+        "their 3D goals\n",
+        sequence[i].name.c_str(), vs::to_string(r.status).c_str(), r.iterations, r.rms_px,
+        1e3 * err_3d);
     // The final error of each camera's rows (the rows' metadata names the camera).
     const std::vector<tasks::RowInfo> rows = sequence[i].task.row_info(scene.rig.size());
     for (std::size_t c = 0; c < scene.rig.size(); ++c) {
@@ -117,8 +123,8 @@ int main(int argc, char** argv) {
           worst = std::max(worst, std::abs(r.e[k]));
           ++n;
         }
-      std::printf("      camera %-5s rms %.3f px, largest row %.3f px\n", scene.rig.camera(c).name.c_str(),
-                  n ? std::sqrt(sum / n) : 0.0, worst);
+      std::printf("      camera %-5s rms %.3f px, largest row %.3f px\n",
+                  scene.rig.camera(c).name.c_str(), n ? std::sqrt(sum / n) : 0.0, worst);
     }
     if (r.status != vs::ServoStatus::Converged) {
       std::printf("  stopped: %s\n", r.reason.c_str());
@@ -130,12 +136,12 @@ int main(int argc, char** argv) {
   examples::make_directory(report);
   loop.trace().write_csv(report + "/trace.csv");
   const bool plotted = examples::write_error_plot(loop.trace(), report, "hexagon grasp on " + arm);
-  const examples::Overlay overlay{{"p5", "p6", "p5_pre", "p6_pre"},
-                                  {{"h1", "h2"}, {"h3", "h4"}},
-                                  {"p1", "p2", "p3", "p4"}};
+  const examples::Overlay overlay{
+      {"p5", "p6", "p5_pre", "p6_pre"}, {{"h1", "h2"}, {"h3", "h4"}}, {"p1", "p2", "p3", "p4"}};
   for (std::size_t c = 0; c < scene.rig.size(); ++c)
     examples::write_camera_image(loop.trace(), c, scene.rig.camera(c), overlay,
                                  report + "/camera_" + scene.rig.camera(c).name + ".png");
-  std::printf("report in %s/ (trace.csv%s, camera_*.png)\n", report.c_str(), plotted ? ", error.png" : "");
+  std::printf("report in %s/ (trace.csv%s, camera_*.png)\n", report.c_str(),
+              plotted ? ", error.png" : "");
   return ok ? 0 : 1;
 }

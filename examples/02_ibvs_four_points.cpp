@@ -37,7 +37,8 @@ const vpCameraParameters cam(800.0, 800.0, 320.0, 240.0);
 
 vs::StageResult servo(const std::optional<vs::AdaptiveGain>& adaptive) {
   const vpHomogeneousMatrix cdMo(0, 0, 0.75, 0, 0, 0);
-  const vpHomogeneousMatrix cMo0(0.15, -0.1, 1., vpMath::rad(10), vpMath::rad(-10), vpMath::rad(50));
+  const vpHomogeneousMatrix cMo0(0.15, -0.1, 1., vpMath::rad(10), vpMath::rad(-10),
+                                 vpMath::rad(50));
   std::vector<vpPoint> points = {vpPoint(-0.1, -0.1, 0), vpPoint(0.1, -0.1, 0),
                                  vpPoint(0.1, 0.1, 0), vpPoint(-0.1, 0.1, 0)};
   vpSimulatorCamera robot;
@@ -92,12 +93,14 @@ int main() {
   // The adaptive gain is evaluated on the command before the gain (m/s, rad/s), as vpServo
   // does, so ViSP's (4, 0.4, 30) carries over although the task's error is in pixels.
   const vs::AdaptiveGain adaptive{4.0, 0.4, 30.0};
-  for (const auto& [name, gain] : {std::pair<const char*, std::optional<vs::AdaptiveGain>>{"lambda = 0.5", std::nullopt},
-                                   {"adaptive gain (4, 0.4, 30)", adaptive}}) {
+  for (const auto& [name, gain] :
+       {std::pair<const char*, std::optional<vs::AdaptiveGain>>{"lambda = 0.5", std::nullopt},
+        {"adaptive gain (4, 0.4, 30)", adaptive}}) {
     const vs::StageResult r = servo(gain);
-    std::printf("02_ibvs_four_points, %-27s %-9s after %zu iterations, sum of squared errors %.3e\n",
-                name, vs::to_string(r.status).c_str(), r.commands,
-                r.e.sumSquare() / (cam.get_px() * cam.get_px()));
+    std::printf(
+        "02_ibvs_four_points, %-27s %-9s after %zu iterations, sum of squared errors %.3e\n", name,
+        vs::to_string(r.status).c_str(), r.commands,
+        r.e.sumSquare() / (cam.get_px() * cam.get_px()));
   }
   return 0;
 }

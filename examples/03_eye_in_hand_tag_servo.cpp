@@ -15,9 +15,9 @@
 // put at the desired pose once, and the corners and the tag pose detected in that view
 // (averaged over a few frames) are the desired features. The detector's small systematic
 // corner error at that pose then cancels at convergence. --goal model uses the exact
-// projection of the desired pose instead, and shows that error. The program prints the final corner error (detected and
-// noise-free) and the camera's pose error against the desired pose, and writes a report
-// folder per law (trace.csv, error.png, last.png with the corner trajectories).
+// projection of the desired pose instead, and shows that error. The program prints the final corner
+// error (detected and noise-free) and the camera's pose error against the desired pose, and writes
+// a report folder per law (trace.csv, error.png, last.png with the corner trajectories).
 //
 // Usage: 03_eye_in_hand_tag_servo [--law ibvs|uvs|pbvs|all] [--goal taught|model]
 //          [--noise GREY] [--blur PX] [--corner-noise PX] [--report DIR] [--check PX MM DEG]
@@ -31,12 +31,12 @@
 #include <optional>
 #include <string>
 
-#include <CLI/CLI.hpp>
 #include <visp3/core/vpImageConvert.h>
 #include <visp3/core/vpImageDraw.h>
 #include <visp3/core/vpMath.h>
 #include <visp3/core/vpVelocityTwistMatrix.h>
 #include <visp3/io/vpImageIo.h>
+#include <CLI/CLI.hpp>
 
 #include <vistask/core/error.hpp>
 #include <vistask/core/look_at.hpp>
@@ -96,9 +96,11 @@ Scene make_scene() {
   s.wall.height = 1.0;
   // Desired: 0.35 m in front of the tag, looking at it; start: off by 6 cm and 12 degrees.
   s.wMc_desired = look_at(centre - vpTranslationVector(0.35, 0, 0), centre);
-  const vpHomogeneousMatrix offset(0.04, -0.03, -0.03, vpMath::rad(6), vpMath::rad(-8), vpMath::rad(10));
+  const vpHomogeneousMatrix offset(0.04, -0.03, -0.03, vpMath::rad(6), vpMath::rad(-8),
+                                   vpMath::rad(10));
   s.wMe_start = s.wMc_desired * offset * s.camera.pose.inverse();
-  s.desired_px = *robots::project_tag_corners(s.camera, s.wMc_desired * s.camera.pose.inverse(), s.tag);
+  s.desired_px =
+      *robots::project_tag_corners(s.camera, s.wMc_desired * s.camera.pose.inverse(), s.tag);
   s.cdMt = s.wMc_desired.inverse() * s.tag.pose * robots::visp_tag_frame();
   return s;
 }
@@ -158,7 +160,8 @@ void teach_goal(Scene& s, const Options& o, int frames) {
     guess = r.tags[0].cMt;
   }
   s.desired_px = mean;
-  const auto cdMt = perception::tag_pose_from_corners(mean, s.camera.intrinsics, s.tag.size_m, guess);
+  const auto cdMt =
+      perception::tag_pose_from_corners(mean, s.camera.intrinsics, s.tag.size_m, guess);
   if (!cdMt) throw vistask::Error("03_eye_in_hand_tag_servo: no pose from the taught corners");
   s.cdMt = cdMt->cMt;
 }
@@ -227,7 +230,8 @@ Outcome run(const std::string& law, const Options& o) {
   std::map<std::string, std::size_t> corner_index;
   for (std::size_t i = 0; i < 4; ++i) {
     corner_index["c" + std::to_string(i)] = i;
-    task = task && tasks::point_to_target("c" + std::to_string(i), tasks::Target::fixed(scene.desired_px[i]));
+    task = task && tasks::point_to_target("c" + std::to_string(i),
+                                          tasks::Target::fixed(scene.desired_px[i]));
   }
 
   vs::ServoParams params;
@@ -243,7 +247,8 @@ Outcome run(const std::string& law, const Options& o) {
   if (law == "ibvs") {
     params.law.singular_threshold = params.law.singular_floor;  // plain pseudo-inverse
     const auto corners = corners_t(scene.tag.size_m);
-    auto depth = [&cMt, corners, corner_index](std::size_t, const std::string& f) -> std::optional<double> {
+    auto depth = [&cMt, corners, corner_index](std::size_t,
+                                               const std::string& f) -> std::optional<double> {
       return (cMt * corners[corner_index.at(f)])[2];
     };
     params.source = vs::JacobianSource::Model;
@@ -276,11 +281,14 @@ Outcome run(const std::string& law, const Options& o) {
     stage.tolerance_m = 1.73e-4;
     stage.tolerance_rad = 1.73e-4;
   }
-  vs::ServoLoop loop(arm, [&](tasks::Views& views) {
-    if (!observe(views)) return false;
-    views.set_pose("cMt", cMt);
-    return true;
-  }, params);
+  vs::ServoLoop loop(
+      arm,
+      [&](tasks::Views& views) {
+        if (!observe(views)) return false;
+        views.set_pose("cMt", cMt);
+        return true;
+      },
+      params);
   const vs::StageResult r = loop.run(stage);
   out.status = vs::to_string(r.status);
   out.iterations = r.commands;
@@ -305,7 +313,8 @@ Outcome run(const std::string& law, const Options& o) {
   vpImage<vpRGBa> C;
   vpImageConvert::convert(I, C);
   for (std::size_t k = 1; k < history.size(); ++k)
-    for (int i = 0; i < 4; ++i) vpImageDraw::drawLine(C, history[k - 1][i], history[k][i], vpColor::red, 1);
+    for (int i = 0; i < 4; ++i)
+      vpImageDraw::drawLine(C, history[k - 1][i], history[k][i], vpColor::red, 1);
   for (int i = 0; i < 4; ++i) vpImageDraw::drawCross(C, scene.desired_px[i], 12, vpColor::green, 2);
   vpImageIo::write(C, dir + "/last.png");
   return out;
@@ -318,26 +327,34 @@ int main(int argc, char** argv) {
   std::string law = "all";
   Options o;
   std::vector<double> bar;
-  app.add_option("--law", law, "ibvs, uvs, pbvs or all")->check(CLI::IsMember({"ibvs", "uvs", "pbvs", "all"}));
-  app.add_option("--goal", o.goal, "taught (detected in a view from the desired pose) or model (exact projection)")
+  app.add_option("--law", law, "ibvs, uvs, pbvs or all")
+      ->check(CLI::IsMember({"ibvs", "uvs", "pbvs", "all"}));
+  app.add_option("--goal", o.goal,
+                 "taught (detected in a view from the desired pose) or model (exact projection)")
       ->check(CLI::IsMember({"taught", "model"}));
-  app.add_option("--noise", o.grey_noise, "image noise sigma [grey levels]")->check(CLI::NonNegativeNumber);
+  app.add_option("--noise", o.grey_noise, "image noise sigma [grey levels]")
+      ->check(CLI::NonNegativeNumber);
   app.add_option("--blur", o.blur, "Gaussian blur sigma [px]")->check(CLI::NonNegativeNumber);
   app.add_option("--corner-noise", o.corner_noise, "noise sigma added to the detected corners [px]")
       ->check(CLI::NonNegativeNumber);
   app.add_option("--report", o.report, "report folder");
-  app.add_option("--check", bar, "PX MM DEG: exit 1 unless every law converges with the true corners within PX "
-                 "and the camera within MM and DEG of the desired pose")->expected(3);
+  app.add_option("--check", bar,
+                 "PX MM DEG: exit 1 unless every law converges with the true corners within PX "
+                 "and the camera within MM and DEG of the desired pose")
+      ->expected(3);
   CLI11_PARSE(app, argc, argv);
   bool ok = true;
   for (const std::string l : {"ibvs", "uvs", "pbvs"}) {
     if (law != "all" && law != l) continue;
     const Outcome r = run(l, o);
-    std::printf("%-4s %-14s %3zu iterations | corners rms %.3f px detected, %.3f px true | "
-                "camera pose error %.2f mm, %.3f deg\n",
-                l.c_str(), r.status.c_str(), r.iterations, r.rms_detected_px, r.rms_true_px, r.dt_mm, r.dr_deg);
+    std::printf(
+        "%-4s %-14s %3zu iterations | corners rms %.3f px detected, %.3f px true | "
+        "camera pose error %.2f mm, %.3f deg\n",
+        l.c_str(), r.status.c_str(), r.iterations, r.rms_detected_px, r.rms_true_px, r.dt_mm,
+        r.dr_deg);
     if (bar.size() == 3)
-      ok = ok && r.status == "Converged" && r.rms_true_px < bar[0] && r.dt_mm < bar[1] && r.dr_deg < bar[2];
+      ok = ok && r.status == "Converged" && r.rms_true_px < bar[0] && r.dt_mm < bar[1] &&
+           r.dr_deg < bar[2];
   }
   std::printf("report in %s/\n", o.report.c_str());
   if (bar.size() == 3) std::printf("check: %s\n", ok ? "passed" : "FAILED");

@@ -26,11 +26,11 @@
 #include <string>
 #include <vector>
 
-#include <CLI/CLI.hpp>
 #include <visp3/core/vpMath.h>
 #include <visp3/core/vpPixelMeterConversion.h>
 #include <visp3/core/vpPoint.h>
 #include <visp3/vision/vpPose.h>
+#include <CLI/CLI.hpp>
 
 #include <vistask/core/error.hpp>
 #include <vistask/perception/calibration_poses.hpp>
@@ -50,11 +50,11 @@ using namespace vistask;
 namespace {
 
 using examples::Bench;
-using examples::Errors;
 using examples::collect;
 using examples::compare;
-using examples::tag_size;
+using examples::Errors;
 using examples::tag_pitch;
+using examples::tag_size;
 
 struct RunResult {
   Errors eye_in_hand_eMc;
@@ -64,8 +64,10 @@ struct RunResult {
 
 void print_refinement(const char* who, const perception::HandEyeRefinement& r) {
   const double f = examples::intrinsics.get_px();
-  std::printf("%s, refined on %zu corners (%zu outliers): reprojection rms %.3f -> %.3f px in %u iterations\n",
-              who, r.observations, r.rejected, r.rms_before * f, r.rms_after * f, r.iterations);
+  std::printf(
+      "%s, refined on %zu corners (%zu outliers): reprojection rms %.3f -> %.3f px in %u "
+      "iterations\n",
+      who, r.observations, r.rejected, r.rms_before * f, r.rms_after * f, r.iterations);
 }
 
 // The closed forms (vpHandEyeCalibration, Shah), then, with `refine`, the reprojection
@@ -78,14 +80,13 @@ RunResult run(double noise_px, unsigned poses, unsigned seed, bool verbose, bool
     vpHomogeneousMatrix eMc = perception::calibrate_eye_in_hand(data.samples);
     if (verbose) {
       const Errors e = compare(eMc, bench.eMc());
-      std::printf("eye-in-hand, vpHandEyeCalibration: error %.3f mm, %.4f deg\n", e.translation_m * 1e3,
-                  vpMath::deg(e.rotation_rad));
+      std::printf("eye-in-hand, vpHandEyeCalibration: error %.3f mm, %.4f deg\n",
+                  e.translation_m * 1e3, vpMath::deg(e.rotation_rad));
     }
     if (refine) {
       const perception::EyeInHandRefined fine = perception::refine_eye_in_hand(data.samples, eMc);
       eMc = fine.eMc;
-      if (verbose)
-        print_refinement("eye-in-hand", fine.report);
+      if (verbose) print_refinement("eye-in-hand", fine.report);
     }
     out.eye_in_hand_eMc = compare(eMc, bench.eMc());
     out.eye_in_hand_eMc.kept = static_cast<unsigned>(data.samples.size());
@@ -94,10 +95,18 @@ RunResult run(double noise_px, unsigned poses, unsigned seed, bool verbose, bool
       std::printf("eye-in-hand: %u of %u poses kept (%u unreachable, %u tag not detected)\n",
                   out.eye_in_hand_eMc.kept, data.attempted, data.move_failures, data.not_detected);
       std::printf("  eMc estimated (t [m], theta-u [deg]): %s\n",
-                  [&] { vpPoseVector p(eMc); char b[160]; std::snprintf(b, sizeof b, "%.5f %.5f %.5f  %.4f %.4f %.4f", p[0], p[1], p[2], vpMath::deg(p[3]), vpMath::deg(p[4]), vpMath::deg(p[5])); return std::string(b); }().c_str());
+                  [&] {
+                    vpPoseVector p(eMc);
+                    char b[160];
+                    std::snprintf(b, sizeof b, "%.5f %.5f %.5f  %.4f %.4f %.4f", p[0], p[1], p[2],
+                                  vpMath::deg(p[3]), vpMath::deg(p[4]), vpMath::deg(p[5]));
+                    return std::string(b);
+                  }()
+                      .c_str());
       std::printf("  error: %.3f mm, %.4f deg; residual rms %.3f mm, %.4f deg\n",
-                  out.eye_in_hand_eMc.translation_m * 1e3, vpMath::deg(out.eye_in_hand_eMc.rotation_rad),
-                  rep.rms_translation_m * 1e3, vpMath::deg(rep.rms_rotation_rad));
+                  out.eye_in_hand_eMc.translation_m * 1e3,
+                  vpMath::deg(out.eye_in_hand_eMc.rotation_rad), rep.rms_translation_m * 1e3,
+                  vpMath::deg(rep.rms_rotation_rad));
     }
   }
   {
@@ -112,12 +121,12 @@ RunResult run(double noise_px, unsigned poses, unsigned seed, bool verbose, bool
     if (refine) {
       const perception::EyeToHandRefined fine = perception::refine_eye_to_hand(data.samples, r);
       r = fine.calibration;
-      if (verbose)
-        print_refinement("eye-to-hand", fine.report);
+      if (verbose) print_refinement("eye-to-hand", fine.report);
     }
     out.eye_to_hand_wMc = compare(r.wMc, bench.wMc());
     out.eye_to_hand_eMt = compare(r.eMt, bench.eMt());
-    out.eye_to_hand_wMc.kept = out.eye_to_hand_eMt.kept = static_cast<unsigned>(data.samples.size());
+    out.eye_to_hand_wMc.kept = out.eye_to_hand_eMt.kept =
+        static_cast<unsigned>(data.samples.size());
     if (verbose) {
       const auto rep = perception::eye_to_hand_residuals(data.samples, r);
       std::printf("eye-to-hand: %u of %u poses kept (%u unreachable, %u tag not detected)\n",
@@ -125,15 +134,17 @@ RunResult run(double noise_px, unsigned poses, unsigned seed, bool verbose, bool
       std::printf("  wMc error: %.3f mm, %.4f deg\n", out.eye_to_hand_wMc.translation_m * 1e3,
                   vpMath::deg(out.eye_to_hand_wMc.rotation_rad));
       std::printf("  eMt error: %.3f mm, %.4f deg; residual rms %.3f mm, %.4f deg\n",
-                  out.eye_to_hand_eMt.translation_m * 1e3, vpMath::deg(out.eye_to_hand_eMt.rotation_rad),
-                  rep.rms_translation_m * 1e3, vpMath::deg(rep.rms_rotation_rad));
+                  out.eye_to_hand_eMt.translation_m * 1e3,
+                  vpMath::deg(out.eye_to_hand_eMt.rotation_rad), rep.rms_translation_m * 1e3,
+                  vpMath::deg(rep.rms_rotation_rad));
     }
   }
   return out;
 }
 
 // Mean and maximum over seeds 1..trials of one table row.
-void table_row(const char* label, double noise_px, unsigned poses, unsigned trials, bool refine = true) {
+void table_row(const char* label, double noise_px, unsigned poses, unsigned trials,
+               bool refine = true) {
   double s[6] = {0}, m[6] = {0};
   unsigned refused = 0;
   for (unsigned seed = 1; seed <= trials; ++seed) {
@@ -144,9 +155,10 @@ void table_row(const char* label, double noise_px, unsigned poses, unsigned tria
       ++refused;
       continue;
     }
-    const double v[6] = {r.eye_in_hand_eMc.translation_m * 1e3, vpMath::deg(r.eye_in_hand_eMc.rotation_rad),
-                         r.eye_to_hand_wMc.translation_m * 1e3, vpMath::deg(r.eye_to_hand_wMc.rotation_rad),
-                         r.eye_to_hand_eMt.translation_m * 1e3, vpMath::deg(r.eye_to_hand_eMt.rotation_rad)};
+    const double v[6] = {
+        r.eye_in_hand_eMc.translation_m * 1e3, vpMath::deg(r.eye_in_hand_eMc.rotation_rad),
+        r.eye_to_hand_wMc.translation_m * 1e3, vpMath::deg(r.eye_to_hand_wMc.rotation_rad),
+        r.eye_to_hand_eMt.translation_m * 1e3, vpMath::deg(r.eye_to_hand_eMt.rotation_rad)};
     for (int k = 0; k < 6; ++k) {
       s[k] += v[k];
       m[k] = std::max(m[k], v[k]);
@@ -154,8 +166,10 @@ void table_row(const char* label, double noise_px, unsigned poses, unsigned tria
   }
   const unsigned ok = trials - refused;
   for (double& x : s) x /= ok > 0 ? ok : 1;
-  std::printf("| %s (%u/%u runs) | %.3f / %.3f | %.4f / %.4f | %.3f / %.3f | %.4f / %.4f | %.3f / %.3f | %.4f / %.4f |\n",
-              label, ok, trials, s[0], m[0], s[1], m[1], s[2], m[2], s[3], m[3], s[4], m[4], s[5], m[5]);
+  std::printf(
+      "| %s (%u/%u runs) | %.3f / %.3f | %.4f / %.4f | %.3f / %.3f | %.4f / %.4f | %.3f / %.3f | "
+      "%.4f / %.4f |\n",
+      label, ok, trials, s[0], m[0], s[1], m[1], s[2], m[2], s[3], m[3], s[4], m[4], s[5], m[5]);
   std::fflush(stdout);
 }
 
@@ -166,7 +180,8 @@ int main(int argc, char** argv) {
   double noise_px = 0.3;
   unsigned poses = 12, seed = 1, trials = 5;
   bool table = false;
-  app.add_option("--noise", noise_px, "Gaussian noise on the tag corners [px]")->check(CLI::NonNegativeNumber);
+  app.add_option("--noise", noise_px, "Gaussian noise on the tag corners [px]")
+      ->check(CLI::NonNegativeNumber);
   app.add_option("--poses", poses, "Number of calibration poses")->check(CLI::Range(3u, 100u));
   app.add_option("--seed", seed, "Seed of the poses and the noise");
   app.add_flag("--table", table, "Print the error tables of docs/performance.md");
@@ -181,9 +196,11 @@ int main(int argc, char** argv) {
       return 0;
     }
     const char* header =
-        "| %s | eye-in-hand eMc [mm] | eMc [deg] | eye-to-hand wMc [mm] | wMc [deg] | eMt [mm] | eMt [deg] |\n"
+        "| %s | eye-in-hand eMc [mm] | eMc [deg] | eye-to-hand wMc [mm] | wMc [deg] | eMt [mm] | "
+        "eMt [deg] |\n"
         "|---|---|---|---|---|---|---|\n";
-    std::printf("Error versus corner noise, 12 poses, refined (mean / max over seeds 1..%u)\n\n", trials);
+    std::printf("Error versus corner noise, 12 poses, refined (mean / max over seeds 1..%u)\n\n",
+                trials);
     std::printf(header, "noise [px]");
     for (double n : {0.0, 0.3, 1.0}) {
       char label[32];
@@ -193,7 +210,9 @@ int main(int argc, char** argv) {
     std::printf("\nError versus number of poses, 0.3 px (mean / max over seeds 1..%u)\n\n", trials);
     std::printf(header, "poses");
     for (unsigned k : {5u, 8u, 12u, 15u}) table_row(std::to_string(k).c_str(), 0.3, k, trials);
-    std::printf("\nThe closed forms alone (no refinement), 12 poses (mean / max over seeds 1..%u)\n\n", trials);
+    std::printf(
+        "\nThe closed forms alone (no refinement), 12 poses (mean / max over seeds 1..%u)\n\n",
+        trials);
     std::printf(header, "noise [px]");
     for (double n : {0.0, 0.3, 1.0}) {
       char label[32];

@@ -23,8 +23,8 @@
 #include <map>
 #include <string>
 
-#include <CLI/CLI.hpp>
 #include <visp3/core/vpThetaUVector.h>
+#include <CLI/CLI.hpp>
 
 #include <vistask/core/random.hpp>
 #include <vistask/perception/dot_tracker.hpp>
@@ -44,8 +44,8 @@ namespace {
 
 // The pixel of a world point seen by the camera with the end-effector at wMe (nothing when
 // behind the camera).
-bool project(const robots::Camera& cam, const vpHomogeneousMatrix& wMe, const vpTranslationVector& p_w,
-             vpImagePoint& ip) {
+bool project(const robots::Camera& cam, const vpHomogeneousMatrix& wMe,
+             const vpTranslationVector& p_w, vpImagePoint& ip) {
   const vpTranslationVector p_c = cam.wMc(wMe).inverse() * p_w;
   if (p_c[2] <= 0.01) return false;
   const vpCameraParameters& K = cam.intrinsics;
@@ -164,24 +164,31 @@ int main(int argc, char** argv) {
   params.q_min = arm_model->q_min();
   params.q_max = arm_model->q_max();
 
-  vs::ServoLoop loop(arm, [&](tasks::Views& views) {
-    renderer.render(cam, arm.wMe(), dots, {}, std::nullopt, I);
-    const perception::TrackResult tracked = tracker.track(I);
-    views = tasks::Views(1);
-    examples::fill_view(tracked, views[0]);
-    return true;
-  }, params);
+  vs::ServoLoop loop(
+      arm,
+      [&](tasks::Views& views) {
+        renderer.render(cam, arm.wMe(), dots, {}, std::nullopt, I);
+        const perception::TrackResult tracked = tracker.track(I);
+        views = tasks::Views(1);
+        examples::fill_view(tracked, views[0]);
+        return true;
+      },
+      params);
 
   vs::Stage stage;
   stage.name = "dots";
-  for (const auto& [name, target] : desired) stage.task = stage.task && tasks::point_to_target(name, target);
+  for (const auto& [name, target] : desired)
+    stage.task = stage.task && tasks::point_to_target(name, target);
   stage.tolerance_px = 0.2;
   stage.max_iterations = 600;
 
   double dq_max = 0.0;
-  for (unsigned i = 0; i < q_start.size(); ++i) dq_max = std::max(dq_max, std::abs(q_start[i] - q_goal[i]));
-  std::printf("05_uvs_eye_in_hand_dots: viper850, 4 vpDot2 dots, start %.3f rad from q_goal (largest joint)\n",
-              dq_max);
+  for (unsigned i = 0; i < q_start.size(); ++i)
+    dq_max = std::max(dq_max, std::abs(q_start[i] - q_goal[i]));
+  std::printf(
+      "05_uvs_eye_in_hand_dots: viper850, 4 vpDot2 dots, start %.3f rad from q_goal (largest "
+      "joint)\n",
+      dq_max);
   const vs::StageResult r = loop.run(stage);
   const vpHomogeneousMatrix cdMc = wMc_goal.inverse() * cam.wMc(arm.wMe());
   const double angle = vpThetaUVector(cdMc.getRotationMatrix()).getTheta();

@@ -21,10 +21,10 @@
 #include <string>
 #include <vector>
 
-#include <CLI/CLI.hpp>
 #include <visp3/core/vpFont.h>
 #include <visp3/core/vpImageDraw.h>
 #include <visp3/io/vpImageIo.h>
+#include <CLI/CLI.hpp>
 
 #include <vistask/perception/cloud.hpp>
 #include <vistask/perception/tabletop.hpp>
@@ -57,7 +57,8 @@ struct Truth {
   std::size_t valid{0};
 };
 
-std::map<std::uint16_t, Truth> ground_truth(const robots::RgbdFrame& frame, const perception::OrganisedCloud& cloud) {
+std::map<std::uint16_t, Truth> ground_truth(const robots::RgbdFrame& frame,
+                                            const perception::OrganisedCloud& cloud) {
   std::map<std::uint16_t, Truth> out;
   for (unsigned v = 0; v < frame.height(); ++v) {
     for (unsigned u = 0; u < frame.width(); ++u) {
@@ -77,7 +78,8 @@ std::map<std::uint16_t, Truth> ground_truth(const robots::RgbdFrame& frame, cons
 double iou(const std::vector<std::uint32_t>& a, const std::vector<std::uint32_t>& b) {
   std::vector<std::uint32_t> common;
   std::set_intersection(a.begin(), a.end(), b.begin(), b.end(), std::back_inserter(common));
-  return static_cast<double>(common.size()) / static_cast<double>(a.size() + b.size() - common.size());
+  return static_cast<double>(common.size()) /
+         static_cast<double>(a.size() + b.size() - common.size());
 }
 
 // Pixels of a region that have a 4-neighbour outside it.
@@ -98,21 +100,22 @@ struct Report {
   double worst_centroid_mm{0.0};
 };
 
-Report report(const char* name, const perception::TabletopResult& result, const robots::TabletopScene& scene,
-              const std::map<std::uint16_t, Truth>& truth) {
+Report report(const char* name, const perception::TabletopResult& result,
+              const robots::TabletopScene& scene, const std::map<std::uint16_t, Truth>& truth) {
   Report rep;
-  std::printf("\n%s: %s, plane n = (%.3f, %.3f, %.3f), d = %.3f m, %zu inliers, %zu objects\n", name,
-              perception::to_string(result.status).c_str(), result.plane.normal[0], result.plane.normal[1],
-              result.plane.normal[2], result.plane.d, result.plane.inliers, result.objects.size());
-  std::printf("  %-3s %-8s %-22s %7s %6s %7s %-22s\n", "id", "shape", "size [cm]", "pixels", "IoU", "dc[mm]",
-              "box extents [cm]");
+  std::printf("\n%s: %s, plane n = (%.3f, %.3f, %.3f), d = %.3f m, %zu inliers, %zu objects\n",
+              name, perception::to_string(result.status).c_str(), result.plane.normal[0],
+              result.plane.normal[1], result.plane.normal[2], result.plane.d, result.plane.inliers,
+              result.objects.size());
+  std::printf("  %-3s %-8s %-22s %7s %6s %7s %-22s\n", "id", "shape", "size [cm]", "pixels", "IoU",
+              "dc[mm]", "box extents [cm]");
   std::vector<char> used(result.objects.size(), 0);
   for (const std::uint16_t id : scene.object_ids) {
     const robots::SceneSolid* solid = scene.scene.find(id);
     const auto it = truth.find(id);
     const std::size_t seen = it == truth.end() ? 0 : it->second.valid;
-    std::printf("  %-3u %-8s %5.1f x %5.1f x %5.1f  %7zu", id, shape_name(solid->shape), 100 * solid->size[0],
-                100 * solid->size[1], 100 * solid->size[2], seen);
+    std::printf("  %-3u %-8s %5.1f x %5.1f x %5.1f  %7zu", id, shape_name(solid->shape),
+                100 * solid->size[0], 100 * solid->size[1], 100 * solid->size[2], seen);
     if (seen == 0) {
       std::printf("  not in view\n");
       continue;
@@ -124,11 +127,13 @@ Report report(const char* name, const perception::TabletopResult& result, const 
       if (o > best_iou) best_iou = o, best = static_cast<int>(k);
     }
     // The acceptance bar's objects: at least 4 cm across and 200 visible points.
-    const double across = std::min(solid->size[0], solid->shape == robots::Shape::Box ? solid->size[1] : solid->size[0]);
+    const double across = std::min(
+        solid->size[0], solid->shape == robots::Shape::Box ? solid->size[1] : solid->size[0]);
     const bool counted = across >= 0.04 && seen >= 200;
     rep.expected += counted;
     if (best < 0 || best_iou < 0.5) {
-      std::printf(" %6.2f   missed%s\n", best_iou, counted ? "" : " (below the bar: small or hidden)");
+      std::printf(" %6.2f   missed%s\n", best_iou,
+                  counted ? "" : " (below the bar: small or hidden)");
       continue;
     }
     used[static_cast<std::size_t>(best)] = 1;
@@ -138,19 +143,21 @@ Report report(const char* name, const perception::TabletopResult& result, const 
       ++rep.matched;
       rep.worst_centroid_mm = std::max(rep.worst_centroid_mm, dc);
     }
-    std::printf(" %6.2f %7.1f  %5.1f x %5.1f x %5.1f   #%d\n", best_iou, dc, 100 * o.extents[0], 100 * o.extents[1],
-                100 * o.extents[2], best + 1);
+    std::printf(" %6.2f %7.1f  %5.1f x %5.1f x %5.1f   #%d\n", best_iou, dc, 100 * o.extents[0],
+                100 * o.extents[1], 100 * o.extents[2], best + 1);
   }
   for (std::size_t k = 0; k < result.objects.size(); ++k) {
     if (used[k]) continue;
     ++rep.spurious;
     const auto& c = result.objects[k].centroid;
-    std::printf("  spurious #%zu: %zu pixels at (%.3f, %.3f, %.3f) m\n", k + 1, result.objects[k].pixels.size(), c[0],
-                c[1], c[2]);
+    std::printf("  spurious #%zu: %zu pixels at (%.3f, %.3f, %.3f) m\n", k + 1,
+                result.objects[k].pixels.size(), c[0], c[1], c[2]);
   }
-  std::printf("  %d of %d objects (>= 4 cm, >= 200 points) found with IoU >= 0.8, worst centroid error %.1f mm, "
-              "%d spurious\n",
-              rep.matched, rep.expected, rep.worst_centroid_mm, rep.spurious);
+  std::printf(
+      "  %d of %d objects (>= 4 cm, >= 200 points) found with IoU >= 0.8, worst centroid error "
+      "%.1f mm, "
+      "%d spurious\n",
+      rep.matched, rep.expected, rep.worst_centroid_mm, rep.spurious);
   return rep;
 }
 
@@ -171,10 +178,12 @@ int main(int argc, char** argv) {
   sp.seed = seed;
   robots::RgbdSensor sensor(sp);
   const robots::RgbdFrame frame = sensor.render(scene.scene, scene.wMk);
-  const perception::OrganisedCloud cloud = perception::cloud_from_depth(frame.depth, frame.colour, frame.intrinsics);
+  const perception::OrganisedCloud cloud =
+      perception::cloud_from_depth(frame.depth, frame.colour, frame.intrinsics);
   const vpTranslationVector k_T = scene.wMk.getTranslationVector();
-  std::printf("tabletop seed %u: %zu objects, sensor %.2f m above the floor, %zu of %u pixels with depth\n", seed,
-              scene.object_ids.size(), k_T[2], cloud.valid_count(), frame.width() * frame.height());
+  std::printf(
+      "tabletop seed %u: %zu objects, sensor %.2f m above the floor, %zu of %u pixels with depth\n",
+      seed, scene.object_ids.size(), k_T[2], cloud.valid_count(), frame.width() * frame.height());
 
   perception::TabletopParams params;
   const vpColVector z_w{0.0, 0.0, 1.0};
@@ -194,8 +203,8 @@ int main(int argc, char** argv) {
 
   vpImage<vpRGBa> I = frame.colour;
   const vpFont font(20);
-  const vpColor palette[] = {vpColor::red, vpColor::green, vpColor::blue, vpColor::yellow, vpColor::cyan,
-                             vpColor::purple, vpColor::orange, vpColor::white};
+  const vpColor palette[] = {vpColor::red,  vpColor::green,  vpColor::blue,   vpColor::yellow,
+                             vpColor::cyan, vpColor::purple, vpColor::orange, vpColor::white};
   for (std::size_t k = 0; k < fast.objects.size(); ++k) {
     const vpColor& colour = palette[k % 8];
     outline(I, fast.objects[k].pixels, colour);
@@ -208,6 +217,7 @@ int main(int argc, char** argv) {
     }
   }
   vpImageIo::write(I, out);
-  std::printf("\nimage: %s (fast path's objects outlined, crosses at their top points)\n", out.c_str());
+  std::printf("\nimage: %s (fast path's objects outlined, crosses at their top points)\n",
+              out.c_str());
   return 0;
 }

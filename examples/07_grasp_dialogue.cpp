@@ -24,8 +24,8 @@
 
 #include <CLI/CLI.hpp>
 
-#include <vistask/robots/scenes/hexagon_scene.hpp>
 #include <vistask/robots/arms/simulated_arm.hpp>
+#include <vistask/robots/scenes/hexagon_scene.hpp>
 #include <vistask/vs/state_machine.hpp>
 
 using namespace vistask;
@@ -55,10 +55,13 @@ int main(int argc, char** argv) {
   robots::SimulatedArm arm(scene.arm, vpHomogeneousMatrix(), params.dt);
   arm.setPosition(vpRobot::JOINT_STATE, scene.q_pregrasp);
   robots::NoiseSource noise({0.1, seed});
-  vs::ServoLoop loop(arm, [&](tasks::Views& v) {
-    v = scene.rig.project(arm.wMe(), scene.markers, &noise);
-    return true;
-  }, params);
+  vs::ServoLoop loop(
+      arm,
+      [&](tasks::Views& v) {
+        v = scene.rig.project(arm.wMe(), scene.markers, &noise);
+        return true;
+      },
+      params);
 
   vs::StateMachine dialogue;
   dialogue.moving("approach", {"approach", scene.approach_task(), 2.0, 300})
@@ -96,7 +99,8 @@ int main(int argc, char** argv) {
     }
   }
   const bool done = dialogue.current() == "done";
-  std::printf("07_grasp_dialogue: %s after %zu steps; gripper points within %.2f mm of their grasp goals\n",
-              dialogue.current().c_str(), steps, 1e3 * scene.gripper_error_m(arm.wMe()));
+  std::printf(
+      "07_grasp_dialogue: %s after %zu steps; gripper points within %.2f mm of their grasp goals\n",
+      dialogue.current().c_str(), steps, 1e3 * scene.gripper_error_m(arm.wMe()));
   return done ? 0 : 1;
 }

@@ -34,7 +34,6 @@
 
 namespace vistask::examples {
 
-
 // A 3 x 3 board of 36h11 tags (ids 0..8): one tag's pose from 4 corners at 0.3 px is
 // good to a few tenths of a degree only, the board's from 36 corners over 0.19 m is not.
 inline const double tag_size = 0.05;   // black square [m]
@@ -43,7 +42,7 @@ inline const vpCameraParameters intrinsics(800.0, 800.0, 320.0, 240.0);
 
 // Ground truth of the two set-ups (the calibration does not see these).
 inline const vpHomogeneousMatrix eMc_true(0.04, -0.03, 0.07, vpMath::rad(4.0), vpMath::rad(-6.0),
-                                   vpMath::rad(92.0));
+                                          vpMath::rad(92.0));
 // Eye-to-hand camera: in front of the arm, looking back at the tool.
 inline const vpTranslationVector eye_w(0.95, 0.08, 0.29);
 inline const vpTranslationVector target_w(0.55, 0.0, 0.40);
@@ -59,7 +58,8 @@ struct Errors {
 
 inline Errors compare(const vpHomogeneousMatrix& estimate, const vpHomogeneousMatrix& truth) {
   Errors e;
-  e.translation_m = (estimate.getTranslationVector() - truth.getTranslationVector()).frobeniusNorm();
+  e.translation_m =
+      (estimate.getTranslationVector() - truth.getTranslationVector()).frobeniusNorm();
   const vpThetaUVector tu(truth.getRotationMatrix().t() * estimate.getRotationMatrix());
   e.rotation_rad = std::sqrt(tu.sumSquare());
   return e;

@@ -88,13 +88,16 @@ void write_camera_image(const vs::Trace& trace, std::size_t index, const robots:
       const vpImagePoint *pa = last.find(a), *pb = last.find(b);
       if (!pa || !pb) continue;
       vpImagePoint s, t;
-      if (auto l = tasks::ImageLine::through(*pa, *pb); l && clip_line(*l, camera.width, camera.height, s, t))
+      if (auto l = tasks::ImageLine::through(*pa, *pb);
+          l && clip_line(*l, camera.width, camera.height, s, t))
         vpImageDraw::drawLine(image, s, t, vpColor::blue, 1);
     }
     for (const auto& name : overlay.targets)
-      if (const vpImagePoint* p = last.find(name)) vpImageDraw::drawCross(image, *p, 12, vpColor::darkGreen, 2);
+      if (const vpImagePoint* p = last.find(name))
+        vpImageDraw::drawCross(image, *p, 12, vpColor::darkGreen, 2);
     for (const auto& name : overlay.tracked)
-      if (const vpImagePoint* p = last.find(name)) vpImageDraw::drawCircle(image, *p, 4, vpColor::red, 2);
+      if (const vpImagePoint* p = last.find(name))
+        vpImageDraw::drawCircle(image, *p, 4, vpColor::red, 2);
   }
   try {
     vpImageIo::write(image, path);

@@ -47,7 +47,9 @@ void DotTrackerParams::validate() const {
                 " must be finite and >= 0");
 }
 
-DotTracker::DotTracker(const DotTrackerParams& params) : params_(params) { params_.validate(); }
+DotTracker::DotTracker(const DotTrackerParams& params) : params_(params) {
+  params_.validate();
+}
 
 void DotTracker::configure(vpDot2& blob) const {
   blob.setGraphics(false);

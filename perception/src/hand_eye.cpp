@@ -6,14 +6,14 @@
 #include <sstream>
 #include <string>
 
-#include <Eigen/Dense>
-#include <opencv2/calib3d.hpp>
-#include <opencv2/core.hpp>
 #include <visp3/core/vpExponentialMap.h>
 #include <visp3/core/vpMath.h>
 #include <visp3/core/vpRotationMatrix.h>
 #include <visp3/core/vpThetaUVector.h>
 #include <visp3/vision/vpHandEyeCalibration.h>
+#include <Eigen/Dense>
+#include <opencv2/calib3d.hpp>
+#include <opencv2/core.hpp>
 
 #include <vistask/core/error.hpp>
 
@@ -51,7 +51,8 @@ cv::Mat to_cv_translation(const vpHomogeneousMatrix& M) {
 vpHomogeneousMatrix from_cv(const cv::Mat& R, const cv::Mat& t) {
   vpRotationMatrix Rv;
   for (unsigned i = 0; i < 3; ++i)
-    for (unsigned j = 0; j < 3; ++j) Rv[i][j] = R.at<double>(static_cast<int>(i), static_cast<int>(j));
+    for (unsigned j = 0; j < 3; ++j)
+      Rv[i][j] = R.at<double>(static_cast<int>(i), static_cast<int>(j));
   // Re-orthonormalise: OpenCV's least-squares rotation is orthonormal to ~1e-12 only.
   Rv = vpRotationMatrix(vpThetaUVector(Rv));
   const vpTranslationVector tv(t.at<double>(0), t.at<double>(1), t.at<double>(2));
@@ -134,9 +135,11 @@ void check_hand_eye_data(const std::vector<HandEyeSample>& samples, const HandEy
       widest = std::max(widest, std::acos(c));
     }
   if (widest <= check.axis_tolerance_rad)
-    throw Error("hand-eye calibration: rotations about one axis only (relative rotation axes "
-                "within " + deg(widest) + " of each other, need more than " +
-                deg(check.axis_tolerance_rad) + "); rotate about a second axis");
+    throw Error(
+        "hand-eye calibration: rotations about one axis only (relative rotation axes "
+        "within " +
+        deg(widest) + " of each other, need more than " + deg(check.axis_tolerance_rad) +
+        "); rotate about a second axis");
 }
 
 vpHomogeneousMatrix calibrate_eye_in_hand(const std::vector<HandEyeSample>& samples,
@@ -221,13 +224,13 @@ HandEyeCollection collect_hand_eye_samples(
     const std::function<std::optional<vpHomogeneousMatrix>()>& read_wMe,
     const std::function<std::optional<vpHomogeneousMatrix>()>& measure_cMt) {
   if (!measure_cMt) throw Error("collect_hand_eye_samples: measure_cMt is empty");
-  return collect_hand_eye_samples(targets, move_to, read_wMe,
-                                  std::function<std::optional<TargetView>()>(
-                                      [&]() -> std::optional<TargetView> {
-                                        const auto cMt = measure_cMt();
-                                        if (!cMt) return std::nullopt;
-                                        return TargetView{*cMt, {}};
-                                      }));
+  return collect_hand_eye_samples(
+      targets, move_to, read_wMe,
+      std::function<std::optional<TargetView>()>([&]() -> std::optional<TargetView> {
+        const auto cMt = measure_cMt();
+        if (!cMt) return std::nullopt;
+        return TargetView{*cMt, {}};
+      }));
 }
 
 HandEyeCollection collect_hand_eye_samples(
@@ -320,7 +323,8 @@ HandEyeRefinement levenberg_marquardt(const TwoPoseProblem& p, vpHomogeneousMatr
   Eigen::MatrixXd J(n, 12);
   HandEyeRefinement rep;
   rep.observations = static_cast<std::size_t>(n / 2);
-  if (!residuals(p, A, B, r)) throw Error("refine hand-eye: a target point is behind the camera at the initial guess");
+  if (!residuals(p, A, B, r))
+    throw Error("refine hand-eye: a target point is behind the camera at the initial guess");
   double cost = r.squaredNorm();
   rep.rms_before = std::sqrt(cost / static_cast<double>(n));
   double mu = 1e-3;
@@ -332,7 +336,8 @@ HandEyeRefinement levenberg_marquardt(const TwoPoseProblem& p, vpHomogeneousMatr
       d[j] = h;
       const vpHomogeneousMatrix Aj = j < 6 ? compose(A, d, 0) : A;
       const vpHomogeneousMatrix Bj = j < 6 ? B : compose(B, d, 6);
-      if (!residuals(p, Aj, Bj, r_plus)) throw Error("refine hand-eye: a target point is behind the camera");
+      if (!residuals(p, Aj, Bj, r_plus))
+        throw Error("refine hand-eye: a target point is behind the camera");
       J.col(j) = (r_plus - r) / h;
     }
     const Eigen::MatrixXd H = J.transpose() * J;
@@ -415,9 +420,10 @@ void check_points(const std::vector<HandEyeSample>& samples, const char* who) {
                   " target points; the refinement needs at least 4 per sample");
     }
     for (const auto& o : samples[i].points) {
-      if (!std::isfinite(o.X) || !std::isfinite(o.Y) || !std::isfinite(o.Z) || !std::isfinite(o.x) ||
-          !std::isfinite(o.y))
-        throw Error(std::string(who) + ": sample " + std::to_string(i) + " has a non-finite target point");
+      if (!std::isfinite(o.X) || !std::isfinite(o.Y) || !std::isfinite(o.Z) ||
+          !std::isfinite(o.x) || !std::isfinite(o.y))
+        throw Error(std::string(who) + ": sample " + std::to_string(i) +
+                    " has a non-finite target point");
     }
   }
 }
@@ -451,7 +457,8 @@ EyeInHandRefined refine_eye_in_hand(const std::vector<HandEyeSample>& samples,
                                     const vpHomogeneousMatrix& eMc, const HandEyeDataCheck& check) {
   check_hand_eye_data(samples, check);
   check_points(samples, "refine_eye_in_hand");
-  if (!eMc.isAnHomogeneousMatrix(1e-4)) throw Error("refine_eye_in_hand: the initial eMc is not a rigid transform");
+  if (!eMc.isAnHomogeneousMatrix(1e-4))
+    throw Error("refine_eye_in_hand: the initial eMc is not a rigid transform");
   std::vector<vpHomogeneousMatrix> wMt;
   for (const auto& s : samples) wMt.push_back(s.wMe * eMc * s.cMt);
   EyeInHandRefined out;

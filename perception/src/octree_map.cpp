@@ -224,8 +224,7 @@ class MapTree : public octomap::OccupancyOcTreeBase<PoolNode> {
 //! descending from the deepest ancestor shared with the previous code instead of from the
 //! root: in depth-first order every node on the way is visited once. Requires a tree that
 //! was never pruned (every node without children is a leaf at the finest depth).
-void set_leaves(MapTree& tree, const std::uint64_t* begin, const std::uint64_t* end,
-                float value) {
+void set_leaves(MapTree& tree, const std::uint64_t* begin, const std::uint64_t* end, float value) {
   if (begin == end) return;
   PoolNode* path[tree_depth + 1];
   path[0] = tree.pooled_root();

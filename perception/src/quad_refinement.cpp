@@ -13,11 +13,21 @@ namespace {
 struct P2 {
   double u, v;
 };
-P2 operator+(P2 a, P2 b) { return {a.u + b.u, a.v + b.v}; }
-P2 operator-(P2 a, P2 b) { return {a.u - b.u, a.v - b.v}; }
-P2 operator*(double s, P2 a) { return {s * a.u, s * a.v}; }
-double dot(P2 a, P2 b) { return a.u * b.u + a.v * b.v; }
-double cross(P2 a, P2 b) { return a.u * b.v - a.v * b.u; }
+P2 operator+(P2 a, P2 b) {
+  return {a.u + b.u, a.v + b.v};
+}
+P2 operator-(P2 a, P2 b) {
+  return {a.u - b.u, a.v - b.v};
+}
+P2 operator*(double s, P2 a) {
+  return {s * a.u, s * a.v};
+}
+double dot(P2 a, P2 b) {
+  return a.u * b.u + a.v * b.v;
+}
+double cross(P2 a, P2 b) {
+  return a.u * b.v - a.v * b.u;
+}
 
 // Bilinear grey level at (u, v) (pixel centres on integers); false outside the image.
 bool sample(const vpImage<unsigned char>& I, double u, double v, double& out) {
@@ -52,7 +62,8 @@ void QuadRefinementParams::validate() const {
   positive(max_shift_px, "max_shift_px");
   if (!(end_margin >= 0.0 && end_margin < 0.5))
     throw Error(who + "end_margin = " + format_value(end_margin) + " is not in [0, 0.5)");
-  if (max_profiles < 4) throw Error(who + "max_profiles = " + std::to_string(max_profiles) + " is below 4");
+  if (max_profiles < 4)
+    throw Error(who + "max_profiles = " + std::to_string(max_profiles) + " is below 4");
   if (!(min_contrast >= 0.0) || !std::isfinite(min_contrast))
     throw Error(who + "min_contrast = " + format_value(min_contrast) + " is not >= 0");
 }
@@ -112,7 +123,8 @@ QuadRefinement refine_quad_corners(const vpImage<unsigned char>& I,
       const P2 p = a + t * d;
       bool inside = true;
       for (int j = 0; j < m && inside; ++j)
-        inside = sample(I, p.u + (-w + (j + 0.5) * step) * n.u, p.v + (-w + (j + 0.5) * step) * n.v, f[j]);
+        inside = sample(I, p.u + (-w + (j + 0.5) * step) * n.u, p.v + (-w + (j + 0.5) * step) * n.v,
+                        f[j]);
       if (!inside) continue;
       double lo = 0, hi = 0;
       int nlo = 0, nhi = 0;

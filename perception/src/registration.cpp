@@ -22,7 +22,8 @@ Eigen::Matrix3Xd to_matrix(const std::vector<vpColVector>& points, const char* n
     }
     for (unsigned k = 0; k < 3; ++k) {
       if (!std::isfinite(p[k]))
-        throw Error(std::string("register_points: ") + name + "[" + std::to_string(i) + "] is not finite");
+        throw Error(std::string("register_points: ") + name + "[" + std::to_string(i) +
+                    "] is not finite");
       M(k, static_cast<Eigen::Index>(i)) = p[k];
     }
   }
@@ -60,8 +61,9 @@ Registration register_points(const std::vector<vpColVector>& points_a,
   for (const auto& [M, name] : {std::make_pair(&A, "points_a"), std::make_pair(&B, "points_b")}) {
     const double s = spread_across_line(*M);
     if (!(s > min_spread_m)) {
-      throw Error(std::string("register_points: ") + name + " are collinear (spread across their line " +
-                  mm(s) + ", needs more than " + mm(min_spread_m) + "): the rotation about that line is free");
+      throw Error(std::string("register_points: ") + name +
+                  " are collinear (spread across their line " + mm(s) + ", needs more than " +
+                  mm(min_spread_m) + "): the rotation about that line is free");
     }
   }
   const Eigen::Matrix4d T = Eigen::umeyama(B, A, with_scale);

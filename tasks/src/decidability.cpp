@@ -4,9 +4,12 @@ namespace vistask::tasks {
 
 std::string to_string(Decidability d) {
   switch (d) {
-    case Decidability::Projective: return "projective";
-    case Decidability::Affine: return "affine";
-    case Decidability::Euclidean: return "euclidean";
+    case Decidability::Projective:
+      return "projective";
+    case Decidability::Affine:
+      return "affine";
+    case Decidability::Euclidean:
+      return "euclidean";
   }
   return "unknown";
 }

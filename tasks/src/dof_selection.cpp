@@ -5,7 +5,8 @@
 namespace vistask::tasks {
 
 DofSelection DofSelection::only(std::initializer_list<unsigned> dofs) {
-  if (dofs.size() == 0) throw Error("DofSelection::only: the selection is empty, it selects no degree of freedom");
+  if (dofs.size() == 0)
+    throw Error("DofSelection::only: the selection is empty, it selects no degree of freedom");
   DofSelection s;
   s.all_ = false;
   for (unsigned i : dofs) {

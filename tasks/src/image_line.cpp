@@ -24,8 +24,9 @@ std::optional<ImageLine> ImageLine::through(const vpImagePoint& from, const vpIm
 ImageLine ImageLine::through_or_throw(const vpImagePoint& from, const vpImagePoint& to) {
   if (auto line = through(from, to)) return *line;
   std::ostringstream msg;
-  msg << "ImageLine: the points (u=" << from.get_u() << ", v=" << from.get_v() << ") and (u="
-      << to.get_u() << ", v=" << to.get_v() << ") coincide or are not finite; no line passes "
+  msg << "ImageLine: the points (u=" << from.get_u() << ", v=" << from.get_v()
+      << ") and (u=" << to.get_u() << ", v=" << to.get_v()
+      << ") coincide or are not finite; no line passes "
       << "through them";
   throw Error(msg.str());
 }

@@ -7,14 +7,22 @@ namespace vistask::tasks {
 
 std::string to_string(EvalStatus s) {
   switch (s) {
-    case EvalStatus::Ok: return "ok";
-    case EvalStatus::FeatureMissing: return "feature missing";
-    case EvalStatus::Degenerate: return "degenerate";
-    case EvalStatus::TargetMissing: return "target missing";
-    case EvalStatus::TargetInvalid: return "target invalid";
-    case EvalStatus::PoseMissing: return "pose missing";
-    case EvalStatus::JointsMissing: return "joints missing";
-    case EvalStatus::NotAvailable: return "not available";
+    case EvalStatus::Ok:
+      return "ok";
+    case EvalStatus::FeatureMissing:
+      return "feature missing";
+    case EvalStatus::Degenerate:
+      return "degenerate";
+    case EvalStatus::TargetMissing:
+      return "target missing";
+    case EvalStatus::TargetInvalid:
+      return "target invalid";
+    case EvalStatus::PoseMissing:
+      return "pose missing";
+    case EvalStatus::JointsMissing:
+      return "joints missing";
+    case EvalStatus::NotAvailable:
+      return "not available";
   }
   return "unknown";
 }

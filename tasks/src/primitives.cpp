@@ -52,7 +52,9 @@ PointToPoint::PointToPoint(std::string a, std::string b) : a_(std::move(a)), b_(
   if (a_ == b_) throw Error("point_to_point: both points are the feature '" + a_ + "'");
 }
 
-std::string PointToPoint::name() const { return joined("point_to_point", {a_, b_}); }
+std::string PointToPoint::name() const {
+  return joined("point_to_point", {a_, b_});
+}
 
 EvalResult PointToPoint::evaluate(const EvalContext& ctx, double* rows) const {
   const CameraView& view = ctx.view();
@@ -83,15 +85,19 @@ bool PointToPoint::same_as(const Primitive& other) const {
 
 // ---- point_to_target ---------------------------------------------------------------------
 
-PointToTarget::PointToTarget(std::string p, Target target) : p_(std::move(p)), target_(std::move(target)) {
+PointToTarget::PointToTarget(std::string p, Target target)
+    : p_(std::move(p)), target_(std::move(target)) {
   require_name("point_to_target", p_);
 }
 
-std::string PointToTarget::name() const { return "point_to_target(" + p_ + ", " + target_.describe() + ")"; }
+std::string PointToTarget::name() const {
+  return "point_to_target(" + p_ + ", " + target_.describe() + ")";
+}
 
 namespace {
 EvalResult target_failure(TargetStatus s, const std::string& what) {
-  return EvalResult::with(s == TargetStatus::Missing ? EvalStatus::TargetMissing : EvalStatus::TargetInvalid, what);
+  return EvalResult::with(
+      s == TargetStatus::Missing ? EvalStatus::TargetMissing : EvalStatus::TargetInvalid, what);
 }
 }  // namespace
 
@@ -138,7 +144,9 @@ PointToLine::PointToLine(std::string p, std::string a, std::string b)
   require_distinct("point_to_line", a_, b_);
 }
 
-std::string PointToLine::name() const { return joined("point_to_line", {p_, a_, b_}); }
+std::string PointToLine::name() const {
+  return joined("point_to_line", {p_, a_, b_});
+}
 
 EvalResult PointToLine::evaluate(const EvalContext& ctx, double* rows) const {
   const CameraView& view = ctx.view();
@@ -180,7 +188,9 @@ LineToLine::LineToLine(std::string a1, std::string a2, std::string b1, std::stri
   require_distinct("line_to_line", b1_, b2_);
 }
 
-std::string LineToLine::name() const { return joined("line_to_line", {a1_, a2_, b1_, b2_}); }
+std::string LineToLine::name() const {
+  return joined("line_to_line", {a1_, a2_, b1_, b2_});
+}
 
 EvalResult LineToLine::evaluate(const EvalContext& ctx, double* rows) const {
   const CameraView& view = ctx.view();

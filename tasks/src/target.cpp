@@ -9,9 +9,13 @@ namespace vistask::tasks {
 
 namespace {
 
-bool finite(const vpImagePoint& p) { return std::isfinite(p.get_u()) && std::isfinite(p.get_v()); }
+bool finite(const vpImagePoint& p) {
+  return std::isfinite(p.get_u()) && std::isfinite(p.get_v());
+}
 
-bool same(const vpImagePoint& a, const vpImagePoint& b) { return a.get_u() == b.get_u() && a.get_v() == b.get_v(); }
+bool same(const vpImagePoint& a, const vpImagePoint& b) {
+  return a.get_u() == b.get_u() && a.get_v() == b.get_v();
+}
 
 std::string pixel(const vpImagePoint& p) {
   std::ostringstream s;
@@ -57,7 +61,8 @@ Target Target::moving(Function f, std::string label, bool time_varying) {
 Target Target::projected(const vpTranslationVector& X_w, std::vector<PinholeModel> model) {
   for (unsigned i = 0; i < 3; ++i)
     if (!std::isfinite(X_w[i]))
-      throw Error("Target::projected: coordinate " + std::to_string(i) + " of the point is not finite");
+      throw Error("Target::projected: coordinate " + std::to_string(i) +
+                  " of the point is not finite");
   if (model.empty()) throw Error("Target::projected: the camera model list is empty");
   Target t;
   t.kind_ = Kind::Projected;
@@ -82,7 +87,8 @@ TargetStatus Target::sample(std::size_t camera, double time, TargetSample& out) 
       const vpTranslationVector X_c = m.wMc.inverse() * X_w_;
       if (!(X_c[2] > 0.0)) return TargetStatus::Missing;
       const vpCameraParameters& K = m.intrinsics;
-      out.p_px.set_uv(K.get_u0() + K.get_px() * X_c[0] / X_c[2], K.get_v0() + K.get_py() * X_c[1] / X_c[2]);
+      out.p_px.set_uv(K.get_u0() + K.get_px() * X_c[0] / X_c[2],
+                      K.get_v0() + K.get_py() * X_c[1] / X_c[2]);
       return finite(out.p_px) ? TargetStatus::Ok : TargetStatus::Invalid;
     }
     case Kind::Moving: {
@@ -116,18 +122,23 @@ TargetStatus Target::velocity(std::size_t camera, double time, ImageVelocity& ou
     return TargetStatus::Ok;
   }
   TargetSample a, b;
-  if (const TargetStatus st = sample(camera, time + kRateStep, a); st != TargetStatus::Ok) return st;
-  if (const TargetStatus st = sample(camera, time - kRateStep, b); st != TargetStatus::Ok) return st;
+  if (const TargetStatus st = sample(camera, time + kRateStep, a); st != TargetStatus::Ok)
+    return st;
+  if (const TargetStatus st = sample(camera, time - kRateStep, b); st != TargetStatus::Ok)
+    return st;
   out.du = (a.p_px.get_u() - b.p_px.get_u()) / (2 * kRateStep);
   out.dv = (a.p_px.get_v() - b.p_px.get_v()) / (2 * kRateStep);
   return TargetStatus::Ok;
 }
 
-bool Target::time_varying() const { return kind_ == Kind::Moving && time_varying_; }
+bool Target::time_varying() const {
+  return kind_ == Kind::Moving && time_varying_;
+}
 
 std::string Target::describe() const {
   switch (kind_) {
-    case Kind::Fixed: return pixel(*pixels_[0]);
+    case Kind::Fixed:
+      return pixel(*pixels_[0]);
     case Kind::PerCamera: {
       std::string s = "[";
       for (std::size_t c = 0; c < pixels_.size(); ++c) {
@@ -136,7 +147,8 @@ std::string Target::describe() const {
       }
       return s + "]";
     }
-    case Kind::Moving: return label_;
+    case Kind::Moving:
+      return label_;
     case Kind::Projected: {
       std::ostringstream s;
       s << "projected(" << X_w_[0] << ", " << X_w_[1] << ", " << X_w_[2] << ")";
@@ -165,8 +177,8 @@ bool operator==(const Target& a, const Target& b) {
         return false;
       for (std::size_t i = 0; i < a.model_.size(); ++i) {
         const vpCameraParameters &ka = a.model_[i].intrinsics, &kb = b.model_[i].intrinsics;
-        if (ka.get_px() != kb.get_px() || ka.get_py() != kb.get_py() || ka.get_u0() != kb.get_u0() ||
-            ka.get_v0() != kb.get_v0())
+        if (ka.get_px() != kb.get_px() || ka.get_py() != kb.get_py() ||
+            ka.get_u0() != kb.get_u0() || ka.get_v0() != kb.get_v0())
           return false;
         for (unsigned r = 0; r < 4; ++r)
           for (unsigned c = 0; c < 4; ++c)

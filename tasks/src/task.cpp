@@ -37,7 +37,8 @@ bool operator==(const Term& a, const Term& b) {
 Task::Task(std::shared_ptr<const Primitive> primitive, double weight) {
   if (!primitive) throw Error("Task: the primitive is null");
   require_weight(weight, primitive->name());
-  if (primitive->rows() == 0) throw Error("Task: primitive " + primitive->name() + " declares zero rows");
+  if (primitive->rows() == 0)
+    throw Error("Task: primitive " + primitive->name() + " declares zero rows");
   levels_.push_back({Term{std::move(primitive), weight, {}}});
 }
 
@@ -70,7 +71,9 @@ Task operator>>(const Task& a, const Task& b) {
   return t;
 }
 
-bool operator==(const Task& a, const Task& b) { return a.levels_ == b.levels_; }
+bool operator==(const Task& a, const Task& b) {
+  return a.levels_ == b.levels_;
+}
 
 const std::vector<Term>& Task::terms() const {
   static const std::vector<Term> none;
@@ -231,12 +234,13 @@ EvalResult for_each_row_block(const std::vector<std::vector<Term>>& levels, cons
 
 }  // namespace
 
-EvalResult Task::evaluate(const Views& views, double time, const vpColVector& q, vpColVector& e) const {
+EvalResult Task::evaluate(const Views& views, double time, const vpColVector& q,
+                          vpColVector& e) const {
   const std::size_t n = rows(views.camera_count());
   if (e.size() != n) e.resize(static_cast<unsigned>(n), false);
-  return for_each_row_block(levels_, views, time, q, e, [](const Primitive& p, const EvalContext& ctx, double* out) {
-    return p.evaluate(ctx, out);
-  });
+  return for_each_row_block(
+      levels_, views, time, q, e,
+      [](const Primitive& p, const EvalContext& ctx, double* out) { return p.evaluate(ctx, out); });
 }
 
 EvalResult Task::evaluate(const Views& views, vpColVector& e) const {
@@ -244,12 +248,14 @@ EvalResult Task::evaluate(const Views& views, vpColVector& e) const {
   return evaluate(views, 0.0, no_joints, e);
 }
 
-EvalResult Task::error_rate(const Views& views, double time, const vpColVector& q, vpColVector& de_dt) const {
+EvalResult Task::error_rate(const Views& views, double time, const vpColVector& q,
+                            vpColVector& de_dt) const {
   const std::size_t n = rows(views.camera_count());
   if (de_dt.size() != n) de_dt.resize(static_cast<unsigned>(n), false);
-  return for_each_row_block(levels_, views, time, q, de_dt, [](const Primitive& p, const EvalContext& ctx, double* out) {
-    return p.error_rate(ctx, out);
-  });
+  return for_each_row_block(levels_, views, time, q, de_dt,
+                            [](const Primitive& p, const EvalContext& ctx, double* out) {
+                              return p.error_rate(ctx, out);
+                            });
 }
 
 Task point_to_point(const std::string& a, const std::string& b) {
@@ -281,7 +287,8 @@ double rms(const vpColVector& e) {
   return std::sqrt(s / e.size());
 }
 
-PerUnit<double> rms_per_unit(const vpColVector& e, const std::vector<RowInfo>& rows, std::size_t level_limit) {
+PerUnit<double> rms_per_unit(const vpColVector& e, const std::vector<RowInfo>& rows,
+                             std::size_t level_limit) {
   PerUnit<double> sum;
   PerUnit<std::size_t> count;
   const std::size_t n = std::min<std::size_t>(e.size(), rows.size());

@@ -48,9 +48,9 @@ void run(benchmark::State& state, const std::string& arm, int controller) {
   if (controller == 1) model = trials::CameraModel{scene.rig};
   if (controller == 2) {
     const double t = 0.05 / std::sqrt(3.0);  // 5 cm in all
-    const vpHomogeneousMatrix offset(vpTranslationVector(t, -t, t),
-                                     vpThetaUVector(vpMath::rad(5.0) / std::sqrt(2.0), 0.0,
-                                                    vpMath::rad(5.0) / std::sqrt(2.0)));
+    const vpHomogeneousMatrix offset(
+        vpTranslationVector(t, -t, t),
+        vpThetaUVector(vpMath::rad(5.0) / std::sqrt(2.0), 0.0, vpMath::rad(5.0) / std::sqrt(2.0)));
     model = trials::perturbed_model(scene.rig, {1.2, 0.8}, offset);
   }
   int converged = 0;
@@ -77,9 +77,17 @@ void run(benchmark::State& state, const std::string& arm, int controller) {
 
 }  // namespace
 
-BENCHMARK_CAPTURE(run, wam_broyden_uvs, std::string("wam"), 0)->Iterations(1)->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(run, wam_windowed_least_squares, std::string("wam"), 3)->Iterations(1)->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(run, wam_ibvs_true_model, std::string("wam"), 1)->Iterations(1)->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(run, wam_ibvs_wrong_model, std::string("wam"), 2)->Iterations(1)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(run, wam_broyden_uvs, std::string("wam"), 0)
+    ->Iterations(1)
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(run, wam_windowed_least_squares, std::string("wam"), 3)
+    ->Iterations(1)
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(run, wam_ibvs_true_model, std::string("wam"), 1)
+    ->Iterations(1)
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(run, wam_ibvs_wrong_model, std::string("wam"), 2)
+    ->Iterations(1)
+    ->Unit(benchmark::kMillisecond);
 
 BENCHMARK_MAIN();

@@ -141,8 +141,8 @@ Pointing& pointing() {
       q.objects.push_back(vistask::test::object_from_box(t.scene.solids[i], t.wMk));
     q.top_w = vistask::test::top_of(t.scene.solids[t.boxes[1]]);
     const double e = 35.0 * M_PI / 180.0, a = 20.0 * M_PI / 180.0;
-    q.origin_w = q.top_w + 1.5 * vpColVector({std::cos(a) * std::cos(e),
-                                              std::sin(a) * std::cos(e), std::sin(e)});
+    q.origin_w = q.top_w + 1.5 * vpColVector({std::cos(a) * std::cos(e), std::sin(a) * std::cos(e),
+                                              std::sin(e)});
     q.direction_w = q.top_w - q.origin_w;
     q.wMk = t.wMk;
     return q;
@@ -211,8 +211,7 @@ void BM_PointingFrame(benchmark::State& state) {
     const vpColVector t_b =
         (f.wMk * o.kMb).inverse() * vpColVector{p.top_w[0], p.top_w[1], p.top_w[2], 1.0};
     outside = 0.0;
-    for (int i = 0; i < 3; ++i)
-      outside = std::max(outside, std::abs(t_b[i]) - 0.5 * o.extents[i]);
+    for (int i = 0; i < 3; ++i) outside = std::max(outside, std::abs(t_b[i]) - 0.5 * o.extents[i]);
   }
   if (outside > 0.01) state.SkipWithError("the ray snapped to another object");
 }

@@ -57,7 +57,9 @@ void render_frames(benchmark::State& state, const RenderParams& params) {
   }
 }
 
-void BM_RenderGrey(benchmark::State& state) { render_frames(state, RenderParams{}); }
+void BM_RenderGrey(benchmark::State& state) {
+  render_frames(state, RenderParams{});
+}
 
 void BM_RenderGreyNoise(benchmark::State& state) {
   RenderParams p;

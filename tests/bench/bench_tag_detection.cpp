@@ -41,7 +41,8 @@ const Frames& frames() {
       tag.id = 3;
       tag.size_m = 0.06;
       tag.pose = vpHomogeneousMatrix(0.03 * (k % 3 - 1), 0.02 * (k % 2), 0.45 + 0.02 * k,
-                                     vpMath::rad(10.0 + 3 * k), vpMath::rad(-15.0 + 4 * k), vpMath::rad(20.0 * k));
+                                     vpMath::rad(10.0 + 3 * k), vpMath::rad(-15.0 + 4 * k),
+                                     vpMath::rad(20.0 * k));
       std::vector<robots::DotMarker> dots;
       for (int d = 0; d < 8; ++d) {
         robots::DotMarker dot;
@@ -99,11 +100,15 @@ perception::TagDetectorParams config(double decimation, perception::TagPoseMetho
 using perception::TagPoseMethod;
 BENCHMARK_CAPTURE(detect, visp_defaults_dec1_vvs, config(1.0, TagPoseMethod::HomographyVirtualVs))
     ->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(detect, dec1_homography, config(1.0, TagPoseMethod::Homography))->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(detect, dec2_vvs, config(2.0, TagPoseMethod::HomographyVirtualVs))->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(detect, dec2_orthogonal_iteration, config(2.0, TagPoseMethod::HomographyOrthogonalIteration))
+BENCHMARK_CAPTURE(detect, dec1_homography, config(1.0, TagPoseMethod::Homography))
     ->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(detect, dec3_vvs, config(3.0, TagPoseMethod::HomographyVirtualVs))->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(detect, dec2_vvs, config(2.0, TagPoseMethod::HomographyVirtualVs))
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(detect, dec2_orthogonal_iteration,
+                  config(2.0, TagPoseMethod::HomographyOrthogonalIteration))
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(detect, dec3_vvs, config(3.0, TagPoseMethod::HomographyVirtualVs))
+    ->Unit(benchmark::kMillisecond);
 
 // vistask's default: corners refined from the tag's edges (quad_refinement.hpp) and both
 // poses re-estimated from them; decimation 2 is the recommended configuration.

@@ -10,14 +10,15 @@ int main() {
   const robots::HexagonScene scene = robots::make_hexagon_scene("wam");
   const tasks::Task task = scene.grasp_task();
   vpColVector e;
-  if (!task.evaluate(scene.rig.project(scene.arm->fMe(scene.q_goal), scene.markers), e).ok()) return 1;
+  if (!task.evaluate(scene.rig.project(scene.arm->fMe(scene.q_goal), scene.markers), e).ok())
+    return 1;
   vs::BroydenEstimator broyden;
   vpMatrix J0(static_cast<unsigned>(e.size()), scene.arm->dof());
   J0.eye();
   broyden.reset(J0);
   vpColVector dq(scene.arm->dof(), 0.01), de(e.size(), 0.02);
   const bool updated = broyden.update(dq, de) == vs::UpdateStatus::Updated;
-  std::printf("consumer: %zu rows, rms(e) at the goal %.2e px, Broyden %s\n", e.size(), tasks::rms(e),
-              updated ? "updated" : "not updated");
+  std::printf("consumer: %zu rows, rms(e) at the goal %.2e px, Broyden %s\n", e.size(),
+              tasks::rms(e), updated ? "updated" : "not updated");
   return tasks::rms(e) < 1e-6 && updated ? 0 : 1;
 }

@@ -38,10 +38,13 @@ TEST_P(ExplorationOnArm, MatchesFiniteDifferencesWithinOnePercent) {
   vs::ServoParams params = trials::trial_params(scene);
   robots::SimulatedArm arm(scene.arm, vpHomogeneousMatrix(), params.dt);
   arm.setPosition(vpRobot::JOINT_STATE, scene.q_pregrasp);
-  vs::ServoLoop loop(arm, [&](tasks::Views& v) {
-    v = scene.rig.project(arm.wMe(), scene.markers);
-    return true;
-  }, params);
+  vs::ServoLoop loop(
+      arm,
+      [&](tasks::Views& v) {
+        v = scene.rig.project(arm.wMe(), scene.markers);
+        return true;
+      },
+      params);
   const tasks::Task task = scene.grasp_task();
   ASSERT_EQ(loop.initialise(task), vs::ExplorationStatus::Ok);
   const vpMatrix J_fd = finite_differences(scene, task, scene.q_pregrasp, 1e-6);

@@ -47,7 +47,8 @@ vpImagePoint pixel(const vpPoint& p) {
 // Accumulates the tracking error of the steady-state window.
 class TrackingWatch final : public vs::Observer {
  public:
-  TrackingWatch(std::function<double(double)> true_rms, Tracking& out) : true_rms_(std::move(true_rms)), out_(out) {}
+  TrackingWatch(std::function<double(double)> true_rms, Tracking& out)
+      : true_rms_(std::move(true_rms)), out_(out) {}
   void on_step(const vs::StepSummary& s) override {
     if (s.time < 6.0 || !s.evaluated) return;
     const double t = true_rms_(s.time);
@@ -66,8 +67,8 @@ class TrackingWatch final : public vs::Observer {
 };
 
 Tracking track(bool dynamic_update, bool feed_forward, unsigned seed = 5) {
-  std::vector<vpPoint> points = {vpPoint(-0.1, -0.1, 0), vpPoint(0.1, -0.1, 0), vpPoint(0.1, 0.1, 0),
-                                 vpPoint(-0.1, 0.1, 0)};
+  std::vector<vpPoint> points = {vpPoint(-0.1, -0.1, 0), vpPoint(0.1, -0.1, 0),
+                                 vpPoint(0.1, 0.1, 0), vpPoint(-0.1, 0.1, 0)};
   const vpHomogeneousMatrix cdMo(0, 0, 0.75, 0, 0, 0);
   vpSimulatorCamera robot;
   robot.setSamplingTime(kDt);
@@ -83,7 +84,8 @@ Tracking track(bool dynamic_update, bool feed_forward, unsigned seed = 5) {
     const tasks::Target target = tasks::Target::moving(
         [p0](std::size_t, double t) {
           return std::optional<tasks::TargetSample>(
-              {vpImagePoint(p0.get_v(), p0.get_u() - 100.0 + kSpeed * t), tasks::ImageVelocity{kSpeed, 0.0}});
+              {vpImagePoint(p0.get_v(), p0.get_u() - 100.0 + kSpeed * t),
+               tasks::ImageVelocity{kSpeed, 0.0}});
         },
         "corner" + std::to_string(i) + " + (-100 + 20 t, 0)");
     task = task && tasks::point_to_target("p" + std::to_string(i), target);
@@ -139,12 +141,13 @@ TEST(MovingTarget, DynamicBroydenWithFeedForwardTracksWithinHalfAPixel) {
   const Tracking stat = track(false, false);
   const Tracking dyn = track(true, false);
   const Tracking ff = track(true, true);
-  std::printf("moving target at 20 px/s, 0.1 px noise, steady-state rms (true / observed):\n"
-              "  static Broyden                 %.3f / %.3f px\n"
-              "  dynamic Broyden                %.3f / %.3f px\n"
-              "  dynamic Broyden + feed-forward %.3f / %.3f px\n",
-              stat.rms_true_px, stat.rms_observed_px, dyn.rms_true_px, dyn.rms_observed_px, ff.rms_true_px,
-              ff.rms_observed_px);
+  std::printf(
+      "moving target at 20 px/s, 0.1 px noise, steady-state rms (true / observed):\n"
+      "  static Broyden                 %.3f / %.3f px\n"
+      "  dynamic Broyden                %.3f / %.3f px\n"
+      "  dynamic Broyden + feed-forward %.3f / %.3f px\n",
+      stat.rms_true_px, stat.rms_observed_px, dyn.rms_true_px, dyn.rms_observed_px, ff.rms_true_px,
+      ff.rms_observed_px);
   RecordProperty("static_rms_px", std::to_string(stat.rms_true_px));
   RecordProperty("dynamic_rms_px", std::to_string(dyn.rms_true_px));
   RecordProperty("feed_forward_rms_px", std::to_string(ff.rms_true_px));

@@ -28,7 +28,7 @@ namespace {
 struct PriorityRun {
   vs::StageResult result;
   double posture_start{0.0}, posture_end{0.0};
-  double worst_disturbance{0.0};  // max over steps of ‖J_1 q̇_secondary‖∞ [px/s]
+  double worst_disturbance{0.0};   // max over steps of ‖J_1 q̇_secondary‖∞ [px/s]
   double worst_primary_rate{0.0};  // max over steps of ‖J_1 q̇‖∞ [px/s], for scale
 };
 
@@ -37,15 +37,17 @@ struct PriorityRun {
 // level's part of the command does to the primary rows.
 class NullSpaceWatch final : public vs::Observer {
  public:
-  NullSpaceWatch(const tasks::Task& task, const robots::HexagonScene& scene, const vs::ServoParams& params,
-                 PriorityRun& run)
+  NullSpaceWatch(const tasks::Task& task, const robots::HexagonScene& scene,
+                 const vs::ServoParams& params, PriorityRun& run)
       : task_(task), law_(params.law), run_(run) {
     const auto arm = scene.arm;
-    model_ = trials::calibrated_model(scene, {scene.rig}, [this, arm] { return arm->fMe(q_); }, [this, arm](vpMatrix& eJe) {
-      const vpRotationMatrix eRf = arm->fMe(q_).getRotationMatrix().inverse();
-      eJe = vpVelocityTwistMatrix(vpTranslationVector(0, 0, 0), eRf) * arm->fJe(q_);
-      return true;
-    });
+    model_ = trials::calibrated_model(
+        scene, {scene.rig}, [this, arm] { return arm->fMe(q_); },
+        [this, arm](vpMatrix& eJe) {
+          const vpRotationMatrix eRf = arm->fMe(q_).getRotationMatrix().inverse();
+          eJe = vpVelocityTwistMatrix(vpTranslationVector(0, 0, 0), eRf) * arm->fJe(q_);
+          return true;
+        });
   }
   void on_step(const vs::StepSummary& s) override {
     if (!s.evaluated || s.status != vs::ServoStatus::Running || task_.level_count() < 2) return;
@@ -56,7 +58,8 @@ class NullSpaceWatch final : public vs::Observer {
     const std::size_t m1 = task_.rows(0, cams), m2 = task_.rows(1, cams);
     const std::size_t n = s.q->size();
     vs::UvsResult both, primary;
-    law_.compute(J, *s.e, vpColVector(), {{0, m1, task_.rank(0, cams, n)}, {m1, m2, task_.rank(1, cams, n)}}, both);
+    law_.compute(J, *s.e, vpColVector(),
+                 {{0, m1, task_.rank(0, cams, n)}, {m1, m2, task_.rank(1, cams, n)}}, both);
     vpMatrix J1(static_cast<unsigned>(m1), static_cast<unsigned>(n));
     vpColVector e1(static_cast<unsigned>(m1));
     for (unsigned i = 0; i < m1; ++i) {
@@ -67,7 +70,8 @@ class NullSpaceWatch final : public vs::Observer {
     ASSERT_TRUE(both.ok() && primary.ok());
     const vpColVector disturbance = J1 * (both.qdot - primary.qdot);
     run_.worst_disturbance = std::max(run_.worst_disturbance, disturbance.infinityNorm());
-    run_.worst_primary_rate = std::max(run_.worst_primary_rate, vpColVector(J1 * both.qdot).infinityNorm());
+    run_.worst_primary_rate =
+        std::max(run_.worst_primary_rate, vpColVector(J1 * both.qdot).infinityNorm());
   }
 
  private:
@@ -84,15 +88,20 @@ PriorityRun servo(bool with_posture) {
   robots::SimulatedArm arm(scene.arm, vpHomogeneousMatrix(), params.dt);
   arm.setPosition(vpRobot::JOINT_STATE, scene.q_pregrasp);
   params.source = vs::JacobianSource::Model;
-  params.model = trials::calibrated_model(scene, {scene.rig}, [&arm] { return arm.wMe(); }, [&arm](vpMatrix& eJe) {
-    arm.get_eJe(eJe);
-    return true;
-  });
+  params.model = trials::calibrated_model(
+      scene, {scene.rig}, [&arm] { return arm.wMe(); },
+      [&arm](vpMatrix& eJe) {
+        arm.get_eJe(eJe);
+        return true;
+      });
   params.law.lambda = 1.0;
-  vs::ServoLoop loop(arm, [&](tasks::Views& v) {
-    v = scene.rig.project(arm.wMe(), scene.markers);
-    return true;
-  }, params);
+  vs::ServoLoop loop(
+      arm,
+      [&](tasks::Views& v) {
+        v = scene.rig.project(arm.wMe(), scene.markers);
+        return true;
+      },
+      params);
 
   // The posture: the middle of the joint ranges.
   const vpColVector q_mid = 0.5 * (scene.arm->q_min() + scene.arm->q_max());
@@ -111,14 +120,16 @@ PriorityRun servo(bool with_posture) {
 TEST(Priorities, APostureInTheNullSpaceLeavesTheImageTaskAsItWas) {
   const PriorityRun alone = servo(false);
   const PriorityRun both = servo(true);
-  std::printf("priorities on the WAM: primary alone %zu iterations, with the posture below it %zu; "
-              "posture error %.4f -> %.4f rad (alone: -> %.4f); worst disturbance of the primary rows "
-              "%.2e px/s (primary rates up to %.1f px/s)\n",
-              alone.result.iterations, both.result.iterations, both.posture_start, both.posture_end,
-              alone.posture_end, both.worst_disturbance, both.worst_primary_rate);
+  std::printf(
+      "priorities on the WAM: primary alone %zu iterations, with the posture below it %zu; "
+      "posture error %.4f -> %.4f rad (alone: -> %.4f); worst disturbance of the primary rows "
+      "%.2e px/s (primary rates up to %.1f px/s)\n",
+      alone.result.iterations, both.result.iterations, both.posture_start, both.posture_end,
+      alone.posture_end, both.worst_disturbance, both.worst_primary_rate);
   ASSERT_EQ(alone.result.status, vs::ServoStatus::Converged) << alone.result.reason;
   ASSERT_EQ(both.result.status, vs::ServoStatus::Converged) << both.result.reason;
-  EXPECT_LE(std::abs(static_cast<double>(both.result.iterations) - static_cast<double>(alone.result.iterations)),
+  EXPECT_LE(std::abs(static_cast<double>(both.result.iterations) -
+                     static_cast<double>(alone.result.iterations)),
             0.05 * static_cast<double>(alone.result.iterations));
   EXPECT_LE(both.posture_end, 0.5 * both.posture_start);
   EXPECT_LT(both.worst_disturbance, 1e-6);

@@ -29,10 +29,13 @@ Steps run(bool rebuild) {
   robots::SimulatedArm arm(scene.arm, vpHomogeneousMatrix(), params.dt);
   arm.setPosition(vpRobot::JOINT_STATE, scene.q_pregrasp);
   robots::NoiseSource noise({0.3, 11});
-  vs::ServoLoop loop(arm, [&](tasks::Views& v) {
-    v = scene.rig.project(arm.wMe(), scene.markers, &noise);
-    return true;
-  }, params);
+  vs::ServoLoop loop(
+      arm,
+      [&](tasks::Views& v) {
+        v = scene.rig.project(arm.wMe(), scene.markers, &noise);
+        return true;
+      },
+      params);
   Steps out;
   const tasks::Task once = scene.grasp_task();
   for (int k = 0; k < 300; ++k) {
@@ -49,8 +52,9 @@ Steps run(bool rebuild) {
 
 TEST(RebuiltTask, ATaskRebuiltEveryCycleRunsAsTheTaskBuiltOnce) {
   const robots::HexagonScene scene = robots::make_hexagon_scene("wam");
-  ASSERT_NE(scene.grasp_task().terms()[0].primitive, scene.grasp_task().terms()[0].primitive);  // new objects
-  ASSERT_EQ(scene.grasp_task(), scene.grasp_task());                                          // equal structure
+  ASSERT_NE(scene.grasp_task().terms()[0].primitive,
+            scene.grasp_task().terms()[0].primitive);  // new objects
+  ASSERT_EQ(scene.grasp_task(), scene.grasp_task());   // equal structure
   const Steps once = run(false), rebuilt = run(true);
   EXPECT_EQ(once.status, vs::ServoStatus::Converged);
   ASSERT_EQ(once.qdot.size(), rebuilt.qdot.size());

@@ -2,8 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
-#include <map>
 #include <cstdio>
+#include <map>
 #include <random>
 #include <string>
 #include <vector>
@@ -47,12 +47,15 @@ robots::DotMarker dot_at(const std::string& name, double u, double v, double z =
   const vpCameraParameters K = camera_at_origin().intrinsics;
   robots::DotMarker d;
   d.name = name;
-  d.center = vpTranslationVector((u - K.get_u0()) / K.get_px() * z, (v - K.get_v0()) / K.get_py() * z, z);
+  d.center =
+      vpTranslationVector((u - K.get_u0()) / K.get_px() * z, (v - K.get_v0()) / K.get_py() * z, z);
   d.radius_m = radius;
   return d;
 }
 
-vpImagePoint pixel(double u, double v) { return vpImagePoint(v, u); }
+vpImagePoint pixel(double u, double v) {
+  return vpImagePoint(v, u);
+}
 
 vpImagePoint truth(const robots::DotMarker& d) {
   const vpCameraParameters K = camera_at_origin().intrinsics;
@@ -60,7 +63,8 @@ vpImagePoint truth(const robots::DotMarker& d) {
                K.get_v0() + K.get_py() * d.center[1] / d.center[2]);
 }
 
-std::vector<std::pair<std::string, vpImagePoint>> seeds_of(const std::vector<robots::DotMarker>& dots) {
+std::vector<std::pair<std::string, vpImagePoint>> seeds_of(
+    const std::vector<robots::DotMarker>& dots) {
   std::vector<std::pair<std::string, vpImagePoint>> s;
   for (const auto& d : dots) {
     const vpImagePoint t = truth(d);
@@ -69,7 +73,8 @@ std::vector<std::pair<std::string, vpImagePoint>> seeds_of(const std::vector<rob
   return s;
 }
 
-vpImage<unsigned char> render(robots::ImageRenderer& r, const std::vector<robots::DotMarker>& dots) {
+vpImage<unsigned char> render(robots::ImageRenderer& r,
+                              const std::vector<robots::DotMarker>& dots) {
   vpImage<unsigned char> I;
   r.render(camera_at_origin(), kNoArm, dots, {}, std::nullopt, I);
   return I;
@@ -93,7 +98,9 @@ double worst_error(const DotTracker& tracker, const std::vector<robots::DotMarke
 
 }  // namespace
 
-TEST(DotTrackerParams, DefaultsAreValid) { EXPECT_NO_THROW(DotTrackerParams{}.validate()); }
+TEST(DotTrackerParams, DefaultsAreValid) {
+  EXPECT_NO_THROW(DotTrackerParams{}.validate());
+}
 
 TEST(DotTrackerParams, BadValuesThrowNamingThem) {
   auto expect_throw = [](DotTrackerParams p, const std::string& what) {
@@ -152,7 +159,8 @@ TEST(DotTracker, CogsWithinATenthOfAPixelWithoutNoise) {
   const TrackResult tr = t.track(render(r, dots));
   ASSERT_TRUE(tr.ok());
   const double at_track = worst_error(t, dots);
-  std::printf("dot cog error without noise: %.4f px at init, %.4f px when tracking\n", at_init, at_track);
+  std::printf("dot cog error without noise: %.4f px at init, %.4f px when tracking\n", at_init,
+              at_track);
   EXPECT_LT(at_init, 0.1);
   EXPECT_LT(at_track, 0.1);
 }
@@ -176,8 +184,10 @@ TEST(DotTracker, CogsWithinTwoTenthsWithTwoGreyLevelsOfNoise) {
       ++n;
     }
   }
-  std::printf("dot cog error with 2 grey levels of noise: rms %.4f px, worst %.4f px (20 frames x 4 dots)\n",
-              std::sqrt(sum2 / n), worst);
+  std::printf(
+      "dot cog error with 2 grey levels of noise: rms %.4f px, worst %.4f px (20 frames x 4 "
+      "dots)\n",
+      std::sqrt(sum2 / n), worst);
   EXPECT_LT(worst, 0.2);
 }
 
@@ -188,7 +198,8 @@ TEST(DotTracker, KeepsIdentitiesOverMovingFrames) {
   robots::ImageRenderer r(rp);
   auto scene = [](int k) {
     return std::vector<robots::DotMarker>{
-        dot_at("left", 100.0 + 3.0 * k, 200.0 + 1.0 * k), dot_at("right", 140.0 + 3.0 * k, 200.0 + 1.0 * k),
+        dot_at("left", 100.0 + 3.0 * k, 200.0 + 1.0 * k),
+        dot_at("right", 140.0 + 3.0 * k, 200.0 + 1.0 * k),
         dot_at("orbit", 420.0 + 60.0 * std::cos(0.08 * k), 330.0 + 60.0 * std::sin(0.08 * k))};
   };
   DotTracker t;
@@ -217,7 +228,8 @@ TEST(DotTracker, KeepsIdentitiesOverMovingFrames) {
 TEST(DotTracker, ADotLeavingTheImageIsLostAndTheOthersContinue) {
   robots::ImageRenderer r;
   auto scene = [](int k) {
-    return std::vector<robots::DotMarker>{dot_at("leaving", 600.0 + 4.0 * k, 240.0), dot_at("stay", 300.0, 240.0)};
+    return std::vector<robots::DotMarker>{dot_at("leaving", 600.0 + 4.0 * k, 240.0),
+                                          dot_at("stay", 300.0, 240.0)};
   };
   DotTracker t;
   ASSERT_TRUE(t.init(render(r, scene(0)), seeds_of(scene(0))).ok());
@@ -260,7 +272,8 @@ TEST(DotTracker, NeverThrowsOnEmptyImagesOrBadSeeds) {
   const auto dots = grid_of_dots();
   DotTracker t;
   // Seeds off the image or on the background: lost, not thrown.
-  TrackResult tr = t.init(render(r, dots), {{"off", pixel(-5, 10)}, {"bg", pixel(20, 20)}, {"a", pixel(150, 121)}});
+  TrackResult tr = t.init(render(r, dots),
+                          {{"off", pixel(-5, 10)}, {"bg", pixel(20, 20)}, {"a", pixel(150, 121)}});
   EXPECT_THAT(tr.lost, ElementsAre("bg", "off"));
   EXPECT_EQ(tr.tracked.size(), 1u);
   tr = t.track(vpImage<unsigned char>());
@@ -284,7 +297,8 @@ struct EyeInHandDots {
     cam.mount = robots::Mount::EyeInHand;
     cam.pose = vpHomogeneousMatrix(0.0, 0.0, 0.05, 0.0, 0.0, 0.0);
     wMc_goal = cam.wMc(model->fMe(q_goal));
-    const vpHomogeneousMatrix wMp = wMc_goal * vpHomogeneousMatrix(0, 0, 0.5, vpMath::rad(15), vpMath::rad(-10), 0);
+    const vpHomogeneousMatrix wMp =
+        wMc_goal * vpHomogeneousMatrix(0, 0, 0.5, vpMath::rad(15), vpMath::rad(-10), 0);
     const double h = 0.05, xy[4][2] = {{-h, -h}, {h, -h}, {h, h}, {-h, h}};
     for (int k = 0; k < 4; ++k) {
       robots::DotMarker d;
@@ -315,7 +329,8 @@ struct ServoOutcome {
 
 //! Runs the dots servo from q_goal + `offset`; `occlude_after` > 0 removes d2 from the
 //! rendered scene after that many observations.
-ServoOutcome run_dots_servo(const vpColVector& offset, int occlude_after, std::size_t max_iterations) {
+ServoOutcome run_dots_servo(const vpColVector& offset, int occlude_after,
+                            std::size_t max_iterations) {
   EyeInHandDots s;
   robots::RenderParams rp;
   rp.noise_sigma = 2.0;
@@ -348,23 +363,28 @@ ServoOutcome run_dots_servo(const vpColVector& offset, int occlude_after, std::s
   params.stall_steps = 15;
   int observations = 0;
   std::vector<robots::DotMarker> scene = s.dots;
-  vs::ServoLoop loop(arm, [&](tasks::Views& views) {
-    if (occlude_after > 0 && ++observations == occlude_after) scene.erase(scene.begin() + 2);
-    renderer.render(s.cam, arm.wMe(), scene, {}, std::nullopt, I);
-    const TrackResult tracked = tracker.track(I);
-    views = tasks::Views(1);
-    examples::fill_view(tracked, views[0]);
-    return true;
-  }, params);
+  vs::ServoLoop loop(
+      arm,
+      [&](tasks::Views& views) {
+        if (occlude_after > 0 && ++observations == occlude_after) scene.erase(scene.begin() + 2);
+        renderer.render(s.cam, arm.wMe(), scene, {}, std::nullopt, I);
+        const TrackResult tracked = tracker.track(I);
+        views = tasks::Views(1);
+        examples::fill_view(tracked, views[0]);
+        return true;
+      },
+      params);
   vs::Stage stage;
   stage.name = "dots";
-  for (const auto& [name, target] : desired) stage.task = stage.task && tasks::point_to_target(name, target);
+  for (const auto& [name, target] : desired)
+    stage.task = stage.task && tasks::point_to_target(name, target);
   stage.tolerance_px = 0.2;
   stage.max_iterations = max_iterations;
   ServoOutcome out;
   out.result = loop.run(stage);
   out.last_qdot = arm.qdot();
-  out.pose_error_mm = 1e3 * (s.wMc_goal.inverse() * s.cam.wMc(arm.wMe())).getTranslationVector().frobeniusNorm();
+  out.pose_error_mm =
+      1e3 * (s.wMc_goal.inverse() * s.cam.wMc(arm.wMe())).getTranslationVector().frobeniusNorm();
   return out;
 }
 
@@ -380,7 +400,8 @@ vpColVector start_offset() {
 TEST(DotServo, ConvergesBelowHalfAPixel) {
   const ServoOutcome o = run_dots_servo(start_offset(), 0, 400);
   std::printf("dots servo: %s after %zu iterations, rms %.3f px, camera %.2f mm from its goal\n",
-              vs::to_string(o.result.status).c_str(), o.result.iterations, o.result.rms_px, o.pose_error_mm);
+              vs::to_string(o.result.status).c_str(), o.result.iterations, o.result.rms_px,
+              o.pose_error_mm);
   EXPECT_EQ(o.result.status, vs::ServoStatus::Converged);
   EXPECT_LT(o.result.rms_px, 0.5);
 }

@@ -5,8 +5,8 @@
 #include <cmath>
 #include <cstdio>
 #include <functional>
-#include <random>
 #include <optional>
+#include <random>
 #include <string>
 #include <vector>
 
@@ -45,7 +45,8 @@ struct Errors {
 
 Errors compare(const vpHomogeneousMatrix& estimate, const vpHomogeneousMatrix& truth) {
   Errors e;
-  e.translation_m = (estimate.getTranslationVector() - truth.getTranslationVector()).frobeniusNorm();
+  e.translation_m =
+      (estimate.getTranslationVector() - truth.getTranslationVector()).frobeniusNorm();
   const vpThetaUVector tu(truth.getRotationMatrix().t() * estimate.getRotationMatrix());
   e.rotation_rad = std::sqrt(tu.sumSquare());
   return e;
@@ -64,7 +65,6 @@ void expect_near(const vpHomogeneousMatrix& a, const vpHomogeneousMatrix& b, dou
   EXPECT_LT(e.translation_m, tol);
   EXPECT_LT(e.rotation_rad, tol);
 }
-
 
 // A 5 x 5 grid of target points (10 cm square) seen at cMt, with N(0, sigma^2) noise on
 // the normalised coordinates.
@@ -85,8 +85,8 @@ std::vector<perception::TargetObservation> observe(const vpHomogeneousMatrix& cM
 }
 
 // Eye-in-hand samples: the camera looks at a target 0.4 m below poses spread around it.
-std::vector<perception::HandEyeSample> eye_in_hand_views(const vpHomogeneousMatrix& wMt, double sigma,
-                                                         unsigned seed) {
+std::vector<perception::HandEyeSample> eye_in_hand_views(const vpHomogeneousMatrix& wMt,
+                                                         double sigma, unsigned seed) {
   perception::CalibrationPoseParams p;
   p.count = 12;
   p.seed = seed;
@@ -108,7 +108,8 @@ std::vector<perception::HandEyeSample> eye_in_hand_views(const vpHomogeneousMatr
 TEST(HandEye, ExactEyeInHandRecoversEMc) {
   const vpHomogeneousMatrix wMt(0.6, 0.1, 0.0, 0.1, 3.0, 0.2);
   std::vector<perception::HandEyeSample> samples;
-  for (const auto& wMe : synthetic_wMe(10)) samples.push_back({wMe, (wMe * eMc_true).inverse() * wMt});
+  for (const auto& wMe : synthetic_wMe(10))
+    samples.push_back({wMe, (wMe * eMc_true).inverse() * wMt});
   const vpHomogeneousMatrix eMc = perception::calibrate_eye_in_hand(samples);
   expect_near(eMc, eMc_true, 1e-6);
   const auto report = perception::eye_in_hand_residuals(samples, eMc);
@@ -132,8 +133,9 @@ TEST(HandEye, ExactEyeToHandRecoversWMcAndEMt) {
 TEST(HandEye, RefusesTwoPoses) {
   std::vector<perception::HandEyeSample> samples;
   for (const auto& wMe : synthetic_wMe(2)) samples.push_back({wMe, vpHomogeneousMatrix()});
-  EXPECT_NE(error_of([&] { perception::calibrate_eye_in_hand(samples); })
-                .find("needs at least 3 poses, got 2"),
+  EXPECT_NE(error_of([&] {
+              perception::calibrate_eye_in_hand(samples);
+            }).find("needs at least 3 poses, got 2"),
             std::string::npos);
   EXPECT_THROW(perception::calibrate_eye_to_hand(samples), vistask::Error);
 }
@@ -152,8 +154,8 @@ TEST(HandEye, RefusesRotationsAboutOneAxis) {
 TEST(HandEye, RefusesPureTranslations) {
   std::vector<perception::HandEyeSample> samples;
   for (int k = 0; k < 6; ++k)
-    samples.push_back({vpHomogeneousMatrix(0.5 + 0.02 * k, 0.01 * k, 0.3, 0.0, 0.0, 0.0),
-                       vpHomogeneousMatrix()});
+    samples.push_back(
+        {vpHomogeneousMatrix(0.5 + 0.02 * k, 0.01 * k, 0.3, 0.0, 0.0, 0.0), vpHomogeneousMatrix()});
   const std::string m = error_of([&] { perception::calibrate_eye_to_hand(samples); });
   EXPECT_NE(m.find("rotations too small"), std::string::npos) << m;
   EXPECT_NE(m.find("pure translations"), std::string::npos) << m;
@@ -212,8 +214,8 @@ TEST(CollectHandEyeSamples, SkipsUndetectedAndUnreachable) {
   expect_near(data.samples[0].wMe, targets[0], 1e-15);
   expect_near(data.samples[1].wMe, targets[2], 1e-15);
   expect_near(data.samples[2].wMe, targets[5], 1e-15);
-  EXPECT_THROW(perception::collect_hand_eye_samples(targets, {}, {},
-                                                    std::function<std::optional<vpHomogeneousMatrix>()>{}),
+  EXPECT_THROW(perception::collect_hand_eye_samples(
+                   targets, {}, {}, std::function<std::optional<vpHomogeneousMatrix>()>{}),
                vistask::Error);
   EXPECT_THROW(perception::collect_hand_eye_samples(
                    targets, [](const vpHomogeneousMatrix&) { return true; },
@@ -227,7 +229,8 @@ TEST(CollectHandEyeSamples, SkipsUndetectedAndUnreachable) {
 TEST(HandEyeRefinement, ExactDataAndAPerturbedStartGiveTheTruth) {
   const vpHomogeneousMatrix wMt(0.6, 0.1, 0.0, M_PI, 0.0, 0.3);
   const auto samples = eye_in_hand_views(wMt, 0.0, 4);
-  const vpHomogeneousMatrix start = eMc_true * vpHomogeneousMatrix(0.004, -0.003, 0.005, 0.01, -0.02, 0.015);
+  const vpHomogeneousMatrix start =
+      eMc_true * vpHomogeneousMatrix(0.004, -0.003, 0.005, 0.01, -0.02, 0.015);
   const perception::EyeInHandRefined r = perception::refine_eye_in_hand(samples, start);
   expect_near(r.eMc, eMc_true, 1e-7);
   expect_near(r.wMt, wMt, 1e-7);
@@ -263,8 +266,9 @@ TEST(HandEyeRefinement, BeatsTheClosedFormOnNoisyImages) {
     EXPECT_NEAR(r.report.rms_after, sigma, 0.2 * sigma) << "seed " << seed;
     EXPECT_LE(r.report.rms_after, r.report.rms_before);
   }
-  std::printf("eye-in-hand, 12 poses, 0.3 px: closed form %.3f mm %.4f deg, refined %.3f mm %.4f deg\n",
-              1e3 * closed_t, vpMath::deg(closed_r), 1e3 * fine_t, vpMath::deg(fine_r));
+  std::printf(
+      "eye-in-hand, 12 poses, 0.3 px: closed form %.3f mm %.4f deg, refined %.3f mm %.4f deg\n",
+      1e3 * closed_t, vpMath::deg(closed_r), 1e3 * fine_t, vpMath::deg(fine_r));
   EXPECT_LT(fine_t, closed_t);
   EXPECT_LT(fine_r, closed_r);
   EXPECT_LT(fine_t, 1e-3);
@@ -289,8 +293,9 @@ TEST(HandEyeRefinement, EyeToHandRecoversWMcAndEMt) {
     const vpHomogeneousMatrix cMt = wMc.inverse() * wMt;
     samples.push_back({wMe, cMt, observe(cMt, 0.0, rng)});
   }
-  perception::EyeToHandResult start{wMc * vpHomogeneousMatrix(0.005, 0.002, -0.004, 0.01, 0.01, -0.02),
-                                    eMt * vpHomogeneousMatrix(-0.003, 0.001, 0.002, -0.02, 0.01, 0.0)};
+  perception::EyeToHandResult start{
+      wMc * vpHomogeneousMatrix(0.005, 0.002, -0.004, 0.01, 0.01, -0.02),
+      eMt * vpHomogeneousMatrix(-0.003, 0.001, 0.002, -0.02, 0.01, 0.0)};
   const perception::EyeToHandRefined r = perception::refine_eye_to_hand(samples, start);
   expect_near(r.calibration.wMc, wMc, 1e-7);
   expect_near(r.calibration.eMt, eMt, 1e-7);
@@ -302,19 +307,22 @@ TEST(HandEyeRefinement, RefusesSamplesWithoutPointsAndNonRigidStarts) {
   auto samples = eye_in_hand_views(wMt, 0.0, 4);
   auto without = samples;
   without[3].points.resize(2);
-  EXPECT_NE(error_of([&] { perception::refine_eye_in_hand(without, eMc_true); })
-                .find("sample 3 has 2 target points"),
+  EXPECT_NE(error_of([&] {
+              perception::refine_eye_in_hand(without, eMc_true);
+            }).find("sample 3 has 2 target points"),
             std::string::npos);
   vpHomogeneousMatrix bad = eMc_true;
   bad[0][0] = 2.0;
-  EXPECT_NE(error_of([&] { perception::refine_eye_in_hand(samples, bad); }).find("not a rigid transform"),
-            std::string::npos);
+  EXPECT_NE(
+      error_of([&] { perception::refine_eye_in_hand(samples, bad); }).find("not a rigid transform"),
+      std::string::npos);
   auto nan = samples;
   nan[0].points[0].x = std::nan("");
   EXPECT_NE(error_of([&] { perception::refine_eye_in_hand(nan, eMc_true); }).find("non-finite"),
             std::string::npos);
   // Degenerate poses are refused as by the closed form.
   samples.resize(2);
-  EXPECT_NE(error_of([&] { perception::refine_eye_in_hand(samples, eMc_true); }).find("at least 3 poses"),
-            std::string::npos);
+  EXPECT_NE(
+      error_of([&] { perception::refine_eye_in_hand(samples, eMc_true); }).find("at least 3 poses"),
+      std::string::npos);
 }

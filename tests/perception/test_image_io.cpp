@@ -14,18 +14,13 @@
 
 #include "test_helpers.hpp"
 
+using vistask::perception::testing::error_of;
 using vistask::perception::testing::scratch;
 using vistask::perception::testing::write_file;
-using vistask::perception::testing::error_of;
 using namespace vistask::perception;
 using ::testing::HasSubstr;
 
-namespace {
-
-
-
-
-}  // namespace
+namespace {}  // namespace
 
 TEST(ReadGreyImage, RoundTripsAWrittenImage) {
   vpImage<unsigned char> I(3, 4);

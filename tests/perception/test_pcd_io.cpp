@@ -13,16 +13,13 @@
 
 #include "test_helpers.hpp"
 
+using vistask::perception::testing::error_of;
 using vistask::perception::testing::scratch;
 using vistask::perception::testing::write_file;
-using vistask::perception::testing::error_of;
 using namespace vistask::perception;
 using ::testing::HasSubstr;
 
 namespace {
-
-
-
 
 // 9x4 organised cloud, some points missing, distinct colours.
 OrganisedCloud sample_cloud() {

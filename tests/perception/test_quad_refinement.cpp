@@ -36,12 +36,17 @@ vpImage<unsigned char> square_image(double cu, double cv, double s, double a, do
       double sum = 0;
       for (int si = 0; si < N; ++si) {
         for (int sj = 0; sj < N; ++sj) {
-          const double u = du + (sj + (si + 0.5) / N) / N - 0.5, v = dv + (si + (sj + 0.5) / N) / N - 0.5;
+          const double u = du + (sj + (si + 0.5) / N) / N - 0.5,
+                       v = dv + (si + (sj + 0.5) / N) / N - 0.5;
           const double x = ca * u + sa * v, y = -sa * u + ca * v;  // square frame
           const double m = std::max(std::abs(x), std::abs(y));
           double grey = 120;
           if (m < h - cell) {
-            grey = ((static_cast<int>(std::floor(x / cell)) + static_cast<int>(std::floor(y / cell))) % 2) ? 230 : 20;
+            grey =
+                ((static_cast<int>(std::floor(x / cell)) + static_cast<int>(std::floor(y / cell))) %
+                 2)
+                    ? 230
+                    : 20;
           } else if (m < h) {
             grey = 20;
           } else if (m < h + cell) {
@@ -50,7 +55,8 @@ vpImage<unsigned char> square_image(double cu, double cv, double s, double a, do
           sum += grey;
         }
       }
-      I[i][j] = static_cast<unsigned char>(std::clamp(std::round(sum / (N * N) + (noise > 0 ? g(rng) : 0.0)), 0.0, 255.0));
+      I[i][j] = static_cast<unsigned char>(
+          std::clamp(std::round(sum / (N * N) + (noise > 0 ? g(rng) : 0.0)), 0.0, 255.0));
     }
   }
   return I;
@@ -71,7 +77,8 @@ TEST(QuadRefinement, RecoversTheCornersOfAnAreaSampledSquare) {
   for (const double angle : {0.0, 0.13, 0.61}) {
     for (const double phase : {0.0, 0.25, 0.5}) {
       std::array<vpImagePoint, 4> truth;
-      const vpImage<unsigned char> I = square_image(320.3 + phase, 240.1 - phase, 120.7, angle, 0.0, 1, truth);
+      const vpImage<unsigned char> I =
+          square_image(320.3 + phase, 240.1 - phase, 120.7, angle, 0.0, 1, truth);
       std::array<vpImagePoint, 4> c = truth;
       for (auto& p : c) p = vpImagePoint(p.get_i() + off(rng), p.get_j() + off(rng));
       ASSERT_EQ(perception::refine_quad_corners(I, c), QuadRefinement::Refined);
@@ -98,7 +105,8 @@ TEST(QuadRefinement, TooSmallOrUnusableSquaresAreLeftUnchanged) {
 
   // A uniform image has no edge: no profile has contrast.
   const vpImage<unsigned char> flat(480, 640, 128);
-  c = {vpImagePoint(100, 100), vpImagePoint(100, 200), vpImagePoint(200, 200), vpImagePoint(200, 100)};
+  c = {vpImagePoint(100, 100), vpImagePoint(100, 200), vpImagePoint(200, 200),
+       vpImagePoint(200, 100)};
   const auto before = c;
   EXPECT_EQ(perception::refine_quad_corners(flat, c), QuadRefinement::TooFewProfiles);
   EXPECT_EQ(max_error(c, before), 0.0);
@@ -114,7 +122,8 @@ TEST(QuadRefinement, TooSmallOrUnusableSquaresAreLeftUnchanged) {
   EXPECT_EQ(max_error(c, shifted), 0.0);
 
   // Corners partly outside the image: no crash, unchanged.
-  c = {vpImagePoint(-50, -50), vpImagePoint(-50, 100), vpImagePoint(100, 100), vpImagePoint(100, -50)};
+  c = {vpImagePoint(-50, -50), vpImagePoint(-50, 100), vpImagePoint(100, 100),
+       vpImagePoint(100, -50)};
   const auto outside = c;
   EXPECT_NE(perception::refine_quad_corners(flat, c), QuadRefinement::Refined);
   EXPECT_EQ(max_error(c, outside), 0.0);

@@ -26,7 +26,8 @@ namespace {
 
 // The arm's tool visits points of a 40 x 30 x 20 cm box in front of the robot (frame b:
 // robot base); the camera (frame a) sees them from aMb.
-const vpHomogeneousMatrix aMb_true(0.1, -0.3, 1.2, vpMath::rad(-110), vpMath::rad(5), vpMath::rad(30));
+const vpHomogeneousMatrix aMb_true(0.1, -0.3, 1.2, vpMath::rad(-110), vpMath::rad(5),
+                                   vpMath::rad(30));
 
 std::vector<vpColVector> visited(unsigned n, unsigned seed) {
   std::mt19937 rng(seed);
@@ -56,7 +57,6 @@ double rotation_error(const vpHomogeneousMatrix& a, const vpHomogeneousMatrix& b
 double translation_error(const vpHomogeneousMatrix& a, const vpHomogeneousMatrix& b) {
   return (a.getTranslationVector() - b.getTranslationVector()).frobeniusNorm();
 }
-
 
 }  // namespace
 
@@ -105,7 +105,9 @@ TEST(Registration, AWrongClickStandsOutInTheResiduals) {
 TEST(Registration, RefusesWhatCannotDetermineATransform) {
   const auto b = visited(5, 9);
   const auto a = seen(b, 0.0, 10);
-  EXPECT_THAT(error_of([&] { perception::register_points(a, {b.begin(), b.begin() + 4}); }),
+  EXPECT_THAT(error_of([&] {
+                perception::register_points(a, {b.begin(), b.begin() + 4});
+              }),
               HasSubstr("5 points in a, 4 in b"));
   EXPECT_THAT(error_of([&] {
                 perception::register_points({a.begin(), a.begin() + 2}, {b.begin(), b.begin() + 2});
@@ -118,7 +120,8 @@ TEST(Registration, RefusesWhatCannotDetermineATransform) {
               HasSubstr("points_a are collinear"));
   auto nan = a;
   nan[2][1] = std::nan("");
-  EXPECT_THAT(error_of([&] { perception::register_points(nan, b); }), HasSubstr("points_a[2] is not finite"));
+  EXPECT_THAT(error_of([&] { perception::register_points(nan, b); }),
+              HasSubstr("points_a[2] is not finite"));
   auto short_vector = b;
   short_vector[1] = vpColVector(2, 0.0);
   EXPECT_THAT(error_of([&] { perception::register_points(a, short_vector); }),

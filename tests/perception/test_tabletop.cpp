@@ -233,7 +233,6 @@ void expect_well_formed(const TabletopResult& r, const OrganisedCloud& cloud,
   }
 }
 
-
 }  // namespace
 
 // ---- Parameters ----

@@ -59,9 +59,9 @@ std::array<double, 2> true_centroid(const vpCameraParameters& cam, const vpHomog
   double umin = 1e9, umax = -1e9, vmin = 1e9, vmax = -1e9;
   for (int k = 0; k < 360; ++k) {
     const double th = 2 * M_PI * k / 360;
-    const vpTranslationVector p = cMd.getRotationMatrix() *
-                                      vpTranslationVector(radius * cos(th), radius * sin(th), 0) +
-                                  cMd.getTranslationVector();
+    const vpTranslationVector p =
+        cMd.getRotationMatrix() * vpTranslationVector(radius * cos(th), radius * sin(th), 0) +
+        cMd.getTranslationVector();
     const double u = cam.get_u0() + cam.get_px() * p[0] / p[2];
     const double v = cam.get_v0() + cam.get_py() * p[1] / p[2];
     umin = std::min(umin, u), umax = std::max(umax, u);
@@ -145,12 +145,12 @@ TEST(ImageRenderer, DotCentroidMatchesTheImagedDiscCentroid) {
     double r;
   };
   const std::vector<Case> cases = {
-      {{0.0, 0.0, 0.5}, {0, 0, -1}, 0.01},         // frontal, centred
-      {{0.013, -0.007, 0.45}, {0, 0, 1}, 0.006},   // small, seen from the back
-      {{0.12, 0.08, 0.4}, {0.8, 0.3, -1}, 0.02},   // off-axis, tilted ~42°
-      {{-0.15, 0.1, 0.35}, {-1.5, 0.4, -1}, 0.02}, // off-axis, tilted ~58°
-      {{0.05, -0.07, 0.3}, {0.2, -2.0, -1}, 0.015},// near, tilted ~64°
-      {{-0.3, -0.2, 1.0}, {0.5, 0.5, -1}, 0.03},   // far corner
+      {{0.0, 0.0, 0.5}, {0, 0, -1}, 0.01},           // frontal, centred
+      {{0.013, -0.007, 0.45}, {0, 0, 1}, 0.006},     // small, seen from the back
+      {{0.12, 0.08, 0.4}, {0.8, 0.3, -1}, 0.02},     // off-axis, tilted ~42°
+      {{-0.15, 0.1, 0.35}, {-1.5, 0.4, -1}, 0.02},   // off-axis, tilted ~58°
+      {{0.05, -0.07, 0.3}, {0.2, -2.0, -1}, 0.015},  // near, tilted ~64°
+      {{-0.3, -0.2, 1.0}, {0.5, 0.5, -1}, 0.03},     // far corner
   };
   double worst = 0, worst_centre_gap = 0;
   for (const Case& k : cases) {
@@ -327,17 +327,16 @@ TEST(ImageRenderer, AprilTagIsDetectedAtItsTrueCornersAndPose) {
       vpHomogeneousMatrix(0.04, 0.0, 0.5, vpMath::rad(-30), vpMath::rad(10), vpMath::rad(-80)),
   };
   double worst_corner = 0, worst_t = 0, worst_r = 0, worst_r_oblique = 0, worst_r_fine = 0;
-  for (const auto& family :
-       {std::make_pair(TagFamily::Tag36h11, vpDetectorAprilTag::TAG_36h11),
-        std::make_pair(TagFamily::Tag25h9, vpDetectorAprilTag::TAG_25h9),
-        std::make_pair(TagFamily::Tag16h5, vpDetectorAprilTag::TAG_16h5)}) {
+  for (const auto& family : {std::make_pair(TagFamily::Tag36h11, vpDetectorAprilTag::TAG_36h11),
+                             std::make_pair(TagFamily::Tag25h9, vpDetectorAprilTag::TAG_25h9),
+                             std::make_pair(TagFamily::Tag16h5, vpDetectorAprilTag::TAG_16h5)}) {
     vpDetectorAprilTag detector(family.second);
     detector.setAprilTagQuadDecimate(1);
     for (std::size_t k = 0; k < poses.size(); ++k) {
       TagMarker tag;
       tag.family = family.first;
       tag.id = static_cast<int>(3 + k);
-      tag.size_m = 0.1;  // 120 px at 0.5 m
+      tag.size_m = 0.1;     // 120 px at 0.5 m
       tag.pose = poses[k];  // wMt = cMt: the camera sits at the world origin
       vpImage<unsigned char> I;
       renderer.render(camera, kNoArm, {}, {tag}, std::nullopt, I);
@@ -375,8 +374,8 @@ TEST(ImageRenderer, AprilTagIsDetectedAtItsTrueCornersAndPose) {
       ASSERT_EQ(cMo.size(), 1u);
       const vpHomogeneousMatrix expected = tag.pose * visp_tag_frame();
       const vpHomogeneousMatrix delta = expected.inverse() * cMo[0];
-      const double dt = (cMo[0].getTranslationVector() - expected.getTranslationVector())
-                            .frobeniusNorm();
+      const double dt =
+          (cMo[0].getTranslationVector() - expected.getTranslationVector()).frobeniusNorm();
       const double dr = vpThetaUVector(delta.getRotationMatrix()).getTheta();
       worst_t = std::max(worst_t, dt);
       worst_r = std::max(worst_r, dr);
@@ -397,11 +396,12 @@ TEST(ImageRenderer, AprilTagIsDetectedAtItsTrueCornersAndPose) {
       if (k > 0) worst_r_oblique = std::max(worst_r_oblique, dr);
     }
   }
-  std::printf("tags at 0.5 m: worst refined corner %.3f px; detector's pose: position %.3f mm, "
-              "rotation %.3f deg (%.3f deg without the frontal pose); refined pose: rotation "
-              "%.3f deg\n",
-              worst_corner, 1e3 * worst_t, vpMath::deg(worst_r), vpMath::deg(worst_r_oblique),
-              vpMath::deg(worst_r_fine));
+  std::printf(
+      "tags at 0.5 m: worst refined corner %.3f px; detector's pose: position %.3f mm, "
+      "rotation %.3f deg (%.3f deg without the frontal pose); refined pose: rotation "
+      "%.3f deg\n",
+      worst_corner, 1e3 * worst_t, vpMath::deg(worst_r), vpMath::deg(worst_r_oblique),
+      vpMath::deg(worst_r_fine));
 }
 
 // Independent of any detector: along a row through the top black band of a frontal tag,
@@ -473,14 +473,13 @@ TEST(ImageRenderer, HomographyTagRasterMatchesTheImageSimulator) {
   ImageRenderer fast(fast_params), ref(ref_params);
   const Camera camera = camera_at_origin();
   const vpCameraParameters& K = camera.intrinsics;
-  const vpCameraParameters K_apriltag(K.get_px(), K.get_py(), K.get_u0() + 0.5,
-                                      K.get_v0() + 0.5);
+  const vpCameraParameters K_apriltag(K.get_px(), K.get_py(), K.get_u0() + 0.5, K.get_v0() + 0.5);
   struct Case {
     double z, rx, ry, rz;
   };
   const std::vector<Case> cases = {
-      {0.35, 0, 0, 0},   {0.5, 0, 0, 0.4},   {0.8, 0, 0, 0},    {0.5, 30, 0, 0},
-      {0.5, 0, -40, 0.2}, {0.4, 50, 0, 0.3},  {0.6, 35, 35, 1.0}, {0.8, -20, 50, -0.5},
+      {0.35, 0, 0, 0},    {0.5, 0, 0, 0.4},  {0.8, 0, 0, 0},     {0.5, 30, 0, 0},
+      {0.5, 0, -40, 0.2}, {0.4, 50, 0, 0.3}, {0.6, 35, 35, 1.0}, {0.8, -20, 50, -0.5},
   };
   vpDetectorAprilTag detector(vpDetectorAprilTag::TAG_36h11);
   detector.setAprilTagQuadDecimate(1);
@@ -548,12 +547,14 @@ TEST(ImageRenderer, HomographyTagRasterMatchesTheImageSimulator) {
     for (std::size_t q = 0; q < 4; ++q) {
       const double e = vpImagePoint::distance(fast_c[q], ref_c[q]);
       worst_corner = std::max(worst_corner, e);
-      EXPECT_LT(e, std::sqrt(2.0) / (2 * ref_params.supersampling)) << "case " << k << " corner " << q;
+      EXPECT_LT(e, std::sqrt(2.0) / (2 * ref_params.supersampling))
+          << "case " << k << " corner " << q;
     }
   }
-  std::printf("homography vs vpImageSimulator tag raster: worst mean |diff| %.3f grey levels "
-              "over the tag box, worst corner %.2e px\n",
-              worst_mad, worst_corner);
+  std::printf(
+      "homography vs vpImageSimulator tag raster: worst mean |diff| %.3f grey levels "
+      "over the tag box, worst corner %.2e px\n",
+      worst_mad, worst_corner);
 }
 
 TEST(ImageRenderer, TagBackFaceIsNotDrawnByEitherRaster) {

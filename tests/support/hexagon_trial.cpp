@@ -17,7 +17,8 @@ class LimitWatch final : public vs::Observer {
       : arm_(arm), lo_(scene.arm->q_min()), hi_(scene.arm->q_max()), respected_(respected) {}
   void on_step(const vs::StepSummary&) override {
     respected_ = respected_ && !arm_.joint_limit_reached();
-    for (unsigned i = 0; i < arm_.q().size(); ++i) respected_ = respected_ && arm_.q()[i] >= lo_[i] && arm_.q()[i] <= hi_[i];
+    for (unsigned i = 0; i < arm_.q().size(); ++i)
+      respected_ = respected_ && arm_.q()[i] >= lo_[i] && arm_.q()[i] <= hi_[i];
   }
 
  private:
@@ -30,7 +31,8 @@ class LimitWatch final : public vs::Observer {
 
 vs::Sequence hexagon_sequence(const robots::HexagonScene& scene, double grasp_tolerance_px) {
   vs::Sequence s;
-  s.then({"approach", scene.approach_task(), 2.0, 300}).then({"grasp", scene.grasp_task(), grasp_tolerance_px, 300});
+  s.then({"approach", scene.approach_task(), 2.0, 300})
+      .then({"grasp", scene.grasp_task(), grasp_tolerance_px, 300});
   s.validate(scene.feature_names());
   return s;
 }
@@ -110,19 +112,24 @@ TrialResult run_trial(const robots::HexagonScene& scene, const vpColVector& q0, 
   if (model) {
     // Calibrated IBVS (ViSP's EYETOHAND_L_cVe_eJe) through the model's cameras.
     params.source = vs::JacobianSource::Model;
-    params.model = calibrated_model(scene, *model, [&arm] { return arm.wMe(); }, [&arm](vpMatrix& eJe) {
-      arm.get_eJe(eJe);
-      return true;
-    });
+    params.model = calibrated_model(
+        scene, *model, [&arm] { return arm.wMe(); },
+        [&arm](vpMatrix& eJe) {
+          arm.get_eJe(eJe);
+          return true;
+        });
   } else {
     params.source = estimator;
   }
   arm.setPosition(vpRobot::JOINT_STATE, q0);
   robots::NoiseSource noise({noise_px, seed});
-  vs::ServoLoop loop(arm, [&](tasks::Views& v) {
-    v = scene.rig.project(arm.wMe(), scene.markers, &noise);
-    return true;
-  }, params);
+  vs::ServoLoop loop(
+      arm,
+      [&](tasks::Views& v) {
+        v = scene.rig.project(arm.wMe(), scene.markers, &noise);
+        return true;
+      },
+      params);
 
   // The simulator clamps at the limits; the loop must never have needed it.
   TrialResult result;

@@ -10,13 +10,15 @@
 #include <visp3/core/vpColVector.h>
 #include <visp3/core/vpImagePoint.h>
 
-#include <vistask/tasks/context.hpp>
 #include <vistask/core/error.hpp>
+#include <vistask/tasks/context.hpp>
 
 namespace vistask::tasks::test {
 
 //! The pixel (u, v) (vpImagePoint takes (i = v, j = u)).
-inline vpImagePoint uv(double u, double v) { return vpImagePoint(v, u); }
+inline vpImagePoint uv(double u, double v) {
+  return vpImagePoint(v, u);
+}
 
 //! A vector from a list.
 inline vpColVector vec(std::initializer_list<double> x) {
@@ -30,8 +32,12 @@ inline vpColVector vec(std::initializer_list<double> x) {
 inline const vpColVector kNoJoints;
 
 //! The context of `camera` of `views` at time 0, without joints (or with q).
-inline EvalContext ctx(const Views& views, std::size_t camera = 0) { return {views, camera, 0.0, kNoJoints}; }
-inline EvalContext ctx_q(const Views& views, const vpColVector& q) { return {views, 0, 0.0, q}; }
+inline EvalContext ctx(const Views& views, std::size_t camera = 0) {
+  return {views, camera, 0.0, kNoJoints};
+}
+inline EvalContext ctx_q(const Views& views, const vpColVector& q) {
+  return {views, 0, 0.0, q};
+}
 
 //! Expects f to throw vistask::Error whose message contains `part`.
 template <class F>

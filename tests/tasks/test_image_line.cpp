@@ -9,7 +9,9 @@
 using vistask::tasks::ImageLine;
 
 namespace {
-vpImagePoint uv(double u, double v) { return vpImagePoint(v, u); }
+vpImagePoint uv(double u, double v) {
+  return vpImagePoint(v, u);
+}
 }  // namespace
 
 TEST(ImageLine, DistanceIsSignedPixelDistance) {

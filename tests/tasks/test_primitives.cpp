@@ -9,7 +9,9 @@
 using namespace vistask::tasks;
 
 namespace {
-vpImagePoint uv(double u, double v) { return vpImagePoint(v, u); }
+vpImagePoint uv(double u, double v) {
+  return vpImagePoint(v, u);
+}
 
 // One camera's observations.
 Views view_of(std::initializer_list<std::pair<std::string, vpImagePoint>> pts) {
@@ -40,19 +42,23 @@ TEST(PointToLine, ErrorIsSignedDistanceToLine) {
   // Line through (0,0) and (3,4); p = (4,-3) lies 5 px from it.
   const PointToLine pl("p2", "h1", "h2");
   double e[1];
-  ASSERT_TRUE(pl.evaluate(ctx(view_of({{"p2", uv(4, -3)}, {"h1", uv(0, 0)}, {"h2", uv(3, 4)}})), e).ok());
+  ASSERT_TRUE(
+      pl.evaluate(ctx(view_of({{"p2", uv(4, -3)}, {"h1", uv(0, 0)}, {"h2", uv(3, 4)}})), e).ok());
   EXPECT_NEAR(e[0], 5.0, 1e-12);
   // Reversing the line's orientation flips the sign only.
   const PointToLine reversed("p2", "h2", "h1");
   double r[1];
-  ASSERT_TRUE(reversed.evaluate(ctx(view_of({{"p2", uv(4, -3)}, {"h1", uv(0, 0)}, {"h2", uv(3, 4)}})), r).ok());
+  ASSERT_TRUE(
+      reversed.evaluate(ctx(view_of({{"p2", uv(4, -3)}, {"h1", uv(0, 0)}, {"h2", uv(3, 4)}})), r)
+          .ok());
   EXPECT_NEAR(r[0], -5.0, 1e-12);
 }
 
 TEST(PointToLine, CoincidentLinePointsInTheImageAreDegenerate) {
   const PointToLine pl("p", "a", "b");
   double e[1];
-  const EvalResult r = pl.evaluate(ctx(view_of({{"p", uv(1, 1)}, {"a", uv(3, 3)}, {"b", uv(3, 3)}})), e);
+  const EvalResult r =
+      pl.evaluate(ctx(view_of({{"p", uv(1, 1)}, {"a", uv(3, 3)}, {"b", uv(3, 3)}})), e);
   EXPECT_EQ(r.status, EvalStatus::Degenerate);
 }
 
@@ -60,10 +66,11 @@ TEST(LineToLine, DistancesOfBothEndpoints) {
   // Line a: v = 2 (through (0,2) and (10,2)); b1 = (5, 5), b2 = (7, -1).
   const LineToLine ll("a1", "a2", "b1", "b2");
   double e[2];
-  ASSERT_TRUE(ll.evaluate(ctx(view_of({{"a1", uv(0, 2)}, {"a2", uv(10, 2)}, {"b1", uv(5, 5)},
-                                   {"b2", uv(7, -1)}})),
-                          e)
-                  .ok());
+  ASSERT_TRUE(
+      ll.evaluate(ctx(view_of(
+                      {{"a1", uv(0, 2)}, {"a2", uv(10, 2)}, {"b1", uv(5, 5)}, {"b2", uv(7, -1)}})),
+                  e)
+          .ok());
   // Direction (1,0): normal (a,b) = (0,-1), c = 2, so distance = 2 - v.
   EXPECT_NEAR(e[0], -3.0, 1e-12);
   EXPECT_NEAR(e[1], 3.0, 1e-12);
@@ -73,16 +80,19 @@ TEST(ParallelLines, CrossExtentOfSecondSegment) {
   const ParallelLines par("a1", "a2", "b1", "b2");
   double e[1];
   // a along +u; b from (0,10) to (8,16): extent across a = -(16-10) = -6 with normal (0,-1).
-  ASSERT_TRUE(par.evaluate(ctx(view_of({{"a1", uv(0, 0)}, {"a2", uv(1, 0)}, {"b1", uv(0, 10)},
-                                    {"b2", uv(8, 16)}})),
-                           e)
-                  .ok());
+  ASSERT_TRUE(
+      par.evaluate(ctx(view_of(
+                       {{"a1", uv(0, 0)}, {"a2", uv(1, 0)}, {"b1", uv(0, 10)}, {"b2", uv(8, 16)}})),
+                   e)
+          .ok());
   EXPECT_NEAR(e[0], -6.0, 1e-12);
   // Parallel segments give zero wherever they are.
-  ASSERT_TRUE(par.evaluate(ctx(view_of({{"a1", uv(0, 0)}, {"a2", uv(3, 4)}, {"b1", uv(50, -20)},
-                                    {"b2", uv(56, -12)}})),
-                           e)
-                  .ok());
+  ASSERT_TRUE(
+      par.evaluate(
+             ctx(view_of(
+                 {{"a1", uv(0, 0)}, {"a2", uv(3, 4)}, {"b1", uv(50, -20)}, {"b2", uv(56, -12)}})),
+             e)
+          .ok());
   EXPECT_NEAR(e[0], 0.0, 1e-12);
   EXPECT_EQ(par.decidability(), Decidability::Affine);
 }
@@ -129,8 +139,11 @@ std::vector<double> numeric_gradient(const Primitive& prim, const Views& view,
 }  // namespace
 
 TEST(Primitives, ErrorGradientsMatchFiniteDifferences) {
-  const Views view = view_of({{"p", uv(40, 70)}, {"a", uv(10, 12)}, {"b", uv(90, 31)},
-                                   {"c", uv(25, 80)}, {"d", uv(77, 95)}});
+  const Views view = view_of({{"p", uv(40, 70)},
+                              {"a", uv(10, 12)},
+                              {"b", uv(90, 31)},
+                              {"c", uv(25, 80)},
+                              {"d", uv(77, 95)}});
   const PointToPoint pp("p", "a");
   const PointToLine pl("p", "a", "b");
   const LineToLine ll("a", "b", "c", "d");

@@ -13,7 +13,9 @@ using namespace vistask::tasks;
 
 namespace {
 
-vpImagePoint uv(double u, double v) { return vpImagePoint(v, u); }
+vpImagePoint uv(double u, double v) {
+  return vpImagePoint(v, u);
+}
 
 Views one_point(const std::string& name, const vpImagePoint& p, std::size_t cameras = 1) {
   Views views(cameras);
@@ -73,10 +75,12 @@ TEST(Target, MovingTargetThatThrowsOrGivesNanIsInvalidNeverAnException) {
   const Target nan = Target::moving([](std::size_t, double) -> std::optional<TargetSample> {
     return TargetSample{uv(NAN, 0), std::nullopt};
   });
-  const Target nan_velocity = Target::moving([](std::size_t, double) -> std::optional<TargetSample> {
-    return TargetSample{uv(1, 0), ImageVelocity{0.0, NAN}};
-  });
-  const Target none = Target::moving([](std::size_t, double) { return std::optional<TargetSample>(); });
+  const Target nan_velocity =
+      Target::moving([](std::size_t, double) -> std::optional<TargetSample> {
+        return TargetSample{uv(1, 0), ImageVelocity{0.0, NAN}};
+      });
+  const Target none =
+      Target::moving([](std::size_t, double) { return std::optional<TargetSample>(); });
   TargetSample s;
   EXPECT_EQ(throws.sample(0, 0.0, s), TargetStatus::Invalid);
   EXPECT_EQ(nan.sample(0, 0.0, s), TargetStatus::Invalid);
@@ -90,12 +94,15 @@ TEST(Target, MovingTargetThatThrowsOrGivesNanIsInvalidNeverAnException) {
   EXPECT_NE(r.message().find("point_to_target(p, moving)"), std::string::npos) << r.message();
   ASSERT_EQ(e.size(), 2u);
   EXPECT_EQ(e[0], 0.0);
-  EXPECT_EQ(point_to_target("p", none).evaluate(one_point("p", uv(5, 5)), e).status, EvalStatus::TargetMissing);
+  EXPECT_EQ(point_to_target("p", none).evaluate(one_point("p", uv(5, 5)), e).status,
+            EvalStatus::TargetMissing);
 }
 
 TEST(Target, VelocityIsTheDeclaredOneOrACentralDifference) {
   // 20 px/s along u from (100, 50).
-  const auto at = [](std::size_t, double t) { return std::optional<TargetSample>({uv(100 + 20 * t, 50), std::nullopt}); };
+  const auto at = [](std::size_t, double t) {
+    return std::optional<TargetSample>({uv(100 + 20 * t, 50), std::nullopt});
+  };
   const Target undeclared = Target::moving(at);
   const Target declared = Target::moving([](std::size_t, double t) {
     return std::optional<TargetSample>({uv(100 + 20 * t, 50), ImageVelocity{20.0, 0.0}});
@@ -158,17 +165,22 @@ TEST(TaskEquality, RebuiltTasksAreEqualAndChangedOnesAreNot) {
   EXPECT_NE(build(3.0), build(3.0).weighted(2.0));
   EXPECT_NE(point_to_point("a", "b"), point_to_point("b", "a"));
   EXPECT_NE(point_to_point("a", "b"), point_to_point("a", "b").only(DofSelection::translations()));
-  EXPECT_NE(point_to_point("a", "b") && point_to_point("c", "d"), point_to_point("a", "b") >> point_to_point("c", "d"));
+  EXPECT_NE(point_to_point("a", "b") && point_to_point("c", "d"),
+            point_to_point("a", "b") >> point_to_point("c", "d"));
   // Callable targets compare by their callable: copies share it, a new one differs.
-  const Target moving = Target::moving([](std::size_t, double) { return std::optional<TargetSample>(); });
+  const Target moving =
+      Target::moving([](std::size_t, double) { return std::optional<TargetSample>(); });
   const Target copy = moving;
   EXPECT_EQ(point_to_target("p", moving), point_to_target("p", copy));
   EXPECT_NE(point_to_target("p", moving),
-            point_to_target("p", Target::moving([](std::size_t, double) { return std::optional<TargetSample>(); })));
+            point_to_target("p", Target::moving([](std::size_t, double) {
+                              return std::optional<TargetSample>();
+                            })));
 }
 
 TEST(TaskLevels, PriorityStacksLevelsAndAndMergesThemLevelByLevel) {
-  const Task a = point_to_point("a1", "a2"), b = point_to_point("b1", "b2"), c = point_to_line("c", "d", "f");
+  const Task a = point_to_point("a1", "a2"), b = point_to_point("b1", "b2"),
+             c = point_to_line("c", "d", "f");
   const Task t = (a >> b) && (c >> a);
   ASSERT_EQ(t.level_count(), 2u);
   EXPECT_EQ(t.level(0).size(), 2u);  // a, c
@@ -181,7 +193,9 @@ TEST(TaskLevels, PriorityStacksLevelsAndAndMergesThemLevelByLevel) {
   EXPECT_EQ(rows[5].level, 0u);
   EXPECT_EQ(rows[6].level, 1u);
   EXPECT_EQ(rows[6].term, 0u);
-  EXPECT_EQ(t.name(), "(point_to_point(a1, a2) && point_to_line(c, d, f)) >> (point_to_point(b1, b2) && point_to_point(a1, a2))");
+  EXPECT_EQ(t.name(),
+            "(point_to_point(a1, a2) && point_to_line(c, d, f)) >> (point_to_point(b1, b2) && "
+            "point_to_point(a1, a2))");
 }
 
 TEST(TaskRank, FromWhatTheTermsConstrain) {
@@ -196,7 +210,8 @@ TEST(TaskRank, FromWhatTheTermsConstrain) {
   EXPECT_EQ(point_to_point("a", "b").rank(0, 2, 7), 3u);
   // Four points in one view (ViSP's 4-point IBVS): the 6 DOF of the camera.
   Task four;
-  for (int i = 0; i < 4; ++i) four = four && point_to_point("p" + std::to_string(i), "q" + std::to_string(i));
+  for (int i = 0; i < 4; ++i)
+    four = four && point_to_point("p" + std::to_string(i), "q" + std::to_string(i));
   EXPECT_EQ(four.rank(0, 1, 6), 6u);
   // Restricted to translations: at most 3.
   EXPECT_EQ(four.only(DofSelection::translations()).rank(0, 1, 6), 3u);
@@ -215,7 +230,8 @@ TEST(DofSelection, SelectsWhatItListsAndRefusesNothing) {
     DofSelection::only({});
     FAIL() << "expected vistask::Error";
   } catch (const vistask::Error& e) {
-    EXPECT_NE(std::string(e.what()).find("selects no degree of freedom"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("selects no degree of freedom"), std::string::npos)
+        << e.what();
   }
   EXPECT_THROW(DofSelection::only({64}), vistask::Error);
 }

@@ -10,7 +10,9 @@ using namespace vistask::tasks;
 
 namespace {
 
-vpImagePoint uv(double u, double v) { return vpImagePoint(v, u); }
+vpImagePoint uv(double u, double v) {
+  return vpImagePoint(v, u);
+}
 
 // Two cameras seeing a gripper (p1..p4) and a hexagon (p5, p6, h1..h4), thesis Fig. 3.7B.
 Views stereo_views() {
@@ -120,7 +122,8 @@ TEST(Task, StackingIsAssociativeAndOrdered) {
 TEST(Task, WeightsScaleTheirRowsOnly) {
   const Views views = stereo_views();
   vpColVector plain, weighted;
-  ASSERT_TRUE((point_to_point("p1", "p5") && point_to_line("p2", "h1", "h2")).evaluate(views, plain).ok());
+  ASSERT_TRUE(
+      (point_to_point("p1", "p5") && point_to_line("p2", "h1", "h2")).evaluate(views, plain).ok());
   ASSERT_TRUE((point_to_point("p1", "p5") && point_to_line("p2", "h1", "h2").weighted(3.0))
                   .evaluate(views, weighted)
                   .ok());
@@ -143,7 +146,8 @@ TEST(Task, DecidabilityIsTheStrongestPartsNeed) {
 }
 
 TEST(Task, UserDefinedPrimitiveComposesWithoutLibraryChanges) {
-  const Task task = point_to_point("p1", "p5") && Task(std::make_shared<HorizontalGap>("p1", "p3", 50.0));
+  const Task task =
+      point_to_point("p1", "p5") && Task(std::make_shared<HorizontalGap>("p1", "p3", 50.0));
   const Views views = stereo_views();
   ASSERT_EQ(task.rows(2), 6u);
   vpColVector e;
@@ -205,7 +209,10 @@ TEST(Task, RowInfoFollowsRowOrder) {
 
 TEST(Task, RmsIsPerRow) {
   vpColVector e(4);
-  e[0] = 3; e[1] = 4; e[2] = 0; e[3] = 0;
+  e[0] = 3;
+  e[1] = 4;
+  e[2] = 0;
+  e[3] = 0;
   EXPECT_DOUBLE_EQ(rms(e), 2.5);
   EXPECT_DOUBLE_EQ(rms(vpColVector()), 0.0);
 }

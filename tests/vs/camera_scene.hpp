@@ -19,7 +19,8 @@ namespace vistask::vs::test {
 inline const vpCameraParameters kCam(800.0, 800.0, 320.0, 240.0);
 
 inline std::vector<vpPoint> square() {
-  return {vpPoint(-0.1, -0.1, 0), vpPoint(0.1, -0.1, 0), vpPoint(0.1, 0.1, 0), vpPoint(-0.1, 0.1, 0)};
+  return {vpPoint(-0.1, -0.1, 0), vpPoint(0.1, -0.1, 0), vpPoint(0.1, 0.1, 0),
+          vpPoint(-0.1, 0.1, 0)};
 }
 
 //! The pixel of object point P seen from cMo.
@@ -35,7 +36,8 @@ inline void observe_square(const vpSimulatorCamera& robot, tasks::Views& views) 
   const vpHomogeneousMatrix cMo = const_cast<vpSimulatorCamera&>(robot).getPosition().inverse();
   const auto points = square();
   views = tasks::Views(1);
-  for (std::size_t i = 0; i < points.size(); ++i) views[0].set("p" + std::to_string(i), project(points[i], cMo));
+  for (std::size_t i = 0; i < points.size(); ++i)
+    views[0].set("p" + std::to_string(i), project(points[i], cMo));
 }
 
 //! Each corner onto its pixel in the view from cdMo (constant targets).
@@ -43,7 +45,8 @@ inline tasks::Task square_task(const vpHomogeneousMatrix& cdMo) {
   const auto points = square();
   tasks::Task task;
   for (std::size_t i = 0; i < points.size(); ++i)
-    task = task && tasks::point_to_target("p" + std::to_string(i), tasks::Target::fixed(project(points[i], cdMo)));
+    task = task && tasks::point_to_target("p" + std::to_string(i),
+                                          tasks::Target::fixed(project(points[i], cdMo)));
   return task;
 }
 

@@ -82,7 +82,8 @@ TEST(Broyden, TinyOrInvalidStepLeavesJacobianExactlyUnchanged) {
 TEST(Broyden, UninitialisedSkips) {
   BroydenEstimator est;
   EXPECT_FALSE(est.initialised());
-  EXPECT_EQ(est.update(vpColVector(2, 1.0), vpColVector(2, 1.0)), UpdateStatus::SkippedInvalidInput);
+  EXPECT_EQ(est.update(vpColVector(2, 1.0), vpColVector(2, 1.0)),
+            UpdateStatus::SkippedInvalidInput);
 }
 
 TEST(Broyden, RejectsUpdateThatMakesJacobianIllConditioned) {
@@ -126,12 +127,10 @@ TEST(Broyden, BadParamsAndJacobiansThrowNamingTheValue) {
     }
     return std::string("no throw");
   };
-  EXPECT_NE(message([] { BroydenEstimator(params(1.5)); }).find("alpha = 1.5"),
-            std::string::npos);
+  EXPECT_NE(message([] { BroydenEstimator(params(1.5)); }).find("alpha = 1.5"), std::string::npos);
   EXPECT_NE(message([] { BroydenEstimator(params(0.5, -1.0)); }).find("min_step = -1"),
             std::string::npos);
-  EXPECT_NE(message([] { BroydenEstimator(params(0.5, 1e-6, 0.5)); })
-                .find("max_condition = 0.5"),
+  EXPECT_NE(message([] { BroydenEstimator(params(0.5, 1e-6, 0.5)); }).find("max_condition = 0.5"),
             std::string::npos);
   BroydenEstimator est;
   EXPECT_NE(message([&] { est.reset(vpMatrix()); }).find("empty"), std::string::npos);

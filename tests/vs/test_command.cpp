@@ -62,7 +62,8 @@ TEST(ShapeCommand, NonFiniteCommandsAndSizeMismatchesGiveZero) {
   EXPECT_EQ(shape_command(qdot, vpColVector(), 0.04, {}).status, ShapeStatus::Invalid);
   EXPECT_EQ(qdot.frobeniusNorm(), 0.0);
   vpColVector ok(3, 1.0);
-  EXPECT_EQ(shape_command(ok, vpColVector(), 0.04, {vpColVector(2, 1.0), {}, {}}).status, ShapeStatus::Invalid);
+  EXPECT_EQ(shape_command(ok, vpColVector(), 0.04, {vpColVector(2, 1.0), {}, {}}).status,
+            ShapeStatus::Invalid);
   EXPECT_EQ(ok.frobeniusNorm(), 0.0);
 }
 

@@ -33,8 +33,7 @@ TEST(Exploration, OneSidedAtJointLimitsAndForward) {
   EXPECT_LT((f.J - r.J).frobeniusNorm(), 0.05 * r.J.frobeniusNorm());
   q_min[2] = -0.001;
   q_max[2] = 0.001;
-  EXPECT_EQ(vs::explore_jacobian(plant, vs::test::reach(goal), ep, q_min, q_max)
-                .status,
+  EXPECT_EQ(vs::explore_jacobian(plant, vs::test::reach(goal), ep, q_min, q_max).status,
             vs::ExplorationStatus::JointLimit);
 }
 
@@ -44,7 +43,8 @@ TEST(Exploration, MissingFeatureAndNoObservation) {
   vs::Plant plant(arm, observer(arm, goal), vpRobot::JOINT_STATE, 0.04);
   EXPECT_EQ(vs::explore_jacobian(plant, tasks::point_to_point("tip", "nowhere"), {}).status,
             vs::ExplorationStatus::FeaturesLost);
-  vs::Plant blind(arm, [](tasks::Views&) { return false; }, vpRobot::JOINT_STATE, 0.04);
+  vs::Plant blind(
+      arm, [](tasks::Views&) { return false; }, vpRobot::JOINT_STATE, 0.04);
   EXPECT_EQ(vs::explore_jacobian(blind, vs::test::reach(goal), {}).status,
             vs::ExplorationStatus::FeaturesLost);
 }

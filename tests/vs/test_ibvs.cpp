@@ -30,7 +30,8 @@ const vpHomogeneousMatrix cMo_start(0.15, -0.1, 1., vpMath::rad(10), vpMath::rad
 const vpCameraParameters cam(800.0, 800.0, 320.0, 240.0);
 
 std::vector<vpPoint> square() {
-  return {vpPoint(-0.1, -0.1, 0), vpPoint(0.1, -0.1, 0), vpPoint(0.1, 0.1, 0), vpPoint(-0.1, 0.1, 0)};
+  return {vpPoint(-0.1, -0.1, 0), vpPoint(0.1, -0.1, 0), vpPoint(0.1, 0.1, 0),
+          vpPoint(-0.1, 0.1, 0)};
 }
 
 // ViSP's tutorial loop, stopping when the squared error sum falls below 1e-4; returns the
@@ -146,8 +147,9 @@ TEST_P(IbvsAgainstVpServo, SameVelocitiesAndIterations) {
   for (std::size_t k = 0; k < n; ++k)
     for (unsigned j = 0; j < 6; ++j) worst = std::max(worst, std::abs(run.sent[k][j] - ref[k][j]));
   EXPECT_LT(worst, 1e-9) << "largest velocity difference over " << n << " steps";
-
 }
 
 INSTANTIATE_TEST_SUITE_P(Gains, IbvsAgainstVpServo, ::testing::Values(false, true),
-                         [](const auto& param_info) { return param_info.param ? "adaptive" : "constant"; });
+                         [](const auto& param_info) {
+                           return param_info.param ? "adaptive" : "constant";
+                         });

@@ -39,8 +39,8 @@ struct Scene {
 }  // namespace
 
 TEST(TaskJacobian, MatchesFiniteDifferencesOfCameraMotion) {
-  const tasks::Task task = tasks::point_to_point("m0", "goal") &&
-                           tasks::point_to_line("m1", "m0", "m2").weighted(2.0);
+  const tasks::Task task =
+      tasks::point_to_point("m0", "goal") && tasks::point_to_line("m1", "m0", "m2").weighted(2.0);
   const vpHomogeneousMatrix cMo(0.02, -0.03, 0.8, vpMath::rad(8), vpMath::rad(-5), vpMath::rad(20));
   Scene scene;
   const tasks::Views views = scene.views(cMo);
@@ -76,9 +76,8 @@ TEST(TaskJacobian, MissingFeatureIsReported) {
   tasks::Views views = scene.views(vpHomogeneousMatrix(0, 0, 1, 0, 0, 0));
   views[0].erase("m1");
   vpMatrix L;
-  const auto motion = vs::eye_in_hand_points({cam}, [](std::size_t, const std::string&) {
-    return std::optional<double>(1.0);
-  });
+  const auto motion = vs::eye_in_hand_points(
+      {cam}, [](std::size_t, const std::string&) { return std::optional<double>(1.0); });
   const auto r = vs::task_jacobian(tasks::point_to_point("m1", "goal"), views, motion, 6, L);
   EXPECT_EQ(r.status, tasks::EvalStatus::FeatureMissing);
   EXPECT_EQ(r.feature, "m1");
@@ -108,7 +107,8 @@ TEST(TaskJacobian, EyeToHandMatchesFiniteDifferencesOfEndEffectorMotion) {
   };
   const tasks::Task task = tasks::point_to_point("m", "goal");
   vpMatrix L;
-  const auto motion = vs::eye_to_hand_points({cam}, {wMc}, [&] { return wMe; }, depth);
+  const auto motion = vs::eye_to_hand_points(
+      {cam}, {wMc}, [&] { return wMe; }, depth);
   ASSERT_TRUE(vs::task_jacobian(task, view_at(wMe), motion, 6, L).ok());
   const double h = 1e-6;
   for (unsigned j = 0; j < 6; ++j) {

@@ -20,7 +20,8 @@ using namespace vistask;
 namespace {
 
 const vpHomogeneousMatrix cdMo(0, 0, 0.75, 0, 0, 0);
-const vpHomogeneousMatrix cMo_start(0.15, -0.1, 1., vpMath::rad(10), vpMath::rad(-10), vpMath::rad(50));
+const vpHomogeneousMatrix cMo_start(0.15, -0.1, 1., vpMath::rad(10), vpMath::rad(-10),
+                                    vpMath::rad(50));
 constexpr double kLambda = 0.5;
 constexpr int kSteps = 60;
 
@@ -70,11 +71,14 @@ TEST(PbvsAgainstVpServo, PoseTermsThroughTheLoopCommandVpServosTwists) {
     J.eye(6);  // the command is the camera's own twist
     return true;
   };
-  vs::ServoLoop loop(robot, [&](tasks::Views& views) {
-    views = tasks::Views(1);
-    views.set_pose("cMo", robot.getPosition().inverse() * wMo);
-    return true;
-  }, params);
+  vs::ServoLoop loop(
+      robot,
+      [&](tasks::Views& views) {
+        views = tasks::Views(1);
+        views.set_pose("cMo", robot.getPosition().inverse() * wMo);
+        return true;
+      },
+      params);
   vs::Stage stage("pbvs", tasks::pose_error("cMo", "c", cdMo), 0.5, kSteps);
   stage.tolerance_m = 1e-12;
   stage.tolerance_rad = 1e-12;
@@ -83,7 +87,8 @@ TEST(PbvsAgainstVpServo, PoseTermsThroughTheLoopCommandVpServosTwists) {
   const auto& rows = loop.trace().rows();
   ASSERT_EQ(rows.size(), ref.size());
   double worst = 0.0;
-  for (std::size_t k = 0; k < ref.size(); ++k) worst = std::max(worst, (rows[k].qdot - ref[k]).infinityNorm());
+  for (std::size_t k = 0; k < ref.size(); ++k)
+    worst = std::max(worst, (rows[k].qdot - ref[k]).infinityNorm());
   EXPECT_LT(worst, 1e-12);
   // The pose error decays as PBVS's does, e(t) = e(0) exp(−λ t), to the discretisation.
   const double e0 = rows.front().norm_e, e1 = rows.back().norm_e, t = (kSteps - 1) * 0.040;

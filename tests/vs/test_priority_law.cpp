@@ -16,7 +16,8 @@ namespace {
 vpMatrix stacked(const vpMatrix& a, const vpMatrix& b) {
   vpMatrix out(a.getRows() + b.getRows(), a.getCols());
   for (unsigned i = 0; i < out.getRows(); ++i)
-    for (unsigned j = 0; j < a.getCols(); ++j) out[i][j] = i < a.getRows() ? a[i][j] : b[i - a.getRows()][j];
+    for (unsigned j = 0; j < a.getCols(); ++j)
+      out[i][j] = i < a.getRows() ? a[i][j] : b[i - a.getRows()][j];
   return out;
 }
 
@@ -58,7 +59,8 @@ TEST(PriorityLaw, TheSecondLevelActsOnlyInTheFirstsNullSpace) {
     law.compute(J1, segment(e, 0, 4), vpColVector(), {{0, 4, 4}}, first);
     ASSERT_TRUE(both.ok() && first.ok());
     // The primary rows see exactly what they see alone.
-    EXPECT_LT(vpColVector(J1 * (both.qdot - first.qdot)).infinityNorm(), 1e-9 * vpColVector(J1 * first.qdot).infinityNorm());
+    EXPECT_LT(vpColVector(J1 * (both.qdot - first.qdot)).infinityNorm(),
+              1e-9 * vpColVector(J1 * first.qdot).infinityNorm());
     // The secondary gets the least-squares best within that null-space (damped: the
     // default schedule is off for these well-conditioned levels), so the remaining error
     // rate of level 2 is orthogonal to what its free directions can do.
@@ -66,13 +68,15 @@ TEST(PriorityLaw, TheSecondLevelActsOnlyInTheFirstsNullSpace) {
     I.eye(7);
     const vpMatrix N = I - J1.pseudoInverse(1e-12) * J1;
     const vpColVector residual = J2 * both.qdot - (-0.5 * segment(e, 4, 7));
-    EXPECT_LT(vpColVector((J2 * N).transpose() * residual).infinityNorm(), 1e-8 * (1.0 + residual.infinityNorm()));
+    EXPECT_LT(vpColVector((J2 * N).transpose() * residual).infinityNorm(),
+              1e-8 * (1.0 + residual.infinityNorm()));
   }
 }
 
 TEST(PriorityLaw, ThreeLevelsAndTheFeedForward) {
   std::mt19937 rng(9);
-  const vpMatrix J1 = random_matrix(2, 6, rng, 10.0), J2 = random_matrix(2, 6, rng, 10.0), J3 = random_matrix(6, 6, rng);
+  const vpMatrix J1 = random_matrix(2, 6, rng, 10.0), J2 = random_matrix(2, 6, rng, 10.0),
+                 J3 = random_matrix(6, 6, rng);
   const vpMatrix J = stacked(stacked(J1, J2), J3);
   const vpColVector e = random_vector(10, rng), de_dt = random_vector(10, rng, 4.0);
   UvsResult r;
@@ -96,7 +100,8 @@ TEST(PriorityLaw, SingularPrimaryAndBadInputGiveZero) {
   const vpMatrix J = random_matrix(6, 6, rng);
   law.compute(J, random_vector(6, rng), vpColVector(), {{0, 4, 0}}, r);  // levels miss rows 4, 5
   EXPECT_EQ(r.status, UvsStatus::InvalidInput);
-  law.compute(J, random_vector(6, rng), vpColVector(), {{0, 4, 0}, {4, 0, 0}, {4, 2, 0}}, r);  // an empty level
+  law.compute(J, random_vector(6, rng), vpColVector(), {{0, 4, 0}, {4, 0, 0}, {4, 2, 0}},
+              r);  // an empty level
   EXPECT_EQ(r.status, UvsStatus::InvalidInput);
   vpColVector bad = random_vector(6, rng);
   bad[3] = NAN;

@@ -56,7 +56,8 @@ class IntegratingArm : public vpRobotSimulator {
 //! The tip's 3D position [m] for joint values q (4 joints): a linear map plus a small
 //! smooth nonlinearity, about 2 m in front of the cameras.
 inline vpColVector tip_m(const vpColVector& q) {
-  static const double A[3][4] = {{0.30, 0.08, -0.04, 0.02}, {-0.06, 0.25, 0.09, -0.03}, {0.05, -0.04, 0.20, 0.10}};
+  static const double A[3][4] = {
+      {0.30, 0.08, -0.04, 0.02}, {-0.06, 0.25, 0.09, -0.03}, {0.05, -0.04, 0.20, 0.10}};
   vpColVector p(3);
   const double p0[3] = {0.0, -0.05, 2.0};
   for (unsigned r = 0; r < 3; ++r) {
@@ -93,6 +94,8 @@ inline tasks::Target goal_target(const vpColVector& q_goal) {
 }
 
 //! The tip onto its pixels at q_goal.
-inline tasks::Task reach(const vpColVector& q_goal) { return tasks::point_to_target("tip", goal_target(q_goal)); }
+inline tasks::Task reach(const vpColVector& q_goal) {
+  return tasks::point_to_target("tip", goal_target(q_goal));
+}
 
 }  // namespace vistask::vs::test

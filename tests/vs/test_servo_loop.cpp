@@ -8,11 +8,11 @@
 #include "test_robot.hpp"
 
 using namespace vistask;
-using vistask::vs::test::vec;
 using vistask::vs::ServoLoop;
 using vistask::vs::ServoParams;
 using vistask::vs::ServoStatus;
 using vistask::vs::test::IntegratingArm;
+using vistask::vs::test::vec;
 
 namespace {
 
@@ -107,8 +107,7 @@ TEST(ServoLoop, FeatureLostDuringExplorationReported) {
   Fixture f;
   f.hide_tip_after = 5;
   ServoLoop loop(f.arm, f.observe(), ServoParams{});
-  EXPECT_EQ(loop.initialise(vs::test::reach(f.q_goal)),
-            vs::ExplorationStatus::FeaturesLost);
+  EXPECT_EQ(loop.initialise(vs::test::reach(f.q_goal)), vs::ExplorationStatus::FeaturesLost);
   EXPECT_LT((f.arm.q() - f.q0).frobeniusNorm(), 1e-12);  // driven back to the start
   EXPECT_EQ(f.arm.last_velocity.frobeniusNorm(), 0.0);
 }

@@ -34,8 +34,7 @@ TEST(ServoLoopCamera, ConvergesWithVpSimulatorCamera) {
   p.broyden.alpha = 0.5;
   vs::ServoLoop loop(robot, observe, p);
   const vs::StageResult r = loop.run({"align", task, 0.5, 600});
-  ASSERT_EQ(r.status, vs::ServoStatus::Converged) << vs::to_string(r.status) << " rms "
-                                                  << r.rms_px;
+  ASSERT_EQ(r.status, vs::ServoStatus::Converged) << vs::to_string(r.status) << " rms " << r.rms_px;
   EXPECT_EQ(loop.jacobian().getRows(), 8u);
   EXPECT_EQ(loop.jacobian().getCols(), 6u);
   // The 3D meaning: four points matched in the image means the desired pose is reached.

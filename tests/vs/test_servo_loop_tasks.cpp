@@ -16,9 +16,9 @@
 #include "test_robot.hpp"
 
 using namespace vistask;
-using vistask::vs::test::vec;
 using vistask::vs::ServoStatus;
 using vistask::vs::test::IntegratingArm;
+using vistask::vs::test::vec;
 
 namespace {
 
@@ -40,7 +40,8 @@ struct ArmFixture {
 struct CameraFixture {
   vpHomogeneousMatrix cdMo = vpHomogeneousMatrix(0.0, 0.0, 0.75, 0.0, 0.0, 0.0);
   vpSimulatorCamera robot;
-  CameraFixture(const vpHomogeneousMatrix& offset = vpHomogeneousMatrix(0.03, -0.02, 0.04, 0, 0, 0)) {
+  CameraFixture(const vpHomogeneousMatrix& offset = vpHomogeneousMatrix(0.03, -0.02, 0.04, 0, 0,
+                                                                        0)) {
     robot.setSamplingTime(0.04);
     robot.setPosition((offset * cdMo).inverse());  // wMc, object at the world origin
   }
@@ -77,7 +78,8 @@ TEST(DofSelection, ATaskRestrictedToTranslationsCommandsExactlyZeroRotation) {
   CameraFixture f;
   vs::ServoLoop loop(f.robot, f.observe(), f.params());
   const vs::StageResult r =
-      loop.run({"translate", vs::test::square_task(f.cdMo).only(tasks::DofSelection::translations()), 0.3, 400});
+      loop.run({"translate",
+                vs::test::square_task(f.cdMo).only(tasks::DofSelection::translations()), 0.3, 400});
   EXPECT_EQ(r.status, ServoStatus::Converged) << r.reason;
   std::size_t moving = 0;
   for (const vs::TraceRow& row : loop.trace().rows()) {
@@ -96,7 +98,9 @@ TEST(DofSelection, JointSelectionLeavesTheOtherJointsStill) {
   vs::ServoParams p;
   p.law.lambda = 2.0;
   vs::ServoLoop loop(f.arm, f.observe(), p);
-  loop.run({"three joints", tasks::point_to_target("tip", f.goal()).only(tasks::DofSelection::only({0, 1, 2})), 0.1, 400});
+  loop.run({"three joints",
+            tasks::point_to_target("tip", f.goal()).only(tasks::DofSelection::only({0, 1, 2})), 0.1,
+            400});
   const double q3 = f.arm.q()[3];
   for (const vs::TraceRow& row : loop.trace().rows()) {
     ASSERT_EQ(row.qdot.size(), 4u);
@@ -134,10 +138,13 @@ TEST(ServoLoopBadInput, ATargetThatThrowsStopsTheRobotInTheSameCycle) {
 
 TEST(ServoLoopBadInput, APriorityLevelWithoutRowsStopsWithAReason) {
   ArmFixture f;
-  vs::ServoLoop loop(f.arm, [](tasks::Views& views) {
-    views = tasks::Views(0);  // a rig without cameras: image levels have no rows
-    return true;
-  }, vs::ServoParams{});
+  vs::ServoLoop loop(
+      f.arm,
+      [](tasks::Views& views) {
+        views = tasks::Views(0);  // a rig without cameras: image levels have no rows
+        return true;
+      },
+      vs::ServoParams{});
   const vs::StageResult r = loop.run({"reach", tasks::point_to_point("tip", "x"), 0.1, 10});
   EXPECT_EQ(r.status, ServoStatus::FeaturesLost);
   EXPECT_NE(r.reason.find("priority level 0 has no rows"), std::string::npos) << r.reason;
@@ -158,7 +165,9 @@ TEST(Admittance, AWrenchDrivesTheDirectionVisionLeavesFree) {
     return true;
   };
   vs::ServoLoop loop(f.robot, f.observe(), p);
-  const vs::Stage stage("hold", vs::test::square_task(f.cdMo).only(tasks::DofSelection::only({1, 2, 3, 4, 5})), 1e-9, 100);
+  const vs::Stage stage(
+      "hold", vs::test::square_task(f.cdMo).only(tasks::DofSelection::only({1, 2, 3, 4, 5})), 1e-9,
+      100);
   const vs::StageResult r = loop.run(stage);
   EXPECT_EQ(r.status, ServoStatus::IterationLimit) << r.reason;
   const vs::TraceRow& before = loop.trace().rows()[loop.trace().size() - 2];
@@ -200,7 +209,8 @@ TEST(StageLogic, GuardsEndAStageAndLetTheSequenceGoOn) {
   auto counter = std::make_shared<Counter>();
   loop.add_observer(counter);
   vs::Stage near("near", tasks::point_to_target("tip", f.goal()), 1e-9, 400);
-  near.guards.push_back({"within 5 px", [](const vs::StepSummary& s) { return s.evaluated && s.rms_px < 5.0; }});
+  near.guards.push_back(
+      {"within 5 px", [](const vs::StepSummary& s) { return s.evaluated && s.rms_px < 5.0; }});
   vs::Sequence seq;
   seq.then(near).then({"fine", tasks::point_to_target("tip", f.goal()), 0.1, 400});
   const vs::SequenceResult r = loop.run(seq);
@@ -214,7 +224,8 @@ TEST(StageLogic, GuardsEndAStageAndLetTheSequenceGoOn) {
   EXPECT_EQ(counter->starts, 2);
   EXPECT_EQ(counter->ends, 2);
   EXPECT_EQ(counter->stage_names, (std::vector<std::string>{"near", "fine"}));
-  EXPECT_EQ(static_cast<std::size_t>(counter->steps), r.stages[0].iterations + r.stages[1].iterations);
+  EXPECT_EQ(static_cast<std::size_t>(counter->steps),
+            r.stages[0].iterations + r.stages[1].iterations);
   // Trace rows carry the stage index.
   EXPECT_EQ(loop.trace().rows().front().stage, 0u);
   EXPECT_EQ(loop.trace().rows().back().stage, 1u);

@@ -10,8 +10,8 @@
 #include "test_robot.hpp"
 
 using namespace vistask;
-using vistask::vs::test::vec;
 using vistask::vs::StateMachine;
+using vistask::vs::test::vec;
 
 namespace {
 
@@ -20,7 +20,8 @@ struct Fixture {
   vpColVector q_pre = vec({0.2, 0.0, 0.05, 0.1});
   vpColVector q_goal = vec({0.3, 0.1, -0.05, 0.2});
   vs::test::IntegratingArm arm{q0, 0.04};
-  vs::ServoLoop loop{arm, [this](tasks::Views& views) {
+  vs::ServoLoop loop{arm,
+                     [this](tasks::Views& views) {
                        vs::test::fill_views(arm.q(), views);
                        return true;
                      },

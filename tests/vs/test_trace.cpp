@@ -61,10 +61,10 @@ TEST(Trace, CsvHasHeaderAndOneLinePerRow) {
   const auto r1 = split(lines[2]);
   EXPECT_EQ(r1[0], "1");
   EXPECT_EQ(r1[2], "Running");
-  EXPECT_EQ(r1[11], "");                         // e2 missing in that row
-  EXPECT_EQ(r1[13], "20");                       // u = j
-  EXPECT_EQ(r1[14], "11");                       // v = i
-  EXPECT_EQ(r1[15], "");                         // target not visible in camera 1
+  EXPECT_EQ(r1[11], "");    // e2 missing in that row
+  EXPECT_EQ(r1[13], "20");  // u = j
+  EXPECT_EQ(r1[14], "11");  // v = i
+  EXPECT_EQ(r1[15], "");    // target not visible in camera 1
   EXPECT_EQ(split(lines[3])[2], "Converged");
   EXPECT_EQ(std::stod(split(lines[3])[1]), 1.0);
 }
@@ -78,7 +78,12 @@ TEST(Trace, ServoLoopTraceRoundTrip) {
   vs::ServoParams p;
   p.law.lambda = 2.0;
   vs::ServoLoop loop(
-      arm, [&](tasks::Views& v) { vs::test::fill_views(arm.q(), v); return true; }, p);
+      arm,
+      [&](tasks::Views& v) {
+        vs::test::fill_views(arm.q(), v);
+        return true;
+      },
+      p);
   const auto r = loop.run({"reach", vs::test::reach(goal), 0.1, 200});
   ASSERT_EQ(r.status, vs::ServoStatus::Converged);
   const std::string path = ::testing::TempDir() + "/vistask_loop_trace.csv";

@@ -1,5 +1,5 @@
-#include <vistask/vs/uvs_law.hpp>
 #include <vistask/vs/command.hpp>
+#include <vistask/vs/uvs_law.hpp>
 
 #include <cmath>
 #include <random>
@@ -188,7 +188,8 @@ TEST(UvsLaw, RankParameterTruncatesStructuralNullDirections) {
   EXPECT_NEAR(r.sigma_max, 900.0, 1e-9);
   EXPECT_EQ(r.damping, 0.0);
   const vpColVector expected = -0.7 * (J.pseudoInverse(1e-9) * e);
-  for (unsigned i = 0; i < 7; ++i) EXPECT_NEAR(r.qdot[i], expected[i], 1e-9 * (1 + std::abs(expected[i])));
+  for (unsigned i = 0; i < 7; ++i)
+    EXPECT_NEAR(r.qdot[i], expected[i], 1e-9 * (1 + std::abs(expected[i])));
   // A rank-6 matrix that loses a sixth direction is singular again.
   const vpMatrix J5 = with_singular_values(12, 7, {900.0, 400.0, 200.0, 60.0, 40.0, 0.0, 0.0}, rng);
   EXPECT_EQ(UvsLaw(p).compute(J5, e, 6).status, UvsStatus::Singular);

@@ -71,7 +71,8 @@ TEST(WindowedEstimator, SmallStepsAndBadInputLeaveTheEstimate) {
   dq = 0.1;
   de[1] = NAN;
   EXPECT_EQ(est.update(dq, de), UpdateStatus::SkippedInvalidInput);
-  EXPECT_EQ(est.update(vpColVector(3, 0.1), vpColVector(2, 1.0)), UpdateStatus::SkippedInvalidInput);
+  EXPECT_EQ(est.update(vpColVector(3, 0.1), vpColVector(2, 1.0)),
+            UpdateStatus::SkippedInvalidInput);
   EXPECT_EQ(est.jacobian()[1][1], 2.0);
   EXPECT_EQ(est.pairs(), 0u);
   est.clear();

@@ -25,8 +25,7 @@ void AdaptiveGain::validate() const {
     throw Error("AdaptiveGain::gain_at_zero = " + num(gain_at_zero) +
                 " must be finite and >= gain_at_infinity = " + num(gain_at_infinity));
   if (!(std::isfinite(slope_at_zero) && slope_at_zero >= 0.0))
-    throw Error("AdaptiveGain::slope_at_zero = " + num(slope_at_zero) +
-                " must be finite and >= 0");
+    throw Error("AdaptiveGain::slope_at_zero = " + num(slope_at_zero) + " must be finite and >= 0");
 }
 
 }  // namespace vistask::vs

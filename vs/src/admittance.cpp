@@ -17,20 +17,24 @@ void AdmittanceParams::validate() const {
   } parts[] = {{mass, "mass", true}, {damping, "damping", false}, {stiffness, "stiffness", false}};
   for (const auto& p : parts) {
     if (p.v.size() != 6)
-      throw Error(std::string("AdmittanceParams::") + p.name + " has size " + std::to_string(p.v.size()) +
-                  ", it must have 6 (one per twist axis)");
+      throw Error(std::string("AdmittanceParams::") + p.name + " has size " +
+                  std::to_string(p.v.size()) + ", it must have 6 (one per twist axis)");
     for (unsigned i = 0; i < 6; ++i)
       if (!std::isfinite(p.v[i]) || (p.positive ? !(p.v[i] > 0.0) : !(p.v[i] >= 0.0)))
-        throw Error(std::string("AdmittanceParams::") + p.name + "[" + std::to_string(i) + "] = " + num(p.v[i]) +
+        throw Error(std::string("AdmittanceParams::") + p.name + "[" + std::to_string(i) +
+                    "] = " + num(p.v[i]) +
                     (p.positive ? " must be finite and > 0" : " must be finite and >= 0"));
   }
 }
 
-Admittance::Admittance(AdmittanceParams params) : params_(std::move(params)) { params_.validate(); }
+Admittance::Admittance(AdmittanceParams params) : params_(std::move(params)) {
+  params_.validate();
+}
 
 const vpColVector& Admittance::step(const vpColVector& w, double dt) {
   for (unsigned i = 0; i < 6; ++i) {
-    const double a = (w[i] - params_.damping[i] * v_[i] - params_.stiffness[i] * x_[i]) / params_.mass[i];
+    const double a =
+        (w[i] - params_.damping[i] * v_[i] - params_.stiffness[i] * x_[i]) / params_.mass[i];
     v_[i] += dt * a;
     x_[i] += dt * v_[i];
   }

@@ -90,7 +90,8 @@ UpdateStatus BroydenEstimator::update(const vpColVector& dq, const vpColVector& 
   auto C = detail::map(candidate_);
   C = J;
   C.noalias() += scale * r * q.transpose();
-  const auto cand = detail::singular_range(detail::map(static_cast<const vpMatrix&>(candidate_)), rank_);
+  const auto cand =
+      detail::singular_range(detail::map(static_cast<const vpMatrix&>(candidate_)), rank_);
   const double cond_cand = cand.condition();
   bool accept = cond_cand <= params_.max_condition;
   if (!accept) {

@@ -9,19 +9,24 @@ namespace vistask::vs {
 
 const char* to_string(CommandMode m) {
   switch (m) {
-    case CommandMode::JointVelocity: return "JointVelocity";
-    case CommandMode::CameraTwist: return "CameraTwist";
-    case CommandMode::Admittance: return "Admittance";
+    case CommandMode::JointVelocity:
+      return "JointVelocity";
+    case CommandMode::CameraTwist:
+      return "CameraTwist";
+    case CommandMode::Admittance:
+      return "Admittance";
   }
   return "Unknown";
 }
 
-ShapeResult shape_command(vpColVector& qdot, const vpColVector& q, double dt, const CommandLimits& limits) {
+ShapeResult shape_command(vpColVector& qdot, const vpColVector& q, double dt,
+                          const CommandLimits& limits) {
   ShapeResult r;
   const unsigned n = qdot.size();
-  const bool bad_sizes = (limits.qdot_max.size() != 0 && limits.qdot_max.size() != n) ||
-                         (limits.q_min.size() != 0 && (limits.q_min.size() != n || q.size() != n)) ||
-                         limits.q_min.size() != limits.q_max.size();
+  const bool bad_sizes =
+      (limits.qdot_max.size() != 0 && limits.qdot_max.size() != n) ||
+      (limits.q_min.size() != 0 && (limits.q_min.size() != n || q.size() != n)) ||
+      limits.q_min.size() != limits.q_max.size();
   if (bad_sizes || !detail::all_finite(qdot.data, n)) {
     qdot = 0.0;
     r.status = ShapeStatus::Invalid;

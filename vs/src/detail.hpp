@@ -9,9 +9,9 @@
 #include <sstream>
 #include <string>
 
-#include <Eigen/Dense>
 #include <visp3/core/vpColVector.h>
 #include <visp3/core/vpMatrix.h>
+#include <Eigen/Dense>
 
 namespace vistask::vs::detail {
 
@@ -38,7 +38,9 @@ inline MatMap map(vpMatrix& m) {
 inline CVecMap map(const vpColVector& v) {
   return CVecMap(v.data, static_cast<Eigen::Index>(v.size()));
 }
-inline VecMap map(vpColVector& v) { return VecMap(v.data, static_cast<Eigen::Index>(v.size())); }
+inline VecMap map(vpColVector& v) {
+  return VecMap(v.data, static_cast<Eigen::Index>(v.size()));
+}
 
 inline bool all_finite(const double* p, unsigned n) {
   for (unsigned i = 0; i < n; ++i)

@@ -13,17 +13,21 @@ void ExplorationParams::validate() const {
     throw Error("ExplorationParams::step = " + detail::num(step) + " must be finite and > 0");
   for (unsigned i = 0; i < steps.size(); ++i)
     if (!(std::isfinite(steps[i]) && steps[i] > 0.0))
-      throw Error("ExplorationParams::steps[" + std::to_string(i) + "] = " +
-                  detail::num(steps[i]) + " must be finite and > 0");
+      throw Error("ExplorationParams::steps[" + std::to_string(i) + "] = " + detail::num(steps[i]) +
+                  " must be finite and > 0");
   if (samples == 0) throw Error("ExplorationParams::samples = 0 must be at least 1");
 }
 
 std::string to_string(ExplorationStatus s) {
   switch (s) {
-    case ExplorationStatus::Ok: return "Ok";
-    case ExplorationStatus::FeaturesLost: return "FeaturesLost";
-    case ExplorationStatus::JointLimit: return "JointLimit";
-    case ExplorationStatus::RobotError: return "RobotError";
+    case ExplorationStatus::Ok:
+      return "Ok";
+    case ExplorationStatus::FeaturesLost:
+      return "FeaturesLost";
+    case ExplorationStatus::JointLimit:
+      return "JointLimit";
+    case ExplorationStatus::RobotError:
+      return "RobotError";
   }
   return "Unknown";
 }
@@ -33,12 +37,13 @@ namespace {
 // e averaged over `samples` observations at the same pose (independent image noise). The
 // task is evaluated at the exploration's start time t0, so that a moving target is frozen
 // there and its motion does not enter the columns.
-ExplorationStatus observe_mean(Plant& plant, const tasks::Task& task, double t0, const vpColVector& q,
-                               std::size_t samples, tasks::Views& views, vpColVector& e,
-                               vpColVector& sample) {
+ExplorationStatus observe_mean(Plant& plant, const tasks::Task& task, double t0,
+                               const vpColVector& q, std::size_t samples, tasks::Views& views,
+                               vpColVector& e, vpColVector& sample) {
   for (std::size_t k = 0; k < samples; ++k) {
     if (!plant.observe(views)) return ExplorationStatus::FeaturesLost;
-    if (!task.evaluate(views, t0, q, k == 0 ? e : sample).ok()) return ExplorationStatus::FeaturesLost;
+    if (!task.evaluate(views, t0, q, k == 0 ? e : sample).ok())
+      return ExplorationStatus::FeaturesLost;
     if (k > 0) e += sample;
   }
   if (samples > 1) e /= static_cast<double>(samples);
@@ -50,7 +55,12 @@ class Explorer {
  public:
   Explorer(Plant& plant, const tasks::Task& task, double t0, std::size_t n, std::size_t samples,
            ExplorationResult& result)
-      : plant_(plant), task_(task), t0_(t0), n_(n), samples_(samples), result_(result),
+      : plant_(plant),
+        task_(task),
+        t0_(t0),
+        n_(n),
+        samples_(samples),
+        result_(result),
         v_(static_cast<unsigned>(n), 0.0),
         offset_(static_cast<unsigned>(n), 0.0) {}
 
@@ -113,7 +123,8 @@ ExplorationResult explore_jacobian(Plant& plant, const tasks::Task& task,
   tasks::Views views;
   vpColVector e0, ep, em, sample;
   const double t0 = plant.time();
-  if (observe_mean(plant, task, t0, q0, params.samples, views, e0, sample) != ExplorationStatus::Ok) {
+  if (observe_mean(plant, task, t0, q0, params.samples, views, e0, sample) !=
+      ExplorationStatus::Ok) {
     result.status = ExplorationStatus::FeaturesLost;
     plant.stop();
     return result;

@@ -25,7 +25,8 @@ tasks::EvalResult task_jacobian(const tasks::Task& task, const tasks::Views& vie
   const std::size_t cameras = views.camera_count();
   const unsigned rows = static_cast<unsigned>(task.rows(cameras));
   const unsigned cols = static_cast<unsigned>(dof);
-  if (fill == RowsToFill::All || L.getRows() != rows || L.getCols() != cols) L.resize(rows, cols, true);
+  if (fill == RowsToFill::All || L.getRows() != rows || L.getCols() != cols)
+    L.resize(rows, cols, true);
   std::vector<double> gradient;
   vpMatrix J, frame_J;
   unsigned row = 0;
@@ -42,7 +43,9 @@ tasks::EvalResult task_jacobian(const tasks::Task& task, const tasks::Views& vie
             row += static_cast<unsigned>(k * cameras);
             break;
           }
-          if (!model.features) return failed(tasks::EvalResult::with(tasks::EvalStatus::NotAvailable, "image motion"), 0, prim);
+          if (!model.features)
+            return failed(tasks::EvalResult::with(tasks::EvalStatus::NotAvailable, "image motion"),
+                          0, prim);
           gradient.resize(2 * k);
           const std::vector<std::string> names = prim.features();
           for (std::size_t c = 0; c < cameras; ++c, row += static_cast<unsigned>(k)) {
@@ -51,7 +54,8 @@ tasks::EvalResult task_jacobian(const tasks::Task& task, const tasks::Views& vie
               const vpImagePoint* p = views[c].find(f);
               if (p == nullptr) return failed(tasks::EvalResult::missing(f), c, prim);
               if (!model.features(c, f, *p, J)) continue;
-              if (J.getRows() != 2 || J.getCols() != dof) return failed(tasks::EvalResult::degenerate(f), c, prim);
+              if (J.getRows() != 2 || J.getCols() != dof)
+                return failed(tasks::EvalResult::degenerate(f), c, prim);
               tasks::EvalResult r = prim.error_gradient(ctx, f, gradient.data());
               if (!r.ok()) return failed(r, c, prim);
               for (std::size_t i = 0; i < k; ++i)
@@ -65,7 +69,9 @@ tasks::EvalResult task_jacobian(const tasks::Task& task, const tasks::Views& vie
           const tasks::EvalContext ctx{views, 0, time, q};
           if (!model.frames) {
             if (fill == RowsToFill::All)
-              return failed(tasks::EvalResult::with(tasks::EvalStatus::NotAvailable, "frame twist of " + prim.twist_frame()), 0, prim);
+              return failed(tasks::EvalResult::with(tasks::EvalStatus::NotAvailable,
+                                                    "frame twist of " + prim.twist_frame()),
+                            0, prim);
             row += static_cast<unsigned>(k);
             break;
           }
@@ -75,8 +81,11 @@ tasks::EvalResult task_jacobian(const tasks::Task& task, const tasks::Views& vie
           gradient.resize(6 * k);
           tasks::EvalResult r = prim.twist_jacobian(ctx, gradient.data());
           if (!r.ok()) return failed(r, 0, prim);
-          if (!model.frames(prim.twist_frame(), frame_J) || frame_J.getRows() != 6 || frame_J.getCols() != dof)
-            return failed(tasks::EvalResult::with(tasks::EvalStatus::PoseMissing, prim.twist_frame()), 0, prim);
+          if (!model.frames(prim.twist_frame(), frame_J) || frame_J.getRows() != 6 ||
+              frame_J.getCols() != dof)
+            return failed(
+                tasks::EvalResult::with(tasks::EvalStatus::PoseMissing, prim.twist_frame()), 0,
+                prim);
           for (std::size_t i = 0; i < k; ++i)
             for (unsigned j = 0; j < dof; ++j) {
               double v = 0.0;
@@ -88,7 +97,8 @@ tasks::EvalResult task_jacobian(const tasks::Task& task, const tasks::Views& vie
         }
         case tasks::Space::Joint: {
           const tasks::EvalContext ctx{views, 0, time, q};
-          if (q.size() != dof) return failed(tasks::EvalResult::with(tasks::EvalStatus::JointsMissing, "q"), 0, prim);
+          if (q.size() != dof)
+            return failed(tasks::EvalResult::with(tasks::EvalStatus::JointsMissing, "q"), 0, prim);
           if (fill == RowsToFill::Known)
             for (std::size_t i = 0; i < k; ++i)
               for (unsigned j = 0; j < dof; ++j) L[row + static_cast<unsigned>(i)][j] = 0.0;
@@ -112,55 +122,56 @@ tasks::EvalResult task_jacobian(const tasks::Task& task, const tasks::Views& vie
 }
 
 FeatureMotion eye_in_hand_points(std::vector<vpCameraParameters> cameras, FeatureDepth depth) {
-  return [cameras = std::move(cameras), depth = std::move(depth)](
-             std::size_t camera, const std::string& feature, const vpImagePoint& p_px,
-             vpMatrix& J) {
-    if (camera >= cameras.size()) return false;
-    const std::optional<double> Z = depth(camera, feature);
-    if (!Z || !(*Z > 0.0) || !std::isfinite(*Z)) return false;
-    const vpCameraParameters& cam = cameras[camera];
-    double x = 0.0, y = 0.0;
-    vpPixelMeterConversion::convertPoint(cam, p_px, x, y);
-    vpFeaturePoint s;
-    s.buildFrom(x, y, *Z);
-    J = s.interaction();
-    for (unsigned j = 0; j < J.getCols(); ++j) {
-      J[0][j] *= cam.get_px();
-      J[1][j] *= cam.get_py();
-    }
-    return true;
-  };
+  return
+      [cameras = std::move(cameras), depth = std::move(depth)](
+          std::size_t camera, const std::string& feature, const vpImagePoint& p_px, vpMatrix& J) {
+        if (camera >= cameras.size()) return false;
+        const std::optional<double> Z = depth(camera, feature);
+        if (!Z || !(*Z > 0.0) || !std::isfinite(*Z)) return false;
+        const vpCameraParameters& cam = cameras[camera];
+        double x = 0.0, y = 0.0;
+        vpPixelMeterConversion::convertPoint(cam, p_px, x, y);
+        vpFeaturePoint s;
+        s.buildFrom(x, y, *Z);
+        J = s.interaction();
+        for (unsigned j = 0; j < J.getCols(); ++j) {
+          J[0][j] *= cam.get_px();
+          J[1][j] *= cam.get_py();
+        }
+        return true;
+      };
 }
 
 FeatureMotion eye_to_hand_points(std::vector<vpCameraParameters> cameras,
                                  std::vector<vpHomogeneousMatrix> wMc,
                                  std::function<vpHomogeneousMatrix()> wMe, FeatureDepth depth) {
   FeatureMotion in_camera = eye_in_hand_points(cameras, std::move(depth));
-  return [in_camera = std::move(in_camera), wMc = std::move(wMc), wMe = std::move(wMe)](
-             std::size_t camera, const std::string& feature, const vpImagePoint& p_px,
-             vpMatrix& J) {
-    if (camera >= wMc.size()) return false;
-    vpMatrix J_c;
-    if (!in_camera(camera, feature, p_px, J_c)) return false;
-    // The point moves with e: relative to the camera, the camera moves the other way.
-    J = -1.0 * (J_c * vpVelocityTwistMatrix(wMc[camera].inverse() * wMe()));
-    return true;
-  };
+  return
+      [in_camera = std::move(in_camera), wMc = std::move(wMc), wMe = std::move(wMe)](
+          std::size_t camera, const std::string& feature, const vpImagePoint& p_px, vpMatrix& J) {
+        if (camera >= wMc.size()) return false;
+        vpMatrix J_c;
+        if (!in_camera(camera, feature, p_px, J_c)) return false;
+        // The point moves with e: relative to the camera, the camera moves the other way.
+        J = -1.0 * (J_c * vpVelocityTwistMatrix(wMc[camera].inverse() * wMe()));
+        return true;
+      };
 }
 
 FeatureMotion through_robot(FeatureMotion camera_motion, TwistJacobian cJq) {
-  return [camera_motion = std::move(camera_motion), cJq = std::move(cJq)](
-             std::size_t camera, const std::string& feature, const vpImagePoint& p_px,
-             vpMatrix& J) {
-    vpMatrix J_c, cJ;
-    if (!camera_motion(camera, feature, p_px, J_c)) return false;
-    if (!cJq(cJ) || cJ.getRows() != J_c.getCols()) return false;
-    J = J_c * cJ;
-    return true;
-  };
+  return
+      [camera_motion = std::move(camera_motion), cJq = std::move(cJq)](
+          std::size_t camera, const std::string& feature, const vpImagePoint& p_px, vpMatrix& J) {
+        vpMatrix J_c, cJ;
+        if (!camera_motion(camera, feature, p_px, J_c)) return false;
+        if (!cJq(cJ) || cJ.getRows() != J_c.getCols()) return false;
+        J = J_c * cJ;
+        return true;
+      };
 }
 
-ModelJacobian eye_to_hand_model(std::vector<vpCameraParameters> cameras, std::vector<vpHomogeneousMatrix> wMc,
+ModelJacobian eye_to_hand_model(std::vector<vpCameraParameters> cameras,
+                                std::vector<vpHomogeneousMatrix> wMc,
                                 std::map<std::string, vpTranslationVector> points_e,
                                 std::function<vpHomogeneousMatrix()> wMe, ArmJacobian eJe) {
   auto depth = [wMc, points_e, wMe](std::size_t c, const std::string& f) -> std::optional<double> {

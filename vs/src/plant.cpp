@@ -49,7 +49,8 @@ bool Plant::command(const vpColVector& qdot) {
   last_command_ = qdot;
   if (frame_ == vpRobot::CAMERA_FRAME) {
     // Saturate as vpSimulatorCamera would, so that the integral is what the robot executes.
-    saturate_twist(last_command_, robot_->getMaxTranslationVelocity(), robot_->getMaxRotationVelocity());
+    saturate_twist(last_command_, robot_->getMaxTranslationVelocity(),
+                   robot_->getMaxRotationVelocity());
   }
   try {
     if (robot_->getRobotState() != vpRobot::STATE_VELOCITY_CONTROL)

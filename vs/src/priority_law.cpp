@@ -8,7 +8,9 @@
 
 namespace vistask::vs {
 
-PriorityLaw::PriorityLaw(UvsParams params) : params_(std::move(params)) { params_.validate(); }
+PriorityLaw::PriorityLaw(UvsParams params) : params_(std::move(params)) {
+  params_.validate();
+}
 
 namespace {
 
@@ -33,7 +35,8 @@ void compute_impl(const UvsParams& p, const detail::CMatMap& J, const detail::CV
     const Eigen::Index d = W.cols();
     if (d == 0) break;  // nothing left for the levels below
     const LevelRows& L = levels[k];
-    const Eigen::Index off = static_cast<Eigen::Index>(L.offset), m = static_cast<Eigen::Index>(L.rows);
+    const Eigen::Index off = static_cast<Eigen::Index>(L.offset),
+                       m = static_cast<Eigen::Index>(L.rows);
     const auto Jk = J.middleRows(off, m);
     M H(n, n);
     H.noalias() = Jk.transpose() * Jk;
@@ -117,9 +120,9 @@ void PriorityLaw::compute(const vpMatrix& J, const vpColVector& e, const vpColVe
     if (total != static_cast<std::size_t>(-1)) total += L.rows;
   }
   const bool ff = de_dt.size() != 0;
-  if (m == 0 || n == 0 || e.size() != m || levels.empty() || total != m || (ff && de_dt.size() != m) ||
-      !detail::all_finite(J.data, m * n) || !detail::all_finite(e.data, m) ||
-      (ff && !detail::all_finite(de_dt.data, m))) {
+  if (m == 0 || n == 0 || e.size() != m || levels.empty() || total != m ||
+      (ff && de_dt.size() != m) || !detail::all_finite(J.data, m * n) ||
+      !detail::all_finite(e.data, m) || (ff && !detail::all_finite(de_dt.data, m))) {
     out.status = UvsStatus::InvalidInput;
     out.qdot = 0.0;
     return;
@@ -139,14 +142,16 @@ void PriorityLaw::compute(const vpMatrix& J, const vpColVector& e, const vpColVe
       for (unsigned j = 0; j < n; ++j) J0[i][j] = J[i][j];
     }
     const UvsResult r = unit.compute(J0, e0, levels[0].rank);
-    out.gain = r.ok() ? params_.adaptive->value(r.qdot.infinityNorm()) : params_.adaptive->gain_at_infinity;
+    out.gain = r.ok() ? params_.adaptive->value(r.qdot.infinityNorm())
+                      : params_.adaptive->gain_at_infinity;
   }
   const detail::CMatMap Jm = detail::map(J);
   const detail::CVecMap em = detail::map(e);
   if (n <= static_cast<unsigned>(detail::kMaxSmall))
     compute_impl<Mat, Vec>(params_, Jm, em, ff ? de_dt.data : nullptr, levels, out, per_level);
   else
-    compute_impl<Eigen::MatrixXd, Eigen::VectorXd>(params_, Jm, em, ff ? de_dt.data : nullptr, levels, out, per_level);
+    compute_impl<Eigen::MatrixXd, Eigen::VectorXd>(params_, Jm, em, ff ? de_dt.data : nullptr,
+                                                   levels, out, per_level);
 }
 
 }  // namespace vistask::vs

@@ -21,26 +21,34 @@ void ServoParams::validate() const {
   if (!(stall_ratio > 0.0 && stall_ratio <= 1.0))
     throw Error("ServoParams::stall_ratio = " + num(stall_ratio) + " must be in (0, 1]");
   exploration.validate();
-  if (mode != CommandMode::JointVelocity && mode != CommandMode::CameraTwist && mode != CommandMode::Admittance)
-    throw Error("ServoParams::mode = " + std::to_string(static_cast<int>(mode)) + " is not a CommandMode");
+  if (mode != CommandMode::JointVelocity && mode != CommandMode::CameraTwist &&
+      mode != CommandMode::Admittance)
+    throw Error("ServoParams::mode = " + std::to_string(static_cast<int>(mode)) +
+                " is not a CommandMode");
   if (source == JacobianSource::Model && model.empty())
-    throw Error("ServoParams: source is Model but the model is empty (set model.features and/or model.frames)");
+    throw Error(
+        "ServoParams: source is Model but the model is empty (set model.features and/or "
+        "model.frames)");
   if (mode == CommandMode::Admittance) {
-    if (!wrench) throw Error("ServoParams: mode Admittance needs a wrench sensor (ServoParams::wrench is empty)");
+    if (!wrench)
+      throw Error(
+          "ServoParams: mode Admittance needs a wrench sensor (ServoParams::wrench is empty)");
     admittance.validate();
   }
   if (q_min.size() != q_max.size())
-    throw Error("ServoParams: q_min has size " + std::to_string(q_min.size()) + " but q_max has size " +
-                std::to_string(q_max.size()));
+    throw Error("ServoParams: q_min has size " + std::to_string(q_min.size()) +
+                " but q_max has size " + std::to_string(q_max.size()));
   if (q_min.size() != 0 && mode != CommandMode::JointVelocity)
-    throw Error(std::string("ServoParams: joint limits q_min/q_max are not allowed with mode ") + to_string(mode));
+    throw Error(std::string("ServoParams: joint limits q_min/q_max are not allowed with mode ") +
+                to_string(mode));
   for (unsigned i = 0; i < q_min.size(); ++i)
     if (!(std::isfinite(q_min[i]) && std::isfinite(q_max[i]) && q_min[i] < q_max[i]))
       throw Error("ServoParams: q_min[" + std::to_string(i) + "] = " + num(q_min[i]) +
                   " must be finite and below q_max[" + std::to_string(i) + "] = " + num(q_max[i]));
   for (unsigned i = 0; i < qdot_max.size(); ++i)
     if (!(std::isfinite(qdot_max[i]) && qdot_max[i] > 0.0))
-      throw Error("ServoParams::qdot_max[" + std::to_string(i) + "] = " + num(qdot_max[i]) + " must be finite and > 0");
+      throw Error("ServoParams::qdot_max[" + std::to_string(i) + "] = " + num(qdot_max[i]) +
+                  " must be finite and > 0");
   const unsigned n = std::max({q_min.size(), qdot_max.size(), exploration.steps.size()});
   auto check_size = [n](const vpColVector& v, const char* name) {
     if (v.size() != 0 && v.size() != n)
@@ -51,7 +59,8 @@ void ServoParams::validate() const {
   check_size(qdot_max, "qdot_max");
   check_size(exploration.steps, "exploration.steps");
   if (mode != CommandMode::JointVelocity && n != 0 && n != 6)
-    throw Error("ServoParams: per-DOF parameters have size " + std::to_string(n) + ", a twist has 6");
+    throw Error("ServoParams: per-DOF parameters have size " + std::to_string(n) +
+                ", a twist has 6");
   for (unsigned i = 0; i < qdot_max.size(); ++i) {
     const double v = exploration.step_of(i) / dt;
     if (v > qdot_max[i])
@@ -63,12 +72,18 @@ void ServoParams::validate() const {
 
 const char* to_string(StageExit x) {
   switch (x) {
-    case StageExit::Converged: return "Converged";
-    case StageExit::Failed: return "Failed";
-    case StageExit::IterationLimit: return "IterationLimit";
-    case StageExit::TimeLimit: return "TimeLimit";
-    case StageExit::Guard: return "Guard";
-    case StageExit::Event: return "Event";
+    case StageExit::Converged:
+      return "Converged";
+    case StageExit::Failed:
+      return "Failed";
+    case StageExit::IterationLimit:
+      return "IterationLimit";
+    case StageExit::TimeLimit:
+      return "TimeLimit";
+    case StageExit::Guard:
+      return "Guard";
+    case StageExit::Event:
+      return "Event";
   }
   return "Unknown";
 }
@@ -117,7 +132,8 @@ UvsParams with_gain(UvsParams p, double gain) {
   return p;
 }
 
-constexpr tasks::Unit kUnits[] = {tasks::Unit::Pixel, tasks::Unit::Metre, tasks::Unit::Radian, tasks::Unit::Newton};
+constexpr tasks::Unit kUnits[] = {tasks::Unit::Pixel, tasks::Unit::Metre, tasks::Unit::Radian,
+                                  tasks::Unit::Newton};
 
 }  // namespace
 
@@ -133,7 +149,8 @@ ServoLoop::ServoLoop(vpRobot& robot, Observe observe, ServoParams params)
       recorder_(std::make_shared<TraceRecorder>()) {
   if (const auto* sim = dynamic_cast<const vpRobotSimulator*>(&robot)) {
     if (std::abs(sim->getSamplingTime() - params_.dt) > 1e-12 * params_.dt)
-      throw Error("ServoLoop: the simulator's sampling time " + detail::num(sim->getSamplingTime()) +
+      throw Error("ServoLoop: the simulator's sampling time " +
+                  detail::num(sim->getSamplingTime()) +
                   " s differs from ServoParams::dt = " + detail::num(params_.dt) + " s");
   }
   if (params_.record_trace) observers_.push_back(recorder_);
@@ -144,14 +161,21 @@ void ServoLoop::add_observer(std::shared_ptr<Observer> observer) {
   observers_.push_back(std::move(observer));
 }
 
-const Trace& ServoLoop::trace() const { return recorder_->trace(); }
-void ServoLoop::clear_trace() { recorder_->clear(); }
+const Trace& ServoLoop::trace() const {
+  return recorder_->trace();
+}
+void ServoLoop::clear_trace() {
+  recorder_->clear();
+}
 
 JacobianEstimator* ServoLoop::estimator_for(JacobianSource s) {
   switch (s) {
-    case JacobianSource::Broyden: return &broyden_;
-    case JacobianSource::WindowedLeastSquares: return &windowed_;
-    case JacobianSource::Model: return nullptr;
+    case JacobianSource::Broyden:
+      return &broyden_;
+    case JacobianSource::WindowedLeastSquares:
+      return &windowed_;
+    case JacobianSource::Model:
+      return nullptr;
   }
   return nullptr;
 }
@@ -175,28 +199,34 @@ std::size_t stacked_rank(const tasks::Task& task, std::size_t cameras, std::size
 
 ExplorationStatus ServoLoop::initialise(const tasks::Task& task) {
   state_.has_prev = false;
-  JacobianEstimator* est = estimator_for(params_.source == JacobianSource::Model ? JacobianSource::Broyden : params_.source);
-  const ExplorationResult r = explore_jacobian(plant_, task, params_.exploration, params_.q_min, params_.q_max);
+  JacobianEstimator* est = estimator_for(
+      params_.source == JacobianSource::Model ? JacobianSource::Broyden : params_.source);
+  const ExplorationResult r =
+      explore_jacobian(plant_, task, params_.exploration, params_.q_min, params_.q_max);
   if (r.status == ExplorationStatus::Ok)
     est->reset(r.J, stacked_rank(task, r.cameras, r.J.getCols()));  // finite: errors are finite
   return r.status;
 }
 
 void ServoLoop::set_jacobian(const vpMatrix& J, std::size_t rank) {
-  JacobianEstimator* est = estimator_for(params_.source == JacobianSource::Model ? JacobianSource::Broyden : params_.source);
+  JacobianEstimator* est = estimator_for(
+      params_.source == JacobianSource::Model ? JacobianSource::Broyden : params_.source);
   est->reset(J, rank);
   state_.has_prev = false;
 }
 
-bool ServoLoop::fits(const JacobianEstimator& est, const tasks::Task& task, std::size_t camera_count) const {
+bool ServoLoop::fits(const JacobianEstimator& est, const tasks::Task& task,
+                     std::size_t camera_count) const {
   if (!est.initialised()) return false;
   const vpMatrix& J = est.jacobian();
-  return J.getRows() == task.rows(camera_count) && (plant_.dof() == 0 || J.getCols() == plant_.dof());
+  return J.getRows() == task.rows(camera_count) &&
+         (plant_.dof() == 0 || J.getCols() == plant_.dof());
 }
 
 ServoStatus ServoLoop::stop_with(ServoStatus s, std::string reason) {
   plant_.stop();
-  if (state_.qdot.size() != plant_.dof()) state_.qdot.resize(static_cast<unsigned>(plant_.dof()), false);
+  if (state_.qdot.size() != plant_.dof())
+    state_.qdot.resize(static_cast<unsigned>(plant_.dof()), false);
   state_.qdot = 0.0;
   state_.reason = std::move(reason);
   return s;
@@ -210,8 +240,8 @@ ServoStatus ServoLoop::estimate(const tasks::Task& task, JacobianEstimator& est,
   const double rms_now = progress;
   const bool same = st.has_prev && task == st.prev_task;
   // Stall watch: when the error (the progress measure, in tolerances) has not fallen below
-  // stall_ratio x its best value for stall_steps steps of the same task, Ĵ no longer describes the motion (Broyden cannot
-  // learn the directions it does not move along): explore again.
+  // stall_ratio x its best value for stall_steps steps of the same task, Ĵ no longer describes the
+  // motion (Broyden cannot learn the directions it does not move along): explore again.
   bool stalled = false;
   if (params_.stall_steps > 0) {
     if (!same || rms_now < params_.stall_ratio * st.best_rms) {
@@ -228,10 +258,14 @@ ServoStatus ServoLoop::estimate(const tasks::Task& task, JacobianEstimator& est,
     st.explored = true;
     st.exploration = initialise(task);
     switch (st.exploration) {
-      case ExplorationStatus::Ok: break;
-      case ExplorationStatus::FeaturesLost: return ServoStatus::FeaturesLost;
-      case ExplorationStatus::JointLimit: return ServoStatus::JointLimit;
-      case ExplorationStatus::RobotError: return ServoStatus::RobotError;
+      case ExplorationStatus::Ok:
+        break;
+      case ExplorationStatus::FeaturesLost:
+        return ServoStatus::FeaturesLost;
+      case ExplorationStatus::JointLimit:
+        return ServoStatus::JointLimit;
+      case ExplorationStatus::RobotError:
+        return ServoStatus::RobotError;
     }
     // The exploration returned to (about) the q and e read above.
   }
@@ -240,7 +274,8 @@ ServoStatus ServoLoop::estimate(const tasks::Task& task, JacobianEstimator& est,
   // The update (thesis eq. 3.5, or the window) from the motion since the secant's start;
   // for a moving target, the part of Δe the target caused is taken out first.
   st.update = UpdateStatus::SkippedInvalidInput;
-  if (st.has_prev && task == st.prev_task && st.e_prev.size() == st.e.size() && st.q_prev.size() == n) {
+  if (st.has_prev && task == st.prev_task && st.e_prev.size() == st.e.size() &&
+      st.q_prev.size() == n) {
     vpColVector dq(n), de(st.e.size());
     detail::map(dq) = detail::map(st.q) - detail::map(st.q_prev);
     detail::map(de) = detail::map(st.e) - detail::map(st.e_prev);
@@ -277,13 +312,15 @@ ServoStatus ServoLoop::step_impl(const StageView& sv) {
   if ((params_.qdot_max.size() != 0 && params_.qdot_max.size() != n) ||
       (params_.q_min.size() != 0 && params_.q_min.size() != n) ||
       (params_.exploration.steps.size() != 0 && params_.exploration.steps.size() != n))
-    return stop_with(ServoStatus::RobotError, "the robot has " + std::to_string(n) +
-                                                  " degrees of freedom, the per-joint parameters another size");
+    return stop_with(ServoStatus::RobotError,
+                     "the robot has " + std::to_string(n) +
+                         " degrees of freedom, the per-joint parameters another size");
   if (!plant_.observe(st.views)) return stop_with(ServoStatus::FeaturesLost, "no observation");
   const std::size_t cameras = st.views.camera_count();
   for (std::size_t l = 0; l < task.level_count(); ++l)
     if (task.rows(l, cameras) == 0)
-      return stop_with(ServoStatus::FeaturesLost, "priority level " + std::to_string(l) + " has no rows with " +
+      return stop_with(ServoStatus::FeaturesLost, "priority level " + std::to_string(l) +
+                                                      " has no rows with " +
                                                       std::to_string(cameras) + " cameras");
   st.eval = task.evaluate(st.views, t, st.q, st.e);
   if (!st.eval.ok()) return stop_with(ServoStatus::FeaturesLost, st.eval.message());
@@ -297,7 +334,8 @@ ServoStatus ServoLoop::step_impl(const StageView& sv) {
     bool converged = true;
     for (tasks::Unit u : kUnits) {
       bool has_rows = false;
-      for (const auto& r : rows) has_rows = has_rows || (r.unit == u && r.level < sv.converge_levels);
+      for (const auto& r : rows)
+        has_rows = has_rows || (r.unit == u && r.level < sv.converge_levels);
       if (has_rows) converged = converged && sv.tolerance[u] && rms[u] < *sv.tolerance[u];
     }
     if (converged) return stop_with(ServoStatus::Converged);
@@ -313,9 +351,11 @@ ServoStatus ServoLoop::step_impl(const StageView& sv) {
     st.eval = task.error_rate(st.views, t, st.q, st.de_dt);
     if (!st.eval.ok()) return stop_with(ServoStatus::FeaturesLost, st.eval.message());
     if (st.has_prev && st.de_dt_prev.size() == st.de_dt.size()) {
-      if (st.target_motion.size() != st.de_dt.size()) st.target_motion.resize(st.de_dt.size(), true);
+      if (st.target_motion.size() != st.de_dt.size())
+        st.target_motion.resize(st.de_dt.size(), true);
       const double span = t - st.t_prev;
-      detail::map(st.target_motion) += 0.5 * span * (detail::map(st.de_dt_prev) + detail::map(st.de_dt));
+      detail::map(st.target_motion) +=
+          0.5 * span * (detail::map(st.de_dt_prev) + detail::map(st.de_dt));
     } else {
       st.target_motion.resize(st.de_dt.size(), true);
     }
@@ -338,7 +378,8 @@ ServoStatus ServoLoop::step_impl(const StageView& sv) {
     J_ = est.jacobian();
     bool known = false;
     for (std::size_t l = 0; l < task.level_count(); ++l)
-      for (const tasks::Term& term : task.level(l)) known = known || term.primitive->space() != tasks::Space::Image;
+      for (const tasks::Term& term : task.level(l))
+        known = known || term.primitive->space() != tasks::Space::Image;
     if (known) {
       const tasks::EvalResult r =
           task_jacobian(task, st.views, t, st.q, params_.model, n, J_, RowsToFill::Known);
@@ -346,8 +387,8 @@ ServoStatus ServoLoop::step_impl(const StageView& sv) {
     }
   }
   if (J_.getRows() != st.e.size() || J_.getCols() != n)
-    return stop_with(ServoStatus::RobotError, "the Jacobian is " + std::to_string(J_.getRows()) + " x " +
-                                                  std::to_string(J_.getCols()) + " for " +
+    return stop_with(ServoStatus::RobotError, "the Jacobian is " + std::to_string(J_.getRows()) +
+                                                  " x " + std::to_string(J_.getCols()) + " for " +
                                                   std::to_string(st.e.size()) + " rows and " +
                                                   std::to_string(n) + " degrees of freedom");
 
@@ -368,8 +409,9 @@ ServoStatus ServoLoop::step_impl(const StageView& sv) {
     }
     for (unsigned j = 0; j < n; ++j)
       if (used[j]) cols.push_back(j);
-    if (cols.empty()) return stop_with(ServoStatus::RobotError, "the task's DOF selection selects none of the " +
-                                                                    std::to_string(n) + " degrees of freedom");
+    if (cols.empty())
+      return stop_with(ServoStatus::RobotError, "the task's DOF selection selects none of the " +
+                                                    std::to_string(n) + " degrees of freedom");
     if (cols.size() < n) {
       J_sel_.resize(J_.getRows(), static_cast<unsigned>(cols.size()), false);
       for (unsigned i = 0; i < J_.getRows(); ++i)
@@ -400,7 +442,8 @@ ServoStatus ServoLoop::step_impl(const StageView& sv) {
     }
     static const vpColVector none;
     sv.priority->compute(*J, st.e, ff ? st.de_dt : none, levels, st.law);
-    if (st.law.singular()) return stop_with(ServoStatus::Singular, "the primary level's Jacobian is singular");
+    if (st.law.singular())
+      return stop_with(ServoStatus::Singular, "the primary level's Jacobian is singular");
     if (!st.law.ok()) return stop_with(ServoStatus::RobotError, "the law was given invalid input");
   }
   if (!cols.empty()) {
@@ -428,10 +471,13 @@ ServoStatus ServoLoop::step_impl(const StageView& sv) {
   // One shaping for every command: saturation, joint limits.
   const ShapeResult shaped = shape_command(st.qdot, st.q, params_.dt, params_.limits());
   if (shaped.status == ShapeStatus::JointLimit)
-    return stop_with(ServoStatus::JointLimit, "joint " + std::to_string(shaped.limiting_joint) +
-                                                  " is on its limit and the command pushes outward");
-  if (shaped.status == ShapeStatus::Invalid) return stop_with(ServoStatus::RobotError, "the command is not finite");
-  if (!plant_.command(st.qdot)) return stop_with(ServoStatus::RobotError, "the robot refused the command");
+    return stop_with(ServoStatus::JointLimit,
+                     "joint " + std::to_string(shaped.limiting_joint) +
+                         " is on its limit and the command pushes outward");
+  if (shaped.status == ShapeStatus::Invalid)
+    return stop_with(ServoStatus::RobotError, "the command is not finite");
+  if (!plant_.command(st.qdot))
+    return stop_with(ServoStatus::RobotError, "the robot refused the command");
   st.qdot = plant_.last_command();
   return ServoStatus::Running;
 }
@@ -453,7 +499,8 @@ ServoStatus ServoLoop::step(const Stage& stage) {
   sv.priority = priority ? &*priority : &priority_;
   sv.source = stage.settings.source.value_or(params_.source);
   if (sv.source == JacobianSource::Model && params_.model.empty())
-    return stop_with(ServoStatus::RobotError, "stage '" + stage.name + "' asks for the model, which is empty");
+    return stop_with(ServoStatus::RobotError,
+                     "stage '" + stage.name + "' asks for the model, which is empty");
 
   const double t = plant_.time();
   const ServoStatus s = step_impl(sv);
@@ -471,7 +518,8 @@ ServoStatus ServoLoop::step(const Stage& stage) {
   sum.eval = state_.eval;
   sum.evaluated = state_.evaluated;
   if (state_.evaluated) {
-    sum.rms = tasks::rms_per_unit(state_.e, stage.task.row_info(state_.views.camera_count()), stage.converge_levels);
+    sum.rms = tasks::rms_per_unit(state_.e, stage.task.row_info(state_.views.camera_count()),
+                                  stage.converge_levels);
     sum.rms_px = sum.rms[tasks::Unit::Pixel];
   }
   sum.converged = s == ServoStatus::Converged;
@@ -504,7 +552,8 @@ void ServoLoop::begin_stage(std::size_t index, const Stage& stage) {
 StageResult ServoLoop::end_stage(std::size_t index, const Stage& stage, StageResult r) {
   if (state_.evaluated) {
     r.e = state_.e;
-    r.rms = tasks::rms_per_unit(state_.e, stage.task.row_info(state_.views.camera_count()), stage.converge_levels);
+    r.rms = tasks::rms_per_unit(state_.e, stage.task.row_info(state_.views.camera_count()),
+                                stage.converge_levels);
     r.rms_px = r.rms[tasks::Unit::Pixel];
   }
   r.eval = state_.eval;
@@ -528,21 +577,25 @@ std::optional<StageResult> ServoLoop::advance_stage(const Stage& stage) {
   while (!events_.empty()) {
     const std::string ev = events_.front();
     events_.pop_front();
-    if (std::find(stage.exit_events.begin(), stage.exit_events.end(), ev) != stage.exit_events.end())
+    if (std::find(stage.exit_events.begin(), stage.exit_events.end(), ev) !=
+        stage.exit_events.end())
       return finish(stop_with(ServoStatus::Stopped, "event '" + ev + "'"), StageExit::Event, ev);
   }
   if (result.iterations >= stage.max_iterations)
-    return finish(stop_with(ServoStatus::IterationLimit,
-                            "no convergence in " + std::to_string(stage.max_iterations) + " iterations"),
-                  StageExit::IterationLimit);
+    return finish(
+        stop_with(ServoStatus::IterationLimit,
+                  "no convergence in " + std::to_string(stage.max_iterations) + " iterations"),
+        StageExit::IterationLimit);
   if (stage.max_time && plant_.time() - state_.stage_start >= *stage.max_time)
-    return finish(stop_with(ServoStatus::TimeLimit, "no convergence in " + detail::num(*stage.max_time) + " s"),
+    return finish(stop_with(ServoStatus::TimeLimit,
+                            "no convergence in " + detail::num(*stage.max_time) + " s"),
                   StageExit::TimeLimit);
   const ServoStatus s = step(stage);
   ++result.iterations;
   if (s == ServoStatus::Running) ++result.commands;
   if (state_.explored) result.exploration = state_.exploration;
-  if (s != ServoStatus::Running) return finish(s, s == ServoStatus::Converged ? StageExit::Converged : StageExit::Failed);
+  if (s != ServoStatus::Running)
+    return finish(s, s == ServoStatus::Converged ? StageExit::Converged : StageExit::Failed);
   for (const Guard& g : stage.guards) {
     bool held = false;
     try {
@@ -550,7 +603,9 @@ std::optional<StageResult> ServoLoop::advance_stage(const Stage& stage) {
     } catch (...) {
       held = false;
     }
-    if (held) return finish(stop_with(ServoStatus::Stopped, "guard '" + g.name + "'"), StageExit::Guard, g.name);
+    if (held)
+      return finish(stop_with(ServoStatus::Stopped, "guard '" + g.name + "'"), StageExit::Guard,
+                    g.name);
   }
   return std::nullopt;
 }
@@ -584,7 +639,9 @@ StageResult ServoLoop::run_stage(std::size_t index, const Stage& stage) {
     if (std::optional<StageResult> r = advance()) return *r;
 }
 
-StageResult ServoLoop::run(const Stage& stage) { return run_stage(0, stage); }
+StageResult ServoLoop::run(const Stage& stage) {
+  return run_stage(0, stage);
+}
 
 SequenceResult ServoLoop::run(const Sequence& sequence) {
   SequenceResult result;

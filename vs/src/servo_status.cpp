@@ -4,16 +4,26 @@ namespace vistask::vs {
 
 std::string to_string(ServoStatus s) {
   switch (s) {
-    case ServoStatus::Running: return "Running";
-    case ServoStatus::Converged: return "Converged";
-    case ServoStatus::FeaturesLost: return "FeaturesLost";
-    case ServoStatus::Singular: return "Singular";
-    case ServoStatus::JointLimit: return "JointLimit";
-    case ServoStatus::IterationLimit: return "IterationLimit";
-    case ServoStatus::TimeLimit: return "TimeLimit";
-    case ServoStatus::Stopped: return "Stopped";
-    case ServoStatus::RobotError: return "RobotError";
-    case ServoStatus::SensorError: return "SensorError";
+    case ServoStatus::Running:
+      return "Running";
+    case ServoStatus::Converged:
+      return "Converged";
+    case ServoStatus::FeaturesLost:
+      return "FeaturesLost";
+    case ServoStatus::Singular:
+      return "Singular";
+    case ServoStatus::JointLimit:
+      return "JointLimit";
+    case ServoStatus::IterationLimit:
+      return "IterationLimit";
+    case ServoStatus::TimeLimit:
+      return "TimeLimit";
+    case ServoStatus::Stopped:
+      return "Stopped";
+    case ServoStatus::RobotError:
+      return "RobotError";
+    case ServoStatus::SensorError:
+      return "SensorError";
   }
   return "Unknown";
 }

@@ -10,10 +10,14 @@ namespace vistask::vs {
 
 std::optional<double> Stage::tolerance(tasks::Unit u) const {
   switch (u) {
-    case tasks::Unit::Pixel: return tolerance_px;
-    case tasks::Unit::Metre: return tolerance_m;
-    case tasks::Unit::Radian: return tolerance_rad;
-    case tasks::Unit::Newton: return tolerance_N;
+    case tasks::Unit::Pixel:
+      return tolerance_px;
+    case tasks::Unit::Metre:
+      return tolerance_m;
+    case tasks::Unit::Radian:
+      return tolerance_rad;
+    case tasks::Unit::Newton:
+      return tolerance_N;
   }
   return std::nullopt;
 }
@@ -22,11 +26,13 @@ void Stage::validate() const {
   using detail::num;
   const std::string who = "stage '" + name + "'";
   if (task.empty()) throw Error(who + ": the task is empty");
-  const tasks::Unit units[] = {tasks::Unit::Pixel, tasks::Unit::Metre, tasks::Unit::Radian, tasks::Unit::Newton};
+  const tasks::Unit units[] = {tasks::Unit::Pixel, tasks::Unit::Metre, tasks::Unit::Radian,
+                               tasks::Unit::Newton};
   for (tasks::Unit u : units) {
     const auto t = tolerance(u);
     if (t && !(std::isfinite(*t) && *t > 0.0))
-      throw Error(who + ": tolerance_" + tasks::to_string(u) + " " + num(*t) + " must be finite and positive");
+      throw Error(who + ": tolerance_" + tasks::to_string(u) + " " + num(*t) +
+                  " must be finite and positive");
   }
   for (std::size_t l = 0; l < task.level_count() && l < converge_levels; ++l)
     for (const tasks::Term& term : task.level(l))
@@ -36,8 +42,8 @@ void Stage::validate() const {
                     tasks::to_string(term.primitive->unit()));
   if (max_iterations == 0) throw Error(who + ": max_iterations must be at least 1");
   if (converge_levels == 0 || converge_levels > task.level_count())
-    throw Error(who + ": converge_levels = " + std::to_string(converge_levels) + " must be in [1, " +
-                std::to_string(task.level_count()) + "], the task's levels");
+    throw Error(who + ": converge_levels = " + std::to_string(converge_levels) +
+                " must be in [1, " + std::to_string(task.level_count()) + "], the task's levels");
   if (max_time && !(std::isfinite(*max_time) && *max_time > 0.0))
     throw Error(who + ": max_time = " + num(*max_time) + " must be finite and > 0");
   for (const Guard& g : guards)

@@ -21,12 +21,18 @@ std::string snake(const std::string& s) {
 // The triggers of a stage's end, most specific first.
 std::vector<std::string> triggers_of(const StageResult& r) {
   switch (r.exit) {
-    case StageExit::Converged: return {"converged"};
-    case StageExit::Guard: return {r.exit_name};
-    case StageExit::Event: return {r.exit_name};
-    case StageExit::IterationLimit: return {"iteration_limit", "failed"};
-    case StageExit::TimeLimit: return {"time_limit", "failed"};
-    case StageExit::Failed: return {snake(to_string(r.status)), "failed"};
+    case StageExit::Converged:
+      return {"converged"};
+    case StageExit::Guard:
+      return {r.exit_name};
+    case StageExit::Event:
+      return {r.exit_name};
+    case StageExit::IterationLimit:
+      return {"iteration_limit", "failed"};
+    case StageExit::TimeLimit:
+      return {"time_limit", "failed"};
+    case StageExit::Failed:
+      return {snake(to_string(r.status)), "failed"};
   }
   return {"failed"};
 }
@@ -52,8 +58,10 @@ StateMachine& StateMachine::final_state(const std::string& name) {
   return *this;
 }
 
-StateMachine& StateMachine::on(const std::string& from, const std::string& trigger, const std::string& to) {
-  if (trigger.empty()) throw Error("StateMachine: the transition from '" + from + "' to '" + to + "' has no trigger");
+StateMachine& StateMachine::on(const std::string& from, const std::string& trigger,
+                               const std::string& to) {
+  if (trigger.empty())
+    throw Error("StateMachine: the transition from '" + from + "' to '" + to + "' has no trigger");
   transitions_.push_back({from, trigger, to});
   return *this;
 }
@@ -64,7 +72,8 @@ const StateMachine::State* StateMachine::find(const std::string& name) const {
   return nullptr;
 }
 
-const StateMachine::Transition* StateMachine::transition(const std::string& from, const std::string& trigger) const {
+const StateMachine::Transition* StateMachine::transition(const std::string& from,
+                                                         const std::string& trigger) const {
   for (const Transition& t : transitions_)
     if (t.from == from && t.trigger == trigger) return &t;
   return nullptr;
@@ -75,13 +84,19 @@ void StateMachine::validate() const {
   for (std::size_t i = 0; i < transitions_.size(); ++i) {
     const Transition& t = transitions_[i];
     const State* from = find(t.from);
-    if (!from) throw Error("StateMachine: the transition '" + t.trigger + "' leaves the unknown state '" + t.from + "'");
-    if (!find(t.to)) throw Error("StateMachine: the transition '" + t.trigger + "' from '" + t.from +
-                                 "' enters the unknown state '" + t.to + "'");
-    if (from->final) throw Error("StateMachine: the final state '" + t.from + "' has a transition '" + t.trigger + "'");
+    if (!from)
+      throw Error("StateMachine: the transition '" + t.trigger + "' leaves the unknown state '" +
+                  t.from + "'");
+    if (!find(t.to))
+      throw Error("StateMachine: the transition '" + t.trigger + "' from '" + t.from +
+                  "' enters the unknown state '" + t.to + "'");
+    if (from->final)
+      throw Error("StateMachine: the final state '" + t.from + "' has a transition '" + t.trigger +
+                  "'");
     for (std::size_t j = 0; j < i; ++j)
       if (transitions_[j].from == t.from && transitions_[j].trigger == t.trigger)
-        throw Error("StateMachine: the state '" + t.from + "' has two transitions on '" + t.trigger + "'");
+        throw Error("StateMachine: the state '" + t.from + "' has two transitions on '" +
+                    t.trigger + "'");
   }
 }
 

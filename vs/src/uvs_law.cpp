@@ -26,7 +26,9 @@ void UvsParams::validate() const {
                 " must be in [0, singular_threshold = " + num(singular_threshold) + "]");
 }
 
-UvsLaw::UvsLaw(UvsParams params) : params_(std::move(params)) { params_.validate(); }
+UvsLaw::UvsLaw(UvsParams params) : params_(std::move(params)) {
+  params_.validate();
+}
 
 namespace {
 
@@ -117,8 +119,8 @@ void start_vector(double* x, std::size_t k) {
 // μ² = (1 − (r/ε)²)(μ_max σ_max)² for r = σ_min/σ_max < ε. False when Ĵ counts as
 // singular (σ_max = 0 or r below singular_floor).
 bool damping_schedule(const UvsParams& p, UvsResult& out, double& mu2) {
-  out.condition = out.sigma_min > 0.0 ? out.sigma_max / out.sigma_min
-                                      : std::numeric_limits<double>::infinity();
+  out.condition =
+      out.sigma_min > 0.0 ? out.sigma_max / out.sigma_min : std::numeric_limits<double>::infinity();
   if (!(out.sigma_max > 0.0) || out.sigma_min < p.singular_floor * out.sigma_max) return false;
   mu2 = 0.0;
   const double r = out.sigma_min / out.sigma_max;
@@ -240,20 +242,22 @@ void solve_truncated(const double* J, std::size_t m, std::size_t n, const double
     qdot = -out.gain * x;
   else
     qdot.noalias() = -out.gain * (Jm.transpose() * x);
-  if (!detail::all_finite(out.qdot.data, static_cast<unsigned>(n))) return zero(out, UvsStatus::Singular);
+  if (!detail::all_finite(out.qdot.data, static_cast<unsigned>(n)))
+    return zero(out, UvsStatus::Singular);
 }
 
 }  // namespace
 
-void UvsLaw::compute(const vpMatrix& J, const vpColVector& e, std::size_t rank, UvsResult& out) const {
+void UvsLaw::compute(const vpMatrix& J, const vpColVector& e, std::size_t rank,
+                     UvsResult& out) const {
   const unsigned m = J.getRows(), n = J.getCols();
   out.qdot.resize(n, false);
   out.status = UvsStatus::Ok;
   out.gain = 0.0;
   out.sigma_min = out.sigma_max = out.damping = 0.0;
   out.condition = std::numeric_limits<double>::infinity();
-  if (m == 0 || n == 0 || e.size() != m ||
-      !detail::all_finite(J.data, m * n) || !detail::all_finite(e.data, m))
+  if (m == 0 || n == 0 || e.size() != m || !detail::all_finite(J.data, m * n) ||
+      !detail::all_finite(e.data, m))
     return zero(out, UvsStatus::InvalidInput);
 
   // An adaptive gain is evaluated on the unit-gain command, so the solve runs with gain 1.

@@ -12,14 +12,17 @@ void WindowedParams::validate() const {
   using detail::num;
   if (window == 0) throw Error("WindowedParams::window = 0 must be at least 1");
   if (!(std::isfinite(regularisation) && regularisation > 0.0))
-    throw Error("WindowedParams::regularisation = " + num(regularisation) + " must be finite and > 0");
+    throw Error("WindowedParams::regularisation = " + num(regularisation) +
+                " must be finite and > 0");
   if (!(std::isfinite(min_step) && min_step >= 0.0))
     throw Error("WindowedParams::min_step = " + num(min_step) + " must be finite and >= 0");
   if (!(max_condition >= 1.0))
     throw Error("WindowedParams::max_condition = " + num(max_condition) + " must be >= 1");
 }
 
-WindowedEstimator::WindowedEstimator(WindowedParams params) : params_(params) { params_.validate(); }
+WindowedEstimator::WindowedEstimator(WindowedParams params) : params_(params) {
+  params_.validate();
+}
 
 void WindowedEstimator::reset(const vpMatrix& J0, std::size_t rank) {
   if (J0.getRows() == 0 || J0.getCols() == 0)
@@ -71,9 +74,11 @@ UpdateStatus WindowedEstimator::update(const vpColVector& dq, const vpColVector&
   const Eigen::MatrixXd J = llt.solve(B.transpose()).transpose();  // B A⁻¹ (A symmetric)
   if (!J.allFinite()) return UpdateStatus::SkippedInvalidInput;
   const detail::RowMat Jr = J;
-  const auto cand = detail::singular_range(detail::CMatMap(Jr.data(), m, n), static_cast<unsigned>(rank_));
+  const auto cand =
+      detail::singular_range(detail::CMatMap(Jr.data(), m, n), static_cast<unsigned>(rank_));
   if (cand.condition() > params_.max_condition) {
-    const auto cur = detail::singular_range(detail::map(static_cast<const vpMatrix&>(J_)), static_cast<unsigned>(rank_));
+    const auto cur = detail::singular_range(detail::map(static_cast<const vpMatrix&>(J_)),
+                                            static_cast<unsigned>(rank_));
     if (cand.condition() > cur.condition()) return UpdateStatus::RejectedIllConditioned;
   }
   detail::map(J_) = Jr;

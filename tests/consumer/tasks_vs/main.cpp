@@ -10,7 +10,8 @@
 
 int main() {
   using namespace vistask;
-  const tasks::Task task = tasks::point_to_target("tip", tasks::Target::fixed(vpImagePoint(190.0, 320.0)));
+  const tasks::Task task =
+      tasks::point_to_target("tip", tasks::Target::fixed(vpImagePoint(190.0, 320.0)));
   tasks::Views views(1);
   views[0].set("tip", vpImagePoint(200.0, 300.0));  // (i, j) = (v, u)
   vpColVector e;

@@ -46,10 +46,10 @@ struct QuadRefinementParams {
 };
 
 enum class QuadRefinement {
-  Refined,        //!< the four corners were replaced by the refined ones
-  TooSmall,       //!< cells below min_cell_px: corners unchanged
-  TooFewProfiles, //!< an edge had fewer than 4 usable profiles: corners unchanged
-  Rejected,       //!< a refined corner moved more than max_shift_px: corners unchanged
+  Refined,         //!< the four corners were replaced by the refined ones
+  TooSmall,        //!< cells below min_cell_px: corners unchanged
+  TooFewProfiles,  //!< an edge had fewer than 4 usable profiles: corners unchanged
+  Rejected,        //!< a refined corner moved more than max_shift_px: corners unchanged
 };
 std::string to_string(QuadRefinement r);
 

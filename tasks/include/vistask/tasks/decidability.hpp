@@ -19,6 +19,8 @@ enum class Decidability {
 std::string to_string(Decidability d);
 
 //! The stronger of two requirements.
-inline Decidability strongest(Decidability a, Decidability b) { return a < b ? b : a; }
+inline Decidability strongest(Decidability a, Decidability b) {
+  return a < b ? b : a;
+}
 
 }  // namespace vistask::tasks

@@ -23,7 +23,9 @@ class ImageLine {
   static ImageLine through_or_throw(const vpImagePoint& from, const vpImagePoint& to);
 
   //! Signed distance of pixel p from the line [px].
-  double signed_distance(const vpImagePoint& p) const { return a_ * p.get_u() + b_ * p.get_v() + c_; }
+  double signed_distance(const vpImagePoint& p) const {
+    return a_ * p.get_u() + b_ * p.get_v() + c_;
+  }
 
   double a() const { return a_; }
   double b() const { return b_; }

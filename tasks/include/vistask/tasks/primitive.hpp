@@ -44,8 +44,12 @@ struct EvalResult {
   //! The term's description, filled by Task when status != Ok.
   std::string term;
   bool ok() const { return status == EvalStatus::Ok; }
-  static EvalResult missing(std::string f) { return {EvalStatus::FeatureMissing, std::move(f), 0, {}}; }
-  static EvalResult degenerate(std::string f) { return {EvalStatus::Degenerate, std::move(f), 0, {}}; }
+  static EvalResult missing(std::string f) {
+    return {EvalStatus::FeatureMissing, std::move(f), 0, {}};
+  }
+  static EvalResult degenerate(std::string f) {
+    return {EvalStatus::Degenerate, std::move(f), 0, {}};
+  }
   static EvalResult with(EvalStatus s, std::string f) { return {s, std::move(f), 0, {}}; }
   //! "feature missing: 'p1' in camera 1 (point_to_point(p1, p5))".
   std::string message() const;

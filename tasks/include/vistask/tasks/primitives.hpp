@@ -17,10 +17,13 @@ class PointToPoint final : public Primitive {
   std::string name() const override;
   std::vector<std::string> features() const override { return {a_, b_}; }
   std::size_t rows() const override { return 2; }
-  std::size_t constrained_dof(std::size_t cameras) const override { return cameras > 1 ? 3 : 2 * cameras; }
+  std::size_t constrained_dof(std::size_t cameras) const override {
+    return cameras > 1 ? 3 : 2 * cameras;
+  }
   EvalResult evaluate(const EvalContext& ctx, double* e) const override;
   //! -I for a, +I for b.
-  EvalResult error_gradient(const EvalContext& ctx, const std::string& feature, double* d) const override;
+  EvalResult error_gradient(const EvalContext& ctx, const std::string& feature,
+                            double* d) const override;
   bool same_as(const Primitive& other) const override;
 
  private:
@@ -36,10 +39,13 @@ class PointToTarget final : public Primitive {
   std::string name() const override;
   std::vector<std::string> features() const override { return {p_}; }
   std::size_t rows() const override { return 2; }
-  std::size_t constrained_dof(std::size_t cameras) const override { return cameras > 1 ? 3 : 2 * cameras; }
+  std::size_t constrained_dof(std::size_t cameras) const override {
+    return cameras > 1 ? 3 : 2 * cameras;
+  }
   EvalResult evaluate(const EvalContext& ctx, double* e) const override;
   //! -I for p.
-  EvalResult error_gradient(const EvalContext& ctx, const std::string& feature, double* d) const override;
+  EvalResult error_gradient(const EvalContext& ctx, const std::string& feature,
+                            double* d) const override;
   bool time_varying() const override { return target_.time_varying(); }
   EvalResult error_rate(const EvalContext& ctx, double* de_dt) const override;
   bool same_as(const Primitive& other) const override;
@@ -59,10 +65,13 @@ class PointToLine final : public Primitive {
   std::string name() const override;
   std::vector<std::string> features() const override { return {p_, a_, b_}; }
   std::size_t rows() const override { return 1; }
-  std::size_t constrained_dof(std::size_t cameras) const override { return cameras > 1 ? 2 : cameras; }
+  std::size_t constrained_dof(std::size_t cameras) const override {
+    return cameras > 1 ? 2 : cameras;
+  }
   EvalResult evaluate(const EvalContext& ctx, double* e) const override;
   //! The line's unit normal (a, b) for p; numerical for the line's points a and b.
-  EvalResult error_gradient(const EvalContext& ctx, const std::string& feature, double* d) const override;
+  EvalResult error_gradient(const EvalContext& ctx, const std::string& feature,
+                            double* d) const override;
   bool same_as(const Primitive& other) const override;
 
  private:
@@ -77,7 +86,9 @@ class LineToLine final : public Primitive {
   std::string name() const override;
   std::vector<std::string> features() const override { return {a1_, a2_, b1_, b2_}; }
   std::size_t rows() const override { return 2; }
-  std::size_t constrained_dof(std::size_t cameras) const override { return cameras > 1 ? 4 : 2 * cameras; }
+  std::size_t constrained_dof(std::size_t cameras) const override {
+    return cameras > 1 ? 4 : 2 * cameras;
+  }
   EvalResult evaluate(const EvalContext& ctx, double* e) const override;
   bool same_as(const Primitive& other) const override;
 
@@ -94,7 +105,9 @@ class ParallelLines final : public Primitive {
   std::string name() const override;
   std::vector<std::string> features() const override { return {a1_, a2_, b1_, b2_}; }
   std::size_t rows() const override { return 1; }
-  std::size_t constrained_dof(std::size_t cameras) const override { return cameras > 1 ? 2 : cameras; }
+  std::size_t constrained_dof(std::size_t cameras) const override {
+    return cameras > 1 ? 2 : cameras;
+  }
   Decidability decidability() const override { return Decidability::Affine; }
   EvalResult evaluate(const EvalContext& ctx, double* e) const override;
   bool same_as(const Primitive& other) const override;

@@ -105,7 +105,8 @@ class Task {
   EvalResult evaluate(const Views& views, vpColVector& e) const;
   //! ∂e/∂t at fixed features and joints, weighted like the rows (zero for static terms).
   //! Never throws.
-  EvalResult error_rate(const Views& views, double time, const vpColVector& q, vpColVector& de_dt) const;
+  EvalResult error_rate(const Views& views, double time, const vpColVector& q,
+                        vpColVector& de_dt) const;
 
  private:
   std::vector<std::vector<Term>> levels_;

@@ -69,8 +69,8 @@ class BroydenEstimator final : public JacobianEstimator {
   unsigned rank_{0};
   bool initialised_{false};
   vpMatrix J_;
-  vpMatrix candidate_;    // preallocated: the guarded update is computed here
-  vpColVector residual_;  // preallocated: Δe − Ĵ Δq
+  vpMatrix candidate_;        // preallocated: the guarded update is computed here
+  vpColVector residual_;      // preallocated: Δe − Ĵ Δq
   double sigma_max_ub_{0.0};  // upper bound on σ_max(Ĵ)
   double sigma_min_lb_{0.0};  // lower bound on σ_min(Ĵ)
   bool exact_{false};         // bounds are the exact values

@@ -51,7 +51,8 @@ struct ShapeResult {
 //! (direction kept), then the largest s in [0, 1] for which q + s q̇ dt stays inside
 //! [q_min, q_max]. When s is 0 — a joint on its limit with the command pushing outward —
 //! qdot is zeroed and JointLimit returned. Never throws.
-ShapeResult shape_command(vpColVector& qdot, const vpColVector& q, double dt, const CommandLimits& limits);
+ShapeResult shape_command(vpColVector& qdot, const vpColVector& q, double dt,
+                          const CommandLimits& limits);
 
 //! Scales a twist (v, ω) so that ‖v‖∞ <= v_max and ‖ω‖∞ <= w_max, keeping its direction, as
 //! ViSP's simulators saturate (a limit <= 0 is none). True when it scaled.

@@ -28,7 +28,9 @@ struct ExplorationParams {
   bool central{true};
 
   //! The step of joint i.
-  double step_of(std::size_t i) const { return steps.size() ? steps[static_cast<unsigned>(i)] : step; }
+  double step_of(std::size_t i) const {
+    return steps.size() ? steps[static_cast<unsigned>(i)] : step;
+  }
   //! Throws vistask::Error naming the bad value.
   void validate() const;
 };

@@ -29,7 +29,8 @@ using FeatureMotion = std::function<bool(std::size_t camera, const std::string& 
                                          const vpImagePoint& p_px, vpMatrix& J)>;
 
 //! Depth Z [m] of a feature in a camera's frame; nothing for a feature that does not move.
-using FeatureDepth = std::function<std::optional<double>(std::size_t camera, const std::string& feature)>;
+using FeatureDepth =
+    std::function<std::optional<double>(std::size_t camera, const std::string& feature)>;
 
 //! The twist of a named frame per unit of the robot's command: fills J (6 x dof) with the
 //! twist of `frame` expressed in `frame` (e.g. cVe eJe for an eye-in-hand camera "c");
@@ -98,7 +99,8 @@ using ArmJacobian = std::function<bool(vpMatrix& eJe)>;
 //! fixed cameras of known intrinsics and poses wMc; their depths come from the same model
 //! at the current wMe. Other features (scene points) do not move. The model is what the
 //! caller believes, not the simulator's truth.
-ModelJacobian eye_to_hand_model(std::vector<vpCameraParameters> cameras, std::vector<vpHomogeneousMatrix> wMc,
+ModelJacobian eye_to_hand_model(std::vector<vpCameraParameters> cameras,
+                                std::vector<vpHomogeneousMatrix> wMc,
                                 std::map<std::string, vpTranslationVector> points_e,
                                 std::function<vpHomogeneousMatrix()> wMe, ArmJacobian eJe);
 

@@ -35,8 +35,12 @@ struct StageSettings {
 struct Stage {
   Stage() = default;
   //! The common case: a named task with a pixel tolerance and an iteration budget.
-  Stage(std::string name_, tasks::Task task_, double tolerance_px_ = 0.5, std::size_t max_iterations_ = 300)
-      : name(std::move(name_)), task(std::move(task_)), tolerance_px(tolerance_px_), max_iterations(max_iterations_) {}
+  Stage(std::string name_, tasks::Task task_, double tolerance_px_ = 0.5,
+        std::size_t max_iterations_ = 300)
+      : name(std::move(name_)),
+        task(std::move(task_)),
+        tolerance_px(tolerance_px_),
+        max_iterations(max_iterations_) {}
 
   //! Name for reports, e.g. "approach".
   std::string name;
