@@ -1,7 +1,7 @@
 # vistask::perception: tags, dots and hand-eye calibration on ViSP; clouds, tabletop
-# objects, normals and octree rays on PCL and OctoMap. It does not link vistask::tasks: its
-# results are its own types (the dot tracker's named points go into tasks::Views above both
-# modules, e.g. examples/common/dot_views.hpp). PCL and OctoMap stay private: their headers
+# objects, normals and octree rays on PCL and OctoMap. It stands beside the task module, not
+# on it: its results are its own types (the dot tracker's named points are copied into views
+# above both modules, e.g. examples/common/dot_views.hpp). PCL and OctoMap stay private: their headers
 # are included from this module's .cpp files only.
 vistask_add_module(perception
   SOURCES

@@ -163,37 +163,48 @@ void BM_PseudoInverseLaw(benchmark::State& state) {
 }
 BENCHMARK(BM_PseudoInverseLaw)->Args({12, 7})->Args({16, 7});
 
-// ViSP's calibrated IBVS on 8 points (16x6), current features nudged every iteration.
-void BM_VpServoComputeControlLaw(benchmark::State& state) {
-  const vpHomogeneousMatrix cMo(0.05, -0.03, 0.6, vpMath::rad(5), vpMath::rad(-3), vpMath::rad(10));
-  const vpHomogeneousMatrix cdMo(0.0, 0.0, 0.5, 0.0, 0.0, 0.0);
-  std::vector<vpPoint> points;
-  for (int i = 0; i < 8; ++i) {
-    const double a = vpMath::rad(45.0 * i);
-    points.emplace_back(0.1 * std::cos(a), 0.1 * std::sin(a), (i % 2) * 0.02);
+// Eight point features of a slightly non-planar ring seen from cMo, with their desired
+// values from cdMo, for vpServo; nudge() moves the current ones a little each iteration.
+struct EightPoints {
+  std::vector<vpFeaturePoint> s = std::vector<vpFeaturePoint>(8),
+                              sd = std::vector<vpFeaturePoint>(8);
+  std::vector<double> x0 = std::vector<double>(8), y0 = std::vector<double>(8);
+  void add_to(vpServo& task) {
+    const vpHomogeneousMatrix cMo(0.05, -0.03, 0.6, vpMath::rad(5), vpMath::rad(-3),
+                                  vpMath::rad(10));
+    const vpHomogeneousMatrix cdMo(0.0, 0.0, 0.5, 0.0, 0.0, 0.0);
+    for (int i = 0; i < 8; ++i) {
+      const double a = vpMath::rad(45.0 * i);
+      vpPoint p(0.1 * std::cos(a), 0.1 * std::sin(a), (i % 2) * 0.02);
+      p.track(cdMo);
+      vpFeatureBuilder::create(sd[i], p);
+      p.track(cMo);
+      vpFeatureBuilder::create(s[i], p);
+      x0[i] = s[i].get_x();
+      y0[i] = s[i].get_y();
+      task.addFeature(s[i], sd[i]);
+    }
   }
-  std::vector<vpFeaturePoint> s(8), sd(8);
-  std::vector<double> x0(8), y0(8);
-  vpServo task;
-  task.setServo(vpServo::EYEINHAND_CAMERA);
-  task.setInteractionMatrixType(vpServo::CURRENT);
-  task.setLambda(0.5);
-  for (int i = 0; i < 8; ++i) {
-    points[i].track(cdMo);
-    vpFeatureBuilder::create(sd[i], points[i]);
-    points[i].track(cMo);
-    vpFeatureBuilder::create(s[i], points[i]);
-    x0[i] = s[i].get_x();
-    y0[i] = s[i].get_y();
-    task.addFeature(s[i], sd[i]);
-  }
-  int k = 0;
-  for (auto _ : state) {
+  void nudge(int k) {
     const double d = 1e-4 * ((k & 7) - 3.5);
     for (int i = 0; i < 8; ++i) {
       s[i].set_x(x0[i] + d);
       s[i].set_y(y0[i] - d);
     }
+  }
+};
+
+// ViSP's calibrated IBVS on 8 points (16x6), current features nudged every iteration.
+void BM_VpServoComputeControlLaw(benchmark::State& state) {
+  vpServo task;
+  task.setServo(vpServo::EYEINHAND_CAMERA);
+  task.setInteractionMatrixType(vpServo::CURRENT);
+  task.setLambda(0.5);
+  EightPoints points;
+  points.add_to(task);
+  int k = 0;
+  for (auto _ : state) {
+    points.nudge(k);
     vpColVector v = task.computeControlLaw();
     benchmark::DoNotOptimize(v.data);
     ++k;
@@ -258,44 +269,24 @@ BENCHMARK(BM_PriorityLaw);
 // ViSP on the same rows: vpServo's EYEINHAND_L_cVe_eJe on 8 points (16 rows) of a 7-joint
 // arm, and its null-space secondary task (I − W⁺W) on a 7-row joint posture.
 void BM_VpServoTwoLevel(benchmark::State& state) {
-  const vpHomogeneousMatrix cMo(0.05, -0.03, 0.6, vpMath::rad(5), vpMath::rad(-3), vpMath::rad(10));
-  const vpHomogeneousMatrix cdMo(0.0, 0.0, 0.5, 0.0, 0.0, 0.0);
   std::mt19937 rng(13);
   std::normal_distribution<double> g(0.0, 1.0);
   vpMatrix eJe(6, 7);
   for (unsigned i = 0; i < 6; ++i)
     for (unsigned j = 0; j < 7; ++j) eJe[i][j] = g(rng);
-  std::vector<vpPoint> points;
-  for (int i = 0; i < 8; ++i) {
-    const double a = vpMath::rad(45.0 * i);
-    points.emplace_back(0.1 * std::cos(a), 0.1 * std::sin(a), (i % 2) * 0.02);
-  }
-  std::vector<vpFeaturePoint> s(8), sd(8);
-  std::vector<double> x0(8), y0(8);
   vpServo task;
   task.setServo(vpServo::EYEINHAND_L_cVe_eJe);
   task.setInteractionMatrixType(vpServo::CURRENT);
   task.setLambda(0.5);
   task.set_cVe(vpVelocityTwistMatrix());
   task.set_eJe(eJe);
-  for (int i = 0; i < 8; ++i) {
-    points[i].track(cdMo);
-    vpFeatureBuilder::create(sd[i], points[i]);
-    points[i].track(cMo);
-    vpFeatureBuilder::create(s[i], points[i]);
-    x0[i] = s[i].get_x();
-    y0[i] = s[i].get_y();
-    task.addFeature(s[i], sd[i]);
-  }
+  EightPoints points;
+  points.add_to(task);
   vpColVector e2(7), de2dt(7);
   for (unsigned j = 0; j < 7; ++j) e2[j] = 0.3 * g(rng);
   int k = 0;
   for (auto _ : state) {
-    const double d = 1e-4 * ((k & 7) - 3.5);
-    for (int i = 0; i < 8; ++i) {
-      s[i].set_x(x0[i] + d);
-      s[i].set_y(y0[i] - d);
-    }
+    points.nudge(k);
     vpColVector v = task.computeControlLaw();
     de2dt = -0.5 * e2;
     v += task.secondaryTask(e2, de2dt);

@@ -330,7 +330,8 @@ ServoStatus ServoLoop::step_impl(const StageView& sv) {
   const std::vector<tasks::RowInfo> rows = task.row_info(cameras);
   double progress = 0.0;
   {
-    const tasks::PerUnit<double> rms = tasks::rms_per_unit(st.e, rows, sv.converge_levels);
+    st.rms = tasks::rms_per_unit(st.e, rows, sv.converge_levels);
+    const tasks::PerUnit<double>& rms = st.rms;
     bool converged = true;
     for (tasks::Unit u : kUnits) {
       bool has_rows = false;
@@ -518,8 +519,7 @@ ServoStatus ServoLoop::step(const Stage& stage) {
   sum.eval = state_.eval;
   sum.evaluated = state_.evaluated;
   if (state_.evaluated) {
-    sum.rms = tasks::rms_per_unit(state_.e, stage.task.row_info(state_.views.camera_count()),
-                                  stage.converge_levels);
+    sum.rms = state_.rms;
     sum.rms_px = sum.rms[tasks::Unit::Pixel];
   }
   sum.converged = s == ServoStatus::Converged;
@@ -552,8 +552,7 @@ void ServoLoop::begin_stage(std::size_t index, const Stage& stage) {
 StageResult ServoLoop::end_stage(std::size_t index, const Stage& stage, StageResult r) {
   if (state_.evaluated) {
     r.e = state_.e;
-    r.rms = tasks::rms_per_unit(state_.e, stage.task.row_info(state_.views.camera_count()),
-                                stage.converge_levels);
+    r.rms = state_.rms;
     r.rms_px = r.rms[tasks::Unit::Pixel];
   }
   r.eval = state_.eval;

@@ -25,6 +25,8 @@ struct ServoState {
   tasks::Views views;
   //! True when e holds the last step's evaluation.
   bool evaluated{false};
+  //! RMS of e's rows of each unit, over the levels that judge convergence (when evaluated).
+  tasks::PerUnit<double> rms;
   //! The last evaluation result.
   tasks::EvalResult eval;
   //! Why the last step stopped (empty when it ran).
