@@ -11,6 +11,7 @@ vistask_add_module(vs
     src/priority_law.cpp
     src/servo_loop.cpp
     src/servo_status.cpp
+    src/stop_cause.cpp
     src/stage.cpp
     src/state_machine.cpp
     src/trace.cpp

@@ -172,6 +172,8 @@ TEST(Broyden, ResidualDeadzoneIgnoresSecantsExplainedWithinNoise) {
   const vpMatrix J = random_matrix(12, 7, rng, 100.0);
   BroydenParams p;
   p.residual_deadzone = 2.0;  // px
+  p.alpha = 0.5;
+  p.min_step = 0.0;
   BroydenEstimator est(p);
   est.reset(J);
   const vpColVector dq = random_vector(7, rng, 0.01);

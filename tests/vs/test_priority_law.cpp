@@ -75,7 +75,7 @@ TEST(PriorityLaw, TheSecondLevelActsOnlyInTheFirstsNullSpace) {
     vpMatrix I;
     I.eye(7);
     const vpMatrix N = I - J1.pseudoInverse(1e-12) * J1;
-    const vpColVector residual = J2 * both.qdot - (-0.5 * segment(e, 4, 7));
+    const vpColVector residual = J2 * both.qdot - (-law.params().lambda * segment(e, 4, 7));
     EXPECT_LT(vpColVector((J2 * N).transpose() * residual).infinityNorm(),
               1e-8 * (1.0 + residual.infinityNorm()));
   }

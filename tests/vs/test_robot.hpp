@@ -16,6 +16,7 @@
 #include <vistask/tasks/joint_limits.hpp>
 #include <vistask/tasks/task.hpp>
 #include <vistask/vs/plant.hpp>
+#include <vistask/vs/servo_loop.hpp>
 
 namespace vistask::vs::test {
 
@@ -105,6 +106,16 @@ inline tasks::Target goal_target(const vpColVector& q_goal) {
 //! The tip onto its pixels at q_goal.
 inline tasks::Task reach(const vpColVector& q_goal) {
   return tasks::point_to_target("tip", goal_target(q_goal));
+}
+
+//! The loop's defaults with one observation per exploratory pose and no re-exploration, for
+//! the tests that count observations and commands: the exploration of the 4 joints is then
+//! 17 observations and 16 moves.
+inline ServoParams counting_params() {
+  ServoParams p;
+  p.exploration.samples = 1;
+  p.stall_steps = 0;
+  return p;
 }
 
 //! The 4-joint test arm whose tip is seen by two cameras, from q0 towards the tip at q_goal.

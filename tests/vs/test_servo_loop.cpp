@@ -84,7 +84,7 @@ TEST(ServoLoop, ExplorationMatchesFiniteDifferences) {
 
 TEST(ServoLoop, FeatureLostMidRunStopsWithZeroCommand) {
   Fixture f;
-  ServoParams p;
+  ServoParams p = vs::test::counting_params();
   p.law.lambda = 0.5;
   ServoLoop loop(f.arm, f.observe(), p);
   const tasks::Task task = vs::test::reach(f.q_goal);
@@ -151,7 +151,7 @@ TEST(ServoLoop, VelocityLimitsHold) {
 
 TEST(ServoLoop, SequenceKeepsJacobianAcrossStages) {
   Fixture f;
-  ServoParams p;
+  ServoParams p = vs::test::counting_params();
   p.law.lambda = 2.0;
   ServoLoop loop(f.arm, f.observe(), p);
   vs::Sequence seq;

@@ -130,7 +130,7 @@ TEST(ServoLoopHostile, AnObservationThatThrowsStopsTheRobotInTheSameStep) {
           vs::test::fill_views(f.arm.q(), views);
           return true;
         },
-        ServoParams{});
+        vs::test::counting_params());
     StepWatch w{f.arm};
     w.run(loop, {"reach", f.reach(), 1e-6, 200});
     EXPECT_EQ(w.status, ServoStatus::CallableThrew);
@@ -153,7 +153,7 @@ TEST(ServoLoopHostile, AnObservationThatThrowsDuringExplorationStopsWhereItIs) {
         vs::test::fill_views(f.arm.q(), views);
         return true;
       },
-      ServoParams{});
+      vs::test::counting_params());
   const vpColVector q_start = f.arm.q();
   const ServoStatus s = loop.step(f.reach(), 0.1);
   EXPECT_EQ(s, ServoStatus::CallableThrew);
@@ -202,7 +202,7 @@ TEST(ServoLoopHostile, AModelJacobianThatThrowsStopsTheRobotInTheSameStep) {
 
 TEST(ServoLoopHostile, APrimitiveThatThrowsStopsTheRobotInTheSameStep) {
   Fixture f;
-  ServoLoop loop(f.arm, f.observe(), ServoParams{});
+  ServoLoop loop(f.arm, f.observe(), vs::test::counting_params());
   // Exploration evaluates 17 times on two cameras (34 calls); then a few servo steps.
   const tasks::Task task(std::make_shared<Brittle>(44, vs::test::goal_target(f.q_goal)));
   StepWatch w{f.arm};
@@ -330,6 +330,7 @@ TEST(ServoLoopHostile, JointLimitsComeFromTheRobotAndIntersectWithTheParameters)
   p.q_min = vec({-1.0, -5.0, -1.0, -1.0});
   p.q_max = vec({0.2, 1.0, 5.0, 1.0});
   p.qdot_max = vec({1.0, 0.3, 1.0, 1.0});
+  p.exploration.step = 0.01;  // 0.25 rad/s at dt, within the 0.3 rad/s of joint 1
   ServoLoop loop(f.arm, f.observe(), p);
   EXPECT_EQ(loop.params().q_min, vec({-1.0, -M_PI, -1.0, -1.0}));
   EXPECT_EQ(loop.params().q_max, vec({0.2, 1.0, M_PI, 1.0}));

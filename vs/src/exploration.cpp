@@ -45,21 +45,26 @@ std::string with_cause(std::string what, const std::string& cause) {
 // there and its motion does not enter the columns.
 ExplorationStatus observe_mean(Plant& plant, const tasks::Task& task, double t0,
                                const vpColVector& q, std::size_t samples, tasks::Views& views,
-                               vpColVector& e, vpColVector& sample, std::string& reason) {
+                               vpColVector& e, vpColVector& sample, StopCause& cause) {
   for (std::size_t k = 0; k < samples; ++k) {
     if (!plant.observe(views)) {
       if (!plant.observe_error().empty()) {
-        reason = "the observation callable threw: " + plant.observe_error();
+        cause.status = ServoStatus::CallableThrew;
+        cause.callable = "the observation callable";
+        cause.message = plant.observe_error();
         return ExplorationStatus::CallableThrew;
       }
-      reason = "no observation";
+      cause.status = ServoStatus::FeaturesLost;
+      cause.detail = "no observation";
       return ExplorationStatus::FeaturesLost;
     }
     const tasks::EvalResult r = task.evaluate(views, t0, q, k == 0 ? e : sample);
     if (!r.ok()) {
-      reason = r.message();
-      return r.status == tasks::EvalStatus::CallableThrew ? ExplorationStatus::CallableThrew
-                                                          : ExplorationStatus::FeaturesLost;
+      cause.eval = r;
+      cause.cameras = views.camera_count();
+      const bool threw = r.status == tasks::EvalStatus::CallableThrew;
+      cause.status = threw ? ServoStatus::CallableThrew : ServoStatus::FeaturesLost;
+      return threw ? ExplorationStatus::CallableThrew : ExplorationStatus::FeaturesLost;
     }
     if (k > 0) e += sample;
   }
@@ -87,20 +92,25 @@ class Explorer {
     v_[static_cast<unsigned>(i)] = d / plant_.dt();
     ++result_.moves;
     if (!plant_.command(v_)) {
-      result_.reason = with_cause("the robot refused the command", plant_.robot_error());
+      robot_error(with_cause("the robot refused the command", plant_.robot_error()));
       return ExplorationStatus::RobotError;
     }
     offset_[static_cast<unsigned>(i)] += d;
     if (!plant_.read(q_) || q_.size() != n_) {
-      result_.reason = with_cause("the joint readout failed", plant_.robot_error());
+      robot_error(with_cause("the joint readout failed", plant_.robot_error()));
       return ExplorationStatus::RobotError;
     }
     qi = q_[static_cast<unsigned>(i)];
-    return observe_mean(plant_, task_, t0_, q_, samples_, views_, e, sample_, result_.reason);
+    return observe_mean(plant_, task_, t0_, q_, samples_, views_, e, sample_, result_.cause);
   }
 
   // The last q read.
   const vpColVector& q() const { return q_; }
+
+  void robot_error(std::string what) {
+    result_.cause.status = ServoStatus::RobotError;
+    result_.cause.detail = std::move(what);
+  }
 
   // Drives back to the start (one step) and stops.
   void go_home() {
@@ -131,27 +141,36 @@ ExplorationResult explore_jacobian(Plant& plant, const tasks::Task& task,
                                    const ExplorationParams& params, const vpColVector& q_min,
                                    const vpColVector& q_max) {
   ExplorationResult result;
-  vpColVector q0;
-  if (!plant.read(q0)) {
-    result.status = ExplorationStatus::RobotError;
+  auto done = [&result](ExplorationStatus s) {
+    result.status = s;
+    if (s != ExplorationStatus::Ok) {
+      result.cause.exploration = s;
+      result.reason = result.cause.describe();
+    }
     return result;
-  }
+  };
+  auto robot_error = [&](std::string what) {
+    result.cause.status = ServoStatus::RobotError;
+    result.cause.detail = std::move(what);
+    return done(ExplorationStatus::RobotError);
+  };
+  vpColVector q0;
+  if (!plant.read(q0))
+    return robot_error(with_cause("the joint readout failed", plant.robot_error()));
   const std::size_t n = q0.size();
   const bool limits = q_min.size() != 0 || q_max.size() != 0;
   if ((params.steps.size() != 0 && params.steps.size() != n) ||
-      (limits && (q_min.size() != n || q_max.size() != n))) {
-    result.status = ExplorationStatus::RobotError;
-    return result;
-  }
+      (limits && (q_min.size() != n || q_max.size() != n)))
+    return robot_error("the robot has " + std::to_string(n) +
+                       " joints, the exploration's steps or limits another size");
   tasks::Views views;
   vpColVector e0, ep, em, sample;
   const double t0 = plant.time();
   if (const ExplorationStatus s =
-          observe_mean(plant, task, t0, q0, params.samples, views, e0, sample, result.reason);
+          observe_mean(plant, task, t0, q0, params.samples, views, e0, sample, result.cause);
       s != ExplorationStatus::Ok) {
-    result.status = s;
     plant.stop();
-    return result;
+    return done(s);
   }
   const unsigned m = e0.size();
   result.cameras = views.camera_count();
@@ -164,10 +183,9 @@ ExplorationResult explore_jacobian(Plant& plant, const tasks::Task& task,
       plant.stop();
     else
       ex.go_home();
-    result.status = s;
     result.joint = i;
     result.J.resize(0, 0);
-    return result;
+    return done(s);
   };
 
   for (std::size_t i = 0; i < n; ++i) {
@@ -176,8 +194,16 @@ ExplorationResult explore_jacobian(Plant& plant, const tasks::Task& task,
     const bool can_plus = !limits || q0[ui] + d <= q_max[ui];
     const bool can_minus = !limits || q0[ui] - d >= q_min[ui];
     if (!can_plus && !can_minus) {
-      result.reason = "joint " + std::to_string(i) + " cannot move by ±" + detail::num(d) +
-                      " within its limits";
+      StopCause& c = result.cause;
+      c.status = ServoStatus::JointLimit;
+      c.joint = i;
+      c.joint_value = q0[ui];
+      // The limit nearer the joint is the one that leaves no room.
+      c.upper_limit = q_max[ui] - q0[ui] < q0[ui] - q_min[ui];
+      c.joint_limit = c.upper_limit ? q_max[ui] : q_min[ui];
+      c.detail = "joint " + std::to_string(i) + " at " + detail::num(q0[ui]) +
+                 " rad cannot move by ±" + detail::num(d) + " rad within its limits [" +
+                 detail::num(q_min[ui]) + ", " + detail::num(q_max[ui]) + "] rad";
       return fail(ExplorationStatus::JointLimit, i);
     }
     // Forward differences on the side that stays within the limits; central when both do.
@@ -198,12 +224,17 @@ ExplorationResult explore_jacobian(Plant& plant, const tasks::Task& task,
     }
     const double dq = qp - qm;
     if (!(std::abs(dq) > 1e-3 * d) || hi->size() != m || lo->size() != m) {
-      result.reason = "joint " + std::to_string(i) + " did not move, or the task's rows changed";
+      result.cause.status = ServoStatus::RobotError;
+      result.cause.joint = i;
+      result.cause.detail =
+          "joint " + std::to_string(i) + " did not move, or the task's rows changed";
       return fail(ExplorationStatus::RobotError, i);
     }
     for (unsigned r = 0; r < m; ++r) result.J[r][ui] = ((*hi)[r] - (*lo)[r]) / dq;
     if (!detail::all_finite(result.J.data, result.J.getRows() * result.J.getCols())) {
-      result.reason = "the column of joint " + std::to_string(i) + " is not finite";
+      result.cause.status = ServoStatus::RobotError;
+      result.cause.joint = i;
+      result.cause.detail = "the column of joint " + std::to_string(i) + " is not finite";
       return fail(ExplorationStatus::RobotError, i);
     }
     // The latest observation back at the start is the freshest e(q0) for forward differences.
@@ -212,8 +243,7 @@ ExplorationResult explore_jacobian(Plant& plant, const tasks::Task& task,
   }
   plant.stop();
   result.joint = n;
-  result.status = ExplorationStatus::Ok;
-  return result;
+  return done(ExplorationStatus::Ok);
 }
 
 }  // namespace vistask::vs

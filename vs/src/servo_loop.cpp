@@ -226,6 +226,17 @@ void adopt_robot_limits(vpRobot& robot, ServoParams& p) {
   }
 }
 
+// The cause of a singular Ĵ, from the law's figures.
+StopCause singular(const UvsResult& law, const UvsParams& p, std::string what) {
+  StopCause c;
+  c.status = ServoStatus::Singular;
+  c.sigma_min = law.sigma_min;
+  c.sigma_max = law.sigma_max;
+  c.singular_floor = p.singular_floor;
+  c.detail = std::move(what);
+  return c;
+}
+
 constexpr tasks::Unit kUnits[] = {tasks::Unit::Pixel, tasks::Unit::Metre, tasks::Unit::Radian,
                                   tasks::Unit::Newton};
 
@@ -299,6 +310,7 @@ ExplorationStatus ServoLoop::initialise(const tasks::Task& task) {
   const ExplorationResult r =
       explore_jacobian(plant_, task, params_.exploration, params_.q_min, params_.q_max);
   state_.exploration_reason = r.reason;
+  state_.exploration_cause = r.cause;
   if (r.status == ExplorationStatus::Ok)
     est->reset(r.J, stacked_rank(task, r.cameras, r.J.getCols()));  // explore checks it finite
   return r.status;
@@ -323,9 +335,12 @@ bool ServoLoop::fits(const JacobianEstimator& est, const tasks::Task& task,
 // FeaturesLost otherwise; the reason is the evaluation's message.
 ServoStatus ServoLoop::eval_failed(const tasks::EvalResult& r) {
   state_.eval = r;
-  return stop_with(r.status == tasks::EvalStatus::CallableThrew ? ServoStatus::CallableThrew
-                                                                : ServoStatus::FeaturesLost,
-                   r.message());
+  StopCause c;
+  c.status = r.status == tasks::EvalStatus::CallableThrew ? ServoStatus::CallableThrew
+                                                          : ServoStatus::FeaturesLost;
+  c.eval = r;
+  c.cameras = state_.views.camera_count();
+  return stop_with(std::move(c));
 }
 
 // Calls f on every observer; the first exception is recorded in observer_failure_ (the
@@ -335,20 +350,43 @@ void ServoLoop::notify(const char* what, const std::function<void(Observer&)>& f
     try {
       f(*o);
     } catch (...) {
-      if (observer_failure_.empty())
-        observer_failure_ = std::string("an observer's ") + what + " threw: " + current_message();
+      if (observer_failure_.empty()) {
+        observer_failure_ = std::string("an observer's ") + what;
+        observer_message_ = current_message();
+      }
     }
   }
 }
 
-ServoStatus ServoLoop::stop_with(ServoStatus s, std::string reason) {
+ServoStatus ServoLoop::stop_with(ServoStatus s, std::string detail) {
+  StopCause c;
+  c.status = s;
+  c.detail = std::move(detail);
+  return stop_with(std::move(c));
+}
+
+ServoStatus ServoLoop::stop_with(StopCause cause) {
   plant_.stop();
   if (state_.qdot.size() != plant_.dof())
     state_.qdot.resize(static_cast<unsigned>(plant_.dof()), false);
   state_.qdot = 0.0;
-  state_.reason = std::move(reason);
-  return s;
+  state_.reason = cause.describe();
+  state_.cause = std::move(cause);
+  return state_.cause.status;
 }
+
+namespace {
+
+// The cause of a callable's exception.
+StopCause threw(std::string callable, std::string message) {
+  StopCause c;
+  c.status = ServoStatus::CallableThrew;
+  c.callable = std::move(callable);
+  c.message = std::move(message);
+  return c;
+}
+
+}  // namespace
 
 // The estimator's Ĵ for this step: exploration when it does not fit the task or the error
 // has stalled, then the update from the motion since the start of the secant. Running when
@@ -361,7 +399,7 @@ ServoStatus ServoLoop::estimate(const tasks::Task& task, JacobianEstimator& est,
   // stall_ratio x its best value for stall_steps steps of the same task, Ĵ no longer describes the
   // motion (Broyden cannot learn the directions it does not move along): explore again.
   bool stalled = false;
-  if (params_.stall_steps > 0) {
+  if (params_.stall_steps > 0 && !task.time_varying()) {
     if (!same || rms_now < params_.stall_ratio * st.best_rms) {
       st.best_rms = rms_now;
       st.steps_since_progress = 0;
@@ -422,6 +460,7 @@ ServoStatus ServoLoop::step_impl(const StageView& sv) {
   st.explored = false;
   st.eval = {};
   st.reason.clear();
+  st.cause = {};
   st.qdot.resize(0);
   const double t = plant_.time();
   if (!plant_.read(st.q)) {
@@ -440,8 +479,7 @@ ServoStatus ServoLoop::step_impl(const StageView& sv) {
                          " degrees of freedom, the per-joint parameters another size");
   if (!plant_.observe(st.views)) {
     if (!plant_.observe_error().empty())
-      return stop_with(ServoStatus::CallableThrew,
-                       "the observation callable threw: " + plant_.observe_error());
+      return stop_with(threw("the observation callable", plant_.observe_error()));
     return stop_with(ServoStatus::FeaturesLost, "no observation");
   }
   const std::size_t cameras = st.views.camera_count();
@@ -450,15 +488,22 @@ ServoStatus ServoLoop::step_impl(const StageView& sv) {
     for (std::size_t l = 0; l < task.level_count(); ++l)
       for (const tasks::Term& term : task.level(l))
         image = image || term.primitive->space() == tasks::Space::Image;
-    if (image)
-      return stop_with(ServoStatus::NoFeatures,
-                       "the observation holds no camera, and the task has image rows");
+    if (image) {
+      StopCause c;
+      c.status = ServoStatus::NoFeatures;
+      c.detail = "the observation holds no camera, and the task has image rows";
+      return stop_with(std::move(c));
+    }
   }
   for (std::size_t l = 0; l < task.level_count(); ++l)
-    if (task.rows(l, cameras) == 0)
-      return stop_with(ServoStatus::FeaturesLost, "priority level " + std::to_string(l) +
-                                                      " has no rows with " +
-                                                      std::to_string(cameras) + " cameras");
+    if (task.rows(l, cameras) == 0) {
+      StopCause c;
+      c.status = ServoStatus::FeaturesLost;
+      c.cameras = cameras;
+      c.detail = "priority level " + std::to_string(l) + " has no rows with " +
+                 std::to_string(cameras) + " cameras";
+      return stop_with(std::move(c));
+    }
   st.eval = task.evaluate(st.views, t, st.q, st.e);
   if (!st.eval.ok()) return eval_failed(st.eval);
   st.evaluated = true;
@@ -518,9 +563,13 @@ ServoStatus ServoLoop::step_impl(const StageView& sv) {
   } else {
     JacobianEstimator& est = *estimator_for(sv.source);
     const ServoStatus s = estimate(task, est, progress);
-    if (s != ServoStatus::Running)
-      return stop_with(
-          s, with_cause("exploration: " + to_string(st.exploration), st.exploration_reason));
+    if (s != ServoStatus::Running) {
+      StopCause c = st.exploration_cause;
+      c.status = s;
+      c.exploration = st.exploration;
+      if (!c.eval.ok()) st.eval = c.eval;
+      return stop_with(std::move(c));
+    }
     J_ = est.jacobian();
     bool known = false;
     for (std::size_t l = 0; l < task.level_count(); ++l)
@@ -573,7 +622,7 @@ ServoStatus ServoLoop::step_impl(const StageView& sv) {
   if (task.level_count() == 1) {
     const std::size_t rank = task.rank(0, cameras, n);
     sv.law->compute(*J, st.e, rank, st.law);
-    if (st.law.singular()) return stop_with(ServoStatus::Singular, "the Jacobian is singular");
+    if (st.law.singular()) return stop_with(singular(st.law, sv.law->params(), {}));
     if (!st.law.ok()) return stop_with(ServoStatus::RobotError, "the law was given invalid input");
     if (ff) {
       const UvsResult f = unit_law_.compute(*J, st.de_dt, rank);  // −Ĵ⁺ ∂e/∂t
@@ -589,7 +638,8 @@ ServoStatus ServoLoop::step_impl(const StageView& sv) {
     static const vpColVector none;
     sv.priority->compute(*J, st.e, ff ? st.de_dt : none, levels, st.law);
     if (st.law.singular())
-      return stop_with(ServoStatus::Singular, "the primary level's Jacobian is singular");
+      return stop_with(
+          singular(st.law, sv.priority->params(), "the Jacobian of the primary level"));
     if (!st.law.ok()) return stop_with(ServoStatus::RobotError, "the law was given invalid input");
   }
   if (!cols.empty()) {
@@ -606,7 +656,7 @@ ServoStatus ServoLoop::step_impl(const StageView& sv) {
     try {
       ok = params_.wrench(wrench_);
     } catch (...) {
-      return stop_with(ServoStatus::CallableThrew, "the wrench sensor threw: " + current_message());
+      return stop_with(threw("the wrench sensor", current_message()));
     }
     if (!ok || wrench_.size() != 6 || !detail::all_finite(wrench_.data, 6))
       return stop_with(ServoStatus::SensorError, !ok ? "the wrench sensor gave no reading"
@@ -616,10 +666,17 @@ ServoStatus ServoLoop::step_impl(const StageView& sv) {
 
   // One shaping for every command: saturation, joint limits.
   const ShapeResult shaped = shape_command(st.qdot, st.q, params_.dt, params_.limits());
-  if (shaped.status == ShapeStatus::JointLimit)
-    return stop_with(ServoStatus::JointLimit,
-                     "joint " + std::to_string(shaped.limiting_joint) +
-                         " is on its limit and the command pushes outward");
+  if (shaped.status == ShapeStatus::JointLimit) {
+    const unsigned j = static_cast<unsigned>(shaped.limiting_joint);
+    StopCause c;
+    c.status = ServoStatus::JointLimit;
+    c.joint = shaped.limiting_joint;
+    c.joint_value = st.q[j];
+    // The joint sits on its limit: the nearer one.
+    c.upper_limit = params_.q_max[j] - st.q[j] < st.q[j] - params_.q_min[j];
+    c.joint_limit = c.upper_limit ? params_.q_max[j] : params_.q_min[j];
+    return stop_with(std::move(c));
+  }
   if (shaped.status == ShapeStatus::Invalid)
     return stop_with(ServoStatus::RobotError, "the command is not finite");
   if (!plant_.command(st.qdot))
@@ -656,7 +713,7 @@ ServoStatus ServoLoop::step(const Stage& stage) {
   } catch (...) {
     // What the named callables above did not catch: a user primitive's rows() or name(),
     // an allocation failure.
-    s = stop_with(ServoStatus::CallableThrew, "the step threw: " + current_message());
+    s = stop_with(threw("the step", current_message()));
   }
   ++state_.stage_iteration;
 
@@ -668,6 +725,7 @@ ServoStatus ServoLoop::step(const Stage& stage) {
   sum.time = t;
   sum.stage_time = t - state_.stage_start;
   sum.status = s;
+  sum.cause = state_.cause;
   sum.reason = state_.reason;
   sum.eval = state_.eval;
   sum.evaluated = state_.evaluated;
@@ -683,7 +741,7 @@ ServoStatus ServoLoop::step(const Stage& stage) {
   observer_failure_.clear();
   notify("on_step", [&sum](Observer& o) { o.on_step(sum); });
   if (!observer_failure_.empty()) {
-    s = stop_with(ServoStatus::CallableThrew, observer_failure_);
+    s = stop_with(threw(observer_failure_, observer_message_));
     observer_failure_.clear();
   }
   last_summary_ = sum;
@@ -718,10 +776,11 @@ StageResult ServoLoop::end_stage(std::size_t index, const Stage& stage, StageRes
   observer_failure_.clear();
   notify("on_stage_end", [&](Observer& o) { o.on_stage_end(index, stage, r); });
   if (!observer_failure_.empty()) {
-    stop_with(ServoStatus::CallableThrew, observer_failure_);
+    stop_with(threw(observer_failure_, observer_message_));
     r.status = ServoStatus::CallableThrew;
     r.exit = StageExit::Failed;
-    r.reason = observer_failure_;
+    r.cause = state_.cause;
+    r.reason = state_.reason;
     observer_failure_.clear();
   }
   return r;
@@ -736,32 +795,40 @@ std::optional<StageResult> ServoLoop::advance_stage(const Stage& stage) {
     result.status = s;
     result.exit = exit;
     result.exit_name = std::move(name);
+    result.cause = state_.cause;
     result.reason = state_.reason;
     return std::optional<StageResult>(end_stage(state_.stage, stage, result));
   };
   // An observer that threw when the stage started ends it before it moves.
   if (!observer_failure_.empty()) {
-    const std::string why = observer_failure_;
+    StopCause why = threw(observer_failure_, observer_message_);
     observer_failure_.clear();
-    return finish(stop_with(ServoStatus::CallableThrew, why), StageExit::Failed);
+    return finish(stop_with(std::move(why)), StageExit::Failed);
   }
   // External events reach the stage between steps; those it does not list are dropped.
   while (!events_.empty()) {
     const std::string ev = events_.front();
     events_.pop_front();
     if (std::find(stage.exit_events.begin(), stage.exit_events.end(), ev) !=
-        stage.exit_events.end())
-      return finish(stop_with(ServoStatus::Stopped, "event '" + ev + "'"), StageExit::Event, ev);
+        stage.exit_events.end()) {
+      StopCause c;
+      c.status = ServoStatus::Stopped;
+      c.event = ev;
+      return finish(stop_with(std::move(c)), StageExit::Event, ev);
+    }
   }
-  if (result.iterations >= stage.max_iterations)
-    return finish(
-        stop_with(ServoStatus::IterationLimit,
-                  "no convergence in " + std::to_string(stage.max_iterations) + " iterations"),
-        StageExit::IterationLimit);
-  if (stage.max_time && plant_.time() - state_.stage_start >= *stage.max_time)
-    return finish(stop_with(ServoStatus::TimeLimit,
-                            "no convergence in " + detail::num(*stage.max_time) + " s"),
-                  StageExit::TimeLimit);
+  if (result.iterations >= stage.max_iterations) {
+    StopCause c;
+    c.status = ServoStatus::IterationLimit;
+    c.max_iterations = stage.max_iterations;
+    return finish(stop_with(std::move(c)), StageExit::IterationLimit);
+  }
+  if (stage.max_time && plant_.time() - state_.stage_start >= *stage.max_time) {
+    StopCause c;
+    c.status = ServoStatus::TimeLimit;
+    c.max_time = *stage.max_time;
+    return finish(stop_with(std::move(c)), StageExit::TimeLimit);
+  }
   const ServoStatus s = step(stage);
   ++result.iterations;
   if (s == ServoStatus::Running) ++result.commands;
@@ -773,13 +840,15 @@ std::optional<StageResult> ServoLoop::advance_stage(const Stage& stage) {
     try {
       held = g.when(last_summary_);
     } catch (...) {
-      return finish(stop_with(ServoStatus::CallableThrew,
-                              "guard '" + g.name + "' threw: " + current_message()),
+      return finish(stop_with(threw("guard '" + g.name + "'", current_message())),
                     StageExit::Failed);
     }
-    if (held)
-      return finish(stop_with(ServoStatus::Stopped, "guard '" + g.name + "'"), StageExit::Guard,
-                    g.name);
+    if (held) {
+      StopCause c;
+      c.status = ServoStatus::Stopped;
+      c.guard = g.name;
+      return finish(stop_with(std::move(c)), StageExit::Guard, g.name);
+    }
   }
   return std::nullopt;
 }

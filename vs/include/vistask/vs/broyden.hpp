@@ -16,11 +16,16 @@ namespace vistask::vs {
 //! Parameters of the Broyden estimator.
 struct BroydenParams {
   //! Forgetting factor α of thesis eq. 3.5, in (0, 1]; 1 fits the latest (Δq, Δe) exactly.
-  double alpha{0.5};
+  //! The default 0.25 lets each secant move Ĵ a quarter of the way, so that the pixel noise
+  //! of one secant is averaged with about the last four (1 follows noise; docs/servo_tuning.md).
+  double alpha{0.25};
   //! ‖Δq‖ below which no update is made (the secant is noise-dominated) [rad or m], >= 0.
   //! ServoLoop keeps the start of the secant until the joints have moved this far, so a
-  //! larger value averages pixel noise over a longer baseline.
-  double min_step{1e-6};
+  //! larger value averages pixel noise over a longer baseline. The default, 0.02 rad, is a
+  //! baseline over which the hexagon grasp's features move by several pixels on the
+  //! simulated arms, so 0.3 px of noise is a few percent of a secant; a tiny baseline (the
+  //! former 1e-6) lets a 0.2 px noise draw dominate Δe and the loop stalls.
+  double min_step{0.02};
   //! Condition number σ_max/σ_min of Ĵ above which an update is rejected if it also makes
   //! the condition worse than before; >= 1 (infinity disables the guard).
   double max_condition{1e4};

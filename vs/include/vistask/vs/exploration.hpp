@@ -12,18 +12,25 @@
 
 #include <vistask/tasks/task.hpp>
 #include <vistask/vs/plant.hpp>
+#include <vistask/vs/stop_cause.hpp>
 
 namespace vistask::vs {
 
 //! Parameters of the exploratory motions.
 struct ExplorationParams {
-  //! Step δ applied to each joint [rad, or m/rad in CAMERA_FRAME], finite and > 0.
-  double step{0.01};
+  //! Step δ applied to each joint [rad, or m/rad in CAMERA_FRAME], finite and > 0. The
+  //! default, 0.02, makes each column's noise (σ√2 / 2δ per row with central differences)
+  //! small against the column at 0.3 px of noise, and needs δ/dt = 0.5 rad/s at the default
+  //! dt: within the speed limits of the simulated arms (0.63 rad/s and up) and
+  //! UvsParams::max_speed. A robot with slower limits needs a smaller step (ServoLoop
+  //! refuses a step it cannot make in one dt, naming the joint).
+  double step{0.02};
   //! Per-joint steps overriding `step` when not empty (size = dof, each finite and > 0).
   vpColVector steps;
   //! Observations averaged at every pose, >= 1: image noise on each column falls as
-  //! 1/sqrt(samples) (successive camera frames have independent noise).
-  std::size_t samples{1};
+  //! 1/sqrt(samples) (successive camera frames have independent noise). The default 4
+  //! halves it; a noiseless simulation can use 1.
+  std::size_t samples{4};
   //! Central differences (4 moves per joint) instead of forward ones (2 moves).
   bool central{true};
 
@@ -59,7 +66,12 @@ struct ExplorationResult {
   std::size_t moves{0};
   //! Cameras of the observations the task was evaluated on.
   std::size_t cameras{0};
-  //! Why it stopped, in words (empty when Ok).
+  //! Why it stopped, as fields: the evaluation that failed (feature, camera, term), the
+  //! joint that could not move within its limits (its value and the limit), the callable
+  //! that threw and its message; cause.status is the loop status the failure gives
+  //! (FeaturesLost, JointLimit, RobotError, CallableThrew). Running when Ok.
+  StopCause cause;
+  //! Why it stopped, in words (cause.describe(); empty when Ok).
   std::string reason;
 };
 

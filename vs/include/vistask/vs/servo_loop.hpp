@@ -38,7 +38,14 @@
 
 namespace vistask::vs {
 
-//! Parameters of the servo loop.
+//! Parameters of the servo loop. The defaults are meant to be kept: uncalibrated Broyden
+//! UVS with them runs the README's task (the hexagon grasp, approach to 1 px then grasp to
+//! 0.5 px) to convergence at 0.3 px of pixel noise on the simulated WAM, Jaco and Viper850.
+//! The choices that make it so — UvsParams::lambda 3 /s, BroydenParams::alpha 0.25 and
+//! min_step 0.02 rad, ExplorationParams::step 0.02 rad and samples 4, stall_steps 15 —
+//! are justified where they are declared; docs/servo_tuning.md has the measurements.
+//! What no default can fix: a stage's tolerance must lie above the noise floor of its rows
+//! (about σ√2 for point-to-point rows, whose two points are both observed).
 struct ServoParams {
   //! Time step: each step commands one velocity held for dt [s], finite and > 0. When the
   //! robot is a vpRobotSimulator its sampling time must equal dt.
@@ -84,8 +91,11 @@ struct ServoParams {
   //! Re-explore when the error has not fallen below stall_ratio times its best value for
   //! this many steps of the same task; 0 never re-explores (estimators only). The error is
   //! measured in tolerances: the largest RMS-to-tolerance ratio over the units that judge
-  //! convergence, so pixels and metres are never added.
-  std::size_t stall_steps{0};
+  //! convergence, so pixels and metres are never added. The default 15 steps (0.6 s at the
+  //! default dt) recovers from a Ĵ that noise has bent out of true: at 0.3 px on the README's
+  //! task a few runs in ten stall without it (docs/servo_tuning.md). A time-varying task
+  //! (a moving target) is not watched: its tracking error settles instead of falling.
+  std::size_t stall_steps{15};
   //! Progress that resets the stall watch, in (0, 1].
   double stall_ratio{0.9};
   //! The admittance of CommandMode::Admittance and its wrench sensor (required there).
@@ -137,7 +147,12 @@ struct StageResult {
   ExplorationStatus exploration{ExplorationStatus::Ok};
   //! The last evaluation (names the feature, camera and term when it failed).
   tasks::EvalResult eval;
-  //! Why the stage stopped, in words (empty when it converged).
+  //! Why the stage stopped, as fields: the feature and camera lost, the joint on its limit
+  //! with its value and the limit, the singular values, the guard or event, the callable
+  //! that threw and its message, the limit used up (see StopCause). Status Running when
+  //! the stage converged.
+  StopCause cause;
+  //! Why the stage stopped, in words: cause.describe() (empty when it converged).
   std::string reason;
   //! True for the exits that let a sequence go on: Converged and Guard.
   bool succeeded() const { return exit == StageExit::Converged || exit == StageExit::Guard; }
@@ -249,7 +264,8 @@ class ServoLoop {
   struct StageView;
   ServoStatus step_impl(const StageView& stage);
   ServoStatus estimate(const tasks::Task& task, JacobianEstimator& estimator, double progress);
-  ServoStatus stop_with(ServoStatus s, std::string reason = {});
+  ServoStatus stop_with(ServoStatus s, std::string detail = {});
+  ServoStatus stop_with(StopCause cause);
   ServoStatus eval_failed(const tasks::EvalResult& r);
   void notify(const char* what, const std::function<void(Observer&)>& f);
   void begin_stage(std::size_t index, const Stage& stage);
@@ -277,7 +293,8 @@ class ServoLoop {
   StageResult active_result_;
   // An observer that threw outside a step: the running stage ends with it before its next
   // step.
-  std::string observer_failure_;
+  // (which observer callback threw, and its message).
+  std::string observer_failure_, observer_message_;
   // Work storage of a step.
   vpMatrix J_, J_sel_;
   vpColVector e_sel_, de_sel_, wrench_;

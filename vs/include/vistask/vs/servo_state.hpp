@@ -12,6 +12,7 @@
 #include <vistask/tasks/task.hpp>
 #include <vistask/vs/exploration.hpp>
 #include <vistask/vs/jacobian_estimator.hpp>
+#include <vistask/vs/stop_cause.hpp>
 #include <vistask/vs/uvs_law.hpp>
 
 namespace vistask::vs {
@@ -29,7 +30,9 @@ struct ServoState {
   tasks::PerUnit<double> rms;
   //! The last evaluation result.
   tasks::EvalResult eval;
-  //! Why the last step stopped (empty when it ran).
+  //! Why the last step stopped, as fields (status Running when it ran) ...
+  StopCause cause;
+  //! ... and in words, cause.describe() (empty when it ran).
   std::string reason;
 
   //! The start of the current secant: q and e there, the task, and ∫ ∂e/∂t dt since.
@@ -55,8 +58,9 @@ struct ServoState {
   UpdateStatus update{UpdateStatus::SkippedInvalidInput};
   bool explored{false};
   ExplorationStatus exploration{ExplorationStatus::Ok};
-  //! Why the last exploration stopped (empty when Ok).
+  //! Why the last exploration stopped (empty when Ok), and its cause.
   std::string exploration_reason;
+  StopCause exploration_cause;
 };
 
 }  // namespace vistask::vs

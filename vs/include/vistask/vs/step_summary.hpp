@@ -11,6 +11,7 @@
 #include <vistask/tasks/unit.hpp>
 #include <vistask/tasks/views.hpp>
 #include <vistask/vs/servo_status.hpp>
+#include <vistask/vs/stop_cause.hpp>
 
 namespace vistask::vs {
 
@@ -27,7 +28,9 @@ struct StepSummary {
   double stage_time{0.0};
   ServoStatus status{ServoStatus::Running};
   //! Why the step stopped, when it did not run: the evaluation that failed, the joint on
-  //! its limit, ... (empty when Running or Converged).
+  //! its limit, ... as fields (status Running when it ran or converged) ...
+  StopCause cause;
+  //! ... and in words, cause.describe() (empty when Running or Converged).
   std::string reason;
   //! The evaluation result of the task (Ok when evaluated).
   tasks::EvalResult eval;

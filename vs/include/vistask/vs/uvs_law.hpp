@@ -19,8 +19,13 @@ namespace vistask::vs {
 //! Parameters of the UVS law. Singular-value thresholds are relative to σ_max(Ĵ), so they do
 //! not depend on the units of Ĵ (px/rad, px/m).
 struct UvsParams {
-  //! Constant gain λ [1/s], > 0; used when `adaptive` is unset.
-  double lambda{0.5};
+  //! Constant gain λ [1/s], > 0; used when `adaptive` is unset. The default 3 /s (λ dt =
+  //! 0.12 at the loop's default dt of 0.04 s, well inside the 0 < λ dt < 2 of a discrete
+  //! loop) converges a stage in tens of steps, well within a stage's default 300; with
+  //! Broyden it also makes each step move enough for the secants to rise above the pixel
+  //! noise. ViSP's tutorials use 0.5 with calibrated interaction matrices, which at dt
+  //! 0.04 s takes about 200 steps to go from 20 px to 1 px (docs/servo_tuning.md).
+  double lambda{3.0};
   //! Adaptive gain replacing `lambda`, evaluated like vpServo's vpAdaptiveGain on
   //! ‖Ĵ⁺e‖∞, the command before the gain (so its slope is in the command's units, the same
   //! whether e is in pixels or in normalised coordinates).
