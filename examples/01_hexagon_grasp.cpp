@@ -127,7 +127,7 @@ int main(int argc, char** argv) {
                   scene.rig.camera(c).name.c_str(), n ? std::sqrt(sum / n) : 0.0, worst);
     }
     if (r.status != vs::ServoStatus::Converged) {
-      std::printf("  stopped: %s\n", r.reason.c_str());
+      std::printf("  stopped: %s\n", r.cause.describe().c_str());
       ok = false;
     }
   }

@@ -101,6 +101,7 @@ int main() {
         "02_ibvs_four_points, %-27s %-9s after %zu iterations, sum of squared errors %.3e\n", name,
         vs::to_string(r.status).c_str(), r.commands,
         r.e.sumSquare() / (cam.get_px() * cam.get_px()));
+    if (!r.reason.empty()) std::printf("  stopped: %s\n", r.cause.describe().c_str());
   }
   return 0;
 }

@@ -182,6 +182,7 @@ std::array<vpColVector, 4> corners_t(double size) {
 
 struct Outcome {
   std::string status;
+  std::string cause;  // why it stopped, when it did not converge
   std::size_t iterations{0};
   double rms_detected_px{0}, rms_true_px{0}, dt_mm{0}, dr_deg{0};
 };
@@ -291,6 +292,7 @@ Outcome run(const std::string& law, const Options& o) {
       params);
   const vs::StageResult r = loop.run(stage);
   out.status = vs::to_string(r.status);
+  out.cause = r.cause.describe();
   out.iterations = r.commands;
   trace = loop.trace();
 
@@ -352,6 +354,7 @@ int main(int argc, char** argv) {
         "camera pose error %.2f mm, %.3f deg\n",
         l.c_str(), r.status.c_str(), r.iterations, r.rms_detected_px, r.rms_true_px, r.dt_mm,
         r.dr_deg);
+    if (!r.cause.empty()) std::printf("     stopped: %s\n", r.cause.c_str());
     if (bar.size() == 3)
       ok = ok && r.status == "Converged" && r.rms_true_px < bar[0] && r.dt_mm < bar[1] &&
            r.dr_deg < bar[2];

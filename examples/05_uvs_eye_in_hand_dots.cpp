@@ -194,6 +194,7 @@ int main(int argc, char** argv) {
   const double angle = vpThetaUVector(cdMc.getRotationMatrix()).getTheta();
   std::printf("  %s after %zu iterations, rms(e) = %.3f px\n", vs::to_string(r.status).c_str(),
               r.iterations, r.rms_px);
+  if (!r.reason.empty()) std::printf("  stopped: %s\n", r.cause.describe().c_str());
   std::printf("  camera pose error against the goal: %.2f mm, %.3f deg\n",
               1e3 * cdMc.getTranslationVector().frobeniusNorm(), vpMath::deg(angle));
   return r.status == vs::ServoStatus::Converged ? 0 : 1;

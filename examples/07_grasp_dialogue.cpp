@@ -93,6 +93,8 @@ int main(int argc, char** argv) {
       const char* how = r.stage_result ? vs::to_string(r.stage_result->status).c_str() : "";
       std::printf("%6.2f s  %-8s --%s--> %-8s %s\n", loop.time(), r.transition->from.c_str(),
                   r.transition->trigger.c_str(), r.transition->to.c_str(), how);
+      if (r.stage_result && !r.stage_result->succeeded())
+        std::printf("          stopped: %s\n", r.stage_result->cause.describe().c_str());
       if (r.transition->to == "confirm")
         std::printf("  robot: at the pre-grasp pose, gripper points within %.1f mm of it; grasp?\n",
                     1e3 * scene.approach_error_m(arm.wMe()));
