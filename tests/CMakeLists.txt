@@ -37,6 +37,15 @@ add_test(NAME consumer_find_package_tasks_vs
           "-DFLAGS=${VISTASK_SANITIZE_FLAGS}" "-DFORBIDDEN_PACKAGES=PCL;octomap;DART"
           -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run.cmake)
 set_tests_properties(consumer_find_package_tasks_vs PROPERTIES TIMEOUT 600)
+# A user who copies the README's task and keeps every default of vs::ServoParams: it must
+# converge at 0.3 px of pixel noise on the WAM, the Jaco and the Viper850.
+add_test(NAME consumer_default_servo
+  COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR}
+          -DSOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR}/consumer/default_servo
+          -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/consumer_default_servo
+          "-DFLAGS=${VISTASK_SANITIZE_FLAGS}" "-DFORBIDDEN_PACKAGES=PCL;octomap;DART"
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run.cmake)
+set_tests_properties(consumer_default_servo PROPERTIES TIMEOUT 600)
 if(VISTASK_BUILD_BENCHMARKS)
   add_subdirectory(bench)
 endif()

@@ -1,5 +1,6 @@
 # ctest driver: install the build tree into a scratch prefix, then configure, build and run
-# a consumer project (tests/consumer, tests/consumer/tasks_vs) against it. Variables:
+# a consumer project (tests/consumer, tests/consumer/tasks_vs,
+# tests/consumer/default_servo) against it. Variables:
 # BUILD_DIR, SOURCE_DIR, WORK_DIR, FLAGS (the sanitizer flags the installed libraries were
 # built with, if any; a ;-list) and FORBIDDEN_PACKAGES (a ;-list of packages the consumer's
 # configure must not search for: the run fails when the configure log shows a search for one
