@@ -260,6 +260,7 @@ Outcome run(const std::string& law, const Options& o) {
     params.broyden.alpha = 0.5;
     params.broyden.min_step = 0.002;
     params.exploration.step = 0.01;
+    params.exploration.samples = 1;
     params.stall_steps = 20;
     params.law.singular_threshold = 1e-4;  // the pose of a small planar target is weakly seen
     params.law.max_damping = 1e-4;

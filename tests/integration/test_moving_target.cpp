@@ -118,6 +118,7 @@ Tracking track(bool dynamic_update, bool feed_forward, unsigned seed = 5) {
   params.dynamic_update = dynamic_update;
   params.feed_forward = feed_forward;
   params.qdot_max = vpColVector(6, 0.5);
+  params.stall_steps = 0;  // a tracking error settles: no re-exploration
   vs::ServoLoop loop(robot, observe, params);
 
   // The true error of a step: its noise-free observation against the targets at its time.

@@ -399,7 +399,7 @@ ServoStatus ServoLoop::estimate(const tasks::Task& task, JacobianEstimator& est,
   // stall_ratio x its best value for stall_steps steps of the same task, Ĵ no longer describes the
   // motion (Broyden cannot learn the directions it does not move along): explore again.
   bool stalled = false;
-  if (params_.stall_steps > 0 && !task.time_varying()) {
+  if (params_.stall_steps > 0) {
     if (!same || rms_now < params_.stall_ratio * st.best_rms) {
       st.best_rms = rms_now;
       st.steps_since_progress = 0;

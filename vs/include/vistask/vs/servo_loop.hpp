@@ -93,8 +93,9 @@ struct ServoParams {
   //! measured in tolerances: the largest RMS-to-tolerance ratio over the units that judge
   //! convergence, so pixels and metres are never added. The default 15 steps (0.6 s at the
   //! default dt) recovers from a Ĵ that noise has bent out of true: at 0.3 px on the README's
-  //! task a few runs in ten stall without it (docs/servo_tuning.md). A time-varying task
-  //! (a moving target) is not watched: its tracking error settles instead of falling.
+  //! task a few runs in ten stall without it (docs/servo_tuning.md). Set 0 to track a
+  //! moving target whose error settles instead of falling (a re-exploration there costs
+  //! tracking).
   std::size_t stall_steps{15};
   //! Progress that resets the stall watch, in (0, 1].
   double stall_ratio{0.9};
