@@ -99,8 +99,7 @@ TEST(StopCause, JointLimitNamesTheJointItsValueAndTheLimit) {
   EXPECT_DOUBLE_EQ(r.cause.joint_value, f.arm.q()[0]);
   EXPECT_NEAR(r.cause.joint_value, 0.16, 1e-9);
   EXPECT_FALSE(r.cause.exploration.has_value());
-  EXPECT_TRUE(contains(r.reason, "joint 0 at 0.16 rad is on its upper limit 0.16 rad"))
-      << r.reason;
+  EXPECT_TRUE(contains(r.reason, "joint 0 at 0.16 rad is on its upper limit 0.16 rad")) << r.reason;
 }
 
 TEST(StopCause, AJointTheExplorationCannotMoveIsNamedWithItsRange) {
@@ -136,8 +135,7 @@ TEST(StopCause, SingularGivesTheSingularValuesAndTheFloor) {
   // The figures are the law's.
   EXPECT_DOUBLE_EQ(c.sigma_min, loop.last_law().sigma_min);
   EXPECT_DOUBLE_EQ(c.sigma_max, loop.last_law().sigma_max);
-  EXPECT_TRUE(contains(r.reason, "the Jacobian is singular: sigma_min / sigma_max = "))
-      << r.reason;
+  EXPECT_TRUE(contains(r.reason, "the Jacobian is singular: sigma_min / sigma_max = ")) << r.reason;
   EXPECT_TRUE(contains(r.reason, "below the floor 0.8")) << r.reason;
 }
 
@@ -146,7 +144,8 @@ TEST(StopCause, GuardAndEventAreNamed) {
     ArmFixture f;
     vs::ServoLoop loop(f.arm, f.observe(), vs::ServoParams{});
     vs::Stage stage{"reach", f.reach(), 1e-9, 400};
-    stage.guards.push_back({"close enough", [](const vs::StepSummary& s) { return s.rms_px < 5.0; }});
+    stage.guards.push_back(
+        {"close enough", [](const vs::StepSummary& s) { return s.rms_px < 5.0; }});
     const vs::StageResult r = loop.run(stage);
     ASSERT_EQ(r.exit, StageExit::Guard) << r.reason;
     EXPECT_EQ(r.status, ServoStatus::Stopped);

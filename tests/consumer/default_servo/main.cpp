@@ -63,11 +63,11 @@ int main(int argc, char** argv) {
     for (const char* arm : kArms) {
       const Run r = run_readme_task(arm, 0.3, 1);
       const bool good = r.result.status == vs::ServoStatus::Converged && r.error_3d_m < 0.01;
-      std::printf("consumer: README task on %-8s at 0.3 px noise with default ServoParams: %s, "
-                  "%zu iterations, rms(e) %.3f px, gripper within %.2f mm%s%s\n",
-                  arm, vs::to_string(r.result.status).c_str(), r.iterations, r.rms_px,
-                  1e3 * r.error_3d_m, good ? "" : " -- ",
-                  good ? "" : r.result.stages.back().reason.c_str());
+      std::printf(
+          "consumer: README task on %-8s at 0.3 px noise with default ServoParams: %s, "
+          "%zu iterations, rms(e) %.3f px, gripper within %.2f mm%s%s\n",
+          arm, vs::to_string(r.result.status).c_str(), r.iterations, r.rms_px, 1e3 * r.error_3d_m,
+          good ? "" : " -- ", good ? "" : r.result.stages.back().reason.c_str());
       ok = ok && good;
     }
     return ok ? 0 : 1;
@@ -81,8 +81,9 @@ int main(int argc, char** argv) {
     else
       noises.push_back(std::strtod(argv[i], nullptr));
   }
-  std::printf("| noise [px] | arm | converged | iterations (median) | final rms(e) [px] (median) "
-              "| gripper 3D error [mm] (median) |\n|---|---|---|---|---|---|\n");
+  std::printf(
+      "| noise [px] | arm | converged | iterations (median) | final rms(e) [px] (median) "
+      "| gripper 3D error [mm] (median) |\n|---|---|---|---|---|---|\n");
   for (double n : noises)
     for (const char* arm : kArms) {
       std::vector<double> it, px, mm;
