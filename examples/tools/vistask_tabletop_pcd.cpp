@@ -26,6 +26,8 @@
 #include <vistask/perception/pcd_io.hpp>
 #include <vistask/perception/tabletop.hpp>
 
+#include "vistask_tabletop_pcd.hpp"
+
 using namespace vistask;
 
 namespace {
@@ -129,7 +131,7 @@ int run(int argc, char** argv) {
 
 }  // namespace
 
-int main(int argc, char** argv) {
+int vistask_tabletop_pcd(int argc, char** argv) {
   try {
     return run(argc, argv);
   } catch (const std::exception& e) {

@@ -21,16 +21,17 @@ if(TARGET vistask_detect_tags)
 endif()
 
 # vistask_tabletop_pcd on 10000 seeded mutations of the PCD files in tests/data/pcd, all
-# through the library in-process (0.4 s a thousand) and 30 of them, spread over the 10000,
-# through the tool, each in a child process with a 5 s limit. Spawning the tool takes 0.2-1.2 s
-# (mostly the dynamic loader's symbol lookups in its ~100 libraries), so 1000 tool runs take
-# minutes; `pcd_mutations TOOL tests/data/pcd 1000 1000` runs a thousand (docs/limits.md).
+# through the library in-process (0.4 s a thousand); 1000 of them, spread over the 10000,
+# through the tool's function in a forked child (the test's libraries already loaded), each
+# with a 5 s limit; and 20 of those also through the program (fork and exec: 0.2-1.2 s
+# each, mostly the dynamic loader's symbol lookups in its ~100 libraries), which must end
+# the same way.
 if(TARGET vistask_tabletop_pcd)
   add_executable(pcd_mutations pcd_mutations.cpp)
-  target_link_libraries(pcd_mutations PRIVATE vistask::perception vistask_warnings)
+  target_link_libraries(pcd_mutations PRIVATE vistask_tabletop_pcd_body vistask_warnings)
   add_test(NAME tool_tabletop_pcd_mutations
            COMMAND pcd_mutations $<TARGET_FILE:vistask_tabletop_pcd>
-                   ${PROJECT_SOURCE_DIR}/tests/data/pcd 10000 30)
+                   ${PROJECT_SOURCE_DIR}/tests/data/pcd 10000 1000 20)
   set_tests_properties(tool_tabletop_pcd_mutations PROPERTIES TIMEOUT 300)
 
   # The issue's reproducers (tests/data/pcd/hostile), each with the status and the message

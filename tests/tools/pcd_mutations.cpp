@@ -1,23 +1,25 @@
 // Seeded mutations of valid PCD files (tests/data/pcd): bit flips, truncation, header-token
 // changes, dimension changes, duplicated and deleted blocks. Each mutation goes through the
 // library in-process (parse_pcd, then the segmenter the tool would run), which may only
-// return or throw vistask::Error; a spread subset also goes through the tool binary in a
-// child process with a 5 s limit (the test's, not the tool's): it must end by exit 0, 1 or
-// 2, never by a signal, with exit 1 exactly when the library refused the file, one line on
-// stderr for 1 and 2, and one "status" line on stdout for 0.
+// return or throw vistask::Error. FORK_RUNS of them, spread over the MUTATIONS, also go
+// through the tool's function in a forked child (this process has its libraries loaded
+// already), and PROGRAM_RUNS of those through the program TOOL too (fork and exec), each
+// with a 5 s limit (the test's, not the tool's): it must end by exit 0, 1 or 2, never by a
+// signal, with exit 1 exactly when the library refused the file, one line on stderr for 1
+// and 2, and one "status" line on stdout for 0; the program as the forked function did.
 //
-//   pcd_mutations TOOL SEED_DIR MUTATIONS TOOL_RUNS [SEED]
+//   pcd_mutations TOOL SEED_DIR MUTATIONS FORK_RUNS PROGRAM_RUNS [SEED]
 //
 // Exit 0 when every mutation passes; otherwise each failure is printed with its index and
 // the mutated file is kept in the scratch folder (derive_seed(SEED, index) remakes it).
 #include <fcntl.h>
 #include <signal.h>
-#include <spawn.h>
 #include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include <algorithm>
+#include <cerrno>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
@@ -35,7 +37,7 @@
 #include <vistask/perception/pcd_io.hpp>
 #include <vistask/perception/tabletop.hpp>
 
-extern char** environ;
+#include "vistask_tabletop_pcd.hpp"
 
 namespace {
 
@@ -225,29 +227,41 @@ struct Run {
   double seconds{0.0};
 };
 
-//! The tool on one file in a child process, killed after `limit` seconds.
+//! The tool on one file in a child process, killed after `limit` seconds: the program
+//! (fork and exec), or, with `in_fork`, the tool's function in a fork of this process, which
+//! has the libraries loaded already.
 Run run_tool(const std::string& tool, const std::string& file, const std::string& scratch,
-             double limit) {
+             double limit, bool in_fork) {
   Run r;
   const std::string out_path = scratch + "/stdout", err_path = scratch + "/stderr";
-  posix_spawn_file_actions_t actions;
-  posix_spawn_file_actions_init(&actions);
-  posix_spawn_file_actions_addopen(&actions, 1, out_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC,
-                                   0644);
-  posix_spawn_file_actions_addopen(&actions, 2, err_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC,
-                                   0644);
   std::vector<std::string> args{tool, file};
   args.insert(args.end(), std::begin(kToolOptions), std::end(kToolOptions));
   std::vector<char*> argv;
   for (std::string& a : args) argv.push_back(a.data());
   argv.push_back(nullptr);
   const auto start = std::chrono::steady_clock::now();
-  pid_t pid = 0;
-  const int spawned = posix_spawn(&pid, tool.c_str(), &actions, nullptr, argv.data(), environ);
-  posix_spawn_file_actions_destroy(&actions);
-  if (spawned != 0) {
-    r.err = std::string("cannot start the tool: ") + std::strerror(spawned);
+  std::fflush(nullptr);
+  const pid_t pid = fork();
+  if (pid < 0) {
+    r.err = std::string("cannot fork: ") + std::strerror(errno);
     return r;
+  }
+  if (pid == 0) {
+    const int out = open(out_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    const int err = open(err_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    if (out < 0 || err < 0) _exit(125);
+    dup2(out, STDOUT_FILENO);
+    dup2(err, STDERR_FILENO);
+    close(out);
+    close(err);
+    if (!in_fork) {
+      execv(argv[0], argv.data());
+      std::perror("execv");
+      _exit(126);
+    }
+    const int code = vistask_tabletop_pcd(static_cast<int>(args.size()), argv.data());
+    std::fflush(nullptr);
+    _exit(code);  // not exit(): this process's atexit handlers belong to the parent
   }
   int status = 0;
   for (;;) {
@@ -261,7 +275,7 @@ Run run_tool(const std::string& tool, const std::string& file, const std::string
       r.err = slurp(err_path);
       return r;  // not finished
     }
-    std::this_thread::sleep_for(std::chrono::milliseconds(2));
+    std::this_thread::sleep_for(std::chrono::microseconds(500));
   }
   r.finished = true;
   r.signalled = WIFSIGNALED(status);
@@ -275,16 +289,39 @@ std::size_t count_lines(const std::string& s) {
   return std::count(s.begin(), s.end(), '\n');
 }
 
+constexpr double kLimitS = 5.0;
+
+//! What a run of the tool must look like: it ended by itself within kLimitS with 0, 1 or 2;
+//! 1 exactly when the library refused the file, with one line of the tool's on stderr; 0
+//! with a status line on stdout. Empty when it does, else what is wrong.
+std::string check_run(const Run& run, bool refused) {
+  const std::string prefix = "vistask_tabletop_pcd: ";
+  if (!run.finished) return "the tool ran past 5 s";
+  if (run.signalled) return "the tool ended by a signal";
+  if (run.code != 0 && run.code != 1 && run.code != 2)
+    return "the tool's exit status is " + std::to_string(run.code) + ": " + run.err;
+  if (run.code != (refused ? 1 : 0))
+    return "the tool's exit status " + std::to_string(run.code) + " but the library " +
+           (refused ? "refused" : "read") + " the file";
+  if (run.code != 0 && (count_lines(run.err) != 1 || run.err.rfind(prefix, 0) != 0))
+    return "not one line on stderr: " + run.err;
+  if (run.code == 0 && run.out.find("\nstatus ") == std::string::npos)
+    return "no status line on stdout: " + run.out;
+  return "";
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
-  if (argc < 5) {
-    std::fprintf(stderr, "usage: pcd_mutations TOOL SEED_DIR MUTATIONS TOOL_RUNS [SEED]\n");
+  if (argc < 6) {
+    std::fprintf(stderr,
+                 "usage: pcd_mutations TOOL SEED_DIR MUTATIONS FORK_RUNS PROGRAM_RUNS [SEED]\n");
     return 2;
   }
   const std::string tool = argv[1], dir = argv[2];
-  const std::size_t mutations = std::stoul(argv[3]), tool_runs = std::stoul(argv[4]);
-  const std::uint64_t seed = argc > 5 ? std::stoull(argv[5]) : 1;
+  const std::size_t mutations = std::stoul(argv[3]), fork_runs = std::stoul(argv[4]),
+                    program_runs = std::stoul(argv[5]);
+  const std::uint64_t seed = argc > 6 ? std::stoull(argv[6]) : 1;
   const std::vector<std::string> names{"tabletop_64x48_ascii.pcd", "tabletop_64x48_binary.pcd",
                                        "tabletop_64x48_compressed.pcd"};
   std::vector<std::string> seeds;
@@ -305,10 +342,12 @@ int main(int argc, char** argv) {
   const perception::TabletopParams params = tool_params();
   perception::TabletopSegmenter fast(params);
   std::map<std::string, std::size_t> outcomes;
-  std::size_t failures = 0, spawned = 0;
-  double slowest = 0.0, tool_seconds = 0.0;
+  std::size_t failures = 0, forked = 0, spawned = 0;
+  double slowest = 0.0, fork_seconds = 0.0, program_seconds = 0.0;
   const auto start = std::chrono::steady_clock::now();
-  const std::size_t every = tool_runs == 0 ? 0 : std::max<std::size_t>(1, mutations / tool_runs);
+  const std::size_t every = fork_runs == 0 ? 0 : std::max<std::size_t>(1, mutations / fork_runs);
+  const std::size_t program_every =
+      program_runs == 0 ? 0 : std::max<std::size_t>(1, fork_runs / program_runs);
   for (std::size_t k = 0; k < mutations; ++k) {
     MutationRng rng(derive_seed(seed, k));
     const std::string name = "mutation_" + std::to_string(k) + ".pcd";
@@ -329,27 +368,25 @@ int main(int argc, char** argv) {
     } catch (const std::exception& e) {
       failure = std::string("an exception that is not vistask::Error: ") + e.what();
     }
-    if (failure.empty() && every > 0 && k % every == 0 && spawned < tool_runs) {
+    if (failure.empty() && every > 0 && k % every == 0 && forked < fork_runs) {
       const std::string file = scratch + "/" + name;
       std::ofstream(file, std::ios::binary) << bytes;
-      const Run run = run_tool(tool, file, scratch, 5.0);
-      ++spawned;
-      tool_seconds += run.seconds;
+      const Run run = run_tool(tool, file, scratch, kLimitS, true);
+      ++forked;
+      fork_seconds += run.seconds;
       slowest = std::max(slowest, run.seconds);
-      const std::string prefix = "vistask_tabletop_pcd: ";
-      if (!run.finished)
-        failure = "the tool ran past 5 s";
-      else if (run.signalled)
-        failure = "the tool ended by a signal";
-      else if (run.code != 0 && run.code != 1 && run.code != 2)
-        failure = "the tool's exit status is " + std::to_string(run.code);
-      else if (run.code != (refused ? 1 : 0))
-        failure = "the tool's exit status " + std::to_string(run.code) + " but the library " +
-                  (refused ? "refused" : "read") + " the file";
-      else if (run.code != 0 && (count_lines(run.err) != 1 || run.err.rfind(prefix, 0) != 0))
-        failure = "not one line on stderr: " + run.err;
-      else if (run.code == 0 && run.out.find("\nstatus ") == std::string::npos)
-        failure = "no status line on stdout: " + run.out;
+      failure = check_run(run, refused);
+      // A spread sample also through the program, which must end the same way.
+      if (failure.empty() && program_every > 0 && (forked - 1) % program_every == 0 &&
+          spawned < program_runs) {
+        const Run program = run_tool(tool, file, scratch, kLimitS, false);
+        ++spawned;
+        program_seconds += program.seconds;
+        failure = check_run(program, refused);
+        if (failure.empty() && (program.code != run.code || program.err != run.err))
+          failure = "the program ended with " + std::to_string(program.code) + " '" + program.err +
+                    "', the forked tool with " + std::to_string(run.code) + " '" + run.err + "'";
+      }
       if (failure.empty()) std::remove(file.c_str());
     }
     if (!failure.empty()) {
@@ -363,10 +400,12 @@ int main(int argc, char** argv) {
   const double total =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   std::printf(
-      "%zu mutations (seed %llu) in-process, %zu of them through %s (slowest %.3f s, "
-      "%.3f s each on average), %.1f s in all\n",
-      mutations, static_cast<unsigned long long>(seed), spawned, tool.c_str(), slowest,
-      spawned ? tool_seconds / static_cast<double>(spawned) : 0.0, total);
+      "%zu mutations (seed %llu) in-process; %zu of them through the tool in a forked child "
+      "(slowest %.3f s, %.3f s each on average) and %zu of those through %s too (%.3f s each "
+      "on average); %.1f s in all\n",
+      mutations, static_cast<unsigned long long>(seed), forked, slowest,
+      forked ? fork_seconds / static_cast<double>(forked) : 0.0, spawned, tool.c_str(),
+      spawned ? program_seconds / static_cast<double>(spawned) : 0.0, total);
   for (const auto& [what, n] : outcomes) std::printf("  %-22s %zu\n", what.c_str(), n);
   std::printf("%zu failures\n", failures);
   std::remove((scratch + "/stdout").c_str());
