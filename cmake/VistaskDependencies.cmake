@@ -16,3 +16,6 @@ find_package(JPEG REQUIRED)
 set(CMAKE_DISABLE_FIND_PACKAGE_VTK ON)
 find_package(PCL 1.13 REQUIRED COMPONENTS common io kdtree search filters sample_consensus segmentation surface features)
 find_package(octomap 1.9 REQUIRED)
+
+# Rigid-body dynamics and contact (robots/dynamics only, included from its .cpp files).
+find_package(DART 6.12 REQUIRED COMPONENTS dart CONFIG)

@@ -34,3 +34,6 @@ vistask_add_module(robots
 # the compiler may vectorise their branch-free selects.
 set_source_files_properties(src/rgbd/rgbd_sensor.cpp PROPERTIES
   COMPILE_OPTIONS "$<$<CXX_COMPILER_ID:GNU,Clang>:-fno-trapping-math>")
+
+# The dynamics wing (DART): its own module, vistask::dynamics.
+add_subdirectory(dynamics)

@@ -28,3 +28,8 @@ vistask_add_test(test_people
     test_skeleton_tracker.cpp
     test_decision_model.cpp
   LIBS vistask::robots)
+
+# The dynamics wing (DART).
+vistask_add_test(test_dynamics
+  SOURCES test_dynamic_arm.cpp
+  LIBS vistask::dynamics)
