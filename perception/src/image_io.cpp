@@ -294,6 +294,10 @@ class PngReadStruct {
   png_infop info_{nullptr};
 };
 
+// Deflate's largest compression ratio (a run of one byte value: 258 bytes per 2-bit code,
+// about 1032:1).
+constexpr std::uint64_t kMaxDeflateRatio = 1032;
+
 // The libpng calls, between setjmp and the end of decoding. Every object with a destructor
 // lives in the caller, so the longjmp of an error skips none.
 bool png_decode_rows(PngReadStruct& reader, vpImage<unsigned char>& I,
@@ -351,6 +355,15 @@ vpImage<unsigned char> decode_png(std::string_view bytes, const ImageLimits& lim
     throw Error(where + ": the first chunk is not a 13-byte IHDR");
   const std::uint32_t width = big_endian_32(p + 16), height = big_endian_32(p + 20);
   check_size(width, height, limits, where);
+  // Deflate shrinks data by at most 1032:1, and a PNG row holds at least its filter byte and
+  // width / 8 bytes (1-bit grey): a file too short for its declared size is refused before
+  // the image is allocated, so that a few bytes cannot claim 64 MiB.
+  const std::uint64_t raw_min = std::uint64_t{height} * (1 + (std::uint64_t{width} + 7) / 8);
+  if (raw_min > kMaxDeflateRatio * bytes.size())
+    throw Error(where + ": the image is " + size_text(width, height) + " px, at least " +
+                std::to_string(raw_min) + " bytes once inflated, more than " +
+                std::to_string(kMaxDeflateRatio) + " times the file's " +
+                std::to_string(bytes.size()) + " bytes (deflate's largest ratio)");
 
   vpImage<unsigned char> I(height, width);
   std::vector<unsigned char> rgb;

@@ -3,8 +3,10 @@
 // 65535 px; images above 2^20 pixels, 1024 x 1024, are skipped, which still leaves
 // 40000 x 3 and the like), byte 4 picks one of the detectors below, and the rest fills the
 // pixels row by row, repeated as often as needed (zeros if there is none). The detectors
-// are constructed once; each is reset before an input, so that an input gives the same
-// run whatever came before it.
+// are constructed once, in LLVMFuzzerInitialize (building the 36h11 decode table takes
+// seconds under the sanitizers, which libFuzzer would otherwise count against the first
+// input's 5 s); each is reset before an input, so that an input gives the same run
+// whatever came before it.
 //
 // The pixel bound keeps each input within libFuzzer's 5 s limit under the sanitizers: the
 // detector's time grows with the pixels and the texture, and a 11521 x 256 image (2^21.5
@@ -46,6 +48,11 @@ TagDetector& detector(std::uint8_t which) {
 }
 
 }  // namespace
+
+extern "C" int LLVMFuzzerInitialize(int*, char***) {
+  for (std::uint8_t which = 0; which < 3; ++which) detector(which);
+  return 0;
+}
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   if (size < 5) return 0;

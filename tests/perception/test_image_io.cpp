@@ -373,3 +373,17 @@ TEST(ReadCameraXml, NotARegularFileOrTooLarge) {
               HasSubstr("above the limit of 1048576 bytes"));
   std::remove(path.c_str());
 }
+
+TEST(ImageIoHostile, APngTooShortForItsDeclaredSizeIsRefusedBeforeItIsAllocated) {
+  // Found by fuzz_decode_grey_image (a 5 s timeout): 34 bytes whose IHDR declares
+  // 3172 x 20545 px, within the pixel limit; the image was allocated, then libpng failed.
+  const unsigned char file[] = {0x89, 0x50, 0x4e, 0x47, 0x0d, 0x0a, 0x1a, 0x0a, 0x00,
+                                0x00, 0x00, 0x0d, 0x49, 0x48, 0x44, 0x52, 0x00, 0x00,
+                                0x0c, 0x64, 0x00, 0x00, 0x50, 0x41, 0x54, 0x4f, 0xd1,
+                                0xcd, 0x7d, 0xf7, 0xa9, 0x0a, 0x35, 0x0a};
+  const std::string bytes(reinterpret_cast<const char*>(file), sizeof file);
+  const std::string message = error_of([&] { decode_grey_image(bytes, "short.png"); });
+  EXPECT_THAT(message, HasSubstr("'short.png': PNG: the image is 3172 x 20545 px, at least "
+                                 "8176910 bytes once inflated, more than 1032 times the "
+                                 "file's 34 bytes"));
+}
