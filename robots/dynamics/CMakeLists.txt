@@ -6,5 +6,6 @@ vistask_add_module(dynamics
     src/arm_dynamics_model.cpp
     src/dynamic_arm.cpp
     src/joint_control.cpp
+    src/dynamic_joint_drive.cpp
   PUBLIC vistask::robots
   PRIVATE dart)

@@ -64,3 +64,8 @@ if(TARGET 09_pizza)
   set_tests_properties(example_09_pizza PROPERTIES
     PASS_REGULAR_EXPRESSION "09_pizza: 2 of 2 ingredients on the tray, the tray in the oven, dialogue finished.*report: .*report_09 \\([1-9][0-9]* images\\)")
 endif()
+
+# The hexagon grasp on the dynamic arms (robots/dynamics, DART).
+vistask_add_test(test_dynamics_integration
+  SOURCES test_dynamic_hexagon_grasp.cpp
+  LIBS vistask_test_support vistask::dynamics)

@@ -3,6 +3,7 @@
 // integration step), gravity compensation, torque limits, joint limits, and bad input.
 #include <vistask/robots/dynamics/arm_dynamics_model.hpp>
 #include <vistask/robots/dynamics/dynamic_arm.hpp>
+#include <vistask/robots/dynamics/dynamic_joint_drive.hpp>
 #include <vistask/robots/dynamics/joint_control.hpp>
 
 #include <cstring>
@@ -14,13 +15,14 @@
 
 #include <vistask/core/error.hpp>
 #include <vistask/robots/arms/arm_models.hpp>
+#include <vistask/robots/arms/simulated_arm.hpp>
 
 #include "kinematics_check.hpp"
 
 using namespace vistask::robots;
+using ::testing::HasSubstr;
 using vistask::robots::testing::max_abs_diff;
 using vistask::robots::testing::random_q;
-using ::testing::HasSubstr;
 
 namespace {
 
@@ -52,7 +54,8 @@ const Case kCases[] = {{"barrett_wam", barrett_wam_dynamics, wam_reference},
 
 // Potential energy of the links in gravity g, from the DH frames of the kinematic model:
 // V = -sum m_i g . p_i(q), p_i the centre of mass of link i in f.
-double potential_energy(const ArmDynamicsModel& m, const vpColVector& q, const vpTranslationVector& g) {
+double potential_energy(const ArmDynamicsModel& m, const vpColVector& q,
+                        const vpTranslationVector& g) {
   vpHomogeneousMatrix fMi = m.kinematics.fM0();
   double V = 0.0;
   for (unsigned i = 0; i < m.kinematics.dof(); ++i) {
@@ -243,7 +246,8 @@ TEST(DynamicArm, BadInputThrowsAnErrorNamingIt) {
   EXPECT_THAT(error_of([&] { m.validate(); }), HasSubstr("barrett_wam link 3: mass"));
   m = barrett_wam_dynamics();
   m.links[4].inertia[0][0] = -1e-3;
-  EXPECT_THAT(error_of([&] { m.validate(); }), HasSubstr("link 5: inertia is not positive definite"));
+  EXPECT_THAT(error_of([&] { m.validate(); }),
+              HasSubstr("link 5: inertia is not positive definite"));
   m = barrett_wam_dynamics();
   m.links[0].inertia = vpMatrix(3, 3, 0.0);
   m.links[0].inertia[0][0] = 1.0;
@@ -259,15 +263,15 @@ TEST(DynamicArm, BadInputThrowsAnErrorNamingIt) {
 }
 
 TEST(ArmDynamicsModel, UniformCylinderHasTheTextbookMoments) {
-  const LinkInertia l = uniform_cylinder(2.0, 0.05, vpTranslationVector(0, 0, 0),
-                                         vpTranslationVector(0, 0.4, 0));
+  const LinkInertia l =
+      uniform_cylinder(2.0, 0.05, vpTranslationVector(0, 0, 0), vpTranslationVector(0, 0.4, 0));
   EXPECT_NEAR(l.com[1], 0.2, 1e-15);
-  EXPECT_NEAR(l.inertia[1][1], 0.5 * 2.0 * 0.05 * 0.05, 1e-15);                        // along
+  EXPECT_NEAR(l.inertia[1][1], 0.5 * 2.0 * 0.05 * 0.05, 1e-15);                     // along
   EXPECT_NEAR(l.inertia[0][0], 2.0 * (3 * 0.05 * 0.05 + 0.4 * 0.4) / 12.0, 1e-15);  // across
   EXPECT_NEAR(l.inertia[2][2], l.inertia[0][0], 1e-15);
   EXPECT_NEAR(l.inertia[0][1], 0.0, 1e-15);
-  const LinkInertia s = uniform_cylinder(1.0, 0.1, vpTranslationVector(0, 0, 0),
-                                         vpTranslationVector(0, 0, 0.01));
+  const LinkInertia s =
+      uniform_cylinder(1.0, 0.1, vpTranslationVector(0, 0, 0), vpTranslationVector(0, 0, 0.01));
   EXPECT_NEAR(s.inertia[2][2], 0.4 * 0.01, 1e-15);  // a solid sphere
   EXPECT_THAT(error_of([] { uniform_cylinder(0.0, 0.1, {}, {}); }), HasSubstr("mass and radius"));
 }
@@ -321,6 +325,73 @@ TEST(JointControl, BadGainsAndSetPointsAreNamed) {
   q_d[6] = std::nan("");
   EXPECT_THAT(error_of([&] { joint_pd(arm, gains, q_d); }),
               HasSubstr("set point of joint 7 is not finite"));
-  EXPECT_THAT(error_of([&] { joint_pd(arm, gains, vpColVector(3, 0.0)); }),
-              HasSubstr("q_d has 3"));
+  EXPECT_THAT(error_of([&] { joint_pd(arm, gains, vpColVector(3, 0.0)); }), HasSubstr("q_d has 3"));
+}
+
+TEST(DynamicJointDrive, FollowsAVelocityCommandAndHoldsWhenItStops) {
+  for (const Case& c : kCases) {
+    DynamicJointDrive drive(c.model());
+    const ArmDynamicsModel& m = drive.arm().model();
+    const vpColVector q0 = 0.5 * (m.kinematics.q_min() + m.kinematics.q_max());
+    drive.reset(q0);
+    vpColVector cmd(drive.arm().dof(), 0.0);
+    cmd[1] = 0.2;  // the shoulder, the most loaded joint
+    JointDriveState s;
+    for (int k = 0; k < 25; ++k) s = drive.follow(cmd, 0.04);  // 1 s at 25 Hz
+    EXPECT_NEAR(drive.arm().time(), 1.0, 1e-9) << c.name;
+    EXPECT_NEAR(s.qdot[1], 0.2, 1e-3) << c.name;
+    EXPECT_NEAR(s.q[1] - q0[1], 0.2, 0.05) << c.name;  // a critically damped lag behind 0.2 t
+    for (unsigned j = 0; j < drive.arm().dof(); ++j) {
+      if (j != 1) EXPECT_NEAR(s.q[j], q0[j], 1e-6) << c.name << " joint " << j + 1;
+    }
+    const double reached = s.q[1];
+    for (int k = 0; k < 25; ++k) s = drive.follow(vpColVector(drive.arm().dof(), 0.0), 0.04);
+    EXPECT_NEAR(s.qdot[1], 0.0, 1e-6) << c.name;
+    EXPECT_NEAR(s.q[1], reached, 0.05) << c.name;
+  }
+}
+
+TEST(DynamicJointDrive, APeriodOfAThirtiethOfASecondKeepsTheClock) {
+  DynamicJointDrive drive(barrett_wam_dynamics());
+  for (int k = 0; k < 300; ++k) drive.follow(vpColVector(7, 0.0), 1.0 / 30.0);
+  EXPECT_NEAR(drive.arm().time(), 10.0, 0.5e-3);
+}
+
+TEST(DynamicJointDrive, BadParametersAreNamed) {
+  InnerLoopParams p;
+  p.bandwidth_hz = 200.0;
+  EXPECT_THAT(error_of([&] { DynamicJointDrive(barrett_wam_dynamics(), p); }),
+              HasSubstr("bandwidth_hz must be > 0 and below a tenth"));
+  p = InnerLoopParams();
+  p.damping_ratio = 0.0;
+  EXPECT_THAT(error_of([&] { DynamicJointDrive(barrett_wam_dynamics(), p); }),
+              HasSubstr("damping_ratio"));
+  p = InnerLoopParams();
+  p.max_lead = -1.0;
+  EXPECT_THAT(error_of([&] { DynamicJointDrive(barrett_wam_dynamics(), p); }),
+              HasSubstr("max_lead"));
+  DynamicJointDrive drive(barrett_wam_dynamics());
+  EXPECT_THAT(error_of([&] { drive.follow(vpColVector(6, 0.0), 0.04); }),
+              HasSubstr("the command has 6 entries for 7 joints"));
+  EXPECT_THAT(error_of([&] { drive.follow(vpColVector(7, 0.0), 0.0); }),
+              HasSubstr("the period must be finite and > 0"));
+}
+
+TEST(DynamicJointDrive, ASimulatedArmMovesThroughItsDrive) {
+  SimulatedArm arm(std::make_shared<const DhKinematics>(barrett_wam()), vpHomogeneousMatrix(),
+                   0.04);
+  auto drive = std::make_shared<DynamicJointDrive>(barrett_wam_dynamics());
+  arm.set_joint_drive(drive);
+  vpColVector q0(7, 0.0);
+  q0[1] = 0.5;
+  q0[3] = 1.5;
+  arm.setPosition(vpRobot::JOINT_STATE, q0);
+  EXPECT_LT(max_abs_diff(drive->arm().q(), q0), 1e-12);  // setPosition resets the drive
+  arm.setRobotState(vpRobot::STATE_VELOCITY_CONTROL);
+  vpColVector v(7, 0.0);
+  v[0] = 0.3;
+  for (int k = 0; k < 10; ++k) arm.setVelocity(vpRobot::JOINT_STATE, v);
+  EXPECT_LT(max_abs_diff(arm.q(), drive->arm().q()), 1e-15);
+  EXPECT_NEAR(arm.qdot()[0], 0.3, 0.02);  // measured, after 0.4 s
+  EXPECT_LT(max_abs_diff(arm.fMe(), drive->arm().fMe()), 1e-9);
 }

@@ -106,9 +106,11 @@ vs::ServoParams trial_params(const robots::HexagonScene& scene) {
 
 TrialResult run_trial(const robots::HexagonScene& scene, const vpColVector& q0, double noise_px,
                       unsigned seed, std::size_t budget, const std::optional<CameraModel>& model,
-                      double grasp_tolerance_px, vs::JacobianSource estimator) {
+                      double grasp_tolerance_px, vs::JacobianSource estimator,
+                      std::shared_ptr<robots::JointDrive> drive) {
   vs::ServoParams params = trial_params(scene);
   robots::SimulatedArm arm(scene.arm, vpHomogeneousMatrix(), params.dt);
+  if (drive) arm.set_joint_drive(std::move(drive));
   if (model) {
     // Calibrated IBVS (ViSP's EYETOHAND_L_cVe_eJe) through the model's cameras.
     params.source = vs::JacobianSource::Model;

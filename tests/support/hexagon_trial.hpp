@@ -5,12 +5,14 @@
 //! wrong one). Shared by the Monte-Carlo test and the Monte-Carlo benchmark.
 
 #include <cstddef>
+#include <memory>
 #include <optional>
 #include <vector>
 
 #include <visp3/core/vpHomogeneousMatrix.h>
 
 #include <vistask/core/random.hpp>
+#include <vistask/robots/arms/joint_drive.hpp>
 #include <vistask/robots/cameras/camera_rig.hpp>
 #include <vistask/robots/scenes/hexagon_scene.hpp>
 #include <vistask/vs/servo_loop.hpp>
@@ -48,12 +50,14 @@ struct TrialResult {
 //! Runs approach (to 2 px) then grasp (to grasp_tolerance_px) from q0 with `noise_px`
 //! pixel noise (seeded), at most `budget` servo iterations in all. Uncalibrated with the
 //! given estimator when `model` is empty, else the calibrated law with the model's
-//! Jacobian recomputed at every step.
+//! Jacobian recomputed at every step. With a `drive`, the arm's joints follow the commands
+//! through it (robots::SimulatedArm::set_joint_drive), e.g. a dynamic arm.
 TrialResult run_trial(const robots::HexagonScene& scene, const vpColVector& q0, double noise_px,
                       unsigned seed, std::size_t budget = 300,
                       const std::optional<CameraModel>& model = std::nullopt,
                       double grasp_tolerance_px = 0.5,
-                      vs::JacobianSource estimator = vs::JacobianSource::Broyden);
+                      vs::JacobianSource estimator = vs::JacobianSource::Broyden,
+                      std::shared_ptr<robots::JointDrive> drive = nullptr);
 
 //! Approach to 2 px, then grasp to grasp_tolerance_px (thesis eq. 3.8), 300 iterations each.
 vs::Sequence hexagon_sequence(const robots::HexagonScene& scene, double grasp_tolerance_px);

@@ -16,7 +16,9 @@ namespace {
 
 constexpr double kPi = 3.14159265358979323846;
 
-std::string link_name(std::size_t i) { return "link " + std::to_string(i + 1); }
+std::string link_name(std::size_t i) {
+  return "link " + std::to_string(i + 1);
+}
 
 bool finite(const vpMatrix& m) {
   for (unsigned r = 0; r < m.getRows(); ++r)
@@ -71,8 +73,8 @@ std::vector<LinkInertia> cylinder_links(const DhKinematics& arm, const std::vect
 void ArmDynamicsModel::validate() const {
   const unsigned n = kinematics.dof();
   const auto size_error = [&](const std::string& what, std::size_t got) {
-    throw Error(kinematics.name() + ": " + what + " has " + std::to_string(got) +
-                " entries for " + std::to_string(n) + " joints");
+    throw Error(kinematics.name() + ": " + what + " has " + std::to_string(got) + " entries for " +
+                std::to_string(n) + " joints");
   };
   if (links.size() != n) size_error("links", links.size());
   if (tau_max.size() != n) size_error("tau_max", tau_max.size());
@@ -155,14 +157,13 @@ LinkInertia uniform_cylinder(double mass, double radius, const vpTranslationVect
 // barrett_wam()'s). Torque limits: the control_signal_limit of that configuration's joint
 // controllers (25, 20, 15, 15, 5, 5, 5 N m) plus the largest gravity torque over the joint's
 // range (0, 28.1, 6.6, 5.2, 0.15, 0.14, 0 N m: libbarrett adds gravity compensation after
-// limiting the controller's output), rounded up. Viscous friction: none published; 0.1 N m s/rad on joints 1-4 and 0.01 on
-// the wrist are simulation choices of the order of cable-drive damping.
+// limiting the controller's output), rounded up. Viscous friction: none published; 0.1 N m s/rad on
+// joints 1-4 and 0.01 on the wrist are simulation choices of the order of cable-drive damping.
 ArmDynamicsModel barrett_wam_dynamics() {
   ArmDynamicsModel m{barrett_wam(), {}, {}, {}, {}, {}};
   m.links = {
       link(10.7677, -4.43e-3, 121.89e-3, -0.66e-3,
-           symmetric(134880.33e-6, -2130.41e-6, -124.85e-6, 113283.69e-6, 685.55e-6,
-                     90463.30e-6)),
+           symmetric(134880.33e-6, -2130.41e-6, -124.85e-6, 113283.69e-6, 685.55e-6, 90463.30e-6)),
       link(3.8749, -2.37e-3, 31.06e-3, 15.42e-3,
            symmetric(21409.58e-6, 271.72e-6, 24.61e-6, 13778.75e-6, -1819.20e-6, 15589.06e-6)),
       link(1.8023, -38.26e-3, 207.51e-3, 0.03e-3,

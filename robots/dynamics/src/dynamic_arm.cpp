@@ -45,7 +45,9 @@ vpColVector to_visp(const Eigen::VectorXd& e) {
   return v;
 }
 
-vpHomogeneousMatrix rz(double theta) { return vpHomogeneousMatrix(0, 0, 0, 0, 0, theta); }
+vpHomogeneousMatrix rz(double theta) {
+  return vpHomogeneousMatrix(0, 0, 0, 0, 0, theta);
+}
 
 }  // namespace
 
@@ -112,8 +114,8 @@ struct DynamicArm::Impl {
 };
 
 DynamicArm::DynamicArm(ArmDynamicsModel model, DynamicsParams params, const vpColVector& q0)
-    : impl_((model.validate(), params.validate(),
-             std::make_unique<Impl>(std::move(model), params))) {
+    : impl_(
+          (model.validate(), params.validate(), std::make_unique<Impl>(std::move(model), params))) {
   Impl& m = *impl_;
   const DhKinematics& kin = m.model.kinematics;
   const unsigned n = kin.dof();
@@ -137,10 +139,10 @@ DynamicArm::DynamicArm(ArmDynamicsModel model, DynamicsParams params, const vpCo
     Eigen::Matrix3d I;
     for (int r = 0; r < 3; ++r)
       for (int c = 0; c < 3; ++c) I(r, c) = li.inertia[r][c];
-    bp.mInertia = dart::dynamics::Inertia(li.mass, Eigen::Vector3d(li.com[0], li.com[1], li.com[2]),
-                                          I);
-    auto pair = m.skeleton->createJointAndBodyNodePair<dart::dynamics::RevoluteJoint>(parent, jp,
-                                                                                    bp);
+    bp.mInertia =
+        dart::dynamics::Inertia(li.mass, Eigen::Vector3d(li.com[0], li.com[1], li.com[2]), I);
+    auto pair =
+        m.skeleton->createJointAndBodyNodePair<dart::dynamics::RevoluteJoint>(parent, jp, bp);
     dart::dynamics::RevoluteJoint* joint = pair.first;
     joint->setActuatorType(dart::dynamics::Joint::FORCE);
     joint->setPositionLowerLimit(0, dh.q_min);
@@ -158,7 +160,8 @@ DynamicArm::DynamicArm(ArmDynamicsModel model, DynamicsParams params, const vpCo
 
   m.world = dart::simulation::World::create(kin.name());
   m.world->setTimeStep(params.time_step);
-  m.world->setGravity(Eigen::Vector3d(params.gravity_f[0], params.gravity_f[1], params.gravity_f[2]));
+  m.world->setGravity(
+      Eigen::Vector3d(params.gravity_f[0], params.gravity_f[1], params.gravity_f[2]));
   m.world->addSkeleton(m.skeleton);
 
   vpColVector q = q0;
@@ -171,9 +174,15 @@ DynamicArm::~DynamicArm() = default;
 DynamicArm::DynamicArm(DynamicArm&&) noexcept = default;
 DynamicArm& DynamicArm::operator=(DynamicArm&&) noexcept = default;
 
-const ArmDynamicsModel& DynamicArm::model() const { return impl_->model; }
-const DynamicsParams& DynamicArm::params() const { return impl_->params; }
-unsigned DynamicArm::dof() const { return impl_->model.kinematics.dof(); }
+const ArmDynamicsModel& DynamicArm::model() const {
+  return impl_->model;
+}
+const DynamicsParams& DynamicArm::params() const {
+  return impl_->params;
+}
+unsigned DynamicArm::dof() const {
+  return impl_->model.kinematics.dof();
+}
 
 TorqueStatus DynamicArm::set_torque(const vpColVector& tau) {
   Impl& m = *impl_;
@@ -203,7 +212,9 @@ vpColVector DynamicArm::applied_torque() const {
   return to_visp(impl_->holding ? impl_->hold_torque() : impl_->tau);
 }
 
-std::vector<unsigned> DynamicArm::saturated_joints() const { return impl_->saturated; }
+std::vector<unsigned> DynamicArm::saturated_joints() const {
+  return impl_->saturated;
+}
 
 StepStatus DynamicArm::step() {
   Impl& m = *impl_;
@@ -225,13 +236,21 @@ StepStatus DynamicArm::step() {
   return m.at_limit < 0 ? StepStatus::Ok : StepStatus::JointLimit;
 }
 
-int DynamicArm::joint_at_limit() const { return impl_->at_limit; }
+int DynamicArm::joint_at_limit() const {
+  return impl_->at_limit;
+}
 
-double DynamicArm::time() const { return impl_->world->getTime(); }
+double DynamicArm::time() const {
+  return impl_->world->getTime();
+}
 
-vpColVector DynamicArm::q() const { return to_visp(impl_->skeleton->getPositions()); }
+vpColVector DynamicArm::q() const {
+  return to_visp(impl_->skeleton->getPositions());
+}
 
-vpColVector DynamicArm::qdot() const { return to_visp(impl_->skeleton->getVelocities()); }
+vpColVector DynamicArm::qdot() const {
+  return to_visp(impl_->skeleton->getVelocities());
+}
 
 void DynamicArm::set_state(const vpColVector& q, const vpColVector& qdot) {
   Impl& m = *impl_;

@@ -29,7 +29,9 @@ JointPdGains barrett_wam_joint_gains() {
   return g;
 }
 
-vpColVector gravity_compensation(const DynamicArm& arm) { return arm.gravity_torque(); }
+vpColVector gravity_compensation(const DynamicArm& arm) {
+  return arm.gravity_torque();
+}
 
 vpColVector joint_pd(const DynamicArm& arm, const JointPdGains& gains, const vpColVector& q_d,
                      const vpColVector& qdot_d) {

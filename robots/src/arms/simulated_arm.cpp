@@ -77,6 +77,13 @@ void SimulatedArm::init() {
   qdot_ = vpColVector(kinematics_->dof(), 0.0);
   joint_limit_reached_ = false;
   velocity_saturated_ = false;
+  if (drive_) drive_->reset(q_);
+}
+
+void SimulatedArm::set_joint_drive(std::shared_ptr<JointDrive> drive) {
+  drive_ = std::move(drive);
+  if (drive_) drive_->reset(q_);
+  qdot_ = vpColVector(kinematics_->dof(), 0.0);
 }
 
 void SimulatedArm::setSamplingTime(const double& delta_t) {
@@ -143,6 +150,7 @@ void SimulatedArm::setPosition(const vpRobot::vpControlFrameType frame, const vp
   qdot_ = vpColVector(n, 0.0);
   joint_limit_reached_ = false;
   velocity_saturated_ = false;
+  if (drive_) drive_->reset(q_);
 }
 
 vpRobot::vpRobotStateType SimulatedArm::setRobotState(const vpRobot::vpRobotStateType state) {
@@ -189,8 +197,15 @@ void SimulatedArm::step(const vpColVector& qdot_command) {
   velocity_saturated_ = scale > 1.0;
   if (velocity_saturated_) qdot /= scale;
 
-  const vpColVector lo = kinematics_->q_min(), hi = kinematics_->q_max();
   const double dt = getSamplingTime();
+  if (drive_) {
+    JointDriveState state = drive_->follow(qdot, dt);
+    q_ = std::move(state.q);
+    qdot_ = std::move(state.qdot);
+    joint_limit_reached_ = state.joint_limit_reached;
+    return;
+  }
+  const vpColVector lo = kinematics_->q_min(), hi = kinematics_->q_max();
   joint_limit_reached_ = false;
   for (unsigned i = 0; i < n; ++i) {
     const double next = q_[i] + qdot[i] * dt;

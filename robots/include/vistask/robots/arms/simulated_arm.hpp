@@ -8,6 +8,7 @@
 
 #include <visp3/robot/vpRobotSimulator.h>
 
+#include <vistask/robots/arms/joint_drive.hpp>
 #include <vistask/robots/arms/kinematics.hpp>
 #include <vistask/tasks/joint_limits.hpp>
 
@@ -53,6 +54,14 @@ class SimulatedArm : public vpRobotSimulator, public tasks::JointLimitsProvider 
   //! Sets the integration step [s]; throws vistask::Error when not positive.
   void setSamplingTime(const double& delta_t) override;
 
+  //! The plant between the command and the joints: null (the default) integrates the
+  //! saturated command exactly; a JointDrive (e.g. robots/dynamics' DynamicJointDrive, an
+  //! arm with inertia under a 1 kHz torque loop) moves the joints instead, and q() and
+  //! qdot() are what it measured. The drive is reset to the arm's current q.
+  void set_joint_drive(std::shared_ptr<JointDrive> drive);
+  //! The drive, null when none.
+  const std::shared_ptr<JointDrive>& joint_drive() const { return drive_; }
+
   // ---- tasks::JointLimitsProvider ----
   //! The model's q_min, q_max and qdot_max.
   tasks::JointLimits joint_limits() const override;
@@ -60,7 +69,8 @@ class SimulatedArm : public vpRobotSimulator, public tasks::JointLimitsProvider 
   // ---- plain accessors ----
   //! Joint positions (dim dof, rad).
   const vpColVector& q() const { return q_; }
-  //! Joint velocity applied at the last step, after saturation (rad/s).
+  //! Joint velocity at the last step (rad/s): the command after saturation, or the
+  //! drive's measured velocity when there is a drive.
   const vpColVector& qdot() const { return qdot_; }
   //! True when the last step clamped at least one joint to its position limit.
   bool joint_limit_reached() const { return joint_limit_reached_; }
@@ -81,6 +91,7 @@ class SimulatedArm : public vpRobotSimulator, public tasks::JointLimitsProvider 
   void step(const vpColVector& qdot_command);
 
   std::shared_ptr<const ArmKinematics> kinematics_;
+  std::shared_ptr<JointDrive> drive_;
   vpHomogeneousMatrix wMf_;
   vpColVector q_;
   vpColVector q_initial_;
