@@ -1,12 +1,12 @@
 # Two entry points for a fresh Debian 12 machine: `make demo` and `make test`; `make fuzz`
-# for the fuzz targets.
+# for the fuzz targets; `make docs` for the API reference.
 # Both install the Debian packages (scripts/install-deps), configure and build.
 BUILD ?= build
 JOBS ?= 2
 CMAKE_ARGS ?=
 LAUNCHER := $(shell command -v ccache >/dev/null 2>&1 && echo -DCMAKE_CXX_COMPILER_LAUNCHER=ccache)
 
-.PHONY: deps configure build demo test sanitize fuzz-build fuzz fuzz-ci clean
+.PHONY: deps configure build demo test docs sanitize fuzz-build fuzz fuzz-ci clean
 
 deps:
 	scripts/install-deps
@@ -22,6 +22,13 @@ demo: build
 
 test: build
 	ctest --test-dir $(BUILD) --output-on-failure -j$(JOBS)
+
+# The API reference (Doxygen, docs/Doxyfile) in $(BUILD)/docs/html; fails on any Doxygen
+# warning, so a broken doc comment in a public header fails CI.
+docs: deps
+	mkdir -p $(BUILD)/docs
+	(cat docs/Doxyfile; echo "OUTPUT_DIRECTORY = $(BUILD)/docs") | doxygen -
+	@echo "API reference: $(BUILD)/docs/html/index.html"
 
 # The same suite under AddressSanitizer and UndefinedBehaviorSanitizer.
 sanitize:

@@ -47,7 +47,7 @@ class Trace {
 
   //! Writes a CSV file: a header line
   //!   iter,stage,status,norm_e,rms_px,q0..q{n-1},qdot0..qdot{n-1},e0..e{m-1},
-  //!   cam<c>.<feature>.u,cam<c>.<feature>.v (for every camera/feature seen in any row,
+  //!   cam\<c\>.\<feature\>.u,cam\<c\>.\<feature\>.v (for every camera/feature seen in any row,
   //!   cameras ascending, features by name)
   //! then one line per row; cells a row does not have (shorter e, invisible feature) are
   //! empty. Throws vistask::Error naming the path when it cannot be written.

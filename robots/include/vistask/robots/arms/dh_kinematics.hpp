@@ -33,6 +33,8 @@ class DhKinematics : public ArmKinematics {
  public:
   //! Throws vistask::Error on an empty chain, q_min >= q_max or qdot_max <= 0 (naming the
   //! joint index), or non-finite parameters.
+  //! \param name the arm's name.
+  //! \param joints the DH chain from the base to the flange, joint 1 first.
   //! \param fM0 pose of the DH frame 0 in the base frame f.
   //! \param flange_Me pose of e in the last DH frame n (tool or flange offset).
   DhKinematics(std::string name, std::vector<DhJoint> joints,

@@ -16,6 +16,7 @@ namespace vistask::robots {
 class CameraRig {
  public:
   //! Validates each camera and the uniqueness of their names (vistask::Error).
+  //! \param cameras the rig's cameras, in the order of Views' camera indices.
   //! \param z_min smallest depth in a camera frame for a point to be visible [m], > 0.
   explicit CameraRig(std::vector<Camera> cameras, double z_min = 0.01);
 
