@@ -19,6 +19,7 @@ vistask_add_module(perception
     src/tabletop_common.cpp
     src/tabletop_pcl.cpp
     src/tabletop_fast.cpp
+    src/tabletop_textbook.cpp
     src/normals.cpp
     src/octree_map.cpp
     src/snapping.cpp

@@ -1,12 +1,12 @@
-// The reference tabletop pipeline: PCL's textbook sequence (thesis §4.3.1.3), written the
-// way a PCL user would: VoxelGrid, SACSegmentation (SACMODEL_PERPENDICULAR_PLANE, RANSAC),
-// ProjectInliers + ConvexHull (2D), ExtractPolygonalPrismData, EuclideanClusterExtraction.
-// Around it, the rules both paths share (TabletopParams): the table is the highest accepted
-// plane (the floor often has more voxels), accepted by the width of its largest connected
-// patch (Euclidean clusters of its inliers); points over unseen table are kept with the
-// prism's; each cluster is mapped back to the full-resolution pixels (nearest clustered
-// voxel point) and takes in the low points beside it; objects are described by the code
-// the fast path uses.
+// The accuracy-tuned reference tabletop pipeline (thesis §4.3.1.3), built of the stages of
+// PCL's textbook sequence: VoxelGrid, SACSegmentation (SACMODEL_PERPENDICULAR_PLANE, RANSAC),
+// ProjectInliers + ConvexHull (2D), ExtractPolygonalPrismData, EuclideanClusterExtraction
+// (the textbook sequence alone is tabletop_textbook.cpp). Around it, the rules both paths share
+// (TabletopParams): the table is the highest accepted plane (the floor often has more voxels),
+// accepted by the width of its largest connected patch (Euclidean clusters of its inliers); points
+// over unseen table are kept with the prism's; each cluster is mapped back to the full-resolution
+// pixels (nearest clustered voxel point) and takes in the low points beside it; objects are
+// described by the code the fast path uses.
 #include <vistask/perception/tabletop.hpp>
 
 #include <algorithm>

@@ -13,7 +13,12 @@ vistask_add_benchmark(bench_hexagon_montecarlo SOURCES bench_hexagon_montecarlo.
 vistask_add_benchmark(bench_render SOURCES bench_render.cpp LIBS vistask::robots)
 vistask_add_benchmark(bench_tag_detection SOURCES bench_tag_detection.cpp LIBS vistask::perception vistask::robots)
 vistask_add_benchmark(bench_rgbd_render SOURCES bench_rgbd_render.cpp LIBS vistask::robots)
-vistask_add_benchmark(bench_tabletop SOURCES bench_tabletop.cpp LIBS vistask::perception vistask::robots)
+vistask_add_benchmark(bench_tabletop SOURCES bench_tabletop.cpp
+  LIBS vistask::perception vistask::robots ${PCL_LIBRARIES})
+# The conversion to PCL it times is perception's private src/pcl_cloud.hpp.
+target_include_directories(bench_tabletop SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
+target_include_directories(bench_tabletop PRIVATE ${PROJECT_SOURCE_DIR}/perception/src)
+target_compile_definitions(bench_tabletop PRIVATE ${PCL_DEFINITIONS})
 vistask_add_benchmark(bench_normals SOURCES bench_normals.cpp LIBS vistask::perception vistask::robots)
 vistask_add_benchmark(bench_octree SOURCES bench_octree.cpp LIBS vistask::perception vistask::robots)
 vistask_add_benchmark(bench_pointing SOURCES bench_pointing.cpp

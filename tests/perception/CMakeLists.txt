@@ -52,6 +52,7 @@ vistask_add_test(test_tabletop
     test_cloud.cpp
     test_pcd_io.cpp
     test_tabletop.cpp
+    test_tabletop_textbook.cpp
   LIBS vistask::perception vistask::robots ${PCL_LIBRARIES})
 target_include_directories(test_tabletop SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
 target_include_directories(test_tabletop PRIVATE ${PROJECT_SOURCE_DIR}/perception/src)

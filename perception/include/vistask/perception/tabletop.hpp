@@ -4,10 +4,16 @@
 //! per object its centroid, oriented bounding box, the point on its top face above the
 //! centroid (thesis Fig. 4.7) and its image region. Two implementations return the same
 //! result type:
-//!   segment_tabletop_pcl   PCL's textbook pipeline, the reference: voxel grid, RANSAC
-//!                          plane constrained near the expected normal, 2D convex hull,
-//!                          prism above it, Euclidean clustering;
+//!   segment_tabletop_pcl   the accuracy-tuned reference, built of PCL's stages (voxel
+//!                          grid, RANSAC plane near the expected normal, 2D convex hull,
+//!                          prism, Euclidean clustering) with the rules both paths share:
+//!                          up to max_plane_searches plane searches for the highest plane
+//!                          wide enough to be a table, points over unseen table kept, each
+//!                          full-resolution pixel given its cluster by a nearest-neighbour
+//!                          search;
 //!   TabletopSegmenter      the fast path for organised clouds, on the image grid.
+//! PCL's textbook pipeline, without those rules, is segment_tabletop_textbook
+//! (tabletop_textbook.hpp), the fast path's yardstick in docs/performance.md.
 //! All geometry is in the cloud's frame (the sensor frame k).
 
 #include <array>
@@ -144,9 +150,9 @@ struct TabletopResult {
   bool voxel_enlarged{false};
 };
 
-//! The reference: PCL's pipeline. Never throws on data (an empty or all-NaN cloud gives
-//! EmptyCloud; see TabletopResult for the points it leaves out and its voxel leaf; a cloud
-//! whose width x height is not its number of points is taken as unorganised); throws
+//! The accuracy-tuned reference on PCL (see the file comment). Never throws on data (an empty or
+//! all-NaN cloud gives EmptyCloud; see TabletopResult for the points it leaves out and its voxel
+//! leaf; a cloud whose width x height is not its number of points is taken as unorganised); throws
 //! vistask::Error on invalid params.
 TabletopResult segment_tabletop_pcl(const OrganisedCloud& cloud, const TabletopParams& params);
 
