@@ -19,6 +19,7 @@ add_subdirectory(interfaces)
 add_subdirectory(support)
 add_subdirectory(integration)
 add_subdirectory(tools)
+add_subdirectory(tutorials)
 
 # The installed package, used from a separate project through find_package(vistask).
 add_test(NAME consumer_find_package
