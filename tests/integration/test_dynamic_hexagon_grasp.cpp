@@ -37,11 +37,11 @@ TEST_P(DynamicHexagonGrasp, ConvergesInTheImageAndIn3dAsOnTheKinematicArm) {
   EXPECT_GE(drive->arm().time(), 0.04 * static_cast<double>(dynamic.iterations) - 1e-9);
   RecordProperty("kinematic_iterations", static_cast<int>(kinematic.iterations));
   RecordProperty("dynamic_iterations", static_cast<int>(dynamic.iterations));
-  std::printf("%s: kinematic %zu iterations (%.3f px, %.2f mm), dynamic %zu (%.3f px, %.2f mm), "
-              "%zu inner steps scaled to the torque limits\n",
-              GetParam(), kinematic.iterations, kinematic.rms_px, 1e3 * kinematic.error_3d_m,
-              dynamic.iterations, dynamic.rms_px, 1e3 * dynamic.error_3d_m,
-              drive->scaled_steps());
+  std::printf(
+      "%s: kinematic %zu iterations (%.3f px, %.2f mm), dynamic %zu (%.3f px, %.2f mm), "
+      "%zu inner steps scaled to the torque limits\n",
+      GetParam(), kinematic.iterations, kinematic.rms_px, 1e3 * kinematic.error_3d_m,
+      dynamic.iterations, dynamic.rms_px, 1e3 * dynamic.error_3d_m, drive->scaled_steps());
 }
 
 INSTANTIATE_TEST_SUITE_P(Arms, DynamicHexagonGrasp, ::testing::Values("wam", "jaco", "viper850"));

@@ -8,11 +8,11 @@
 namespace vistask::robots {
 
 void InnerLoopParams::validate(double time_step) const {
-  if (!(bandwidth_hz > 0.0) || !std::isfinite(bandwidth_hz) ||
-      bandwidth_hz * time_step > 0.1)
-    throw Error("InnerLoopParams::bandwidth_hz must be > 0 and below a tenth of the plant's "
-                "rate (got " + std::to_string(bandwidth_hz) + " Hz at a " +
-                std::to_string(time_step) + " s step)");
+  if (!(bandwidth_hz > 0.0) || !std::isfinite(bandwidth_hz) || bandwidth_hz * time_step > 0.1)
+    throw Error(
+        "InnerLoopParams::bandwidth_hz must be > 0 and below a tenth of the plant's "
+        "rate (got " +
+        std::to_string(bandwidth_hz) + " Hz at a " + std::to_string(time_step) + " s step)");
   if (!(damping_ratio > 0.0) || !std::isfinite(damping_ratio))
     throw Error("InnerLoopParams::damping_ratio must be finite and > 0 (got " +
                 std::to_string(damping_ratio) + ")");
@@ -40,8 +40,8 @@ JointDriveState DynamicJointDrive::follow(const vpColVector& qdot_command, doubl
     throw Error("DynamicJointDrive: the command has " + std::to_string(qdot_command.size()) +
                 " entries for " + std::to_string(arm_.dof()) + " joints");
   if (!(dt > 0.0) || !std::isfinite(dt))
-    throw Error("DynamicJointDrive: the period must be finite and > 0 (got " +
-                std::to_string(dt) + " s)");
+    throw Error("DynamicJointDrive: the period must be finite and > 0 (got " + std::to_string(dt) +
+                " s)");
   const double h = arm_.params().time_step;
   const vpColVector lo = arm_.model().kinematics.q_min(), hi = arm_.model().kinematics.q_max();
   t_end_ += dt;

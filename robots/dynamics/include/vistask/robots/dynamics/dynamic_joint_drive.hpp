@@ -37,8 +37,8 @@ struct InnerLoopParams {
 //! D the joints' viscous friction, so that every joint follows the command as a critically
 //! damped second-order system of the stated bandwidth, whatever the arm's inertia. Where a
 //! torque would pass its limit, the acceleration term is scaled down as a whole (the joints
-//! slow down together and stay decoupled). A period of the servo loop runs the arm until its simulated
-//! time reaches the period's end (a 1/30 s period takes 33 or 34 steps of 1 ms, never
+//! slow down together and stay decoupled). A period of the servo loop runs the arm until its
+//! simulated time reaches the period's end (a 1/30 s period takes 33 or 34 steps of 1 ms, never
 //! drifting by more than half a step). Deterministic.
 class DynamicJointDrive : public JointDrive {
  public:
