@@ -75,6 +75,7 @@ add_subdirectory(vs)
 add_subdirectory(robots)
 add_subdirectory(perception)
 add_subdirectory(interfaces)
+add_subdirectory(config)
 
 if(VISTASK_BUILD_EXAMPLES)
   add_subdirectory(examples)

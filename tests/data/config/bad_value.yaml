@@ -1,0 +1,10 @@
+arm: wam
+scene:
+  grasp_w: [0.60, 0.0, 0.10]
+  approach_w: [1.0, 0.0, -0.7]
+  apothem: -0.025
+stages:
+  - name: grasp
+    tolerance_px: 0.25
+    task:
+      - point_to_point: [p1, p5]
