@@ -2,9 +2,13 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <iostream>
 #include <sstream>
 #include <string>
+
+#include <fcntl.h>
+#include <unistd.h>
 
 #include <visp3/core/vpExponentialMap.h>
 #include <visp3/core/vpMath.h>
@@ -142,6 +146,43 @@ void check_hand_eye_data(const std::vector<HandEyeSample>& samples, const HandEy
         "); rotate about a second axis");
 }
 
+namespace {
+
+// ViSP 3.5's vpHandEyeCalibration prints its per-pose residuals, by std::cout and by
+// printf, which a program's own output (a table on stdout) cannot have mixed in: while it
+// lives, stdout's file descriptor points at /dev/null, with both buffers flushed before and
+// after. Without a descriptor to spare, the output is left as it is.
+class QuietStdout {
+ public:
+  QuietStdout() {
+    flush();
+    saved_ = ::dup(STDOUT_FILENO);
+    if (saved_ < 0) return;
+    const int null = ::open("/dev/null", O_WRONLY | O_CLOEXEC);
+    if (null >= 0) {
+      ::dup2(null, STDOUT_FILENO);
+      ::close(null);
+    }
+  }
+  ~QuietStdout() {
+    if (saved_ < 0) return;
+    flush();
+    ::dup2(saved_, STDOUT_FILENO);
+    ::close(saved_);
+  }
+  QuietStdout(const QuietStdout&) = delete;
+  QuietStdout& operator=(const QuietStdout&) = delete;
+
+ private:
+  static void flush() {
+    std::cout.flush();
+    std::fflush(stdout);
+  }
+  int saved_{-1};
+};
+
+}  // namespace
+
 vpHomogeneousMatrix calibrate_eye_in_hand(const std::vector<HandEyeSample>& samples,
                                           const HandEyeDataCheck& check) {
   check_hand_eye_data(samples, check);
@@ -155,16 +196,8 @@ vpHomogeneousMatrix calibrate_eye_in_hand(const std::vector<HandEyeSample>& samp
   vpHomogeneousMatrix eMc;
   int status = 0;
   {
-    // ViSP 3.5 prints its per-pose residuals to std::cout; keep library output quiet.
-    std::ostringstream sink;
-    std::streambuf* const previous = std::cout.rdbuf(sink.rdbuf());
-    try {
-      status = vpHandEyeCalibration::calibrate(cMo, wMe, eMc);
-    } catch (...) {
-      std::cout.rdbuf(previous);
-      throw;
-    }
-    std::cout.rdbuf(previous);
+    const QuietStdout quiet;
+    status = vpHandEyeCalibration::calibrate(cMo, wMe, eMc);
   }
   // ViSP 3.5: returns 0 on success, -1 when no rotation method succeeded.
   if (status != 0)

@@ -4,11 +4,16 @@
 
 #include <cmath>
 #include <cstdio>
+#include <fstream>
 #include <functional>
+#include <iterator>
 #include <optional>
 #include <random>
 #include <string>
 #include <vector>
+
+#include <fcntl.h>
+#include <unistd.h>
 
 #include <gtest/gtest.h>
 #include <visp3/core/vpMath.h>
@@ -115,6 +120,33 @@ TEST(HandEye, ExactEyeInHandRecoversEMc) {
   const auto report = perception::eye_in_hand_residuals(samples, eMc);
   EXPECT_LT(report.rms_translation_m, 1e-6);
   EXPECT_LT(report.rms_rotation_rad, 1e-6);
+}
+
+// ViSP 3.5's vpHandEyeCalibration prints "Rotation and translation after VVS" and its
+// residuals by printf; a program's own output (04's tables) must not have them mixed in.
+// stdout goes to a file around the call: nothing lands in it, and stdout works after.
+TEST(HandEye, EyeInHandCalibrationPrintsNothing) {
+  const vpHomogeneousMatrix wMt(0.6, 0.1, 0.0, 0.1, 3.0, 0.2);
+  std::vector<perception::HandEyeSample> samples;
+  for (const auto& wMe : synthetic_wMe(10))
+    samples.push_back({wMe, (wMe * eMc_true).inverse() * wMt});
+  const std::string path = ::testing::TempDir() + "vistask_hand_eye_stdout.txt";
+  std::fflush(stdout);
+  const int saved = ::dup(STDOUT_FILENO);
+  ASSERT_GE(saved, 0);
+  const int file = ::open(path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0600);
+  ASSERT_GE(file, 0);
+  ::dup2(file, STDOUT_FILENO);
+  ::close(file);
+  perception::calibrate_eye_in_hand(samples);
+  std::printf("after\n");
+  std::fflush(stdout);
+  ::dup2(saved, STDOUT_FILENO);
+  ::close(saved);
+  std::ifstream in(path);
+  const std::string written((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  EXPECT_EQ(written, "after\n");
+  std::remove(path.c_str());
 }
 
 TEST(HandEye, ExactEyeToHandRecoversWMcAndEMt) {
