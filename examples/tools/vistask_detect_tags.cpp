@@ -1,10 +1,13 @@
 // vistask_detect_tags: detects the AprilTags in a grey image and prints, per tag, its id,
-// its 4 corners in pixels, its pose cMt in the camera frame and whether the pose is
-// ambiguous (the fronto-parallel flip).
+// its 4 corners in pixels, its pose cMt in the camera frame, whether the pose is ambiguous
+// (the fronto-parallel flip), and how well it was decoded (hamming distance, decision
+// margin).
 //
-//   vistask_detect_tags IMAGE [--family 36h11] [--tag-size 0.053]
-//                       [--fx F --fy F --cx U --cy V | --camera-xml FILE --camera-name NAME]
-//                       [--decimation N] [--pose-method homography-vvs] [--matrix]
+//   vistask_detect_tags IMAGE --tag-size M [--tag-size-id ID=M ...]
+//                       (--fx F --fy F --cx U --cy V | --camera-xml FILE --camera-name NAME)
+//                       [--family 36h11] [--decimation N] [--pose-method homography-vvs]
+//                       [--no-refine] [--matrix]
+//   vistask_detect_tags IMAGE --sample-camera
 //
 // Frames: cMt is the pose of the tag frame t in the camera frame c (p_c = cMt * p_t), with
 // t as in vistask/perception/tag_detector.hpp: origin at the tag centre, x right, y up on
@@ -12,10 +15,14 @@
 // bottom-left, then counter-clockwise in the image. It prints t [m] and theta-u [rad], or
 // with --matrix the 4x4 matrix.
 //
-// Intrinsics without --fx/--fy/--cx/--cy or --camera-xml: those of the camera that took
-// ViSP's sample image AprilTag/AprilTag.pgm (px 615.1674805, py 615.1675415, u0 312.1889954,
-// v0 243.4373779, from ViSP 3.5's testAprilTag.cpp and the vpDetectorAprilTag docs; the
-// dataset's ground_truth_pose.txt holds poses only), with --tag-size 0.053 m for it.
+// The intrinsics and the tag size are required: a pose from another camera's intrinsics or
+// another tag's size looks plausible and is wrong. --sample-camera stands for those of the
+// camera that took ViSP's sample image AprilTag/AprilTag.pgm (px 615.1674805,
+// py 615.1675415, u0 312.1889954, v0 243.4373779, from ViSP 3.5's testAprilTag.cpp and the
+// vpDetectorAprilTag docs; the dataset's ground_truth_pose.txt holds poses only), with
+// tags of 0.053 m unless --tag-size says otherwise. --tag-size-id gives one id its own size
+// (ViSP's tutorial-apriltag-detector-live: tags of several sizes in one scene); its pose is
+// re-estimated from the same corners.
 //
 // Images: binary PGM or PPM, PNG or JPEG, within the limits of docs/limits.md
 // (sides up to 32767 px, 2^26 pixels, files up to 256 MiB).
@@ -37,6 +44,7 @@
 
 #include <visp3/core/vpPoseVector.h>
 
+#include "tag_decode_quality.hpp"
 #include "vistask_detect_tags.hpp"
 
 #include <vistask/core/error.hpp>
@@ -70,13 +78,29 @@ void require(bool ok, const std::string& option, double value, const char* what)
   if (!ok) throw OptionError{option + " = " + format_value(value) + " " + what};
 }
 
+// "ID=M" of --tag-size-id.
+std::pair<int, double> parse_id_size(const std::string& s) {
+  const OptionError bad{"--tag-size-id '" + s + "' is not ID=M (an id >= 0, a size in m)"};
+  const auto eq = s.find('=');
+  if (eq == std::string::npos || eq == 0 || eq + 1 == s.size()) throw bad;
+  try {
+    std::size_t id_end = 0, size_end = 0;
+    const int id = std::stoi(s.substr(0, eq), &id_end);
+    const double size = std::stod(s.substr(eq + 1), &size_end);
+    if (id_end != eq || size_end != s.size() - eq - 1 || id < 0) throw bad;
+    return {id, size};
+  } catch (const std::logic_error&) {  // std::invalid_argument, std::out_of_range
+    throw bad;
+  }
+}
+
 int run(int argc, char** argv) {
   CLI::App app{"Detect AprilTags in a grey image and print their corners and poses"};
   std::string image_path;
   app.add_option("IMAGE", image_path, "grey image (binary PGM or PPM, PNG, JPEG)")->required();
 
   perception::TagDetectorParams params;
-  params.tag_size = 0.053;
+  params.tag_size = 0.0;  // required, or --sample-camera
   const std::map<std::string, TagFamily> families{{"36h11", TagFamily::Tag36h11},
                                                   {"25h9", TagFamily::Tag25h9},
                                                   {"16h5", TagFamily::Tag16h5},
@@ -95,8 +119,18 @@ int run(int argc, char** argv) {
   app.add_option("--family", params.family, "tag family")
       ->transform(CLI::CheckedTransformer(families, CLI::ignore_case))
       ->default_str("36h11");
-  app.add_option("--tag-size", params.tag_size, "side of the black square [m]")
-      ->capture_default_str();
+  auto* o_size = app.add_option("--tag-size", params.tag_size,
+                                "side of the black square [m] (required, but for --sample-camera: "
+                                "0.053)");
+  std::vector<std::string> sizes_by_id;
+  app.add_option("--tag-size-id", sizes_by_id,
+                 "ID=M: the side of tag ID's black square [m], where it differs from --tag-size "
+                 "(repeatable)")
+      ->take_all()
+      ->allow_extra_args(false);
+  bool no_refine = false;
+  app.add_flag("--no-refine", no_refine,
+               "keep the detector's corners (no refinement from the square's edges)");
   app.add_option("--decimation", params.decimation, "quad decimation (1 to 4096)")
       ->capture_default_str();
   app.add_option("--threads", params.threads, "detector threads (1 to 256)")->capture_default_str();
@@ -104,8 +138,8 @@ int run(int argc, char** argv) {
       ->transform(CLI::CheckedTransformer(methods, CLI::ignore_case))
       ->default_str("homography-vvs");
 
-  double fx = 615.1674805, fy = 615.1675415, cx = 312.1889954, cy = 243.4373779;
-  auto* o_fx = app.add_option("--fx", fx, "focal length along u [px]");
+  double fx = 0, fy = 0, cx = 0, cy = 0;
+  auto* o_fx = app.add_option("--fx", fx, "focal length along u [px] (with --fy --cx --cy)");
   auto* o_fy = app.add_option("--fy", fy, "focal length along v [px]");
   auto* o_cx = app.add_option("--cx", cx, "principal point u [px]");
   auto* o_cy = app.add_option("--cy", cy, "principal point v [px]");
@@ -119,6 +153,11 @@ int run(int argc, char** argv) {
   o_xml->needs(o_name);
   o_name->needs(o_xml);
   for (auto* o : {o_fx, o_fy, o_cx, o_cy}) o_xml->excludes(o);
+  bool sample_camera = false;
+  auto* o_sample = app.add_flag("--sample-camera", sample_camera,
+                                "the intrinsics (and, without --tag-size, the 0.053 m tags) of "
+                                "ViSP's sample image AprilTag/AprilTag.pgm");
+  for (auto* o : {o_fx, o_fy, o_cx, o_cy, o_xml}) o_sample->excludes(o);
   bool print_matrix = false;
   app.add_flag("--matrix", print_matrix, "print cMt as a 4x4 matrix instead of t and theta-u");
   try {
@@ -130,20 +169,40 @@ int run(int argc, char** argv) {
 
   // Option values, checked here so that the error names the option (ViSP would throw a
   // vpException on a zero focal length, and TagDetectorParams names its own fields).
+  std::map<int, double> size_of_id;
   try {
-    if (o_xml->count() == 0) {
+    if (sample_camera) {
+      fx = 615.1674805, fy = 615.1675415, cx = 312.1889954, cy = 243.4373779;
+      if (o_size->count() == 0) params.tag_size = 0.053;
+    }
+    if (o_fx->count() > 0) {
       require(std::isfinite(fx) && fx > 0, "--fx", fx, "is not a positive focal length [px]");
       require(std::isfinite(fy) && fy > 0, "--fy", fy, "is not a positive focal length [px]");
       require(std::isfinite(cx), "--cx", cx, "is not a finite principal point [px]");
       require(std::isfinite(cy), "--cy", cy, "is not a finite principal point [px]");
     }
-    require(std::isfinite(params.tag_size) && params.tag_size > 0, "--tag-size", params.tag_size,
-            "is not a positive length [m]");
+    if (o_size->count() > 0 || sample_camera)
+      require(std::isfinite(params.tag_size) && params.tag_size > 0, "--tag-size", params.tag_size,
+              "is not a positive length [m]");
+    for (const std::string& s : sizes_by_id) {
+      const auto [id, size] = parse_id_size(s);
+      require(std::isfinite(size) && size > 0, "--tag-size-id " + std::to_string(id), size,
+              "is not a positive length [m]");
+      size_of_id[id] = size;
+    }
+    params.refine_corners = !no_refine;
     require(params.decimation >= 1 && params.decimation <= perception::kMaxTagDecimation,
             "--decimation", params.decimation,
             ("is not in 1.." + format_value(perception::kMaxTagDecimation)).c_str());
     require(params.threads >= 1 && params.threads <= perception::kMaxTagThreads, "--threads",
             params.threads, ("is not in 1.." + std::to_string(perception::kMaxTagThreads)).c_str());
+    const bool have_intrinsics = sample_camera || o_xml->count() > 0 || o_fx->count() > 0;
+    if (!have_intrinsics)
+      throw OptionError{
+          "the intrinsics are required: --fx --fy --cx --cy, or --camera-xml FILE --camera-name "
+          "NAME, or --sample-camera"};
+    if (o_size->count() == 0 && !sample_camera)
+      throw OptionError{"--tag-size is required (the side of the black square [m])"};
     params.validate();
   } catch (const OptionError& e) {
     return fail(kBadOption, e.message);
@@ -191,17 +250,35 @@ int run(int argc, char** argv) {
         return fail(kBadInput, "'" + image_path + "' holds an empty image");
     }
 
-    std::printf("image %s (%ux%u), intrinsics px %.7g py %.7g u0 %.7g v0 %.7g, tag size %g m\n",
+    std::printf("image %s (%ux%u), intrinsics px %.7g py %.7g u0 %.7g v0 %.7g, tag size %g m",
                 image_path.c_str(), I.getWidth(), I.getHeight(), cam.get_px(), cam.get_py(),
                 cam.get_u0(), cam.get_v0(), params.tag_size);
+    for (const auto& [id, size] : size_of_id) std::printf(", id %d: %g m", id, size);
+    std::printf("%s\n", params.refine_corners ? "" : ", corners not refined");
     if (result.status != perception::DetectStatus::Ok) {
       std::printf("no tag\n");
       return 0;
     }
+    const std::vector<tools::DecodeQuality> qualities =
+        tools::decode_quality(I, params.family, params.decimation, params.threads);
     std::vector<int> ids;
-    for (const perception::TagDetection& tag : result.tags) {
+    for (perception::TagDetection tag : result.tags) {
       ids.push_back(tag.id);
-      std::printf("tag %d\n  corners_px (u, v):", tag.id);
+      double size = params.tag_size;
+      if (const auto it = size_of_id.find(tag.id); it != size_of_id.end()) {
+        // The same corners seen as a tag of another size: the pose scales with the size
+        // (a plane square's projection does not see the scale); refined from there by VVS.
+        size = it->second;
+        vpHomogeneousMatrix guess = tag.cMt;
+        guess.insert(tag.cMt.getTranslationVector() * (size / params.tag_size));
+        if (const auto p = perception::tag_pose_from_corners(tag.corners_px, cam, size, guess)) {
+          tag.cMt = p->cMt;
+          tag.residual = p->residual;
+        } else {
+          tag.cMt = guess;
+        }
+      }
+      std::printf("tag %d (%g m)\n  corners_px (u, v):", tag.id, size);
       for (const vpImagePoint& p : tag.corners_px)
         std::printf(" (%.2f, %.2f)", p.get_u(), p.get_v());
       std::printf("\n");
@@ -216,6 +293,11 @@ int run(int argc, char** argv) {
                     p[1], p[2], p[3], p[4], p[5]);
       }
       std::printf("  residual %.3g, ambiguous %s\n", tag.residual, tag.ambiguous ? "yes" : "no");
+      const double side_px = vpImagePoint::distance(tag.corners_px[0], tag.corners_px[2]);
+      if (const auto q = tools::match_quality(qualities, tag.id, tag.corners_px, 0.25 * side_px))
+        std::printf("  hamming %d, decision margin %.1f\n", q->hamming, q->decision_margin);
+      else
+        std::printf("  hamming -, decision margin -\n");
     }
     std::sort(ids.begin(), ids.end());
     std::printf("%zu tags, ids:", ids.size());

@@ -25,22 +25,26 @@ target_compile_definitions(test_perception PRIVATE
 # The adapter from tracked dots to tasks::Views that example 05 uses (header-only).
 target_include_directories(test_perception PRIVATE ${PROJECT_SOURCE_DIR}/examples)
 
-# The command-line tool on ViSP's sample photo (examples/tools/vistask_detect_tags.cpp).
+# The command-line tool on ViSP's sample photo (examples/tools/vistask_detect_tags.cpp), with
+# the photo's camera (--sample-camera: the tool requires intrinsics).
 set(apriltag_sample ${VISTASK_VISP_IMAGES_DIR}/AprilTag/AprilTag.pgm)
 if(TARGET vistask_detect_tags AND EXISTS ${apriltag_sample})
   add_test(NAME tool_detect_tags_sample
-           COMMAND vistask_detect_tags ${apriltag_sample} --family 36h11 --tag-size 0.053)
+           COMMAND vistask_detect_tags ${apriltag_sample} --family 36h11 --sample-camera
+                   --tag-size 0.053)
   set_tests_properties(tool_detect_tags_sample PROPERTIES
     PASS_REGULAR_EXPRESSION "12 tags, ids: 8 9 10 11 12 13 14 15 16 17 18 19\n")
   # A 16h5 image read as 36h11: no tag, and still a success.
   set(other_family ${VISTASK_VISP_IMAGES_DIR}/AprilTag/benchmark/640x480/tag16_05_640x480.png)
   if(EXISTS ${other_family})
-    add_test(NAME tool_detect_tags_no_tag COMMAND vistask_detect_tags ${other_family})
+    add_test(NAME tool_detect_tags_no_tag
+             COMMAND vistask_detect_tags ${other_family} --sample-camera)
     set_tests_properties(tool_detect_tags_no_tag PROPERTIES PASS_REGULAR_EXPRESSION "\nno tag\n")
   endif()
 endif()
 if(TARGET vistask_detect_tags)
-  add_test(NAME tool_detect_tags_missing_file COMMAND vistask_detect_tags /nonexistent/image.pgm)
+  add_test(NAME tool_detect_tags_missing_file
+           COMMAND vistask_detect_tags /nonexistent/image.pgm --sample-camera)
   set_tests_properties(tool_detect_tags_missing_file PROPERTIES WILL_FAIL TRUE)
 endif()
 

@@ -1,5 +1,6 @@
 // vistask_detect_tags, the program, on each bad option and bad file of issue 11: the exit
 // status (1 bad input, 2 bad option), one line on stderr naming the problem, no signal.
+#include <algorithm>
 #include <cstdio>
 #include <fstream>
 #include <iterator>
@@ -54,8 +55,13 @@ void expect_bad_option(const std::vector<std::string>& args, const std::string& 
   EXPECT_THAT(r.err, ::testing::Not(HasSubstr("vpException")));
 }
 
-// A bad input: status 1 and each of `named` in the message.
-void expect_bad_input(const std::vector<std::string>& args, const std::vector<std::string>& named) {
+// A bad input: status 1 and each of `named` in the message. The command line is otherwise
+// complete: the intrinsics and the tag size are required, so the run gets ViSP's sample
+// camera (or, with --camera-xml, a tag size).
+void expect_bad_input(std::vector<std::string> args, const std::vector<std::string>& named) {
+  const bool xml = std::find(args.begin(), args.end(), "--camera-xml") != args.end();
+  args.insert(args.end(), {xml ? "--tag-size" : "--sample-camera"});
+  if (xml) args.push_back("0.05");
   const ChildResult r = tool(args);
   EXPECT_EQ(r.status, 1) << r.err;
   for (const std::string& n : named) EXPECT_THAT(r.err, HasSubstr(n));
@@ -65,7 +71,7 @@ void expect_bad_input(const std::vector<std::string>& args, const std::vector<st
 
 TEST(DetectTagsTool, FindsTheTagOfTheSampleFiles) {
   for (const std::string& path : {kTagPgm, kTagPng}) {
-    const ChildResult r = tool({path});
+    const ChildResult r = tool({path, "--sample-camera"});
     EXPECT_EQ(r.status, 0);
     EXPECT_THAT(r.out, HasSubstr("(100x100)"));
     EXPECT_THAT(r.out, HasSubstr("\n1 tags, ids: 0\n"));
@@ -167,4 +173,83 @@ TEST(DetectTagsTool, BadCameraXml) {
   const std::string xml = scratch_file("camera.xml", "<root><camera><name>left");
   expect_bad_input({kTagPgm, "--camera-xml", xml, "--camera-name", "left"}, {xml, "'left'"});
   std::remove(xml.c_str());
+}
+
+// Without intrinsics and a tag size the poses would be plausible and wrong: both are
+// required, each named, unless --sample-camera stands for ViSP's sample camera and tags.
+TEST(DetectTagsTool, IntrinsicsAndTagSizeAreRequired) {
+  expect_bad_option({kTagPgm}, "the intrinsics are required: --fx --fy --cx --cy, or --camera-xml");
+  expect_bad_option({kTagPgm, "--tag-size", "0.05"}, "the intrinsics are required");
+  expect_bad_option({kTagPgm, "--fx", "600", "--fy", "600", "--cx", "50", "--cy", "50"},
+                    "--tag-size is required");
+  expect_bad_option(
+      {kTagPgm, "--sample-camera", "--fx", "600", "--fy", "600", "--cx", "50", "--cy", "50"},
+      "--fx excludes --sample-camera");
+  const ChildResult given = tool(
+      {kTagPgm, "--fx", "600", "--fy", "610", "--cx", "50", "--cy", "50", "--tag-size", "0.05"});
+  EXPECT_EQ(given.status, 0) << given.err;
+  EXPECT_THAT(given.out, HasSubstr("intrinsics px 600 py 610 u0 50 v0 50, tag size 0.05 m\n"));
+  const ChildResult sample = tool({kTagPgm, "--sample-camera"});
+  EXPECT_EQ(sample.status, 0) << sample.err;
+  EXPECT_THAT(sample.out, HasSubstr("intrinsics px 615.1675 py 615.1675 u0 312.189 v0 243.4374, "
+                                    "tag size 0.053 m\n"));
+}
+
+// Decision margin and hamming distance of each tag: the sample tag is an exact code word.
+TEST(DetectTagsTool, PrintsTheDecodeQuality) {
+  const ChildResult r = tool({kTagPgm, "--sample-camera"});
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto at = r.out.find("  hamming 0, decision margin ");
+  ASSERT_NE(at, std::string::npos) << r.out;
+  const double margin = std::stod(r.out.substr(at + 29));
+  // A clean synthetic tag: the data cells are far from the threshold (at most 255).
+  EXPECT_GT(margin, 100.0);
+  EXPECT_LE(margin, 255.0);
+}
+
+namespace {
+
+// The numbers of the first "  cMt: t = (x, y, z) m" line.
+std::vector<double> translation(const std::string& out) {
+  const auto at = out.find("cMt: t = (");
+  EXPECT_NE(at, std::string::npos) << out;
+  std::vector<double> t(3);
+  std::sscanf(out.c_str() + at, "cMt: t = (%lf, %lf, %lf)", &t[0], &t[1], &t[2]);
+  return t;
+}
+
+}  // namespace
+
+// A tag of twice the size seen with the same corners is twice as far, on the same ray.
+TEST(DetectTagsTool, TagSizePerId) {
+  const ChildResult one = tool({kTagPgm, "--sample-camera", "--tag-size", "0.05"});
+  const ChildResult two =
+      tool({kTagPgm, "--sample-camera", "--tag-size", "0.05", "--tag-size-id", "0=0.1"});
+  const ChildResult other =
+      tool({kTagPgm, "--sample-camera", "--tag-size", "0.05", "--tag-size-id", "3=0.1"});
+  ASSERT_EQ(one.status, 0);
+  ASSERT_EQ(two.status, 0) << two.err;
+  EXPECT_THAT(two.out, HasSubstr("tag size 0.05 m, id 0: 0.1 m\n"));
+  EXPECT_THAT(two.out, HasSubstr("tag 0 (0.1 m)\n"));
+  const std::vector<double> t1 = translation(one.out), t2 = translation(two.out);
+  for (int i = 0; i < 3; ++i) EXPECT_NEAR(t2[i], 2.0 * t1[i], 2e-4) << i;  // printed to 0.1 mm
+  EXPECT_EQ(translation(other.out), t1);  // another id's size changes nothing here
+  expect_bad_option({kTagPgm, "--sample-camera", "--tag-size-id", "0:0.1"},
+                    "--tag-size-id '0:0.1' is not ID=M");
+  expect_bad_option({kTagPgm, "--sample-camera", "--tag-size-id", "-1=0.1"},
+                    "--tag-size-id '-1=0.1' is not ID=M");
+  expect_bad_option({kTagPgm, "--sample-camera", "--tag-size-id", "2=0"},
+                    "--tag-size-id 2 = 0 is not a positive length");
+}
+
+// --no-refine keeps libapriltag's corners (moved to vistask's pixel convention); refined,
+// the corners of the sample tag land on its cell edges, half-integers here.
+TEST(DetectTagsTool, NoRefineKeepsTheDetectorsCorners) {
+  const ChildResult refined = tool({kTagPgm, "--sample-camera"});
+  const ChildResult raw = tool({kTagPgm, "--sample-camera", "--no-refine"});
+  ASSERT_EQ(raw.status, 0) << raw.err;
+  EXPECT_THAT(raw.out, HasSubstr(", corners not refined\n"));
+  EXPECT_THAT(refined.out, HasSubstr("corners_px (u, v): (25.50, 73.50) (73.50, 73.50)"));
+  EXPECT_THAT(raw.out, ::testing::Not(HasSubstr("corners_px (u, v): (25.50, 73.50)")));
+  EXPECT_THAT(raw.out, HasSubstr("\n1 tags, ids: 0\n"));
 }

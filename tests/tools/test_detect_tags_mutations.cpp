@@ -305,7 +305,7 @@ void run_mutations(const std::string& seed_name,
   for (int k = 0; k < kMutations; ++k) {
     paths.push_back(dir + "_" + std::to_string(k) + ext);
     std::ofstream(paths.back(), std::ios::binary) << mutate(seed_file, rng);
-    options.emplace_back();
+    options.emplace_back(std::vector<std::string>{"--sample-camera"});  // intrinsics required
     const std::array<const char*, 3> families{"16h5", "25h9", "circle21h7"};
     if (rng() % 8 != 0)
       options.back().insert(options.back().end(), {"--family", families[pick(rng, 3)]});
