@@ -23,9 +23,12 @@
 #include <visp3/core/vpMeterPixelConversion.h>
 #include <visp3/core/vpPoint.h>
 #include <visp3/robot/vpSimulatorCamera.h>
+#include <CLI/CLI.hpp>
 
 #include <vistask/vs/interaction.hpp>
 #include <vistask/vs/servo_loop.hpp>
+
+#include "common/cli.hpp"
 
 using namespace vistask;
 
@@ -89,10 +92,15 @@ vs::StageResult servo(const std::optional<vs::AdaptiveGain>& adaptive) {
 
 }  // namespace
 
-int main() {
+int main(int argc, char** argv) {
+  CLI::App app{
+      "Calibrated IBVS of a free-flying camera on four points (ViSP's tutorial-ibvs-4pts)"};
+  examples::show_defaults(app);
+  if (const auto rc = examples::parse_command_line(app, argc, argv)) return *rc;
   // The adaptive gain is evaluated on the command before the gain (m/s, rad/s), as vpServo
   // does, so ViSP's (4, 0.4, 30) carries over although the task's error is in pixels.
   const vs::AdaptiveGain adaptive{4.0, 0.4, 30.0};
+  bool ok = true;
   for (const auto& [name, gain] :
        {std::pair<const char*, std::optional<vs::AdaptiveGain>>{"lambda = 0.5", std::nullopt},
         {"adaptive gain (4, 0.4, 30)", adaptive}}) {
@@ -101,6 +109,7 @@ int main() {
         "02_ibvs_four_points, %-27s %-9s after %zu iterations, sum of squared errors %.3e\n", name,
         vs::to_string(r.status).c_str(), r.commands,
         r.e.sumSquare() / (cam.get_px() * cam.get_px()));
+    ok = ok && r.status == vs::ServoStatus::Converged;
   }
-  return 0;
+  return ok ? examples::kExitSuccess : examples::kExitFailure;
 }

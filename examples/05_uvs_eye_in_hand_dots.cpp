@@ -36,6 +36,7 @@
 #include <vistask/tasks/primitives.hpp>
 #include <vistask/vs/servo_loop.hpp>
 
+#include "common/cli.hpp"
 #include "common/dot_views.hpp"
 
 using namespace vistask;
@@ -68,9 +69,10 @@ bool all_inside(const robots::Camera& cam, const vpHomogeneousMatrix& wMe,
 
 int main(int argc, char** argv) {
   CLI::App app{"Broyden UVS of an eye-in-hand Viper 850 on four vpDot2-tracked dots"};
+  examples::show_defaults(app);
   unsigned seed = 1;
   app.add_option("--seed", seed, "seed of the start perturbation and of the image noise");
-  CLI11_PARSE(app, argc, argv);
+  if (const auto rc = examples::parse_command_line(app, argc, argv)) return *rc;
 
   const double dt = 0.04;
   const auto arm_model = robots::viper850();

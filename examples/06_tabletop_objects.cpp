@@ -31,6 +31,8 @@
 #include <vistask/robots/rgbd/rgbd_sensor.hpp>
 #include <vistask/robots/scenes/tabletop_scene.hpp>
 
+#include "common/cli.hpp"
+
 using namespace vistask;
 
 namespace {
@@ -167,13 +169,14 @@ Report report(const char* name, const perception::TabletopResult& result,
 
 int main(int argc, char** argv) {
   CLI::App app{"Objects on a table from a simulated RGB-D frame"};
+  examples::show_defaults(app);
   unsigned seed = 1;
   bool reference = false;
   std::string out = "tabletop_objects.png";
   app.add_option("--seed", seed, "seed of the random tabletop and of the depth noise");
   app.add_flag("--reference", reference, "also run PCL's textbook pipeline");
   app.add_option("--out", out, "image with the detected objects outlined");
-  CLI11_PARSE(app, argc, argv);
+  if (const auto rc = examples::parse_command_line(app, argc, argv)) return *rc;
 
   const robots::TabletopScene scene = robots::random_tabletop(seed);
   robots::RgbdSensorParams sp;

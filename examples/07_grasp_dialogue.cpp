@@ -28,15 +28,18 @@
 #include <vistask/robots/scenes/hexagon_scene.hpp>
 #include <vistask/vs/state_machine.hpp>
 
+#include "common/cli.hpp"
+
 using namespace vistask;
 
 int main(int argc, char** argv) {
   CLI::App app{"The hexagon grasp as a dialogue of stages and events"};
+  examples::show_defaults(app);
   std::string answers = "no,yes";
   unsigned seed = 1;
   app.add_option("--answers", answers, "the user's answers, in order (yes / no)");
   app.add_option("--seed", seed, "seed of the pixel noise");
-  CLI11_PARSE(app, argc, argv);
+  if (const auto rc = examples::parse_command_line(app, argc, argv)) return *rc;
   std::vector<std::string> script;
   std::stringstream list(answers);
   for (std::string a; std::getline(list, a, ',');) script.push_back(a);

@@ -27,6 +27,7 @@
 #include <vistask/interfaces/pointing/pick_and_place.hpp>
 #include <vistask/interfaces/pointing/selector.hpp>
 
+#include "common/cli.hpp"
 #include "common/pointing_report.hpp"
 #include "common/pointing_world.hpp"
 
@@ -35,17 +36,19 @@ using namespace vistask::interfaces::pointing;
 
 int main(int argc, char** argv) {
   CLI::App app{"Pointing pick and place: a person points, the robot confirms, picks and places"};
+  examples::show_defaults(app);
   examples::PointingWorldParams wp;
   bool line = false, no_feedback = false;
   int moves = 2;
   std::string report_dir;
-  app.add_option("--arm", wp.scene.arm, "wam, jaco or viper850");
+  app.add_option("--arm", wp.scene.arm, "wam, jaco or viper850")
+      ->check(CLI::IsMember({"wam", "jaco", "viper850"}));
   app.add_flag("--line", line, "objects on a line from the person (else spread)");
   app.add_flag("--no-feedback", no_feedback, "pick the first interpretation (no confirmation)");
   app.add_option("--seed", wp.seed, "seed of the scene, the person and the sensors");
   app.add_option("--objects", moves, "objects to move, 1 to 4")->check(CLI::Range(1, 4));
   app.add_option("--report", report_dir, "folder for the timeline, the trace and the images");
-  CLI11_PARSE(app, argc, argv);
+  if (const auto rc = examples::parse_command_line(app, argc, argv)) return *rc;
   wp.scene.seed = wp.person.aiming.seed = wp.tracker.seed = wp.seed;
   wp.scene.arrangement = line ? robots::Arrangement::Line : robots::Arrangement::Normal;
   examples::PointingWorld world(wp);

@@ -25,6 +25,7 @@
 #include <vistask/interfaces/pointing/pick_and_place.hpp>
 #include <vistask/interfaces/pointing/selector.hpp>
 
+#include "common/cli.hpp"
 #include "common/pointing_report.hpp"
 #include "common/pointing_world.hpp"
 
@@ -64,15 +65,17 @@ std::optional<Candidate> located(const PointingSelector& selector, const robots:
 
 int main(int argc, char** argv) {
   CLI::App app{"The pizza: ingredients pointed at and poured onto the tray, then into the oven"};
+  examples::show_defaults(app);
   examples::PointingWorldParams wp;
   int ingredients = 2;
   std::string report_dir;
-  app.add_option("--arm", wp.scene.arm, "wam, jaco or viper850");
+  app.add_option("--arm", wp.scene.arm, "wam, jaco or viper850")
+      ->check(CLI::IsMember({"wam", "jaco", "viper850"}));
   app.add_option("--ingredients", ingredients, "ingredients to add, 1 to 4")
       ->check(CLI::Range(1, 4));
   app.add_option("--seed", wp.seed, "seed of the scene, the person and the sensors");
   app.add_option("--report", report_dir, "folder for the timeline, the trace and the images");
-  CLI11_PARSE(app, argc, argv);
+  if (const auto rc = examples::parse_command_line(app, argc, argv)) return *rc;
   wp.scene.seed = wp.person.aiming.seed = wp.tracker.seed = wp.seed;
   examples::PointingWorld world(wp);
   kitchen(world);

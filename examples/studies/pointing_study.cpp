@@ -40,6 +40,8 @@
 #include <vistask/robots/people/skeleton_tracker.hpp>
 #include <vistask/robots/rgbd/rgbd_sensor.hpp>
 
+#include "common/cli.hpp"
+
 #include "../common/pointing_world.hpp"
 
 using namespace vistask;
@@ -697,6 +699,7 @@ std::string calibration_study(int trials, std::ostream& md) {
 
 int main(int argc, char** argv) {
   CLI::App app{"The pointing interface's studies beside the thesis's"};
+  examples::show_defaults(app);
   std::string study = "all", out;
   int trials = 100, people = 5;
   app.add_option("--study", study, "all, accuracy, size, selection or calibration")
@@ -714,7 +717,7 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember({"both", "yes", "no"}));
   app.add_option("--first-seed", rows.first_seed, "selection: the first dialogue's seed")
       ->check(CLI::PositiveNumber);
-  CLI11_PARSE(app, argc, argv);
+  if (const auto rc = examples::parse_command_line(app, argc, argv)) return *rc;
   std::ostringstream md;
   md << "## Pointing studies (" << study << ", " << trials << " trials, " << people
      << " people)\n\nProduced by `pointing_study --study " << study << " --trials " << trials
@@ -735,7 +738,7 @@ int main(int argc, char** argv) {
     std::ofstream f(out);
     if (!f) {
       std::fprintf(stderr, "pointing_study: cannot write %s\n", out.c_str());
-      return 2;
+      return examples::kExitFailure;
     }
     f << md.str();
   }
