@@ -10,41 +10,71 @@
 // exploratory motions (one joint at a time) and is updated by Broyden's rule (eq. 3.5);
 // the joints follow q_dot = -lambda J^+ E (eq. 3.4). The gripper points' 3D goals are
 // known in simulation, so the program checks that image convergence meant 3D convergence.
+// --scene FILE reads the arm, the scene and the stages from a YAML file instead
+// (vistask/config/scene_file.hpp); examples/scenes/hexagon.yaml holds the built-in run on
+// the WAM, so a copy of it is the place to change the scene or the task.
 //
-// Usage: 01_hexagon_grasp [--arm wam|jaco|viper850|camera] [--noise PX] [--seed N]
-//                         [--report DIR]
+// Usage: 01_hexagon_grasp [--arm wam|jaco|viper850|camera | --scene FILE] [--noise PX]
+//                         [--seed N] [--report DIR]
 
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <memory>
+#include <optional>
 #include <string>
 
 #include <visp3/robot/vpSimulatorCamera.h>
 #include <CLI/CLI.hpp>
 
+#include <vistask/config/scene_file.hpp>
+#include <vistask/core/error.hpp>
 #include <vistask/robots/arms/simulated_arm.hpp>
 #include <vistask/robots/scenes/hexagon_scene.hpp>
 #include <vistask/vs/servo_loop.hpp>
 
+#include "common/cli.hpp"
 #include "common/report.hpp"
 
 using namespace vistask;
 
 int main(int argc, char** argv) {
   CLI::App app{"Hexagon grasp (thesis Fig. 3.7B) by Broyden UVS in two eye-to-hand cameras"};
-  std::string arm = "wam", report = "report_01_hexagon_grasp";
+  examples::show_defaults(app);
+  std::string arm = "wam", report = "report_01_hexagon_grasp", scene_path;
   double noise_px = 0.1;
   unsigned seed = 1;
-  app.add_option("--arm", arm, "wam, jaco, viper850, or camera (a free-flying gripper)")
-      ->check(CLI::IsMember({"wam", "jaco", "viper850", "camera"}));
+  auto* o_arm =
+      app.add_option("--arm", arm, "wam, jaco, viper850, or camera (a free-flying gripper)")
+          ->check(CLI::IsMember({"wam", "jaco", "viper850", "camera"}));
+  app.add_option("--scene", scene_path,
+                 "YAML file of the arm, the scene and the stages (examples/scenes/hexagon.yaml)")
+      ->excludes(o_arm);
   app.add_option("--noise", noise_px, "pixel noise sigma [px]")->check(CLI::NonNegativeNumber);
   app.add_option("--seed", seed, "seed of the pixel noise");
   app.add_option("--report", report, "report folder");
-  CLI11_PARSE(app, argc, argv);
+  if (const auto rc = examples::parse_command_line(app, argc, argv)) return *rc;
 
   const double dt = 0.04;
-  const robots::HexagonScene scene = robots::make_hexagon_scene(arm == "camera" ? "wam" : arm);
+  // The scene and its stages: built in (approach to 2 px, then close the gap to 0.25 px RMS),
+  // or from the file.
+  std::optional<config::HexagonSceneFile> file;
+  try {
+    if (!scene_path.empty()) {
+      file = config::read_hexagon_scene_file(scene_path);
+      arm = file->arm;
+    } else {
+      file = config::HexagonSceneFile{
+          arm, robots::make_hexagon_scene(arm == "camera" ? "wam" : arm), {}};
+      file->sequence.then({"approach", file->scene.approach_task(), 2.0, 300})
+          .then({"grasp", file->scene.grasp_task(), 0.25, 300});
+    }
+  } catch (const Error& e) {
+    examples::print_error_line("01_hexagon_grasp", e.what());
+    return examples::kExitFailure;
+  }
+  const robots::HexagonScene& scene = file->scene;
+  const vs::Sequence& sequence = file->sequence;
   robots::NoiseSource noise({noise_px, seed});
 
   // The robot: a simulated arm in joint-velocity mode, or ViSP's free-flying camera body
@@ -95,10 +125,6 @@ int main(int argc, char** argv) {
       },
       params);
 
-  // Approach to 2 px, then close the gap to 0.25 px RMS.
-  vs::Sequence sequence;
-  sequence.then({"approach", scene.approach_task(), 2.0, 300})
-      .then({"grasp", scene.grasp_task(), 0.25, 300});
   sequence.validate(scene.feature_names());
   std::printf("01_hexagon_grasp on %s, %zu cameras, %.2f px noise, task decidability: %s\n",
               arm.c_str(), scene.rig.size(), noise_px,
