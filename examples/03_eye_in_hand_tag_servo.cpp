@@ -19,8 +19,16 @@
 // error (detected and noise-free) and the camera's pose error against the desired pose, and writes
 // a report folder per law (trace.csv, error.png, last.png with the corner trajectories).
 //
+// --eMc FILE mounts the camera where an eye-in-hand calibration put it (a vpPoseVector YAML
+// file, as 04_hand_eye_calibration and ViSP's tutorials write eMc): the simulated camera
+// sits there, and the calibrated laws use it in cVe.
+//
 // Usage: 03_eye_in_hand_tag_servo [--law ibvs|uvs|pbvs|all] [--goal taught|model]
-//          [--noise GREY] [--blur PX] [--corner-noise PX] [--report DIR] [--check PX MM DEG]
+//          [--noise GREY] [--blur PX] [--corner-noise PX] [--eMc FILE] [--report DIR]
+//          [--check PX MM DEG]
+//
+// Exit status 0 when every law run converged (and, with --check, met the bar), 1 otherwise,
+// 2 on a bad command line.
 
 #include <algorithm>
 #include <array>
@@ -38,6 +46,7 @@
 #include <visp3/io/vpImageIo.h>
 #include <CLI/CLI.hpp>
 
+#include <vistask/config/pose_file.hpp>
 #include <vistask/core/error.hpp>
 #include <vistask/core/look_at.hpp>
 #include <vistask/core/random.hpp>
@@ -52,6 +61,7 @@
 #include <vistask/vs/interaction.hpp>
 #include <vistask/vs/servo_loop.hpp>
 
+#include "common/cli.hpp"
 #include "common/report.hpp"
 
 using namespace vistask;
@@ -64,6 +74,7 @@ constexpr int kSupersampling = 8;
 struct Options {
   std::string goal = "taught", report = "report_03_eye_in_hand_tag_servo";
   double grey_noise = 2.0, blur = 0.0, corner_noise = 0.0;
+  std::optional<vpHomogeneousMatrix> eMc;  // the camera's mount, from --eMc
 };
 
 struct Scene {
@@ -75,12 +86,12 @@ struct Scene {
   vpHomogeneousMatrix cdMt;  // desired tag pose, detector's tag frame
 };
 
-Scene make_scene() {
+Scene make_scene(const Options& o) {
   Scene s;
   s.camera.name = "wrist";
   s.camera.intrinsics = vpCameraParameters(600.0, 600.0, 320.0, 240.0);
   s.camera.mount = robots::Mount::EyeInHand;
-  s.camera.pose = vpHomogeneousMatrix(0.0, 0.0, 0.05, 0.0, 0.0, 0.0);  // eMc
+  s.camera.pose = o.eMc ? *o.eMc : vpHomogeneousMatrix(0.0, 0.0, 0.05, 0.0, 0.0, 0.0);  // eMc
   // A 10 cm tag on a wall facing the robot (document frame: x along the bitmap's columns,
   // y down its rows, z into the wall).
   const vpTranslationVector centre(0.90, 0.05, 0.45);
@@ -154,7 +165,7 @@ void teach_goal(Scene& s, const Options& o, int frames) {
     renderer.render(s.camera, wMe, {}, {s.tag}, s.wall, I);
     perception::TagResult r = detector.detect(I, s.camera.intrinsics);
     if (r.status != perception::DetectStatus::Ok || r.tags.size() != 1)
-      throw vistask::Error("03_eye_in_hand_tag_servo: the tag is not seen from the desired pose");
+      throw vistask::Error("the tag is not seen from the desired pose");
     corner_noise.apply(r.tags[0], s.camera.intrinsics, s.tag.size_m);
     for (int i = 0; i < 4; ++i) mean[i] += r.tags[0].corners_px[i] * (1.0 / frames);
     guess = r.tags[0].cMt;
@@ -162,7 +173,7 @@ void teach_goal(Scene& s, const Options& o, int frames) {
   s.desired_px = mean;
   const auto cdMt =
       perception::tag_pose_from_corners(mean, s.camera.intrinsics, s.tag.size_m, guess);
-  if (!cdMt) throw vistask::Error("03_eye_in_hand_tag_servo: no pose from the taught corners");
+  if (!cdMt) throw vistask::Error("no pose from the taught corners");
   s.cdMt = cdMt->cMt;
 }
 
@@ -194,13 +205,13 @@ double pose_errors(const vpHomogeneousMatrix& a, const vpHomogeneousMatrix& b, d
 
 Outcome run(const std::string& law, const Options& o) {
   auto kinematics = robots::viper850();
-  Scene scene = make_scene();
+  Scene scene = make_scene(o);
   if (o.goal == "taught") teach_goal(scene, o, 40);
   const double dt = 0.04;
   robots::SimulatedArm arm(kinematics, vpHomogeneousMatrix(), dt);
   const vpColVector seed = 0.5 * (kinematics->q_min() + kinematics->q_max());
   const auto q0 = robots::solve_ik(*kinematics, scene.wMe_start, seed);
-  if (!q0) throw vistask::Error("03_eye_in_hand_tag_servo: the start pose is out of reach");
+  if (!q0) throw vistask::Error("the start pose is out of reach");
   arm.setPosition(vpRobot::JOINT_STATE, *q0);
 
   robots::ImageRenderer renderer(render_params(o, 3));
@@ -324,6 +335,7 @@ Outcome run(const std::string& law, const Options& o) {
 
 int main(int argc, char** argv) {
   CLI::App app{"Eye-in-hand servoing to a desired view of a rendered AprilTag"};
+  examples::show_defaults(app);
   std::string law = "all";
   Options o;
   std::vector<double> bar;
@@ -337,26 +349,47 @@ int main(int argc, char** argv) {
   app.add_option("--blur", o.blur, "Gaussian blur sigma [px]")->check(CLI::NonNegativeNumber);
   app.add_option("--corner-noise", o.corner_noise, "noise sigma added to the detected corners [px]")
       ->check(CLI::NonNegativeNumber);
+  std::string eMc_path;
+  app.add_option("--eMc", eMc_path,
+                 "the camera's mount eMc from an eye-in-hand calibration (vpPoseVector YAML, "
+                 "t [m], theta-u [rad]; default: 5 cm along the flange's z)");
   app.add_option("--report", o.report, "report folder");
   app.add_option("--check", bar,
-                 "PX MM DEG: exit 1 unless every law converges with the true corners within PX "
-                 "and the camera within MM and DEG of the desired pose")
+                 "PX MM DEG: exit 1 unless the true corners are within PX and the camera within "
+                 "MM and DEG of the desired pose (without it, exit 1 when a law does not "
+                 "converge)")
       ->expected(3);
-  CLI11_PARSE(app, argc, argv);
+  if (const auto rc = examples::parse_command_line(app, argc, argv)) return *rc;
+  if (!eMc_path.empty()) {
+    try {
+      o.eMc = config::read_pose_file(eMc_path);
+    } catch (const vistask::Error& e) {
+      examples::print_error_line("03_eye_in_hand_tag_servo", e.what());
+      return examples::kExitFailure;
+    }
+    const vpPoseVector p(*o.eMc);
+    std::printf("eMc from %s: t = (%.5f, %.5f, %.5f) m, theta_u = (%.5f, %.5f, %.5f) rad\n",
+                eMc_path.c_str(), p[0], p[1], p[2], p[3], p[4], p[5]);
+  }
   bool ok = true;
   for (const std::string l : {"ibvs", "uvs", "pbvs"}) {
     if (law != "all" && law != l) continue;
-    const Outcome r = run(l, o);
+    Outcome r;
+    try {
+      r = run(l, o);
+    } catch (const vistask::Error& e) {  // the tag not seen, the start out of reach
+      examples::print_error_line("03_eye_in_hand_tag_servo", l + ": " + e.what());
+      return examples::kExitFailure;
+    }
     std::printf(
         "%-4s %-14s %3zu iterations | corners rms %.3f px detected, %.3f px true | "
         "camera pose error %.2f mm, %.3f deg\n",
         l.c_str(), r.status.c_str(), r.iterations, r.rms_detected_px, r.rms_true_px, r.dt_mm,
         r.dr_deg);
-    if (bar.size() == 3)
-      ok = ok && r.status == "Converged" && r.rms_true_px < bar[0] && r.dt_mm < bar[1] &&
-           r.dr_deg < bar[2];
+    ok = ok && r.status == "Converged";
+    if (bar.size() == 3) ok = ok && r.rms_true_px < bar[0] && r.dt_mm < bar[1] && r.dr_deg < bar[2];
   }
   std::printf("report in %s/\n", o.report.c_str());
   if (bar.size() == 3) std::printf("check: %s\n", ok ? "passed" : "FAILED");
-  return ok ? 0 : 1;
+  return ok ? examples::kExitSuccess : examples::kExitFailure;
 }

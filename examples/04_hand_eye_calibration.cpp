@@ -15,11 +15,19 @@
 // perturbed by Gaussian noise of --noise px before the tag pose is re-estimated from them
 // (vpPose, virtual visual servoing): that is the "image noise" of the error tables.
 //
-//   04_hand_eye_calibration [--noise 0.3] [--poses 12] [--seed 1] [--table] [--trials 5]
+// The results are written in ViSP's formats, to be read back elsewhere (03 --eMc): eMc.yaml
+// (eye-in-hand), wMc.yaml and eMt.yaml (eye-to-hand) as vpPoseVector YAML
+// (vpPoseVector::saveYAML: t [m], theta-u [rad]), as ViSP's tutorial-hand-eye-calibration
+// writes eMc, and the camera's intrinsics as vpXmlParserCamera XML (camera.xml, camera
+// "camera").
+//
+//   04_hand_eye_calibration [--noise 0.3] [--poses 12] [--seed 1] [--out DIR]
+//                           [--table] [--trials 5]
 
 #include <array>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <memory>
 #include <optional>
 #include <random>
@@ -29,9 +37,11 @@
 #include <visp3/core/vpMath.h>
 #include <visp3/core/vpPixelMeterConversion.h>
 #include <visp3/core/vpPoint.h>
+#include <visp3/core/vpXmlParserCamera.h>
 #include <visp3/vision/vpPose.h>
 #include <CLI/CLI.hpp>
 
+#include <vistask/config/pose_file.hpp>
 #include <vistask/core/error.hpp>
 #include <vistask/perception/calibration_poses.hpp>
 #include <vistask/perception/hand_eye.hpp>
@@ -43,6 +53,7 @@
 #include <vistask/robots/cameras/render_scene.hpp>
 #include <vistask/robots/scenes/hexagon_scene.hpp>
 
+#include "common/cli.hpp"
 #include "common/hand_eye_bench.hpp"
 
 using namespace vistask;
@@ -60,7 +71,17 @@ struct RunResult {
   Errors eye_in_hand_eMc;
   Errors eye_to_hand_wMc;
   Errors eye_to_hand_eMt;
+  vpHomogeneousMatrix eMc, wMc, eMt;  // the estimates
 };
+
+// "t = (x, y, z) m, theta_u = (x, y, z) rad", as vistask_detect_tags prints cMt.
+std::string pose_text(const vpHomogeneousMatrix& aMb) {
+  const vpPoseVector p(aMb);
+  char b[160];
+  std::snprintf(b, sizeof b, "t = (%.5f, %.5f, %.5f) m, theta_u = (%.5f, %.5f, %.5f) rad", p[0],
+                p[1], p[2], p[3], p[4], p[5]);
+  return b;
+}
 
 void print_refinement(const char* who, const perception::HandEyeRefinement& r) {
   const double f = examples::intrinsics.get_px();
@@ -88,21 +109,14 @@ RunResult run(double noise_px, unsigned poses, unsigned seed, bool verbose, bool
       eMc = fine.eMc;
       if (verbose) print_refinement("eye-in-hand", fine.report);
     }
+    out.eMc = eMc;
     out.eye_in_hand_eMc = compare(eMc, bench.eMc());
     out.eye_in_hand_eMc.kept = static_cast<unsigned>(data.samples.size());
     if (verbose) {
       const auto rep = perception::eye_in_hand_residuals(data.samples, eMc);
       std::printf("eye-in-hand: %u of %u poses kept (%u unreachable, %u tag not detected)\n",
                   out.eye_in_hand_eMc.kept, data.attempted, data.move_failures, data.not_detected);
-      std::printf("  eMc estimated (t [m], theta-u [deg]): %s\n",
-                  [&] {
-                    vpPoseVector p(eMc);
-                    char b[160];
-                    std::snprintf(b, sizeof b, "%.5f %.5f %.5f  %.4f %.4f %.4f", p[0], p[1], p[2],
-                                  vpMath::deg(p[3]), vpMath::deg(p[4]), vpMath::deg(p[5]));
-                    return std::string(b);
-                  }()
-                      .c_str());
+      std::printf("  eMc estimated: %s\n", pose_text(eMc).c_str());
       std::printf("  error: %.3f mm, %.4f deg; residual rms %.3f mm, %.4f deg\n",
                   out.eye_in_hand_eMc.translation_m * 1e3,
                   vpMath::deg(out.eye_in_hand_eMc.rotation_rad), rep.rms_translation_m * 1e3,
@@ -123,6 +137,8 @@ RunResult run(double noise_px, unsigned poses, unsigned seed, bool verbose, bool
       r = fine.calibration;
       if (verbose) print_refinement("eye-to-hand", fine.report);
     }
+    out.wMc = r.wMc;
+    out.eMt = r.eMt;
     out.eye_to_hand_wMc = compare(r.wMc, bench.wMc());
     out.eye_to_hand_eMt = compare(r.eMt, bench.eMt());
     out.eye_to_hand_wMc.kept = out.eye_to_hand_eMt.kept =
@@ -131,6 +147,8 @@ RunResult run(double noise_px, unsigned poses, unsigned seed, bool verbose, bool
       const auto rep = perception::eye_to_hand_residuals(data.samples, r);
       std::printf("eye-to-hand: %u of %u poses kept (%u unreachable, %u tag not detected)\n",
                   out.eye_to_hand_wMc.kept, data.attempted, data.move_failures, data.not_detected);
+      std::printf("  wMc estimated: %s\n", pose_text(r.wMc).c_str());
+      std::printf("  eMt estimated: %s\n", pose_text(r.eMt).c_str());
       std::printf("  wMc error: %.3f mm, %.4f deg\n", out.eye_to_hand_wMc.translation_m * 1e3,
                   vpMath::deg(out.eye_to_hand_wMc.rotation_rad));
       std::printf("  eMt error: %.3f mm, %.4f deg; residual rms %.3f mm, %.4f deg\n",
@@ -173,26 +191,54 @@ void table_row(const char* label, double noise_px, unsigned poses, unsigned tria
   std::fflush(stdout);
 }
 
+// The calibration in ViSP's formats (throws vistask::Error when a file cannot be written).
+void write_calibration(const std::string& dir, const RunResult& r) {
+  std::error_code ec;
+  std::filesystem::create_directories(dir, ec);
+  if (ec) throw vistask::Error("cannot make the folder '" + dir + "': " + ec.message());
+  const std::string what = "# 04_hand_eye_calibration, ";
+  const std::string units = "; vpPoseVector: t [m], theta-u [rad]";
+  config::write_pose_file(dir + "/eMc.yaml", r.eMc,
+                          what + "eye-in-hand: the camera c in the end-effector frame e" + units);
+  config::write_pose_file(dir + "/wMc.yaml", r.wMc,
+                          what + "eye-to-hand: the camera c in the robot base frame w" + units);
+  config::write_pose_file(
+      dir + "/eMt.yaml", r.eMt,
+      what + "eye-to-hand: the tag board t in the end-effector frame e" + units);
+  // vpXmlParserCamera::save keeps a camera of the same name already in the file.
+  std::filesystem::remove(dir + "/camera.xml", ec);
+  vpXmlParserCamera xml;
+  if (xml.save(examples::intrinsics, dir + "/camera.xml", "camera", 640, 480,
+               "04_hand_eye_calibration's camera") != vpXmlParserCamera::SEQUENCE_OK)
+    throw vistask::Error("cannot write '" + dir + "/camera.xml'");
+  std::printf("calibration in %s/ (eMc.yaml, wMc.yaml, eMt.yaml, camera.xml)\n", dir.c_str());
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   CLI::App app{"Hand-eye calibration (eye-in-hand and eye-to-hand) on a simulated Viper850"};
+  examples::show_defaults(app);
   double noise_px = 0.3;
   unsigned poses = 12, seed = 1, trials = 5;
   bool table = false;
+  std::string out_dir = ".";
   app.add_option("--noise", noise_px, "Gaussian noise on the tag corners [px]")
       ->check(CLI::NonNegativeNumber);
   app.add_option("--poses", poses, "Number of calibration poses")->check(CLI::Range(3u, 100u));
   app.add_option("--seed", seed, "Seed of the poses and the noise");
-  app.add_flag("--table", table, "Print the error tables of docs/performance.md");
+  app.add_option("--out", out_dir,
+                 "Folder of the calibration files (eMc.yaml, wMc.yaml, eMt.yaml, camera.xml)");
+  app.add_flag("--table", table, "Print the error tables of docs/performance.md (no files)");
   app.add_option("--trials", trials, "Seeds 1..trials per table row")->check(CLI::Range(1u, 100u));
-  CLI11_PARSE(app, argc, argv);
+  if (const auto rc = examples::parse_command_line(app, argc, argv)) return *rc;
 
   try {
     if (!table) {
       std::printf("Viper850, tag 36h11 of %.2f m, corner noise %.2f px, %u poses, seed %u\n",
                   tag_size, noise_px, poses, seed);
-      run(noise_px, poses, seed, true);
+      const RunResult r = run(noise_px, poses, seed, true);
+      write_calibration(out_dir, r);
       return 0;
     }
     const char* header =
@@ -220,8 +266,8 @@ int main(int argc, char** argv) {
       table_row(label, n, 12, trials, false);
     }
   } catch (const vistask::Error& e) {
-    std::fprintf(stderr, "error: %s\n", e.what());
-    return 1;
+    examples::print_error_line("04_hand_eye_calibration", e.what());
+    return examples::kExitFailure;
   }
   return 0;
 }
