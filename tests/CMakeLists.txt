@@ -20,6 +20,7 @@ add_subdirectory(config)
 add_subdirectory(support)
 add_subdirectory(integration)
 add_subdirectory(tools)
+add_subdirectory(examples)
 
 # The installed package, used from a separate project through find_package(vistask).
 add_test(NAME consumer_find_package

@@ -1,0 +1,61 @@
+# The examples, the study and the tools as programs: their command-line conventions
+# (examples/common/cli.hpp), the scene file of 01, and the calibration files of 04 read back
+# by 03.
+if(NOT VISTASK_BUILD_EXAMPLES)
+  return()
+endif()
+
+# Every program with --help (exit 0, the usage on stdout) and with an unknown option (exit
+# 2, one line on stderr naming it), never ended by a signal.
+set(programs 01_hexagon_grasp 02_ibvs_four_points 03_eye_in_hand_tag_servo
+    04_hand_eye_calibration 05_uvs_eye_in_hand_dots 06_tabletop_objects 07_grasp_dialogue
+    08_pointing_pick_and_place 09_pizza pointing_study vistask_detect_tags vistask_tabletop_pcd)
+set(entries "")
+foreach(p IN LISTS programs)
+  string(APPEND entries "${p}=$<TARGET_FILE:${p}>,")
+endforeach()
+vistask_add_test(test_programs_cli SOURCES test_programs_cli.cpp LIBS)
+target_include_directories(test_programs_cli PRIVATE ${PROJECT_SOURCE_DIR}/tests/tools)
+target_compile_definitions(test_programs_cli PRIVATE "VISTASK_PROGRAMS=\"${entries}\"")
+add_dependencies(test_programs_cli ${programs})
+
+# 01 --scene examples/scenes/hexagon.yaml is the built-in run, bit for bit: the same
+# printed result lines and the same trace.csv.
+add_test(NAME example_01_scene_file_reproduces_the_built_in_run
+         COMMAND ${CMAKE_COMMAND} -DPROGRAM=$<TARGET_FILE:01_hexagon_grasp>
+                 -DSCENE=${PROJECT_SOURCE_DIR}/examples/scenes/hexagon.yaml
+                 -DDIR=${CMAKE_CURRENT_BINARY_DIR}/scene_file
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/scene_file_run.cmake)
+
+# A malformed scene file: exit 1, one line naming the file, the line and the key.
+add_test(NAME example_01_malformed_scene_file
+         COMMAND ${CMAKE_COMMAND}
+                 "-DCOMMAND=$<TARGET_FILE:01_hexagon_grasp>;--scene;${PROJECT_SOURCE_DIR}/tests/data/config/unknown_key.yaml"
+                 -DCODE=1 "-DSTDERR=^01_hexagon_grasp: [^\n]*/unknown_key.yaml:5: key 'scene.apothm': unknown key"
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_status.cmake)
+
+# 04 writes eMc.yaml, wMc.yaml, eMt.yaml and camera.xml in ViSP's formats, prints no ViSP
+# output of its own; 03 --eMc reads eMc.yaml back, mounts its camera there and converges.
+add_test(NAME example_04_calibration_files_read_by_03
+         COMMAND ${CMAKE_COMMAND} -DCALIBRATE=$<TARGET_FILE:04_hand_eye_calibration>
+                 -DSERVO=$<TARGET_FILE:03_eye_in_hand_tag_servo>
+                 -DDIR=${CMAKE_CURRENT_BINARY_DIR}/calibration
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/calibration_round_trip.cmake)
+set_tests_properties(example_04_calibration_files_read_by_03 PROPERTIES TIMEOUT 300)
+
+# 03 exits 1 when a law does not converge (here the tag is lost in the noise at the start).
+add_test(NAME example_03_exits_1_when_not_converged
+         COMMAND ${CMAKE_COMMAND}
+                 "-DCOMMAND=$<TARGET_FILE:03_eye_in_hand_tag_servo>;--law;ibvs;--goal;model;--noise;120;--report;${CMAKE_CURRENT_BINARY_DIR}/report_03_lost"
+                 -DCODE=1 "-DSTDOUT=ibvs FeaturesLost"
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_status.cmake)
+# A bad option value is a usage error too: exit 2, one line naming the option.
+add_test(NAME example_01_bad_option_value
+         COMMAND ${CMAKE_COMMAND} "-DCOMMAND=$<TARGET_FILE:01_hexagon_grasp>;--noise;-1" -DCODE=2
+                 "-DSTDERR=^01_hexagon_grasp: --noise: Value -1 not in range"
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_status.cmake)
+# 02 now reads a command line: it converges with both gains and exits 0.
+add_test(NAME example_02_converges
+         COMMAND ${CMAKE_COMMAND} "-DCOMMAND=$<TARGET_FILE:02_ibvs_four_points>" -DCODE=0
+                 "-DSTDOUT=lambda = 0.5 +Converged[^\n]*\n[^\n]*adaptive gain [^\n]* Converged"
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_status.cmake)
