@@ -16,10 +16,12 @@ add_subdirectory(vs)
 add_subdirectory(robots)
 add_subdirectory(perception)
 add_subdirectory(interfaces)
+add_subdirectory(config)
 add_subdirectory(support)
 add_subdirectory(integration)
 add_subdirectory(tools)
 add_subdirectory(tutorials)
+add_subdirectory(examples)
 
 # The installed package, used from a separate project through find_package(vistask).
 add_test(NAME consumer_find_package
