@@ -342,7 +342,8 @@ TEST(DynamicJointDrive, FollowsAVelocityCommandAndHoldsWhenItStops) {
     EXPECT_NEAR(s.qdot[1], 0.2, 1e-3) << c.name;
     EXPECT_NEAR(s.q[1] - q0[1], 0.2, 0.05) << c.name;  // a critically damped lag behind 0.2 t
     for (unsigned j = 0; j < drive.arm().dof(); ++j) {
-      if (j != 1) EXPECT_NEAR(s.q[j], q0[j], 1e-6) << c.name << " joint " << j + 1;
+      if (j == 1) continue;
+      EXPECT_NEAR(s.q[j], q0[j], 1e-6) << c.name << " joint " << j + 1;
     }
     const double reached = s.q[1];
     for (int k = 0; k < 25; ++k) s = drive.follow(vpColVector(drive.arm().dof(), 0.0), 0.04);
