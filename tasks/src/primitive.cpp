@@ -42,6 +42,10 @@ std::string EvalResult::message() const {
   return s;
 }
 
+std::string Primitive::component_name(std::size_t k) const {
+  return std::to_string(k);
+}
+
 std::size_t Primitive::constrained_dof(std::size_t camera_count) const {
   return space() == Space::Image ? rows() * camera_count : rows();
 }

@@ -197,6 +197,10 @@ std::string Task::term_name(const RowInfo& row) const {
   return levels_.at(row.level).at(row.term).primitive->name();
 }
 
+std::string Task::component_name(const RowInfo& row) const {
+  return levels_.at(row.level).at(row.term).primitive->component_name(row.component);
+}
+
 namespace {
 
 // Calls f(term, ctx, out) for every term (per camera for image terms), writing rows() rows

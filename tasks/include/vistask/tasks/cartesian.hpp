@@ -47,6 +47,7 @@ class FramePosition final : public Primitive {
   Space space() const override { return Space::Cartesian; }
   Unit unit() const override { return Unit::Metre; }
   std::size_t rows() const override { return 3; }
+  std::string component_name(std::size_t k) const override { return std::string(1, "xyz"[k % 3]); }
   Decidability decidability() const override { return Decidability::Euclidean; }
   std::size_t constrained_dof(std::size_t) const override { return 3; }
   //! PoseMissing when the pose is not in the views, Degenerate when it is not a finite
@@ -109,6 +110,7 @@ class PoseTranslationError final : public Primitive {
   Space space() const override { return Space::Cartesian; }
   Unit unit() const override { return Unit::Metre; }
   std::size_t rows() const override { return 3; }
+  std::string component_name(std::size_t k) const override { return std::string(1, "xyz"[k % 3]); }
   Decidability decidability() const override { return Decidability::Euclidean; }
   std::size_t constrained_dof(std::size_t) const override { return 3; }
   EvalResult evaluate(const EvalContext& ctx, double* e) const override;
@@ -134,6 +136,10 @@ class PoseRotationError final : public Primitive {
   Space space() const override { return Space::Cartesian; }
   Unit unit() const override { return Unit::Radian; }
   std::size_t rows() const override { return 3; }
+  //! theta-u components "tux", "tuy", "tuz".
+  std::string component_name(std::size_t k) const override {
+    return std::string("tu") + "xyz"[k % 3];
+  }
   Decidability decidability() const override { return Decidability::Euclidean; }
   std::size_t constrained_dof(std::size_t) const override { return 3; }
   EvalResult evaluate(const EvalContext& ctx, double* e) const override;

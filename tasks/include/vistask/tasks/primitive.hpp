@@ -82,6 +82,10 @@ class Primitive {
   virtual Unit unit() const { return Unit::Pixel; }
   //! Error rows: per camera for an Image term, once otherwise; at least 1.
   virtual std::size_t rows() const = 0;
+  //! The name of row k of the term (per camera for an Image term), for labelled reports:
+  //! "u", "v" for a point's rows, "x", "y", "z" for a position. The default is the index
+  //! ("0", "1", ...).
+  virtual std::string component_name(std::size_t k) const;
   //! The names of the image features the primitive reads (none for other spaces).
   virtual std::vector<std::string> features() const { return {}; }
   //! The calibration needed for two-view satisfaction to imply 3D satisfaction.

@@ -17,6 +17,7 @@ class PointToPoint final : public Primitive {
   std::string name() const override;
   std::vector<std::string> features() const override { return {a_, b_}; }
   std::size_t rows() const override { return 2; }
+  std::string component_name(std::size_t k) const override { return k == 0 ? "u" : "v"; }
   std::size_t constrained_dof(std::size_t cameras) const override {
     return cameras > 1 ? 3 : 2 * cameras;
   }
@@ -39,6 +40,7 @@ class PointToTarget final : public Primitive {
   std::string name() const override;
   std::vector<std::string> features() const override { return {p_}; }
   std::size_t rows() const override { return 2; }
+  std::string component_name(std::size_t k) const override { return k == 0 ? "u" : "v"; }
   std::size_t constrained_dof(std::size_t cameras) const override {
     return cameras > 1 ? 3 : 2 * cameras;
   }
@@ -65,6 +67,8 @@ class PointToLine final : public Primitive {
   std::string name() const override;
   std::vector<std::string> features() const override { return {p_, a_, b_}; }
   std::size_t rows() const override { return 1; }
+  //! "distance": the signed distance from the line.
+  std::string component_name(std::size_t) const override { return "distance"; }
   std::size_t constrained_dof(std::size_t cameras) const override {
     return cameras > 1 ? 2 : cameras;
   }

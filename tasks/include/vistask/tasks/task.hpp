@@ -96,6 +96,8 @@ class Task {
   std::string name() const;
   //! The description of the term a row belongs to.
   std::string term_name(const RowInfo& row) const;
+  //! The name of a row within its term (Primitive::component_name), e.g. "u".
+  std::string component_name(const RowInfo& row) const;
 
   //! Evaluates the stacked, weighted error of every level on all cameras of `views`;
   //! resizes e to rows(views.camera_count()). Never throws; on a non-Ok status e is set to
