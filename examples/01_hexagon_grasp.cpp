@@ -10,24 +10,33 @@
 // exploratory motions (one joint at a time) and is updated by Broyden's rule (eq. 3.5);
 // the joints follow q_dot = -lambda J^+ E (eq. 3.4). The gripper points' 3D goals are
 // known in simulation, so the program checks that image convergence meant 3D convergence.
+// The report folder (--report, checked before the run) holds report.md with the stages, the
+// labelled trace, the error plot and each camera's rendered view with the trajectories.
 //
 // Usage: 01_hexagon_grasp [--arm wam|jaco|viper850|camera] [--noise PX] [--seed N]
 //                         [--report DIR]
+// Exit status: 0 converged, 1 not converged or the report folder cannot be written.
 
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <memory>
+#include <optional>
 #include <string>
 
 #include <visp3/robot/vpSimulatorCamera.h>
 #include <CLI/CLI.hpp>
 
+#include <vistask/core/error.hpp>
 #include <vistask/robots/arms/simulated_arm.hpp>
 #include <vistask/robots/scenes/hexagon_scene.hpp>
 #include <vistask/vs/servo_loop.hpp>
 
-#include "common/report.hpp"
+#include <vistask/report/overlay.hpp>
+#include <vistask/report/stage_log.hpp>
+
+#include "common/hexagon_render.hpp"
+#include "common/report_folder.hpp"
 
 using namespace vistask;
 
@@ -42,6 +51,8 @@ int main(int argc, char** argv) {
   app.add_option("--seed", seed, "seed of the pixel noise");
   app.add_option("--report", report, "report folder");
   CLI11_PARSE(app, argc, argv);
+  auto rep = examples::open_report("01_hexagon_grasp", report, "01_hexagon_grasp on " + arm);
+  if (!rep) return 1;
 
   const double dt = 0.04;
   const robots::HexagonScene scene = robots::make_hexagon_scene(arm == "camera" ? "wam" : arm);
@@ -94,6 +105,8 @@ int main(int argc, char** argv) {
         return true;
       },
       params);
+  const auto log = std::make_shared<report::StageLog>();
+  loop.add_observer(log);
 
   // Approach to 2 px, then close the gap to 0.25 px RMS.
   vs::Sequence sequence;
@@ -132,16 +145,41 @@ int main(int argc, char** argv) {
     }
   }
 
-  // Report: trace, plot, and each camera's last image with its overlay.
-  examples::make_directory(report);
-  loop.trace().write_csv(report + "/trace.csv");
-  const bool plotted = examples::write_error_plot(loop.trace(), report, "hexagon grasp on " + arm);
-  const examples::Overlay overlay{
-      {"p5", "p6", "p5_pre", "p6_pre"}, {{"h1", "h2"}, {"h3", "h4"}}, {"p1", "p2", "p3", "p4"}};
-  for (std::size_t c = 0; c < scene.rig.size(); ++c)
-    examples::write_camera_image(loop.trace(), c, scene.rig.camera(c), overlay,
-                                 report + "/camera_" + scene.rig.camera(c).name + ".png");
-  std::printf("report in %s/ (trace.csv%s, camera_*.png)\n", report.c_str(),
-              plotted ? ", error.png" : "");
+  // Report: the stages, the labelled trace, the plot, and each camera's rendered view.
+  try {
+    char text[200];
+    std::snprintf(text, sizeof text, "%s; gripper points within %.2f mm of their grasp goals",
+                  ok ? "converged" : "not converged", 1e3 * scene.gripper_error_m(wMe()));
+    rep->result(text);
+    std::snprintf(text, sizeof text,
+                  "Broyden UVS of the hexagon grasp (thesis Fig. 3.7B) on %s in two eye-to-hand "
+                  "cameras, %.2f px of pixel noise, seed %u.",
+                  arm.c_str(), noise_px, seed);
+    rep->paragraph(text);
+    rep->stages(*log);
+    rep->heading("Error");
+    rep->error_plot(loop.trace(), *log, "hexagon grasp on " + arm);
+    rep->heading("Cameras");
+    std::vector<std::string> cameras;
+    for (std::size_t c = 0; c < scene.rig.size(); ++c) cameras.push_back(scene.rig.camera(c).name);
+    report::FeatureOverlay overlay;
+    overlay.tracked = {"p1", "p2", "p3", "p4"};
+    overlay.targets = {"p5", "p6", "p5_pre", "p6_pre"};
+    overlay.lines = {{"h1", "h2"}, {"h3", "h4"}};
+    for (std::size_t c = 0; c < scene.rig.size(); ++c) {
+      vpImage<vpRGBa> I = examples::render_hexagon_view(scene, c, wMe());
+      report::draw_feature_overlay(I, loop.trace(), c, overlay, "camera " + cameras[c]);
+      rep->image("camera_" + cameras[c] + ".png", I,
+                 "camera " + cameras[c] +
+                     " at the end: the gripper markers' trajectories, the "
+                     "targets and the bar's edge lines");
+    }
+    rep->heading("Data");
+    rep->trace(loop.trace(), *log, cameras);
+  } catch (const Error& e) {
+    std::fprintf(stderr, "01_hexagon_grasp: %s\n", e.what());
+    return 1;
+  }
+  if (!examples::finish_report("01_hexagon_grasp", *rep)) return 1;
   return ok ? 0 : 1;
 }

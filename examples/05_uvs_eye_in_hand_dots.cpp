@@ -14,8 +14,12 @@
 // q_dot = -lambda J^+ E (eq. 3.4), in vpRobot::JOINT_STATE. The start is q_goal plus a
 // seeded perturbation of up to 0.12 rad per joint with every dot in view. At the end the
 // camera pose wMc is compared with its pose at q_goal: cdMc = (wMc_goal)^-1 wMc.
+// The report folder (--report, checked before the run) holds report.md with the stage, the
+// labelled trace, the error plot and the last rendered image with the dots' trajectories.
 //
-// Usage: 05_uvs_eye_in_hand_dots [--seed N]
+// Usage: 05_uvs_eye_in_hand_dots [--seed N] [--report DIR]
+// Exit status: 0 converged, 1 not converged, the dots not tracked, or the report folder
+// cannot be written.
 
 #include <algorithm>
 #include <cmath>
@@ -36,7 +40,12 @@
 #include <vistask/tasks/primitives.hpp>
 #include <vistask/vs/servo_loop.hpp>
 
+#include <vistask/core/error.hpp>
+#include <vistask/report/overlay.hpp>
+#include <vistask/report/stage_log.hpp>
+
 #include "common/dot_views.hpp"
+#include "common/report_folder.hpp"
 
 using namespace vistask;
 
@@ -69,8 +78,13 @@ bool all_inside(const robots::Camera& cam, const vpHomogeneousMatrix& wMe,
 int main(int argc, char** argv) {
   CLI::App app{"Broyden UVS of an eye-in-hand Viper 850 on four vpDot2-tracked dots"};
   unsigned seed = 1;
+  std::string report_dir = "report_05_uvs_eye_in_hand_dots";
   app.add_option("--seed", seed, "seed of the start perturbation and of the image noise");
+  app.add_option("--report", report_dir, "report folder");
   CLI11_PARSE(app, argc, argv);
+  auto rep = examples::open_report("05_uvs_eye_in_hand_dots", report_dir,
+                                   "05_uvs_eye_in_hand_dots: Broyden UVS on four tracked dots");
+  if (!rep) return 1;
 
   const double dt = 0.04;
   const auto arm_model = robots::viper850();
@@ -128,7 +142,11 @@ int main(int argc, char** argv) {
     return 1;
   }
   std::map<std::string, tasks::Target> desired;
-  for (const auto& d : dots) desired.emplace(d.name, tasks::Target::fixed(*tracker.cog(d.name)));
+  std::map<std::string, vpImagePoint> desired_px;
+  for (const auto& d : dots) {
+    desired_px[d.name] = *tracker.cog(d.name);
+    desired.emplace(d.name, tasks::Target::fixed(desired_px[d.name]));
+  }
 
   // The start: q_goal perturbed, with every dot at least 40 px inside the image.
   Rng rng(seed);
@@ -174,6 +192,8 @@ int main(int argc, char** argv) {
         return true;
       },
       params);
+  const auto log = std::make_shared<report::StageLog>();
+  loop.add_observer(log);
 
   vs::Stage stage;
   stage.name = "dots";
@@ -196,5 +216,43 @@ int main(int argc, char** argv) {
               r.iterations, r.rms_px);
   std::printf("  camera pose error against the goal: %.2f mm, %.3f deg\n",
               1e3 * cdMc.getTranslationVector().frobeniusNorm(), vpMath::deg(angle));
+
+  // Report: the stage, the plot, the last rendered image with the dots' paths, the trace.
+  try {
+    char text[200];
+    std::snprintf(text, sizeof text,
+                  "%s after %zu iterations, rms(e) = %.3f px; camera within %.2f mm, %.3f deg "
+                  "of its goal pose",
+                  vs::to_string(r.status).c_str(), r.iterations, r.rms_px,
+                  1e3 * cdMc.getTranslationVector().frobeniusNorm(), vpMath::deg(angle));
+    rep->result(text);
+    std::snprintf(text, sizeof text,
+                  "A Viper850 with an eye-in-hand camera, four vpDot2-tracked dots in rendered "
+                  "images (0.5 px blur, 2 grey levels of noise), seed %u; the start is %.3f rad "
+                  "from the goal joints (largest joint).",
+                  seed, dq_max);
+    rep->paragraph(text);
+    rep->stages(*log);
+    rep->heading("Error");
+    rep->error_plot(loop.trace(), *log, "05: UVS on four dots");
+    rep->heading("Camera");
+    vpImage<vpRGBa> C;
+    renderer.render(cam, arm.wMe(), dots, {}, std::nullopt, C);
+    report::FeatureOverlay overlay;
+    for (const auto& d : dots) {
+      overlay.tracked.push_back(d.name);
+      overlay.desired.emplace_back(d.name + "*", desired_px.at(d.name));
+    }
+    report::draw_feature_overlay(C, loop.trace(), 0, overlay, "camera wrist");
+    rep->image("camera_wrist.png", C,
+               "the wrist camera's last rendered image: each dot's tracked path from its start "
+               "and its desired position d_k*");
+    rep->heading("Data");
+    rep->trace(loop.trace(), *log, {cam.name});
+  } catch (const Error& e) {
+    std::fprintf(stderr, "05_uvs_eye_in_hand_dots: %s\n", e.what());
+    return 1;
+  }
+  if (!examples::finish_report("05_uvs_eye_in_hand_dots", *rep)) return 1;
   return r.status == vs::ServoStatus::Converged ? 0 : 1;
 }

@@ -4,7 +4,7 @@ add_library(vistask_example_support STATIC common/report.cpp common/pointing_wor
             common/pointing_report.cpp)
 target_include_directories(vistask_example_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 # visp_vs: examples 02 and 03 run ViSP's vpServo beside vistask's laws.
-target_link_libraries(vistask_example_support PUBLIC vistask::vs vistask::robots
+target_link_libraries(vistask_example_support PUBLIC vistask::vs vistask::report vistask::robots
                       vistask::perception vistask::interfaces visp_vs visp_vision visp_io
                       PRIVATE vistask_warnings)
 
@@ -25,7 +25,9 @@ target_link_libraries(05_uvs_eye_in_hand_dots PRIVATE vistask::perception)
 vistask_add_example(06_tabletop_objects)
 # Tasks, the loop and the simulation only (no perception).
 add_executable(07_grasp_dialogue 07_grasp_dialogue.cpp)
-target_link_libraries(07_grasp_dialogue PRIVATE vistask::vs vistask::robots CLI11::CLI11 vistask_warnings)
+target_link_libraries(07_grasp_dialogue PRIVATE vistask::vs vistask::report vistask::robots CLI11::CLI11
+                      vistask_warnings)
+target_include_directories(07_grasp_dialogue PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 vistask_add_example(08_pointing_pick_and_place)
 add_executable(pointing_study studies/pointing_study.cpp)
 target_link_libraries(pointing_study PRIVATE vistask_example_support CLI11::CLI11 vistask_warnings)

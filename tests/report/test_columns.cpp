@@ -9,7 +9,8 @@ using namespace vistask;
 using report::Column;
 
 TEST(Columns, ImageRowsNameTermCameraComponentAndUnit) {
-  const tasks::Task task = tasks::point_to_point("p1", "p5") && tasks::point_to_line("p2", "h1", "h2");
+  const tasks::Task task =
+      tasks::point_to_point("p1", "p5") && tasks::point_to_line("p2", "h1", "h2");
   const auto cols = report::error_columns(task, {"left", "right"});
   // Per camera: (u, v) of the point-to-point, then the line's distance; camera after camera
   // within each term, as Task::row_info stacks them.

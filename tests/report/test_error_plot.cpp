@@ -23,7 +23,9 @@ std::string slurp(const fs::path& p) {
   return s.str();
 }
 
-bool have_gnuplot() { return std::system("command -v gnuplot >/dev/null 2>&1") == 0; }
+bool have_gnuplot() {
+  return std::system("command -v gnuplot >/dev/null 2>&1") == 0;
+}
 
 }  // namespace
 
@@ -32,7 +34,8 @@ TEST(ErrorPlot, ScriptMarksStagesAndTolerancesAndRunsFromItsFolder) {
   const fs::path dir = fs::temp_directory_path() / "vistask_test_report_plot";
   fs::remove_all(dir);
   fs::create_directories(dir);
-  const report::ErrorPlot plot = report::write_error_plot(run.trace, *run.log, dir.string(), "two stages");
+  const report::ErrorPlot plot =
+      report::write_error_plot(run.trace, *run.log, dir.string(), "two stages");
   EXPECT_EQ(plot.data, "error.dat");
   EXPECT_EQ(plot.script, "error.gp");
   const std::string gp = slurp(dir / "error.gp");

@@ -36,15 +36,17 @@ std::string error_of(const std::function<void()>& f) {
   return "";
 }
 
-bool same(const vpRGBa& p, const vpColor& c) { return p.R == c.R && p.G == c.G && p.B == c.B; }
+bool same(const vpRGBa& p, const vpColor& c) {
+  return p.R == c.R && p.G == c.G && p.B == c.B;
+}
 
 // Pixels of colour c inside the box.
 std::size_t count_in(const vpImage<vpRGBa>& I, const vpRect& box, const vpColor& c) {
   std::size_t n = 0;
   for (int v = static_cast<int>(box.getTop()); v <= static_cast<int>(box.getBottom()); ++v)
     for (int u = static_cast<int>(box.getLeft()); u <= static_cast<int>(box.getRight()); ++u)
-      if (v >= 0 && u >= 0 && v < static_cast<int>(I.getHeight()) && u < static_cast<int>(I.getWidth()) &&
-          same(I[v][u], c))
+      if (v >= 0 && u >= 0 && v < static_cast<int>(I.getHeight()) &&
+          u < static_cast<int>(I.getWidth()) && same(I[v][u], c))
         ++n;
   return n;
 }
@@ -67,7 +69,9 @@ TEST(Report, FolderThatCannotBeMadeIsRefusedNamingIt) {
   const std::string msg = error_of([&] { report::Report r(dir, "t"); });
   EXPECT_NE(msg.find("cannot create the report folder '" + dir + "'"), std::string::npos) << msg;
   const std::string file = (base / "file").string();
-  EXPECT_NE(error_of([&] { report::prepare_folder(file); }).find("cannot create the report folder '" + file + "'"),
+  EXPECT_NE(error_of([&] {
+              report::prepare_folder(file);
+            }).find("cannot create the report folder '" + file + "'"),
             std::string::npos);
   EXPECT_NE(error_of([] { report::prepare_folder(""); }), "");
 }
@@ -96,7 +100,8 @@ TEST(Report, PageNamesOnlyFilesThatAreThere) {
   vpImage<vpRGBa> I(480, 640, vpRGBa(200, 200, 200));
   report::FeatureOverlay o;
   o.tracked = {"p0", "p1", "p2", "p3"};
-  for (std::size_t i = 0; i < 4; ++i) o.desired.emplace_back("p" + std::to_string(i) + "*", run.desired[i]);
+  for (std::size_t i = 0; i < 4; ++i)
+    o.desired.emplace_back("p" + std::to_string(i) + "*", run.desired[i]);
   report::draw_feature_overlay(I, run.trace, 0, o, "camera eye");
   r.image("images/camera eye.png", I, "the camera");
   const std::string md = fs::path(r.write()).filename().string();
@@ -110,7 +115,8 @@ TEST(Report, PageNamesOnlyFilesThatAreThere) {
   EXPECT_NE(page.find("| final | Converged"), std::string::npos) << page;
   std::set<std::string> named;
   const std::regex link(R"(\]\(([^)]+)\))");
-  for (auto it = std::sregex_iterator(page.begin(), page.end(), link); it != std::sregex_iterator(); ++it) {
+  for (auto it = std::sregex_iterator(page.begin(), page.end(), link); it != std::sregex_iterator();
+       ++it) {
     std::string target = (*it)[1];
     for (std::size_t p; (p = target.find("%20")) != std::string::npos;) target.replace(p, 3, " ");
     named.insert(target);
