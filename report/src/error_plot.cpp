@@ -113,21 +113,19 @@ ErrorPlot write_error_plot(const vs::Trace& trace, const StageLog& log, const st
         const tasks::Unit u = kUnits[k];
         const auto tol = s.stage.tolerance(u);
         if (!tol || !present[u] || !(*tol > 0.0)) continue;
-        g << "set arrow " << tag++ << " from " << s.first_step << ", " << *tol << " to "
-          << end - 1 << ", " << *tol << " nohead dt 3 lw 2 lc rgb '" << kUnitColours[k]
-          << "'\n";
-        g << "set label " << tag++ << ' '
-          << gp_quoted("tolerance " + tolerance_text(*tol, u)) << " at " << end - 1 << ", "
-          << *tol << " right offset 0,0.7 front textcolor rgb '" << kUnitColours[k] << "'\n";
+        g << "set arrow " << tag++ << " from " << s.first_step << ", " << *tol << " to " << end - 1
+          << ", " << *tol << " nohead dt 3 lw 2 lc rgb '" << kUnitColours[k] << "'\n";
+        g << "set label " << tag++ << ' ' << gp_quoted("tolerance " + tolerance_text(*tol, u))
+          << " at " << end - 1 << ", " << *tol << " right offset 0,0.7 front textcolor rgb '"
+          << kUnitColours[k] << "'\n";
       }
     }
     std::string plots;
     for (std::size_t k = 0; k < 4; ++k) {
       if (!present[kUnits[k]]) continue;
       plots += std::string(plots.empty() ? "" : ", \\\n     ") + gp_quoted(out.data) +
-               " using 1:" + std::to_string(3 + k) + " with lines lw 2 lc rgb '" +
-               kUnitColours[k] + "' title " +
-               gp_quoted("RMS(e) [" + tasks::to_string(kUnits[k]) + "]");
+               " using 1:" + std::to_string(3 + k) + " with lines lw 2 lc rgb '" + kUnitColours[k] +
+               "' title " + gp_quoted("RMS(e) [" + tasks::to_string(kUnits[k]) + "]");
     }
     // Key entries for the marks drawn as arrows.
     plots += std::string(plots.empty() ? "" : ", \\\n     ") +

@@ -47,7 +47,9 @@ bool clip(const vpImage<vpRGBa>& I, vpImagePoint& a, vpImagePoint& b) {
   return true;
 }
 
-bool finite(const vpImagePoint& p) { return std::isfinite(p.get_u()) && std::isfinite(p.get_v()); }
+bool finite(const vpImagePoint& p) {
+  return std::isfinite(p.get_u()) && std::isfinite(p.get_v());
+}
 
 }  // namespace
 
@@ -57,8 +59,8 @@ const vpColor& legend_panel_colour() {
 }
 
 const std::vector<vpColor>& trajectory_colours() {
-  static const std::vector<vpColor> c = {vpColor(230, 40, 40),  vpColor(255, 150, 0),
-                                         vpColor(240, 60, 200), vpColor(0, 190, 230),
+  static const std::vector<vpColor> c = {vpColor(230, 40, 40),   vpColor(255, 150, 0),
+                                         vpColor(240, 60, 200),  vpColor(0, 190, 230),
                                          vpColor(180, 110, 255), vpColor(255, 230, 0)};
   return c;
 }
@@ -89,7 +91,8 @@ void draw_mark(vpImage<vpRGBa>& I, Mark mark, const vpImagePoint& p, const vpCol
       draw_segment(I, {p.get_v(), p.get_u() - h}, {p.get_v(), p.get_u() + h}, colour, thickness);
       break;
     case Mark::Circle:
-      if (inside(I, p, h + thickness)) vpImageDraw::drawCircle(I, p, std::max(1u, size / 2), colour, thickness);
+      if (inside(I, p, h + thickness))
+        vpImageDraw::drawCircle(I, p, std::max(1u, size / 2), colour, thickness);
       break;
     case Mark::Square: {
       const vpImagePoint a(p.get_v() - h, p.get_u() - h), b(p.get_v() - h, p.get_u() + h),
@@ -107,7 +110,8 @@ void draw_mark(vpImage<vpRGBa>& I, Mark mark, const vpImagePoint& p, const vpCol
       for (unsigned r = 1; r <= size / 2; ++r)
         if (inside(I, p, r + 1.0)) vpImageDraw::drawCircle(I, p, r, colour, 1);
       if (inside(I, p, 0.0))
-        I[static_cast<unsigned>(p.get_v())][static_cast<unsigned>(p.get_u())] = vpRGBa(colour.R, colour.G, colour.B);
+        I[static_cast<unsigned>(p.get_v())][static_cast<unsigned>(p.get_u())] =
+            vpRGBa(colour.R, colour.G, colour.B);
       break;
   }
 }
@@ -230,7 +234,8 @@ vpRect draw_legend(vpImage<vpRGBa>& I, const std::vector<LegendEntry>& entries,
   for (const LegendEntry& e : entries) {
     const vpImagePoint mark(v + row / 2.0, left + pad + 10.0);
     if (e.mark == Mark::Line)
-      draw_segment(I, {mark.get_v(), mark.get_u() - 9}, {mark.get_v(), mark.get_u() + 9}, e.colour, 2);
+      draw_segment(I, {mark.get_v(), mark.get_u() - 9}, {mark.get_v(), mark.get_u() + 9}, e.colour,
+                   2);
     else
       draw_mark(I, e.mark, mark, e.colour, 12, 2);
     draw_text(I, e.text, {v + 2, left + pad + mark_w}, vpColor::white);

@@ -54,8 +54,8 @@ void Progress::draw(const std::string& note) {
     const int filled = static_cast<int>(kWidth * done_ / total_);
     std::string bar(static_cast<std::size_t>(filled), '#');
     bar.resize(kWidth, '.');
-    std::fprintf(out_, "\r%s [%s] %3d %% (%zu/%zu)%s%s\033[K", label_.c_str(), bar.c_str(),
-                 percent, done_, total_, note.empty() ? "" : " ", note.c_str());
+    std::fprintf(out_, "\r%s [%s] %3d %% (%zu/%zu)%s%s\033[K", label_.c_str(), bar.c_str(), percent,
+                 done_, total_, note.empty() ? "" : " ", note.c_str());
   } else {
     std::fprintf(out_, "%s: %d %% (%zu of %zu)%s%s\n", label_.c_str(), percent, done_, total_,
                  note.empty() ? "" : " ", note.c_str());

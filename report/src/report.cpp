@@ -60,8 +60,8 @@ void prepare_folder(const std::string& dir) {
   std::error_code ec;
   fs::create_directories(dir, ec);
   if (ec || !fs::is_directory(dir))
-    throw Error("cannot create the report folder '" + dir + "': " +
-                (ec ? ec.message() : std::string("it is not a folder")));
+    throw Error("cannot create the report folder '" + dir +
+                "': " + (ec ? ec.message() : std::string("it is not a folder")));
   const fs::path probe = fs::path(dir) / ".vistask_write_check";
   {
     std::ofstream out(probe);
@@ -72,17 +72,26 @@ void prepare_folder(const std::string& dir) {
   fs::remove(probe, ec);
 }
 
-Report::Report(std::string dir, std::string title) : dir_(std::move(dir)), title_(std::move(title)) {
+Report::Report(std::string dir, std::string title)
+    : dir_(std::move(dir)), title_(std::move(title)) {
   prepare_folder(dir_);
 }
 
-std::string Report::path(const std::string& name) const { return (fs::path(dir_) / name).string(); }
+std::string Report::path(const std::string& name) const {
+  return (fs::path(dir_) / name).string();
+}
 
-void Report::result(const std::string& text) { result_ = text; }
+void Report::result(const std::string& text) {
+  result_ = text;
+}
 
-void Report::heading(const std::string& text) { blocks_.push_back("## " + text + "\n"); }
+void Report::heading(const std::string& text) {
+  blocks_.push_back("## " + text + "\n");
+}
 
-void Report::paragraph(const std::string& text) { blocks_.push_back(text + "\n"); }
+void Report::paragraph(const std::string& text) {
+  blocks_.push_back(text + "\n");
+}
 
 void Report::table(const std::vector<std::string>& header,
                    const std::vector<std::vector<std::string>>& rows) {
@@ -136,14 +145,13 @@ std::vector<Column> Report::trace(const vs::Trace& trace, const StageLog& log,
   const std::string stem = name.size() > 4 ? name.substr(0, name.size() - 4) : name;
   blocks_.push_back("- [" + name + "](" + md_target(name) + "): one row per step, " +
                     std::to_string(cols.size()) +
-                    " columns labelled term|camera|component [unit]; [" + stem +
-                    "_columns.csv](" + md_target(stem + "_columns.csv") +
-                    ") describes each column.\n");
+                    " columns labelled term|camera|component [unit]; [" + stem + "_columns.csv](" +
+                    md_target(stem + "_columns.csv") + ") describes each column.\n");
   return cols;
 }
 
-ErrorPlot Report::error_plot(const vs::Trace& trace, const StageLog& log,
-                             const std::string& title, const std::string& stem) {
+ErrorPlot Report::error_plot(const vs::Trace& trace, const StageLog& log, const std::string& title,
+                             const std::string& stem) {
   const fs::path p = fs::path(dir_) / stem;
   if (p.has_parent_path()) fs::create_directories(p.parent_path());
   const std::string sub = p.has_parent_path() ? p.parent_path().string() : dir_;
@@ -157,10 +165,12 @@ ErrorPlot Report::error_plot(const vs::Trace& trace, const StageLog& log,
     block += "![" + title + "](" + md_target(prefix + plot.image) + ")\n\n";
   else
     block += "(No plot image: " + plot.why_not + ".)\n\n";
-  block += "The RMS of the error rows per unit and step, with the stage changes (dashed) and "
-           "each stage's tolerances (dotted). [" +
-           prefix + plot.script + "](" + md_target(prefix + plot.script) + ") remakes it from its folder (`gnuplot " +
-           plot.script + "`) on [" + prefix + plot.data + "](" + md_target(prefix + plot.data) + ").\n";
+  block +=
+      "The RMS of the error rows per unit and step, with the stage changes (dashed) and "
+      "each stage's tolerances (dotted). [" +
+      prefix + plot.script + "](" + md_target(prefix + plot.script) +
+      ") remakes it from its folder (`gnuplot " + plot.script + "`) on [" + prefix + plot.data +
+      "](" + md_target(prefix + plot.data) + ").\n";
   blocks_.push_back(block);
   if (!plot.image.empty()) plot.image = prefix + plot.image;
   plot.data = prefix + plot.data;

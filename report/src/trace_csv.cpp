@@ -67,8 +67,8 @@ Layout layout(const vs::Trace& trace, const StageLog& log,
   L.first_error = L.columns.size();
   for (std::size_t i = 0; i < trace.size(); ++i)
     for (Column& c : step_error_columns(trace[i], log.span_of(i), cameras))
-      if (std::find(L.columns.begin() + static_cast<std::ptrdiff_t>(L.first_error),
-                    L.columns.end(), c) == L.columns.end())
+      if (std::find(L.columns.begin() + static_cast<std::ptrdiff_t>(L.first_error), L.columns.end(),
+                    c) == L.columns.end())
         L.columns.push_back(std::move(c));
   L.first_feature = L.columns.size();
   for (const auto& r : trace.rows())
@@ -83,10 +83,9 @@ Layout layout(const vs::Trace& trace, const StageLog& log,
 }
 
 std::string columns_path(const std::string& path) {
-  const std::string stem =
-      path.size() > 4 && path.compare(path.size() - 4, 4, ".csv") == 0
-          ? path.substr(0, path.size() - 4)
-          : path;
+  const std::string stem = path.size() > 4 && path.compare(path.size() - 4, 4, ".csv") == 0
+                               ? path.substr(0, path.size() - 4)
+                               : path;
   return stem + "_columns.csv";
 }
 
@@ -130,9 +129,9 @@ std::vector<Column> write_trace_csv(const vs::Trace& trace, const StageLog& log,
     for (unsigned k = 0; k < r.qdot.size(); ++k) cells[6 + L.nq + k] = num(r.qdot[k]);
     const std::vector<Column> errors = step_error_columns(r, span, cameras);
     for (std::size_t k = 0; k < errors.size(); ++k) {
-      const auto it = std::find(L.columns.begin() + static_cast<std::ptrdiff_t>(L.first_error),
-                                L.columns.begin() + static_cast<std::ptrdiff_t>(L.first_feature),
-                                errors[k]);
+      const auto it =
+          std::find(L.columns.begin() + static_cast<std::ptrdiff_t>(L.first_error),
+                    L.columns.begin() + static_cast<std::ptrdiff_t>(L.first_feature), errors[k]);
       cells[static_cast<std::size_t>(it - L.columns.begin())] = num(r.e[static_cast<unsigned>(k)]);
     }
     for (std::size_t c = 0; c < r.views.camera_count(); ++c)
