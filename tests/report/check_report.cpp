@@ -25,7 +25,9 @@ int fail(const std::string& why) {
   return 1;
 }
 
-bool is(const vpRGBa& p, const vpColor& c) { return p.R == c.R && p.G == c.G && p.B == c.B; }
+bool is(const vpRGBa& p, const vpColor& c) {
+  return p.R == c.R && p.G == c.G && p.B == c.B;
+}
 
 // Empty when the image has a legend, else why not.
 std::string legend_problem(const vpImage<vpRGBa>& I) {
@@ -79,8 +81,8 @@ int main(int argc, char** argv) {
 
   std::set<std::string> named, images;
   const std::regex link(R"((!?)\[[^\]]*\]\(([^)]+)\))");
-  for (auto it = std::sregex_iterator(page.begin(), page.end(), link);
-       it != std::sregex_iterator(); ++it) {
+  for (auto it = std::sregex_iterator(page.begin(), page.end(), link); it != std::sregex_iterator();
+       ++it) {
     std::string target = (*it)[2];
     for (std::size_t p; (p = target.find("%20")) != std::string::npos;) target.replace(p, 3, " ");
     named.insert(target);
@@ -90,7 +92,8 @@ int main(int argc, char** argv) {
   for (const std::string& f : named) {
     if (f.find("://") != std::string::npos || f.front() == '/')
       return fail("report.md names '" + f + "', which is not in the folder");
-    if (!fs::is_regular_file(dir / f)) return fail("report.md names '" + f + "', which is not there");
+    if (!fs::is_regular_file(dir / f))
+      return fail("report.md names '" + f + "', which is not there");
   }
   std::size_t pngs = 0;
   for (const std::string& f : images) {
