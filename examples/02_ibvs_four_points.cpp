@@ -12,6 +12,12 @@
 // EYEINHAND_CAMERA with the current interaction matrix. It stops when the squared error
 // sum in normalised coordinates falls below 1e-4. Run with a constant gain (0.5) and with
 // ViSP's adaptive gain lambda(0) = 4, lambda(inf) = 0.4, lambda'(0) = 30.
+// The report folder (--report, checked before the runs) holds report.md with a section per
+// gain: its stage, error plot, the camera's last view (the points rendered as discs) with
+// the points' trajectories and goals, and the labelled trace.
+//
+// Usage: 02_ibvs_four_points [--report DIR]
+// Exit status: 0, or 1 when the report folder cannot be written.
 
 #include <cmath>
 #include <cstdio>
@@ -24,8 +30,16 @@
 #include <visp3/core/vpPoint.h>
 #include <visp3/robot/vpSimulatorCamera.h>
 
+#include <CLI/CLI.hpp>
+
+#include <vistask/core/error.hpp>
+#include <vistask/report/overlay.hpp>
+#include <vistask/report/stage_log.hpp>
+#include <vistask/robots/cameras/image_renderer.hpp>
 #include <vistask/vs/interaction.hpp>
 #include <vistask/vs/servo_loop.hpp>
+
+#include "common/report_folder.hpp"
 
 using namespace vistask;
 
@@ -35,7 +49,31 @@ namespace {
 // tutorial in normalised coordinates: sum (x - x*)^2 < 1e-4 <=> rms_px < f sqrt(1e-4 / 8).
 const vpCameraParameters cam(800.0, 800.0, 320.0, 240.0);
 
-vs::StageResult servo(const std::optional<vs::AdaptiveGain>& adaptive) {
+// The camera's view of the points at wMc: discs of 1 cm facing it, on a blank background.
+vpImage<vpRGBa> render(const vpHomogeneousMatrix& wMc, const vpHomogeneousMatrix& wMo,
+                       const std::vector<vpPoint>& points) {
+  robots::Camera camera;
+  camera.name = "camera";
+  camera.intrinsics = cam;
+  camera.mount = robots::Mount::EyeInHand;  // the free-flying camera: e = c
+  std::vector<robots::DotMarker> dots;
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    robots::DotMarker d;
+    d.name = "p" + std::to_string(i);
+    d.center =
+        wMo * vpTranslationVector(points[i].get_oX(), points[i].get_oY(), points[i].get_oZ());
+    d.normal = wMc.getTranslationVector() - d.center;
+    d.radius_m = 0.01;
+    dots.push_back(d);
+  }
+  robots::ImageRenderer renderer;
+  vpImage<vpRGBa> I;
+  renderer.render(camera, wMc, dots, {}, std::nullopt, I);
+  return I;
+}
+
+vs::StageResult servo(const std::optional<vs::AdaptiveGain>& adaptive, const std::string& name,
+                      report::Report& rep) {
   const vpHomogeneousMatrix cdMo(0, 0, 0.75, 0, 0, 0);
   const vpHomogeneousMatrix cMo0(0.15, -0.1, 1., vpMath::rad(10), vpMath::rad(-10),
                                  vpMath::rad(50));
@@ -84,23 +122,59 @@ vs::StageResult servo(const std::optional<vs::AdaptiveGain>& adaptive) {
   params.source = vs::JacobianSource::Model;
   params.model.features = vs::eye_in_hand_points({cam}, depth);
   vs::ServoLoop loop(robot, observe, params);
-  return loop.run({"ibvs", task, cam.get_px() * std::sqrt(1e-4 / 8.0), 1000});
+  const auto log = std::make_shared<report::StageLog>();
+  loop.add_observer(log);
+  const vs::StageResult r = loop.run({"ibvs", task, cam.get_px() * std::sqrt(1e-4 / 8.0), 1000});
+
+  // Report: a section per gain, its files in a folder of the gain's name.
+  const std::string dir = adaptive ? "adaptive" : "constant";
+  rep.heading(name);
+  rep.stages(*log);
+  rep.error_plot(loop.trace(), *log, "IBVS, " + name, dir + "/error");
+  vpImage<vpRGBa> I = render(robot.getPosition(), wMo, points);
+  report::FeatureOverlay overlay;
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    points[i].track(cdMo);
+    overlay.tracked.push_back("p" + std::to_string(i));
+    overlay.desired.emplace_back("p" + std::to_string(i) + "*", pixel(points[i]));
+  }
+  report::draw_feature_overlay(I, loop.trace(), 0, overlay, "camera, " + name);
+  rep.image(dir + "/camera.png", I, name + ": the last view, the points' paths and their goals");
+  rep.trace(loop.trace(), *log, {"camera"}, dir + "/trace.csv");
+  return r;
 }
 
 }  // namespace
 
-int main() {
+int main(int argc, char** argv) {
+  CLI::App app{"Calibrated IBVS of four points through vistask (ViSP's tutorial-ibvs-4pts)"};
+  std::string report_dir = "report_02_ibvs_four_points";
+  app.add_option("--report", report_dir, "report folder");
+  CLI11_PARSE(app, argc, argv);
+  auto rep = examples::open_report("02_ibvs_four_points", report_dir,
+                                   "02_ibvs_four_points: calibrated IBVS of four points");
+  if (!rep) return 1;
+  std::string summary;
   // The adaptive gain is evaluated on the command before the gain (m/s, rad/s), as vpServo
   // does, so ViSP's (4, 0.4, 30) carries over although the task's error is in pixels.
   const vs::AdaptiveGain adaptive{4.0, 0.4, 30.0};
   for (const auto& [name, gain] :
        {std::pair<const char*, std::optional<vs::AdaptiveGain>>{"lambda = 0.5", std::nullopt},
         {"adaptive gain (4, 0.4, 30)", adaptive}}) {
-    const vs::StageResult r = servo(gain);
+    vs::StageResult r;
+    try {
+      r = servo(gain, name, *rep);
+    } catch (const Error& e) {
+      std::fprintf(stderr, "02_ibvs_four_points: %s\n", e.what());
+      return 1;
+    }
+    summary += (summary.empty() ? "" : "; ") + std::string(name) + ": " + vs::to_string(r.status) +
+               " after " + std::to_string(r.commands) + " iterations";
     std::printf(
         "02_ibvs_four_points, %-27s %-9s after %zu iterations, sum of squared errors %.3e\n", name,
         vs::to_string(r.status).c_str(), r.commands,
         r.e.sumSquare() / (cam.get_px() * cam.get_px()));
   }
-  return 0;
+  rep->result(summary);
+  return examples::finish_report("02_ibvs_four_points", *rep) ? 0 : 1;
 }

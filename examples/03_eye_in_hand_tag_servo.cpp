@@ -17,10 +17,13 @@
 // corner error at that pose then cancels at convergence. --goal model uses the exact
 // projection of the desired pose instead, and shows that error. The program prints the final corner
 // error (detected and noise-free) and the camera's pose error against the desired pose, and writes
-// a report folder per law (trace.csv, error.png, last.png with the corner trajectories).
+// a report folder (--report, checked before the run): report.md with a section per law (its
+// stage, error plot, last rendered image with the corner trajectories, labelled trace in
+// <law>/). A progress bar per law goes to stderr (plain lines when it is not a terminal).
 //
 // Usage: 03_eye_in_hand_tag_servo [--law ibvs|uvs|pbvs|all] [--goal taught|model]
 //          [--noise GREY] [--blur PX] [--corner-noise PX] [--report DIR] [--check PX MM DEG]
+// Exit status: 1 when --check fails or the report cannot be written, 0 otherwise.
 
 #include <algorithm>
 #include <array>
@@ -32,10 +35,8 @@
 #include <string>
 
 #include <visp3/core/vpImageConvert.h>
-#include <visp3/core/vpImageDraw.h>
 #include <visp3/core/vpMath.h>
 #include <visp3/core/vpVelocityTwistMatrix.h>
-#include <visp3/io/vpImageIo.h>
 #include <CLI/CLI.hpp>
 
 #include <vistask/core/error.hpp>
@@ -52,7 +53,11 @@
 #include <vistask/vs/interaction.hpp>
 #include <vistask/vs/servo_loop.hpp>
 
-#include "common/report.hpp"
+#include <vistask/report/overlay.hpp>
+#include <vistask/report/progress.hpp>
+#include <vistask/report/stage_log.hpp>
+
+#include "common/report_folder.hpp"
 
 using namespace vistask;
 
@@ -192,7 +197,7 @@ double pose_errors(const vpHomogeneousMatrix& a, const vpHomogeneousMatrix& b, d
   return 1e3 * d.getTranslationVector().frobeniusNorm();
 }
 
-Outcome run(const std::string& law, const Options& o) {
+Outcome run(const std::string& law, const Options& o, report::Report& rep) {
   auto kinematics = robots::viper850();
   Scene scene = make_scene();
   if (o.goal == "taught") teach_goal(scene, o, 40);
@@ -209,7 +214,6 @@ Outcome run(const std::string& law, const Options& o) {
   vpImage<unsigned char> I;
   vpHomogeneousMatrix cMt;  // last detected pose (detector's tag frame)
   std::array<vpImagePoint, 4> detected{};
-  std::vector<std::array<vpImagePoint, 4>> history;
   const vpCameraParameters& cam = scene.camera.intrinsics;
 
   // Render, detect, and fill the views: corners c0..c3.
@@ -220,7 +224,6 @@ Outcome run(const std::string& law, const Options& o) {
     corner_noise.apply(r.tags[0], cam, scene.tag.size_m);
     cMt = r.tags[0].cMt;
     detected = r.tags[0].corners_px;
-    history.push_back(detected);
     views = tasks::Views(1);
     for (int i = 0; i < 4; ++i) views[0].set("c" + std::to_string(i), detected[i]);
     return true;
@@ -266,7 +269,6 @@ Outcome run(const std::string& law, const Options& o) {
   }
 
   Outcome out;
-  vs::Trace trace;
   vs::Stage stage(law, task, 0.05, 300);
   if (law == "pbvs") {
     // The pose error e = (c*t_c, θu(c*R_c)) of the detected cMt against the taught c*Mt,
@@ -289,10 +291,15 @@ Outcome run(const std::string& law, const Options& o) {
         return true;
       },
       params);
+  const auto log = std::make_shared<report::StageLog>();
+  loop.add_observer(log);
+  report::Progress progress("03_eye_in_hand_tag_servo " + law, stage.max_iterations);
+  loop.add_observer(std::make_shared<report::ProgressObserver>(progress));
   const vs::StageResult r = loop.run(stage);
+  progress.finish(vs::to_string(r.status));
   out.status = vs::to_string(r.status);
   out.iterations = r.commands;
-  trace = loop.trace();
+  const vs::Trace& trace = loop.trace();
 
   // Errors at the end: detected corners, noise-free corners, and the camera pose.
   double sum = 0, sum_true = 0;
@@ -305,18 +312,29 @@ Outcome run(const std::string& law, const Options& o) {
   out.rms_true_px = std::sqrt(sum_true / 4);
   out.dt_mm = pose_errors(arm.wMe() * scene.camera.pose, scene.wMc_desired, out.dr_deg);
 
-  // Report: trace, error plot, last image with the corner trajectories and the goal.
-  const std::string dir = o.report + "/" + law;
-  examples::make_directory(dir);
-  trace.write_csv(dir + "/trace.csv");
-  examples::write_error_plot(trace, dir, "tag servo, " + law);
+  // Report: the stage, the plot, the last rendered image with the corner trajectories and
+  // the goal, the trace.
+  char text[200];
+  rep.heading(law);
+  std::snprintf(text, sizeof text,
+                "%s in %zu iterations: corners %.3f px (detected), %.3f px (true) from the goal; "
+                "camera %.2f mm, %.3f deg from the desired pose.",
+                out.status.c_str(), out.iterations, out.rms_detected_px, out.rms_true_px, out.dt_mm,
+                out.dr_deg);
+  rep.paragraph(text);
+  rep.stages(*log);
+  rep.error_plot(trace, *log, "tag servo, " + law, law + "/error");
   vpImage<vpRGBa> C;
   vpImageConvert::convert(I, C);
-  for (std::size_t k = 1; k < history.size(); ++k)
-    for (int i = 0; i < 4; ++i)
-      vpImageDraw::drawLine(C, history[k - 1][i], history[k][i], vpColor::red, 1);
-  for (int i = 0; i < 4; ++i) vpImageDraw::drawCross(C, scene.desired_px[i], 12, vpColor::green, 2);
-  vpImageIo::write(C, dir + "/last.png");
+  report::FeatureOverlay overlay;
+  for (int i = 0; i < 4; ++i) {
+    overlay.tracked.push_back("c" + std::to_string(i));
+    overlay.desired.emplace_back("c" + std::to_string(i) + "*", scene.desired_px[i]);
+  }
+  report::draw_feature_overlay(C, trace, 0, overlay, "camera wrist, " + law);
+  rep.image(law + "/last.png", C,
+            law + ": the last rendered image, the detected corners' paths and their goals");
+  rep.trace(trace, *log, {scene.camera.name}, law + "/trace.csv");
   return out;
 }
 
@@ -343,10 +361,21 @@ int main(int argc, char** argv) {
                  "and the camera within MM and DEG of the desired pose")
       ->expected(3);
   CLI11_PARSE(app, argc, argv);
+  auto rep = examples::open_report("03_eye_in_hand_tag_servo", o.report,
+                                   "03_eye_in_hand_tag_servo: servoing to a rendered AprilTag");
+  if (!rep) return 1;
   bool ok = true;
+  std::string summary;
   for (const std::string l : {"ibvs", "uvs", "pbvs"}) {
     if (law != "all" && law != l) continue;
-    const Outcome r = run(l, o);
+    Outcome r;
+    try {
+      r = run(l, o, *rep);
+    } catch (const vistask::Error& e) {
+      std::fprintf(stderr, "03_eye_in_hand_tag_servo: %s\n", e.what());
+      return 1;
+    }
+    summary += (summary.empty() ? "" : "; ") + l + " " + r.status;
     std::printf(
         "%-4s %-14s %3zu iterations | corners rms %.3f px detected, %.3f px true | "
         "camera pose error %.2f mm, %.3f deg\n",
@@ -356,7 +385,9 @@ int main(int argc, char** argv) {
       ok = ok && r.status == "Converged" && r.rms_true_px < bar[0] && r.dt_mm < bar[1] &&
            r.dr_deg < bar[2];
   }
-  std::printf("report in %s/\n", o.report.c_str());
+  if (bar.size() == 3) summary += std::string("; check ") + (ok ? "passed" : "FAILED");
+  rep->result(summary);
+  if (!examples::finish_report("03_eye_in_hand_tag_servo", *rep)) return 1;
   if (bar.size() == 3) std::printf("check: %s\n", ok ? "passed" : "FAILED");
   return ok ? 0 : 1;
 }

@@ -109,6 +109,7 @@ ErrorPlot write_error_plot(const vs::Trace& trace, const StageLog& log, const st
         << ", graph 1 nohead dt 2 lw 1 lc rgb '#606060'\n";
       g << "set label " << tag++ << ' ' << gp_quoted(s.stage.name) << " at " << s.first_step
         << ", graph 0.97 offset 0.6,0 left front textcolor rgb '#303030'\n";
+      int drawn = 0;  // tolerance labels of this stage, stacked upwards
       for (std::size_t k = 0; k < 4; ++k) {
         const tasks::Unit u = kUnits[k];
         const auto tol = s.stage.tolerance(u);
@@ -116,8 +117,8 @@ ErrorPlot write_error_plot(const vs::Trace& trace, const StageLog& log, const st
         g << "set arrow " << tag++ << " from " << s.first_step << ", " << *tol << " to " << end - 1
           << ", " << *tol << " nohead dt 3 lw 2 lc rgb '" << kUnitColours[k] << "'\n";
         g << "set label " << tag++ << ' ' << gp_quoted("tolerance " + tolerance_text(*tol, u))
-          << " at " << end - 1 << ", " << *tol << " right offset 0,0.7 front textcolor rgb '"
-          << kUnitColours[k] << "'\n";
+          << " at " << end - 1 << ", " << *tol << " right offset 0," << 0.7 + 1.2 * drawn++
+          << " front textcolor rgb '" << kUnitColours[k] << "'\n";
       }
     }
     std::string plots;

@@ -210,8 +210,8 @@ void draw_text(vpImage<vpRGBa>& I, const std::string& text, const vpImagePoint& 
   }
 }
 
-vpRect draw_legend(vpImage<vpRGBa>& I, const std::vector<LegendEntry>& entries,
-                   const std::string& title, Corner corner) {
+vpRect legend_box(const vpImage<vpRGBa>& I, const std::vector<LegendEntry>& entries,
+                  const std::string& title, Corner corner) {
   const double row = 20.0, pad = 6.0, mark_w = 28.0;
   double width = 0.0;
   for (const LegendEntry& e : entries) width = std::max(width, mark_w + text_size(e.text).get_u());
@@ -224,7 +224,14 @@ vpRect draw_legend(vpImage<vpRGBa>& I, const std::vector<LegendEntry>& entries,
   const bool bottom = corner == Corner::BottomLeft || corner == Corner::BottomRight;
   const double left = right ? I.getWidth() - 4.0 - width : 4.0;
   const double top = bottom ? I.getHeight() - 4.0 - height : 4.0;
-  const vpRect box(left, top, width, height);
+  return vpRect(left, top, width, height);
+}
+
+vpRect draw_legend(vpImage<vpRGBa>& I, const std::vector<LegendEntry>& entries,
+                   const std::string& title, Corner corner) {
+  const double row = 20.0, pad = 6.0, mark_w = 28.0;
+  const vpRect box = legend_box(I, entries, title, corner);
+  const double left = box.getLeft(), top = box.getTop();
   vpImageDraw::drawRectangle(I, box, legend_panel_colour(), true);
   double v = top + pad;
   if (!title.empty()) {
@@ -308,7 +315,23 @@ vpRect draw_feature_overlay(vpImage<vpRGBa>& I, const vs::Trace& trace, std::siz
     legend.push_back({Mark::Square, vpColor::white, "start"});
     legend.push_back({Mark::Circle, vpColor::white, "current (last step)"});
   }
-  return draw_legend(I, legend, caption, Corner::TopRight);
+  // The legend goes in the corner that hides the fewest observed points of the run (ties: top
+  // right, top left, bottom right, bottom left).
+  Corner best = Corner::TopRight;
+  std::size_t fewest = static_cast<std::size_t>(-1);
+  for (Corner c : {Corner::TopRight, Corner::TopLeft, Corner::BottomRight, Corner::BottomLeft}) {
+    // With a margin for the labels beside the points.
+    const vpRect tight = legend_box(I, legend, caption, c);
+    const vpRect box(tight.getLeft() - 40, tight.getTop() - 30, tight.getWidth() + 80,
+                     tight.getHeight() + 60);
+    std::size_t hidden = 0;
+    for (const auto& row : trace.rows())
+      if (camera < row.views.camera_count())
+        for (const auto& kv : row.views[camera].points()) hidden += box.isInside(kv.second);
+    for (const auto& d : o.desired) hidden += box.isInside(d.second);
+    if (hidden < fewest) fewest = hidden, best = c;
+  }
+  return draw_legend(I, legend, caption, best);
 }
 
 }  // namespace vistask::report

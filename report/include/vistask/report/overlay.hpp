@@ -58,6 +58,9 @@ void draw_segment(vpImage<vpRGBa>& I, vpImagePoint a, vpImagePoint b, const vpCo
 //! Where a legend goes.
 enum class Corner { TopLeft, TopRight, BottomLeft, BottomRight };
 
+//! The box draw_legend would draw.
+vpRect legend_box(const vpImage<vpRGBa>& I, const std::vector<LegendEntry>& entries,
+                  const std::string& title = {}, Corner corner = Corner::TopRight);
 //! Draws a legend box (the panel colour, a white title line if given, one line per entry with
 //! its mark) in a corner of the image; returns the box drawn.
 vpRect draw_legend(vpImage<vpRGBa>& I, const std::vector<LegendEntry>& entries,
@@ -79,7 +82,8 @@ struct FeatureOverlay {
 
 //! Draws the overlay from camera `camera` of the trace (its last observation, and the
 //! trajectories over every step), the labels, and a legend titled `caption` (each tracked
-//! feature's colour, target, start, current, line). Returns the legend's box.
+//! feature's colour, target, start, current, line) in the corner that hides the fewest of the
+//! run's observed points. Returns the legend's box.
 vpRect draw_feature_overlay(vpImage<vpRGBa>& I, const vs::Trace& trace, std::size_t camera,
                             const FeatureOverlay& overlay, const std::string& caption);
 
