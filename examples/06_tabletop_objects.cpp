@@ -9,27 +9,32 @@
 // to the detected object that overlaps it most (intersection over union); the program
 // prints, per object, the overlap, the centroid error against the centroid of the
 // object's visible points and the box size, then the spurious detections, and writes the
-// colour image with the detected objects outlined and numbered.
+// colour image with the detected objects outlined and numbered, with a legend, in a report
+// folder (--report, checked before the run) whose report.md holds the table of objects.
+// --out FILE.png writes the same image there too.
 //
-// Usage: 06_tabletop_objects [--seed N] [--reference] [--out FILE.png]
+// Usage: 06_tabletop_objects [--seed N] [--reference] [--report DIR] [--out FILE.png]
+// Exit status: 0, or 1 when the report folder or an image cannot be written.
 
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <iterator>
 #include <map>
+#include <optional>
 #include <string>
 #include <vector>
 
-#include <visp3/core/vpFont.h>
-#include <visp3/core/vpImageDraw.h>
-#include <visp3/io/vpImageIo.h>
 #include <CLI/CLI.hpp>
 
+#include <vistask/core/error.hpp>
 #include <vistask/perception/cloud.hpp>
 #include <vistask/perception/tabletop.hpp>
 #include <vistask/robots/rgbd/rgbd_sensor.hpp>
+#include <vistask/report/overlay.hpp>
 #include <vistask/robots/scenes/tabletop_scene.hpp>
+
+#include "common/report_folder.hpp"
 
 using namespace vistask;
 
@@ -97,14 +102,22 @@ void outline(vpImage<vpRGBa>& I, const std::vector<std::uint32_t>& pixels, const
   }
 }
 
-struct Report {
+struct Match {
   int matched{0}, expected{0}, spurious{0};
   double worst_centroid_mm{0.0};
+  //! The table's rows, for the report page.
+  std::vector<std::vector<std::string>> rows;
 };
 
-Report report(const char* name, const perception::TabletopResult& result,
-              const robots::TabletopScene& scene, const std::map<std::uint16_t, Truth>& truth) {
-  Report rep;
+std::string fmt(const char* f, double a, double b = 0, double c = 0) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, f, a, b, c);
+  return buf;
+}
+
+Match match(const char* name, const perception::TabletopResult& result,
+            const robots::TabletopScene& scene, const std::map<std::uint16_t, Truth>& truth) {
+  Match rep;
   std::printf("\n%s: %s, plane n = (%.3f, %.3f, %.3f), d = %.3f m, %zu inliers, %zu objects\n",
               name, perception::to_string(result.status).c_str(), result.plane.normal[0],
               result.plane.normal[1], result.plane.normal[2], result.plane.d, result.plane.inliers,
@@ -118,8 +131,14 @@ Report report(const char* name, const perception::TabletopResult& result,
     const std::size_t seen = it == truth.end() ? 0 : it->second.valid;
     std::printf("  %-3u %-8s %5.1f x %5.1f x %5.1f  %7zu", id, shape_name(solid->shape),
                 100 * solid->size[0], 100 * solid->size[1], 100 * solid->size[2], seen);
+    std::vector<std::string> row{std::to_string(id), shape_name(solid->shape),
+                                 fmt("%.1f x %.1f x %.1f", 100 * solid->size[0],
+                                     100 * solid->size[1], 100 * solid->size[2]),
+                                 std::to_string(seen)};
     if (seen == 0) {
       std::printf("  not in view\n");
+      row.insert(row.end(), {"-", "-", "not in view"});
+      rep.rows.push_back(row);
       continue;
     }
     int best = -1;
@@ -136,6 +155,8 @@ Report report(const char* name, const perception::TabletopResult& result,
     if (best < 0 || best_iou < 0.5) {
       std::printf(" %6.2f   missed%s\n", best_iou,
                   counted ? "" : " (below the bar: small or hidden)");
+      row.insert(row.end(), {fmt("%.2f", best_iou), "-", "missed"});
+      rep.rows.push_back(row);
       continue;
     }
     used[static_cast<std::size_t>(best)] = 1;
@@ -147,6 +168,8 @@ Report report(const char* name, const perception::TabletopResult& result,
     }
     std::printf(" %6.2f %7.1f  %5.1f x %5.1f x %5.1f   #%d\n", best_iou, dc, 100 * o.extents[0],
                 100 * o.extents[1], 100 * o.extents[2], best + 1);
+    row.insert(row.end(), {fmt("%.2f", best_iou), fmt("%.1f", dc), "#" + std::to_string(best + 1)});
+    rep.rows.push_back(row);
   }
   for (std::size_t k = 0; k < result.objects.size(); ++k) {
     if (used[k]) continue;
@@ -169,11 +192,15 @@ int main(int argc, char** argv) {
   CLI::App app{"Objects on a table from a simulated RGB-D frame"};
   unsigned seed = 1;
   bool reference = false;
-  std::string out = "tabletop_objects.png";
+  std::string out, report_dir = "report_06_tabletop_objects";
   app.add_option("--seed", seed, "seed of the random tabletop and of the depth noise");
   app.add_flag("--reference", reference, "also run PCL's textbook pipeline");
-  app.add_option("--out", out, "image with the detected objects outlined");
+  app.add_option("--report", report_dir, "report folder");
+  app.add_option("--out", out, "a copy of the report's image with the detected objects outlined");
   CLI11_PARSE(app, argc, argv);
+  auto rep = examples::open_report("06_tabletop_objects", report_dir,
+                                   "06_tabletop_objects: objects on a table from an RGB-D frame");
+  if (!rep) return 1;
 
   const robots::TabletopScene scene = robots::random_tabletop(seed);
   robots::RgbdSensorParams sp;
@@ -197,16 +224,17 @@ int main(int argc, char** argv) {
 
   perception::TabletopSegmenter segmenter(params);
   const perception::TabletopResult fast = segmenter.segment(cloud);
-  report("fast path", fast, scene, truth);
+  const Match fast_match = match("fast path", fast, scene, truth);
+  std::optional<Match> ref_match;
   if (reference) {
     const perception::TabletopResult ref = perception::segment_tabletop_pcl(cloud, params);
-    report("PCL reference", ref, scene, truth);
+    ref_match = match("PCL reference", ref, scene, truth);
   }
 
   vpImage<vpRGBa> I = frame.colour;
-  const vpFont font(20);
   const vpColor palette[] = {vpColor::red,  vpColor::green,  vpColor::blue,   vpColor::yellow,
                              vpColor::cyan, vpColor::purple, vpColor::orange, vpColor::white};
+  std::vector<report::LegendEntry> legend;
   for (std::size_t k = 0; k < fast.objects.size(); ++k) {
     const vpColor& colour = palette[k % 8];
     outline(I, fast.objects[k].pixels, colour);
@@ -214,12 +242,63 @@ int main(int argc, char** argv) {
     if (c[2] > 0) {
       const double u = frame.intrinsics.get_u0() + frame.intrinsics.get_px() * c[0] / c[2];
       const double v = frame.intrinsics.get_v0() + frame.intrinsics.get_py() * c[1] / c[2];
-      vpImageDraw::drawCross(I, vpImagePoint(v, u), 10, colour, 2);
-      font.drawText(I, "#" + std::to_string(k + 1), vpImagePoint(v - 24, u + 6), colour);
+      report::draw_mark(I, report::Mark::Cross, vpImagePoint(v, u), colour, 10, 2);
+      report::draw_text(I, "#" + std::to_string(k + 1), vpImagePoint(v - 22, u + 6), colour);
     }
+    legend.push_back({report::Mark::Square, colour,
+                      "#" + std::to_string(k + 1) + ": " +
+                          std::to_string(fast.objects[k].pixels.size()) + " pixels"});
   }
-  vpImageIo::write(I, out);
-  std::printf("\nimage: %s (fast path's objects outlined, crosses at their top points)\n",
-              out.c_str());
-  return 0;
+  legend.push_back({report::Mark::Cross, vpColor::white, "top point"});
+  // The legend in the corner that hides the fewest of the objects' pixels.
+  const std::string title = "fast path's objects (outline)";
+  report::Corner corner = report::Corner::TopLeft;
+  std::size_t fewest = static_cast<std::size_t>(-1);
+  for (report::Corner c : {report::Corner::TopLeft, report::Corner::TopRight,
+                           report::Corner::BottomLeft, report::Corner::BottomRight}) {
+    const vpRect box = report::legend_box(I, legend, title, c);
+    std::size_t hidden = 0;
+    for (const auto& o : fast.objects)
+      for (const auto k : o.pixels)
+        hidden += box.isInside(vpImagePoint(k / I.getWidth(), k % I.getWidth()));
+    if (hidden < fewest) fewest = hidden, corner = c;
+  }
+  report::draw_legend(I, legend, title, corner);
+
+  try {
+    char text[400];
+    std::snprintf(text, sizeof text,
+                  "fast path: %d of %d objects (>= 4 cm, >= 200 points) found with IoU >= 0.8, "
+                  "worst centroid error %.1f mm, %d spurious",
+                  fast_match.matched, fast_match.expected, fast_match.worst_centroid_mm,
+                  fast_match.spurious);
+    rep->result(text);
+    std::snprintf(text, sizeof text,
+                  "A seeded random tabletop (seed %u) seen by the simulated Kinect, segmented by "
+                  "the fast path%s. Each ground-truth object is matched to the detection that "
+                  "overlaps it most (IoU); dc is the centroid error against its visible points.",
+                  seed, reference ? " and by PCL's textbook pipeline" : "");
+    rep->paragraph(text);
+    const std::vector<std::string> header{"id", "shape", "size [cm]", "pixels", "IoU",
+                                          "dc [mm]", "detection"};
+    rep->heading("Fast path");
+    rep->table(header, fast_match.rows);
+    if (ref_match) {
+      rep->heading("PCL reference");
+      rep->table(header, ref_match->rows);
+    }
+    rep->heading("Image");
+    rep->image("objects.png", I,
+               "the sensor's colour image with the fast path's objects outlined and numbered, "
+               "crosses at their top points");
+    if (!out.empty()) {
+      report::write_image(I, out);
+      std::printf("\nimage: %s (fast path's objects outlined, crosses at their top points)\n",
+                  out.c_str());
+    }
+  } catch (const Error& e) {
+    std::fprintf(stderr, "06_tabletop_objects: %s\n", e.what());
+    return 1;
+  }
+  return examples::finish_report("06_tabletop_objects", *rep) ? 0 : 1;
 }

@@ -178,20 +178,25 @@ ErrorPlot Report::error_plot(const vs::Trace& trace, const StageLog& log, const 
   return plot;
 }
 
+void write_image(const vpImage<vpRGBa>& I, const std::string& path) {
+  const fs::path p(path);
+  std::error_code ec;
+  // An older file is removed first, so that it cannot pass for the new one.
+  if (fs::is_regular_file(p, ec)) fs::remove(p, ec);
+  try {
+    vpImageIo::write(I, path);
+  } catch (const std::exception& e) {
+    throw Error("cannot write the image '" + path + "': " + e.what());
+  }
+  if (!fs::is_regular_file(p, ec) || fs::file_size(p, ec) == 0)
+    throw Error("cannot write the image '" + path + "'");
+}
+
 void Report::image(const std::string& name, const vpImage<vpRGBa>& I, const std::string& caption) {
   const fs::path p = fs::path(dir_) / name;
   std::error_code ec;
   if (p.has_parent_path()) fs::create_directories(p.parent_path(), ec);
-  // ViSP's writers do not always throw when the file cannot be made: the file is checked
-  // (an older one removed first, so that it cannot pass for the new one).
-  if (fs::is_regular_file(p, ec)) fs::remove(p, ec);
-  try {
-    vpImageIo::write(I, p.string());
-  } catch (const std::exception& e) {
-    throw Error("cannot write the image '" + p.string() + "': " + e.what());
-  }
-  if (!fs::is_regular_file(p, ec) || fs::file_size(p, ec) == 0)
-    throw Error("cannot write the image '" + p.string() + "'");
+  write_image(I, p.string());
   blocks_.push_back("![" + caption + "](" + md_target(name) + ")\n\n*" + caption + "*\n");
 }
 

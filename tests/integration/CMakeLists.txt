@@ -22,7 +22,7 @@ endif()
 # Example 06 on one seeded scene: every object found, nothing spurious, by both paths.
 if(TARGET 06_tabletop_objects)
   add_test(NAME example_06_tabletop_objects
-           COMMAND 06_tabletop_objects --seed 2 --reference --out ${CMAKE_CURRENT_BINARY_DIR}/tabletop_objects.png)
+           COMMAND 06_tabletop_objects --seed 2 --reference --report ${CMAKE_CURRENT_BINARY_DIR}/report_06)
   set_tests_properties(example_06_tabletop_objects PROPERTIES
     PASS_REGULAR_EXPRESSION "fast path: Ok.*8 of 8 objects [^\n]* 0 spurious.*PCL reference: Ok.*8 of 8 objects [^\n]* 0 spurious")
 endif()

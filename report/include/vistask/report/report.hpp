@@ -27,6 +27,11 @@ namespace vistask::report {
 //! in the report folder 'DIR': ...".
 void prepare_folder(const std::string& dir);
 
+//! Writes an image to `path` (PNG, or the format its extension names) and checks that the
+//! file is there: ViSP's writers do not always throw when it cannot be made. Throws
+//! vistask::Error naming the file.
+void write_image(const vpImage<vpRGBa>& I, const std::string& path);
+
 class Report {
  public:
   //! Prepares the folder (prepare_folder; throws vistask::Error) for a page titled `title`.
