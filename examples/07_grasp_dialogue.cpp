@@ -12,9 +12,12 @@
 // eye-to-hand cameras and 0.1 px of noise. "confirm" is a waiting state: the arm holds
 // still until an event arrives. The user is scripted here (--answers, one answer each time
 // the robot asks, posted a few steps after it starts waiting); a real front end posts the
-// events of a gesture or a click the same way, between steps. Each transition is printed.
+// events of a gesture or a click the same way, between steps. Each transition is printed,
+// and the report folder (--report, checked before the run) holds report.md with the
+// transitions, the stages run, the error plot, both cameras' rendered views and the trace.
 //
-// Usage: 07_grasp_dialogue [--answers no,yes] [--seed N]
+// Usage: 07_grasp_dialogue [--answers no,yes] [--seed N] [--report DIR]
+// Exit status: 0 grasped, 1 not, or the report folder cannot be written.
 
 #include <cstdio>
 #include <memory>
@@ -24,9 +27,15 @@
 
 #include <CLI/CLI.hpp>
 
+#include <vistask/core/error.hpp>
+#include <vistask/report/overlay.hpp>
+#include <vistask/report/stage_log.hpp>
 #include <vistask/robots/arms/simulated_arm.hpp>
 #include <vistask/robots/scenes/hexagon_scene.hpp>
 #include <vistask/vs/state_machine.hpp>
+
+#include "common/hexagon_render.hpp"
+#include "common/report_folder.hpp"
 
 using namespace vistask;
 
@@ -34,9 +43,14 @@ int main(int argc, char** argv) {
   CLI::App app{"The hexagon grasp as a dialogue of stages and events"};
   std::string answers = "no,yes";
   unsigned seed = 1;
+  std::string report_dir = "report_07_grasp_dialogue";
   app.add_option("--answers", answers, "the user's answers, in order (yes / no)");
   app.add_option("--seed", seed, "seed of the pixel noise");
+  app.add_option("--report", report_dir, "report folder");
   CLI11_PARSE(app, argc, argv);
+  auto rep = examples::open_report("07_grasp_dialogue", report_dir,
+                                   "07_grasp_dialogue: the hexagon grasp as a dialogue");
+  if (!rep) return 1;
   std::vector<std::string> script;
   std::stringstream list(answers);
   for (std::string a; std::getline(list, a, ',');) script.push_back(a);
@@ -62,6 +76,8 @@ int main(int argc, char** argv) {
         return true;
       },
       params);
+  const auto log = std::make_shared<report::StageLog>();
+  loop.add_observer(log);
 
   vs::StateMachine dialogue;
   dialogue.moving("approach", {"approach", scene.approach_task(), 2.0, 300})
@@ -79,6 +95,7 @@ int main(int argc, char** argv) {
   dialogue.start("approach");
 
   std::size_t answered = 0, waited = 0, steps = 0;
+  std::vector<std::vector<std::string>> transitions;
   while (!dialogue.finished() && steps < 3000) {
     // The scripted user answers 10 steps (0.4 s) after the robot starts asking.
     if (dialogue.current() == "confirm" && ++waited == 10) {
@@ -90,9 +107,13 @@ int main(int argc, char** argv) {
     const vs::StateMachine::StepResult r = dialogue.step(loop);
     ++steps;
     if (r.transition) {
-      const char* how = r.stage_result ? vs::to_string(r.stage_result->status).c_str() : "";
+      const std::string how = r.stage_result ? vs::to_string(r.stage_result->status) : "";
       std::printf("%6.2f s  %-8s --%s--> %-8s %s\n", loop.time(), r.transition->from.c_str(),
-                  r.transition->trigger.c_str(), r.transition->to.c_str(), how);
+                  r.transition->trigger.c_str(), r.transition->to.c_str(), how.c_str());
+      char t[32];
+      std::snprintf(t, sizeof t, "%.2f", loop.time());
+      transitions.push_back(
+          {t, r.transition->from, r.transition->trigger, r.transition->to, how});
       if (r.transition->to == "confirm")
         std::printf("  robot: at the pre-grasp pose, gripper points within %.1f mm of it; grasp?\n",
                     1e3 * scene.approach_error_m(arm.wMe()));
@@ -102,5 +123,41 @@ int main(int argc, char** argv) {
   std::printf(
       "07_grasp_dialogue: %s after %zu steps; gripper points within %.2f mm of their grasp goals\n",
       dialogue.current().c_str(), steps, 1e3 * scene.gripper_error_m(arm.wMe()));
+
+  // Report: the transitions, the stages run, the plot, the cameras, the trace.
+  try {
+    char text[200];
+    std::snprintf(text, sizeof text,
+                  "%s after %zu steps; gripper points within %.2f mm of their grasp goals",
+                  dialogue.current().c_str(), steps, 1e3 * scene.gripper_error_m(arm.wMe()));
+    rep->result(text);
+    rep->paragraph("The user's answers: " + answers + " (seed " + std::to_string(seed) + ").");
+    rep->heading("Transitions");
+    rep->table({"time [s]", "from", "trigger", "to", "stage status"}, transitions);
+    rep->heading("Stages run");
+    rep->stages(*log);
+    rep->heading("Error");
+    rep->error_plot(loop.trace(), *log, "07: the grasp dialogue");
+    rep->heading("Cameras");
+    std::vector<std::string> cameras;
+    for (std::size_t c = 0; c < scene.rig.size(); ++c) cameras.push_back(scene.rig.camera(c).name);
+    report::FeatureOverlay overlay;
+    overlay.tracked = {"p1", "p2", "p3", "p4"};
+    overlay.targets = {"p5", "p6", "p5_pre", "p6_pre"};
+    overlay.lines = {{"h1", "h2"}, {"h3", "h4"}};
+    for (std::size_t c = 0; c < scene.rig.size(); ++c) {
+      vpImage<vpRGBa> I = examples::render_hexagon_view(scene, c, arm.wMe());
+      report::draw_feature_overlay(I, loop.trace(), c, overlay, "camera " + cameras[c]);
+      rep->image("camera_" + cameras[c] + ".png", I,
+                 "camera " + cameras[c] + " at the end: the gripper markers' trajectories over "
+                 "every stage, the targets and the bar's edge lines");
+    }
+    rep->heading("Data");
+    rep->trace(loop.trace(), *log, cameras);
+  } catch (const Error& e) {
+    std::fprintf(stderr, "07_grasp_dialogue: %s\n", e.what());
+    return 1;
+  }
+  if (!examples::finish_report("07_grasp_dialogue", *rep)) return 1;
   return done ? 0 : 1;
 }
