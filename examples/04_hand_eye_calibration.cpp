@@ -15,7 +15,13 @@
 // perturbed by Gaussian noise of --noise px before the tag pose is re-estimated from them
 // (vpPose, virtual visual servoing): that is the "image noise" of the error tables.
 //
+// The report folder (--report, checked before the run) holds report.md with the errors, the
+// last calibration view of each set-up (true and detected corners), and with --table the
+// tables; --table shows its progress on stderr (a bar on a terminal, plain lines otherwise).
+//
 //   04_hand_eye_calibration [--noise 0.3] [--poses 12] [--seed 1] [--table] [--trials 5]
+//                           [--report DIR]
+// Exit status: 0, or 1 when too few poses are kept or the report cannot be written.
 
 #include <array>
 #include <cmath>
@@ -43,7 +49,10 @@
 #include <vistask/robots/cameras/render_scene.hpp>
 #include <vistask/robots/scenes/hexagon_scene.hpp>
 
+#include <vistask/report/progress.hpp>
+
 #include "common/hand_eye_bench.hpp"
+#include "common/report_folder.hpp"
 
 using namespace vistask;
 
@@ -72,11 +81,16 @@ void print_refinement(const char* who, const perception::HandEyeRefinement& r) {
 
 // The closed forms (vpHandEyeCalibration, Shah), then, with `refine`, the reprojection
 // refinement started from them.
-RunResult run(double noise_px, unsigned poses, unsigned seed, bool verbose, bool refine = true) {
+RunResult run(double noise_px, unsigned poses, unsigned seed, bool verbose, bool refine = true,
+              report::Report* page = nullptr) {
   RunResult out;
   {
     Bench bench(robots::Mount::EyeInHand, noise_px, seed);
     const auto data = collect(bench, poses, seed);
+    if (page)
+      page->image("eye_in_hand.png", bench.report_view("eye-in-hand, last view"),
+                  "eye-in-hand: the last calibration view (rendered without noise), the board's "
+                  "corners by the true model and as detected");
     vpHomogeneousMatrix eMc = perception::calibrate_eye_in_hand(data.samples);
     if (verbose) {
       const Errors e = compare(eMc, bench.eMc());
@@ -112,6 +126,10 @@ RunResult run(double noise_px, unsigned poses, unsigned seed, bool verbose, bool
   {
     Bench bench(robots::Mount::EyeToHand, noise_px, seed);
     const auto data = collect(bench, poses, seed);
+    if (page)
+      page->image("eye_to_hand.png", bench.report_view("eye-to-hand, last view"),
+                  "eye-to-hand: the last calibration view (rendered without noise), the board's "
+                  "corners by the true model and as detected");
     perception::EyeToHandResult r = perception::calibrate_eye_to_hand(data.samples);
     if (verbose) {
       const Errors e = compare(r.wMc, bench.wMc());
@@ -143,15 +161,17 @@ RunResult run(double noise_px, unsigned poses, unsigned seed, bool verbose, bool
 }
 
 // Mean and maximum over seeds 1..trials of one table row.
-void table_row(const char* label, double noise_px, unsigned poses, unsigned trials,
-               bool refine = true) {
+std::string table_row(const char* label, double noise_px, unsigned poses, unsigned trials,
+                      report::Progress& progress, bool refine = true) {
   double s[6] = {0}, m[6] = {0};
   unsigned refused = 0;
   for (unsigned seed = 1; seed <= trials; ++seed) {
     RunResult r;
     try {
       r = run(noise_px, poses, seed, false, refine);
+      progress.advance();
     } catch (const vistask::Error&) {  // too few poses kept
+      progress.advance();
       ++refused;
       continue;
     }
@@ -166,11 +186,15 @@ void table_row(const char* label, double noise_px, unsigned poses, unsigned tria
   }
   const unsigned ok = trials - refused;
   for (double& x : s) x /= ok > 0 ? ok : 1;
-  std::printf(
+  char line[400];
+  std::snprintf(
+      line, sizeof line,
       "| %s (%u/%u runs) | %.3f / %.3f | %.4f / %.4f | %.3f / %.3f | %.4f / %.4f | %.3f / %.3f | "
       "%.4f / %.4f |\n",
       label, ok, trials, s[0], m[0], s[1], m[1], s[2], m[2], s[3], m[3], s[4], m[4], s[5], m[5]);
+  std::fputs(line, stdout);
   std::fflush(stdout);
+  return line;
 }
 
 }  // namespace
@@ -186,39 +210,68 @@ int main(int argc, char** argv) {
   app.add_option("--seed", seed, "Seed of the poses and the noise");
   app.add_flag("--table", table, "Print the error tables of docs/performance.md");
   app.add_option("--trials", trials, "Seeds 1..trials per table row")->check(CLI::Range(1u, 100u));
+  std::string report_dir = "report_04_hand_eye_calibration";
+  app.add_option("--report", report_dir, "report folder");
   CLI11_PARSE(app, argc, argv);
+  auto rep = examples::open_report("04_hand_eye_calibration", report_dir,
+                                   "04_hand_eye_calibration: hand-eye calibration of a Viper850");
 
+  if (!rep) return 1;
   try {
     if (!table) {
       std::printf("Viper850, tag 36h11 of %.2f m, corner noise %.2f px, %u poses, seed %u\n",
                   tag_size, noise_px, poses, seed);
-      run(noise_px, poses, seed, true);
-      return 0;
+      const RunResult r = run(noise_px, poses, seed, true, true, &*rep);
+      char text[400];
+      std::snprintf(
+          text, sizeof text,
+          "eye-in-hand eMc within %.3f mm, %.4f deg; eye-to-hand wMc within %.3f mm, "
+          "%.4f deg, eMt within %.3f mm, %.4f deg (refined, %u poses, %.2f px of "
+          "corner noise, seed %u)",
+          r.eye_in_hand_eMc.translation_m * 1e3, vpMath::deg(r.eye_in_hand_eMc.rotation_rad),
+          r.eye_to_hand_wMc.translation_m * 1e3, vpMath::deg(r.eye_to_hand_wMc.rotation_rad),
+          r.eye_to_hand_eMt.translation_m * 1e3, vpMath::deg(r.eye_to_hand_eMt.rotation_rad), poses,
+          noise_px, seed);
+      rep->result(text);
+      return examples::finish_report("04_hand_eye_calibration", *rep) ? 0 : 1;
     }
+    report::Progress progress("04_hand_eye_calibration --table", 10 * trials);
+    std::string tables;
     const char* header =
         "| %s | eye-in-hand eMc [mm] | eMc [deg] | eye-to-hand wMc [mm] | wMc [deg] | eMt [mm] | "
         "eMt [deg] |\n"
         "|---|---|---|---|---|---|---|\n";
-    std::printf("Error versus corner noise, 12 poses, refined (mean / max over seeds 1..%u)\n\n",
-                trials);
-    std::printf(header, "noise [px]");
+    // Each line goes to stdout and to the report's page.
+    auto say = [&tables](const char* fmt, auto... args) {
+      char line[400];
+      std::snprintf(line, sizeof line, fmt, args...);
+      std::fputs(line, stdout);
+      tables += line;
+    };
+    say("Error versus corner noise, 12 poses, refined (mean / max over seeds 1..%u)\n\n", trials);
+    say(header, "noise [px]");
     for (double n : {0.0, 0.3, 1.0}) {
       char label[32];
       std::snprintf(label, sizeof label, "%.1f", n);
-      table_row(label, n, 12, trials);
+      tables += table_row(label, n, 12, trials, progress);
     }
-    std::printf("\nError versus number of poses, 0.3 px (mean / max over seeds 1..%u)\n\n", trials);
-    std::printf(header, "poses");
-    for (unsigned k : {5u, 8u, 12u, 15u}) table_row(std::to_string(k).c_str(), 0.3, k, trials);
-    std::printf(
-        "\nThe closed forms alone (no refinement), 12 poses (mean / max over seeds 1..%u)\n\n",
+    say("\nError versus number of poses, 0.3 px (mean / max over seeds 1..%u)\n\n", trials);
+    say(header, "poses");
+    for (unsigned k : {5u, 8u, 12u, 15u})
+      tables += table_row(std::to_string(k).c_str(), 0.3, k, trials, progress);
+    say("\nThe closed forms alone (no refinement), 12 poses (mean / max over seeds 1..%u)\n\n",
         trials);
-    std::printf(header, "noise [px]");
+    say(header, "noise [px]");
     for (double n : {0.0, 0.3, 1.0}) {
       char label[32];
       std::snprintf(label, sizeof label, "%.1f", n);
-      table_row(label, n, 12, trials, false);
+      tables += table_row(label, n, 12, trials, progress, false);
     }
+    progress.finish();
+    rep->result("the error tables of docs/performance.md, " + std::to_string(trials) +
+                " seeds per row");
+    rep->paragraph(tables);
+    if (!examples::finish_report("04_hand_eye_calibration", *rep)) return 1;
   } catch (const vistask::Error& e) {
     std::fprintf(stderr, "error: %s\n", e.what());
     return 1;

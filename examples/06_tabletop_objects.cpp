@@ -30,8 +30,8 @@
 #include <vistask/core/error.hpp>
 #include <vistask/perception/cloud.hpp>
 #include <vistask/perception/tabletop.hpp>
-#include <vistask/robots/rgbd/rgbd_sensor.hpp>
 #include <vistask/report/overlay.hpp>
+#include <vistask/robots/rgbd/rgbd_sensor.hpp>
 #include <vistask/robots/scenes/tabletop_scene.hpp>
 
 #include "common/report_folder.hpp"
@@ -131,10 +131,10 @@ Match match(const char* name, const perception::TabletopResult& result,
     const std::size_t seen = it == truth.end() ? 0 : it->second.valid;
     std::printf("  %-3u %-8s %5.1f x %5.1f x %5.1f  %7zu", id, shape_name(solid->shape),
                 100 * solid->size[0], 100 * solid->size[1], 100 * solid->size[2], seen);
-    std::vector<std::string> row{std::to_string(id), shape_name(solid->shape),
-                                 fmt("%.1f x %.1f x %.1f", 100 * solid->size[0],
-                                     100 * solid->size[1], 100 * solid->size[2]),
-                                 std::to_string(seen)};
+    std::vector<std::string> row{
+        std::to_string(id), shape_name(solid->shape),
+        fmt("%.1f x %.1f x %.1f", 100 * solid->size[0], 100 * solid->size[1], 100 * solid->size[2]),
+        std::to_string(seen)};
     if (seen == 0) {
       std::printf("  not in view\n");
       row.insert(row.end(), {"-", "-", "not in view"});
@@ -279,8 +279,8 @@ int main(int argc, char** argv) {
                   "overlaps it most (IoU); dc is the centroid error against its visible points.",
                   seed, reference ? " and by PCL's textbook pipeline" : "");
     rep->paragraph(text);
-    const std::vector<std::string> header{"id", "shape", "size [cm]", "pixels", "IoU",
-                                          "dc [mm]", "detection"};
+    const std::vector<std::string> header{"id",  "shape",   "size [cm]", "pixels",
+                                          "IoU", "dc [mm]", "detection"};
     rep->heading("Fast path");
     rep->table(header, fast_match.rows);
     if (ref_match) {

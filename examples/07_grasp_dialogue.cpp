@@ -112,8 +112,7 @@ int main(int argc, char** argv) {
                   r.transition->trigger.c_str(), r.transition->to.c_str(), how.c_str());
       char t[32];
       std::snprintf(t, sizeof t, "%.2f", loop.time());
-      transitions.push_back(
-          {t, r.transition->from, r.transition->trigger, r.transition->to, how});
+      transitions.push_back({t, r.transition->from, r.transition->trigger, r.transition->to, how});
       if (r.transition->to == "confirm")
         std::printf("  robot: at the pre-grasp pose, gripper points within %.1f mm of it; grasp?\n",
                     1e3 * scene.approach_error_m(arm.wMe()));
@@ -149,8 +148,9 @@ int main(int argc, char** argv) {
       vpImage<vpRGBa> I = examples::render_hexagon_view(scene, c, arm.wMe());
       report::draw_feature_overlay(I, loop.trace(), c, overlay, "camera " + cameras[c]);
       rep->image("camera_" + cameras[c] + ".png", I,
-                 "camera " + cameras[c] + " at the end: the gripper markers' trajectories over "
-                 "every stage, the targets and the bar's edge lines");
+                 "camera " + cameras[c] +
+                     " at the end: the gripper markers' trajectories over "
+                     "every stage, the targets and the bar's edge lines");
     }
     rep->heading("Data");
     rep->trace(loop.trace(), *log, cameras);

@@ -7,12 +7,14 @@
 // examples/common/pointing_world.hpp); everything else is the library: the One Euro filter,
 // the gesture machine, the selection through the cloud's octree, and the dialogue of
 // composed image tasks run by Broyden UVS in a stereo eye-to-hand rig. Each transition of
-// the dialogue is printed with its cause; --report DIR writes the timeline, a per-cycle
-// trace and the sensor's images at each selection and each question
+// the dialogue is printed with its cause; the report (--report DIR) has report.md, the timeline, a
+// per-cycle trace and the sensor's images at each selection and each question
 // (examples/common/pointing_report.hpp).
 //
 // Usage: 08_pointing_pick_and_place [--arm wam|jaco|viper850] [--line] [--no-feedback]
 //                                   [--seed N] [--objects N] [--report DIR]
+// The report folder (report_08_pointing_pick_and_place by default) is checked before the run.
+// Exit status: 0 every object placed, 1 otherwise or when the report cannot be written.
 
 #include <cstdio>
 #include <optional>
@@ -38,7 +40,7 @@ int main(int argc, char** argv) {
   examples::PointingWorldParams wp;
   bool line = false, no_feedback = false;
   int moves = 2;
-  std::string report_dir;
+  std::string report_dir = "report_08_pointing_pick_and_place";
   app.add_option("--arm", wp.scene.arm, "wam, jaco or viper850");
   app.add_flag("--line", line, "objects on a line from the person (else spread)");
   app.add_flag("--no-feedback", no_feedback, "pick the first interpretation (no confirmation)");
@@ -56,11 +58,12 @@ int main(int argc, char** argv) {
   gp.up_k = world.wMk_estimated.getRotationMatrix().inverse() * vpTranslationVector(0, 0, 1);
   GestureRecognizer gestures(gp);
   std::optional<examples::PointingReport> report;
+  std::string report_error;  // the first error of the report during the run
   try {
-    if (!report_dir.empty()) report.emplace(report_dir, world, gp.user);
+    report.emplace(report_dir, "08_pointing_pick_and_place", world, gp.user);
   } catch (const Error& e) {
     std::fprintf(stderr, "08_pointing_pick_and_place: %s\n", e.what());
-    return 2;
+    return 1;
   }
   PointingSelector selector;
   Skeleton skeleton;
@@ -68,7 +71,11 @@ int main(int argc, char** argv) {
   hooks.select = [&](const PointingRay& ray_k, SelectPurpose purpose) {
     selector.update(world.cloud(), world.wMk_estimated, &skeleton);
     const Selection s = selector.select(ray_k, purpose);
-    if (report) report->on_selection(ray_k, purpose, s, skeleton);
+    try {
+      if (report) report->on_selection(ray_k, purpose, s, skeleton);
+    } catch (const Error& e) {  // an image not written: the run stops after this cycle
+      if (report_error.empty()) report_error = e.what();
+    }
     return s;
   };
   hooks.close_gripper = [&] { return world.close_gripper(); };
@@ -89,7 +96,12 @@ int main(int argc, char** argv) {
     skeleton = filter.filter(world.skeleton());
     const std::vector<GestureEvent> events = gestures.update(skeleton);
     dialogue.step(world.loop, events);
-    if (report) report->on_cycle(dialogue, skeleton, events);
+    try {
+      if (report) report->on_cycle(dialogue, skeleton, events);
+    } catch (const Error& e) {
+      if (report_error.empty()) report_error = e.what();
+    }
+    if (!report_error.empty()) break;
     for (; printed < dialogue.history().size(); ++printed) {
       const auto& h = dialogue.history()[printed];
       std::printf("%7.2f s  %-12s --%s--> %s%s\n", h.time, h.from.c_str(), h.trigger.c_str(),
@@ -104,6 +116,14 @@ int main(int argc, char** argv) {
     ok += r.success;
   }
   std::printf("08_pointing_pick_and_place: %d of %d placed\n", ok, moves);
-  if (report) std::printf("report: %s (%zu images)\n", report_dir.c_str(), report->write(dialogue));
+  try {
+    if (!report_error.empty()) throw Error(report_error);
+    const std::string page = report->write(
+        dialogue, std::to_string(ok) + " of " + std::to_string(moves) + " objects placed");
+    std::printf("report: %s (%zu images)\n", page.c_str(), report->images());
+  } catch (const Error& e) {
+    std::fprintf(stderr, "08_pointing_pick_and_place: %s\n", e.what());
+    return 1;
+  }
   return ok == moves ? 0 : 1;
 }

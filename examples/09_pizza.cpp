@@ -12,6 +12,9 @@
 // 18 cm box 12 cm high, and the hand opens to 16 cm (a Barrett hand opens wider).
 //
 // Usage: 09_pizza [--arm wam|jaco|viper850] [--ingredients N] [--seed N] [--report DIR]
+// The report folder (report_09_pizza by default: report.md, the timeline, the trace and the
+// images of examples/common/pointing_report.hpp) is checked before the run.
+// Exit status: 0 the pizza made, 1 otherwise or when the report cannot be written.
 
 #include <cstdio>
 #include <optional>
@@ -66,7 +69,7 @@ int main(int argc, char** argv) {
   CLI::App app{"The pizza: ingredients pointed at and poured onto the tray, then into the oven"};
   examples::PointingWorldParams wp;
   int ingredients = 2;
-  std::string report_dir;
+  std::string report_dir = "report_09_pizza";
   app.add_option("--arm", wp.scene.arm, "wam, jaco or viper850");
   app.add_option("--ingredients", ingredients, "ingredients to add, 1 to 4")
       ->check(CLI::Range(1, 4));
@@ -83,11 +86,12 @@ int main(int argc, char** argv) {
   gp.up_k = world.wMk_estimated.getRotationMatrix().inverse() * vpTranslationVector(0, 0, 1);
   GestureRecognizer gestures(gp);
   std::optional<examples::PointingReport> report;
+  std::string report_error;  // the first error of the report during the run
   try {
-    if (!report_dir.empty()) report.emplace(report_dir, world, gp.user);
+    report.emplace(report_dir, "09_pizza", world, gp.user);
   } catch (const Error& e) {
     std::fprintf(stderr, "09_pizza: %s\n", e.what());
-    return 2;
+    return 1;
   }
   PointingSelector selector;
   Skeleton skeleton = world.skeleton();
@@ -102,7 +106,11 @@ int main(int argc, char** argv) {
   hooks.select = [&](const PointingRay& ray_k, SelectPurpose purpose) {
     selector.update(world.cloud(), world.wMk_estimated, &skeleton);
     const Selection s = selector.select(ray_k, purpose);
-    if (report) report->on_selection(ray_k, purpose, s, skeleton);
+    try {
+      if (report) report->on_selection(ray_k, purpose, s, skeleton);
+    } catch (const Error& e) {  // an image not written: the run stops after this cycle
+      if (report_error.empty()) report_error = e.what();
+    }
     return s;
   };
   hooks.close_gripper = [&] { return world.close_gripper(); };
@@ -122,7 +130,12 @@ int main(int argc, char** argv) {
     skeleton = filter.filter(world.skeleton());
     const std::vector<GestureEvent> events = gestures.update(skeleton);
     dialogue.step(world.loop, events);
-    if (report) report->on_cycle(dialogue, skeleton, events);
+    try {
+      if (report) report->on_cycle(dialogue, skeleton, events);
+    } catch (const Error& e) {
+      if (report_error.empty()) report_error = e.what();
+    }
+    if (!report_error.empty()) break;
     for (; printed < dialogue.history().size(); ++printed) {
       const auto& h = dialogue.history()[printed];
       std::printf("%7.2f s  %-12s --%s--> %s%s\n", h.time, h.from.c_str(), h.trigger.c_str(),
@@ -143,6 +156,18 @@ int main(int argc, char** argv) {
   std::printf("09_pizza: %d of %d ingredients on the tray, the tray %s the oven, dialogue %s\n",
               on_tray, ingredients, in_oven ? "in" : "not in",
               dialogue.finished() ? "finished" : "not finished");
-  if (report) std::printf("report: %s (%zu images)\n", report_dir.c_str(), report->write(dialogue));
+  try {
+    if (!report_error.empty()) throw Error(report_error);
+    char result[160];
+    std::snprintf(result, sizeof result,
+                  "%d of %d ingredients on the tray, the tray %s the oven, dialogue %s", on_tray,
+                  ingredients, in_oven ? "in" : "not in",
+                  dialogue.finished() ? "finished" : "not finished");
+    const std::string page = report->write(dialogue, result);
+    std::printf("report: %s (%zu images)\n", page.c_str(), report->images());
+  } catch (const Error& e) {
+    std::fprintf(stderr, "09_pizza: %s\n", e.what());
+    return 1;
+  }
   return on_tray == ingredients && in_oven && dialogue.finished() ? 0 : 1;
 }

@@ -1,6 +1,6 @@
 find_package(CLI11 REQUIRED)
 
-add_library(vistask_example_support STATIC common/report.cpp common/pointing_world.cpp
+add_library(vistask_example_support STATIC common/pointing_world.cpp
             common/pointing_report.cpp)
 target_include_directories(vistask_example_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 # visp_vs: examples 02 and 03 run ViSP's vpServo beside vistask's laws.

@@ -10,10 +10,12 @@
 #include <cmath>
 #include <functional>
 #include <optional>
+#include <string>
 #include <vector>
 
 #include <visp3/core/vpCameraParameters.h>
 #include <visp3/core/vpHomogeneousMatrix.h>
+#include <visp3/core/vpImageConvert.h>
 #include <visp3/core/vpMath.h>
 #include <visp3/core/vpPixelMeterConversion.h>
 #include <visp3/core/vpPoint.h>
@@ -24,6 +26,7 @@
 #include <vistask/perception/calibration_poses.hpp>
 #include <vistask/perception/hand_eye.hpp>
 #include <vistask/perception/tag_detector.hpp>
+#include <vistask/report/overlay.hpp>
 #include <vistask/robots/arms/arm_models.hpp>
 #include <vistask/robots/arms/kinematics.hpp>
 #include <vistask/robots/arms/simulated_arm.hpp>
@@ -150,6 +153,37 @@ class Bench {
     const perception::TagResult r = detector_.detect(I, intrinsics);
     if (r.tags.size() < 3) return std::nullopt;
     return board_view(r.tags);
+  }
+
+  // The current view for a report: the board rendered without noise (by a renderer of its
+  // own, so that the measurements' noise stream is untouched), the board's corners projected
+  // by the true model, and the corners the detector finds in that image, with a legend.
+  vpImage<vpRGBa> report_view(const std::string& caption) const {
+    robots::ImageRenderer viewer;
+    vpImage<vpRGBa> C;
+    viewer.render(camera_, arm_.wMe(), {}, board_, std::nullopt, C);
+    vpImage<unsigned char> I;
+    vpImageConvert::convert(C, I);
+    perception::TagDetector detector(detector_params());
+    const perception::TagResult r = detector.detect(I, intrinsics);
+    for (const auto& t : board_)
+      if (const auto corners = robots::project_tag_corners(camera_, arm_.wMe(), t))
+        for (const auto& p : *corners)
+          report::draw_mark(C, report::Mark::Cross, p, report::target_colour(), 12, 2);
+    for (const auto& d : r.tags) {
+      for (const auto& p : d.corners_px)
+        report::draw_mark(C, report::Mark::Circle, p, report::trajectory_colours()[0], 10, 2);
+      if (d.id >= 0 && d.id <= 8)
+        report::draw_text(C, "id " + std::to_string(d.id),
+                          vpImagePoint(d.corners_px[3].get_v() - 22, d.corners_px[3].get_u()),
+                          vpColor::white);
+    }
+    report::draw_legend(C,
+                        {{report::Mark::Cross, report::target_colour(), "tag corners, true model"},
+                         {report::Mark::Circle, report::trajectory_colours()[0],
+                          "corners detected (" + std::to_string(r.tags.size()) + " tags)"}},
+                        caption, report::Corner::TopRight);
+    return C;
   }
 
   // Ground truth in the detector's tag frame.

@@ -8,12 +8,9 @@
 
 #include <visp3/core/vpImage.h>
 #include <visp3/core/vpImageDraw.h>
-#include <visp3/core/vpRect.h>
-#include <visp3/io/vpImageIo.h>
 
 #include <vistask/core/error.hpp>
-
-#include "common/report.hpp"
+#include <vistask/report/overlay.hpp>
 
 namespace vistask::examples {
 
@@ -45,7 +42,6 @@ const vpColor kHitColour = vpColor::red;
 const vpColor kSnappedColour = vpColor::green;
 const vpColor kAlternativeColour = vpColor::cyan;
 const vpColor kRobotColour = vpColor(255, 64, 255);
-const vpColor kPanelColour = vpColor(30, 30, 30);
 
 // Points in front of the sensor nearer than this are not drawn [m].
 constexpr double kMinDepth = 0.05;
@@ -112,12 +108,8 @@ void dot(vpImage<vpRGBa>& I, const vpImagePoint& p, unsigned radius, const vpCol
   if (inside(I, p)) I[static_cast<unsigned>(p.get_v())][static_cast<unsigned>(p.get_u())] = c;
 }
 
-void text(const vpFont& font, vpImage<vpRGBa>& I, const std::string& s, vpImagePoint at,
-          const vpColor& c) {
-  const vpImagePoint size = font.getMeasure(s);  // (height, width)
-  at.set_u(std::clamp(at.get_u(), 0.0, std::max(0.0, I.getWidth() - 1.0 - size.get_u())));
-  at.set_v(std::clamp(at.get_v(), 0.0, std::max(0.0, I.getHeight() - 1.0 - size.get_v())));
-  font.drawText(I, s, at, c, kPanelColour);
+void text(vpImage<vpRGBa>& I, const std::string& s, vpImagePoint at, const vpColor& c) {
+  report::draw_text(I, s, at, c);
 }
 
 std::string format(const char* fmt, double a, double b = 0.0, double c = 0.0) {
@@ -157,16 +149,17 @@ std::string selecting_state(SelectPurpose p) {
 
 }  // namespace
 
-PointingReport::PointingReport(const std::string& dir, const PointingWorld& world,
+PointingReport::PointingReport(const std::string& dir, const std::string& title,
+                               const PointingWorld& world,
                                const interfaces::pointing::PointingUser& user)
-    : dir_(dir), world_(world), user_(user) {
-  make_directory(dir_);
+    : dir_(dir), page_(dir, title), world_(world), user_(user) {
   const std::string path = dir_ + "/trace.csv";
   trace_.open(path);
   if (!trace_) throw Error("cannot write '" + path + "' in the report folder");
   trace_ << "t,state,gesture,tracked,hand_x_k,hand_y_k,hand_z_k";
   for (unsigned i = 0; i < world_.arm.q().size(); ++i) trace_ << ",q" << i;
   trace_ << ",tip_x_w,tip_y_w,tip_z_w,held\n";
+  page_.heading("Images");
 }
 
 void PointingReport::on_cycle(const PickAndPlaceDialogue& dialogue, const Skeleton& skeleton_k,
@@ -270,8 +263,7 @@ void PointingReport::write_image(const std::string& name, const SceneOverlay& o)
       const vpColor& c = snapped ? kSnappedColour : kAlternativeColour;
       const unsigned radius = snapped ? 14 : 8;
       ring(I, *p, radius, c, snapped ? 3 : 2);
-      text(font_, I, std::to_string(r + 1), vpImagePoint(p->get_v() - 8, p->get_u() + radius + 4),
-           c);
+      text(I, std::to_string(r + 1), vpImagePoint(p->get_v() - 8, p->get_u() + radius + 4), c);
     }
   }
 
@@ -279,54 +271,26 @@ void PointingReport::write_image(const std::string& name, const SceneOverlay& o)
   if (const auto tip = project(frame, kMw * fingertip_w(world_))) {
     cross(I, *tip, 14, kRobotColour, 2);
     ring(I, *tip, 6, kRobotColour, 2);
-    text(font_, I, "robot", vpImagePoint(tip->get_v() - 28, tip->get_u() - 18), kRobotColour);
+    text(I, "robot", vpImagePoint(tip->get_v() - 28, tip->get_u() - 18), kRobotColour);
   }
 
   // The state, top left; the legend, bottom left.
-  text(font_, I, format("t = %.2f s  ", o.time) + o.label, vpImagePoint(6, 8), vpColor::white);
-  const char* entries[] = {"skeleton (filtered)", "pointing ray",        "hit",
-                           "snapped (its top)",   "ranked alternatives", "robot fingertip"};
-  const unsigned row = 20, rows = 6, width = 200;
-  const double top = I.getHeight() - 8.0 - rows * row - 8.0;
-  vpImageDraw::drawRectangle(I, vpRect(4, top, width, rows * row + 8.0), kPanelColour, true);
-  for (unsigned k = 0; k < rows; ++k) {
-    const double v = top + 4 + k * row + row / 2.0;
-    const vpImagePoint mark(v, 22), left(v, 12), right(v, 32);
-    switch (k) {
-      case 0:
-        line(I, left, right, kSkeletonColour, 2);
-        dot(I, mark, 3, kSkeletonColour);
-        break;
-      case 1:
-        line(I, left, right, kRayColour, 3);
-        break;
-      case 2:
-        cross(I, mark, 12, kHitColour, 2);
-        break;
-      case 3:
-        ring(I, mark, 7, kSnappedColour, 2);
-        break;
-      case 4:
-        ring(I, mark, 5, kAlternativeColour, 2);
-        break;
-      default:
-        cross(I, mark, 12, kRobotColour, 2);
-        break;
-    }
-    text(font_, I, entries[k], vpImagePoint(top + 4 + k * row + 2, 40), vpColor::white);
-  }
+  text(I, format("t = %.2f s  ", o.time) + o.label, vpImagePoint(6, 8), vpColor::white);
+  report::draw_legend(I,
+                      {{report::Mark::Dot, kSkeletonColour, "skeleton (filtered)"},
+                       {report::Mark::Line, kRayColour, "pointing ray"},
+                       {report::Mark::Cross, kHitColour, "hit"},
+                       {report::Mark::Circle, kSnappedColour, "snapped (its top)"},
+                       {report::Mark::Circle, kAlternativeColour, "ranked alternatives (rank)"},
+                       {report::Mark::Cross, kRobotColour, "robot fingertip"}},
+                      {}, report::Corner::BottomLeft);
 
-  const std::string path = dir_ + "/" + name;
-  try {
-    vpImageIo::write(I, path);
-  } catch (const std::exception& e) {
-    throw Error("cannot write the image '" + path + "': " + e.what());
-  }
+  page_.image(name, I, format("t = %.2f s: ", o.time) + o.label);
   ++images_;
   events_.push_back({o.time, Event::Image, "image        " + name + "  " + o.label});
 }
 
-std::size_t PointingReport::write(const PickAndPlaceDialogue& dialogue) {
+std::string PointingReport::write(const PickAndPlaceDialogue& dialogue, const std::string& result) {
   const bool traced = static_cast<bool>(trace_);
   trace_.close();
   if (!traced || !trace_) throw Error("cannot write '" + dir_ + "/trace.csv'");
@@ -348,8 +312,16 @@ std::size_t PointingReport::write(const PickAndPlaceDialogue& dialogue) {
     return a.time != b.time ? a.time < b.time : a.order < b.order;
   });
   for (const Event& l : lines) out << format("%8.2f", l.time) << "  " << l.text << '\n';
+  out.close();
   if (!out) throw Error("cannot write '" + path + "'");
-  return images_;
+  page_.result(result);
+  page_.heading("Files");
+  page_.file("timeline.txt",
+             "the dialogue's transitions, the gestures recognised and the images, in time order");
+  page_.file("trace.csv",
+             "one row per cycle: time, state, gestures, the tracked hand in k, the joints, the "
+             "fingertip in w, the object held");
+  return page_.write();
 }
 
 }  // namespace vistask::examples

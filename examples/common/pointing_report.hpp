@@ -1,6 +1,7 @@
 #pragma once
 //! \file pointing_report.hpp
-//! The report folder of the pointing example (--report DIR):
+//! The report folder of the pointing examples (--report DIR), a vistask::report page:
+//!   report.md               the result, the transitions, the images and the files below;
 //!   timeline.txt            the dialogue's transitions (time, from, trigger, to, reason),
 //!                           the gestures recognised and the images written, in time order;
 //!   trace.csv               one row per cycle: t, the dialogue's state after the step, the
@@ -28,7 +29,6 @@
 #include <string>
 #include <vector>
 
-#include <visp3/core/vpFont.h>
 #include <visp3/core/vpHomogeneousMatrix.h>
 
 #include <vistask/core/skeleton.hpp>
@@ -36,6 +36,7 @@
 #include <vistask/interfaces/pointing/pick_and_place.hpp>
 #include <vistask/interfaces/pointing/pointing_ray.hpp>
 #include <vistask/interfaces/pointing/selection.hpp>
+#include <vistask/report/report.hpp>
 
 #include "common/pointing_world.hpp"
 
@@ -43,10 +44,10 @@ namespace vistask::examples {
 
 class PointingReport {
  public:
-  //! Creates `dir` (and parents) and opens its trace. Throws vistask::Error naming the folder
-  //! when it cannot, so that a bad folder is known before the run starts. `user` gives the
-  //! dominant hand traced.
-  PointingReport(const std::string& dir, const PointingWorld& world,
+  //! Creates `dir` (and parents), checks it (report::Report) and opens its trace. Throws
+  //! vistask::Error naming the folder when it cannot, so that a bad folder is known before
+  //! the run starts. `title` heads the page; `user` gives the dominant hand traced.
+  PointingReport(const std::string& dir, const std::string& title, const PointingWorld& world,
                  const interfaces::pointing::PointingUser& user = {});
   PointingReport(const PointingReport&) = delete;
   PointingReport& operator=(const PointingReport&) = delete;
@@ -64,9 +65,11 @@ class PointingReport {
   void on_selection(const interfaces::pointing::PointingRay& ray_k,
                     interfaces::pointing::SelectPurpose purpose,
                     const interfaces::pointing::Selection& selection, const Skeleton& skeleton_k);
-  //! Writes timeline.txt with the dialogue's history and closes the trace; returns the number
-  //! of images written. Throws vistask::Error when the timeline cannot be written.
-  std::size_t write(const interfaces::pointing::PickAndPlaceDialogue& dialogue);
+  //! Writes timeline.txt with the dialogue's history, closes the trace and writes report.md
+  //! with `result`; returns the page's path. Throws vistask::Error when a file cannot be
+  //! written.
+  std::string write(const interfaces::pointing::PickAndPlaceDialogue& dialogue,
+                    const std::string& result);
 
   const std::string& dir() const { return dir_; }
   std::size_t images() const { return images_; }
@@ -93,10 +96,10 @@ class PointingReport {
   void write_image(const std::string& name, const SceneOverlay& overlay);
 
   std::string dir_;
+  report::Report page_;
   const PointingWorld& world_;
   interfaces::pointing::PointingUser user_;
   std::ofstream trace_;
-  vpFont font_{14};
   std::vector<Event> events_;
   std::size_t images_{0};
   std::size_t seen_history_{0};

@@ -29,7 +29,8 @@ endif()
 
 # Example 07: the dialogue says no, then yes, and grasps.
 if(TARGET 07_grasp_dialogue)
-  add_test(NAME example_07_grasp_dialogue COMMAND 07_grasp_dialogue --answers no,yes)
+  add_test(NAME example_07_grasp_dialogue COMMAND 07_grasp_dialogue --answers no,yes
+           --report ${CMAKE_CURRENT_BINARY_DIR}/report_07)
   set_tests_properties(example_07_grasp_dialogue PROPERTIES
     PASS_REGULAR_EXPRESSION "confirm  --no--> approach.*confirm  --yes--> grasp.*07_grasp_dialogue: done")
 endif()
@@ -38,14 +39,15 @@ endif()
 # objects land in the containers the person pointed at (ground truth).
 if(TARGET 08_pointing_pick_and_place)
   foreach(arm wam jaco viper850)
-    add_test(NAME example_08_pointing_${arm} COMMAND 08_pointing_pick_and_place --arm ${arm} --seed 2)
+    add_test(NAME example_08_pointing_${arm} COMMAND 08_pointing_pick_and_place --arm ${arm} --seed 2
+             --report ${CMAKE_CURRENT_BINARY_DIR}/report_08_${arm})
     set_tests_properties(example_08_pointing_${arm} PROPERTIES
       PASS_REGULAR_EXPRESSION "08_pointing_pick_and_place: 2 of 2 placed")
   endforeach()
 endif()
 
 # Example 08's report folder: written (timeline, trace, the images of the selections and the
-# questions), and refused with exit code 2 before the run when it cannot be created.
+# questions), and refused with exit code 1 before the run when it cannot be created.
 if(TARGET 08_pointing_pick_and_place)
   add_test(NAME example_08_pointing_report
            COMMAND ${CMAKE_COMMAND} -DPROGRAM=$<TARGET_FILE:08_pointing_pick_and_place>
@@ -62,5 +64,5 @@ endif()
 if(TARGET 09_pizza)
   add_test(NAME example_09_pizza COMMAND 09_pizza --seed 1 --report ${CMAKE_CURRENT_BINARY_DIR}/report_09)
   set_tests_properties(example_09_pizza PROPERTIES
-    PASS_REGULAR_EXPRESSION "09_pizza: 2 of 2 ingredients on the tray, the tray in the oven, dialogue finished.*report: .*report_09 \\([1-9][0-9]* images\\)")
+    PASS_REGULAR_EXPRESSION "09_pizza: 2 of 2 ingredients on the tray, the tray in the oven, dialogue finished.*report: .*report_09/report.md \\([1-9][0-9]* images\\)")
 endif()

@@ -1,16 +1,16 @@
 # ctest driver of example 08's --report. Variables: PROGRAM (the example), DIR (the report
 # folder) and REFUSED (ON: DIR cannot be created, and the example must say so on stderr and
-# exit with code 2 before the run starts, with nothing on stdout).
+# exit with code 1 before the run starts, with nothing on stdout).
 #
 # Otherwise the folder is emptied, the example runs on seed 2 and must exit with 0, print
-# "report: DIR (N images)", and leave the timeline (transitions and gestures), the trace (its
-# header and a row per cycle), and N images of which one is of an object's selection and one
-# of a question.
+# "report: DIR/report.md (N images)", and leave report.md (a vistask::report page), the
+# timeline (transitions and gestures), the trace (its header and a row per cycle), and N
+# images of which one is of an object's selection and one of a question.
 if(REFUSED)
   execute_process(COMMAND ${PROGRAM} --seed 2 --report ${DIR}
                   RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
-  if(NOT rc STREQUAL "2")
-    message(FATAL_ERROR "exit code ${rc}, expected 2\nstdout:\n${out}\nstderr:\n${err}")
+  if(NOT rc STREQUAL "1")
+    message(FATAL_ERROR "exit code ${rc}, expected 1\nstdout:\n${out}\nstderr:\n${err}")
   endif()
   if(NOT err MATCHES "cannot create the report folder '${DIR}'")
     message(FATAL_ERROR "stderr does not say why:\n${err}")
@@ -18,7 +18,7 @@ if(REFUSED)
   if(NOT out STREQUAL "")
     message(FATAL_ERROR "the run started:\n${out}")
   endif()
-  message(STATUS "refused with code 2: ${err}")
+  message(STATUS "refused with code 1: ${err}")
   return()
 endif()
 
@@ -29,7 +29,7 @@ message(STATUS "${out}${err}")
 if(NOT rc STREQUAL "0")
   message(FATAL_ERROR "exit code ${rc}, expected 0")
 endif()
-if(NOT out MATCHES "report: ${DIR} \\(([0-9]+) images\\)")
+if(NOT out MATCHES "report: ${DIR}/report.md \\(([0-9]+) images\\)")
   message(FATAL_ERROR "the output does not say the report was written")
 endif()
 set(images ${CMAKE_MATCH_1})
@@ -45,6 +45,9 @@ if(NOT selections OR NOT questions)
   message(FATAL_ERROR "no image of an object's selection or of a question in ${DIR}")
 endif()
 
+if(NOT EXISTS ${DIR}/report.md)
+  message(FATAL_ERROR "no report.md in ${DIR}")
+endif()
 file(READ ${DIR}/timeline.txt timeline)
 foreach(line "gesture +pointing" "transition +initial +--pointing--> save_hit"
              "transition +is_this +--converged--> ask" "image +sel_01_object.png")
