@@ -10,9 +10,11 @@
 
 int main() {
   using namespace vistask;
-  const tasks::Task task = tasks::point_to_point("p1", "p5") && tasks::point_to_line("p2", "h1", "h2");
+  const tasks::Task task =
+      tasks::point_to_point("p1", "p5") && tasks::point_to_line("p2", "h1", "h2");
   const auto cols = report::error_columns(task, {"left", "right"});
-  const std::string dir = (std::filesystem::temp_directory_path() / "vistask_report_consumer").string();
+  const std::string dir =
+      (std::filesystem::temp_directory_path() / "vistask_report_consumer").string();
   report::Report page(dir, "consumer");
   vpImage<vpRGBa> I(240, 320, vpRGBa(200, 200, 200));
   report::draw_legend(I, {{report::Mark::Cross, report::target_colour(), "target"}}, "legend");
