@@ -38,7 +38,6 @@
 
 #include "common/cli.hpp"
 #include "common/hexagon_render.hpp"
-#include "common/report.hpp"
 #include "common/report_folder.hpp"
 #include <vistask/report/overlay.hpp>
 #include <vistask/report/stage_log.hpp>

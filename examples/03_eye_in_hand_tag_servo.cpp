@@ -62,7 +62,6 @@
 #include <vistask/vs/servo_loop.hpp>
 
 #include "common/cli.hpp"
-#include "common/report.hpp"
 #include "common/report_folder.hpp"
 #include <vistask/report/overlay.hpp>
 #include <vistask/report/progress.hpp>
