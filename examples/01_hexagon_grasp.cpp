@@ -36,11 +36,11 @@
 #include <vistask/robots/scenes/hexagon_scene.hpp>
 #include <vistask/vs/servo_loop.hpp>
 
+#include <vistask/report/overlay.hpp>
+#include <vistask/report/stage_log.hpp>
 #include "common/cli.hpp"
 #include "common/hexagon_render.hpp"
 #include "common/report_folder.hpp"
-#include <vistask/report/overlay.hpp>
-#include <vistask/report/stage_log.hpp>
 
 using namespace vistask;
 

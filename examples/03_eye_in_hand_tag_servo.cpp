@@ -61,11 +61,11 @@
 #include <vistask/vs/interaction.hpp>
 #include <vistask/vs/servo_loop.hpp>
 
-#include "common/cli.hpp"
-#include "common/report_folder.hpp"
 #include <vistask/report/overlay.hpp>
 #include <vistask/report/progress.hpp>
 #include <vistask/report/stage_log.hpp>
+#include "common/cli.hpp"
+#include "common/report_folder.hpp"
 
 using namespace vistask;
 

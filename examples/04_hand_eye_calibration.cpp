@@ -57,8 +57,8 @@
 #include <vistask/robots/cameras/render_scene.hpp>
 #include <vistask/robots/scenes/hexagon_scene.hpp>
 
-#include "common/cli.hpp"
 #include <vistask/report/progress.hpp>
+#include "common/cli.hpp"
 #include "common/hand_eye_bench.hpp"
 #include "common/report_folder.hpp"
 

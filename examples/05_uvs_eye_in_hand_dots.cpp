@@ -40,10 +40,10 @@
 #include <vistask/tasks/primitives.hpp>
 #include <vistask/vs/servo_loop.hpp>
 
-#include "common/cli.hpp"
 #include <vistask/core/error.hpp>
 #include <vistask/report/overlay.hpp>
 #include <vistask/report/stage_log.hpp>
+#include "common/cli.hpp"
 #include "common/dot_views.hpp"
 #include "common/report_folder.hpp"
 
