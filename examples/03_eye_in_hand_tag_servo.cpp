@@ -17,10 +17,20 @@
 // corner error at that pose then cancels at convergence. --goal model uses the exact
 // projection of the desired pose instead, and shows that error. The program prints the final corner
 // error (detected and noise-free) and the camera's pose error against the desired pose, and writes
-// a report folder per law (trace.csv, error.png, last.png with the corner trajectories).
+// a report folder (--report, checked before the run): report.md with a section per law (its
+// stage, error plot, last rendered image with the corner trajectories, labelled trace in
+// <law>/). A progress bar per law goes to stderr (plain lines when it is not a terminal).
+//
+// --eMc FILE mounts the camera where an eye-in-hand calibration put it (a vpPoseVector YAML
+// file, as 04_hand_eye_calibration and ViSP's tutorials write eMc): the simulated camera
+// sits there, and the calibrated laws use it in cVe.
 //
 // Usage: 03_eye_in_hand_tag_servo [--law ibvs|uvs|pbvs|all] [--goal taught|model]
-//          [--noise GREY] [--blur PX] [--corner-noise PX] [--report DIR] [--check PX MM DEG]
+//          [--noise GREY] [--blur PX] [--corner-noise PX] [--eMc FILE] [--report DIR]
+//          [--check PX MM DEG]
+//
+// Exit status 0 when every law run converged (and, with --check, met the bar), 1 otherwise
+// or when the report cannot be written, 2 on a bad command line.
 
 #include <algorithm>
 #include <array>
@@ -32,12 +42,11 @@
 #include <string>
 
 #include <visp3/core/vpImageConvert.h>
-#include <visp3/core/vpImageDraw.h>
 #include <visp3/core/vpMath.h>
 #include <visp3/core/vpVelocityTwistMatrix.h>
-#include <visp3/io/vpImageIo.h>
 #include <CLI/CLI.hpp>
 
+#include <vistask/config/pose_file.hpp>
 #include <vistask/core/error.hpp>
 #include <vistask/core/look_at.hpp>
 #include <vistask/core/random.hpp>
@@ -52,7 +61,11 @@
 #include <vistask/vs/interaction.hpp>
 #include <vistask/vs/servo_loop.hpp>
 
-#include "common/report.hpp"
+#include <vistask/report/overlay.hpp>
+#include <vistask/report/progress.hpp>
+#include <vistask/report/stage_log.hpp>
+#include "common/cli.hpp"
+#include "common/report_folder.hpp"
 
 using namespace vistask;
 
@@ -64,6 +77,7 @@ constexpr int kSupersampling = 8;
 struct Options {
   std::string goal = "taught", report = "report_03_eye_in_hand_tag_servo";
   double grey_noise = 2.0, blur = 0.0, corner_noise = 0.0;
+  std::optional<vpHomogeneousMatrix> eMc;  // the camera's mount, from --eMc
 };
 
 struct Scene {
@@ -75,12 +89,12 @@ struct Scene {
   vpHomogeneousMatrix cdMt;  // desired tag pose, detector's tag frame
 };
 
-Scene make_scene() {
+Scene make_scene(const Options& o) {
   Scene s;
   s.camera.name = "wrist";
   s.camera.intrinsics = vpCameraParameters(600.0, 600.0, 320.0, 240.0);
   s.camera.mount = robots::Mount::EyeInHand;
-  s.camera.pose = vpHomogeneousMatrix(0.0, 0.0, 0.05, 0.0, 0.0, 0.0);  // eMc
+  s.camera.pose = o.eMc ? *o.eMc : vpHomogeneousMatrix(0.0, 0.0, 0.05, 0.0, 0.0, 0.0);  // eMc
   // A 10 cm tag on a wall facing the robot (document frame: x along the bitmap's columns,
   // y down its rows, z into the wall).
   const vpTranslationVector centre(0.90, 0.05, 0.45);
@@ -154,7 +168,7 @@ void teach_goal(Scene& s, const Options& o, int frames) {
     renderer.render(s.camera, wMe, {}, {s.tag}, s.wall, I);
     perception::TagResult r = detector.detect(I, s.camera.intrinsics);
     if (r.status != perception::DetectStatus::Ok || r.tags.size() != 1)
-      throw vistask::Error("03_eye_in_hand_tag_servo: the tag is not seen from the desired pose");
+      throw vistask::Error("the tag is not seen from the desired pose");
     corner_noise.apply(r.tags[0], s.camera.intrinsics, s.tag.size_m);
     for (int i = 0; i < 4; ++i) mean[i] += r.tags[0].corners_px[i] * (1.0 / frames);
     guess = r.tags[0].cMt;
@@ -162,7 +176,7 @@ void teach_goal(Scene& s, const Options& o, int frames) {
   s.desired_px = mean;
   const auto cdMt =
       perception::tag_pose_from_corners(mean, s.camera.intrinsics, s.tag.size_m, guess);
-  if (!cdMt) throw vistask::Error("03_eye_in_hand_tag_servo: no pose from the taught corners");
+  if (!cdMt) throw vistask::Error("no pose from the taught corners");
   s.cdMt = cdMt->cMt;
 }
 
@@ -193,15 +207,15 @@ double pose_errors(const vpHomogeneousMatrix& a, const vpHomogeneousMatrix& b, d
   return 1e3 * d.getTranslationVector().frobeniusNorm();
 }
 
-Outcome run(const std::string& law, const Options& o) {
+Outcome run(const std::string& law, const Options& o, report::Report& rep) {
   auto kinematics = robots::viper850();
-  Scene scene = make_scene();
+  Scene scene = make_scene(o);
   if (o.goal == "taught") teach_goal(scene, o, 40);
   const double dt = 0.04;
   robots::SimulatedArm arm(kinematics, vpHomogeneousMatrix(), dt);
   const vpColVector seed = 0.5 * (kinematics->q_min() + kinematics->q_max());
   const auto q0 = robots::solve_ik(*kinematics, scene.wMe_start, seed);
-  if (!q0) throw vistask::Error("03_eye_in_hand_tag_servo: the start pose is out of reach");
+  if (!q0) throw vistask::Error("the start pose is out of reach");
   arm.setPosition(vpRobot::JOINT_STATE, *q0);
 
   robots::ImageRenderer renderer(render_params(o, 3));
@@ -210,7 +224,6 @@ Outcome run(const std::string& law, const Options& o) {
   vpImage<unsigned char> I;
   vpHomogeneousMatrix cMt;  // last detected pose (detector's tag frame)
   std::array<vpImagePoint, 4> detected{};
-  std::vector<std::array<vpImagePoint, 4>> history;
   const vpCameraParameters& cam = scene.camera.intrinsics;
 
   // Render, detect, and fill the views: corners c0..c3.
@@ -221,7 +234,6 @@ Outcome run(const std::string& law, const Options& o) {
     corner_noise.apply(r.tags[0], cam, scene.tag.size_m);
     cMt = r.tags[0].cMt;
     detected = r.tags[0].corners_px;
-    history.push_back(detected);
     views = tasks::Views(1);
     for (int i = 0; i < 4; ++i) views[0].set("c" + std::to_string(i), detected[i]);
     return true;
@@ -268,7 +280,6 @@ Outcome run(const std::string& law, const Options& o) {
   }
 
   Outcome out;
-  vs::Trace trace;
   vs::Stage stage(law, task, 0.05, 300);
   if (law == "pbvs") {
     // The pose error e = (c*t_c, θu(c*R_c)) of the detected cMt against the taught c*Mt,
@@ -291,11 +302,16 @@ Outcome run(const std::string& law, const Options& o) {
         return true;
       },
       params);
+  const auto log = std::make_shared<report::StageLog>();
+  loop.add_observer(log);
+  report::Progress progress("03_eye_in_hand_tag_servo " + law, stage.max_iterations);
+  loop.add_observer(std::make_shared<report::ProgressObserver>(progress));
   const vs::StageResult r = loop.run(stage);
+  progress.finish(vs::to_string(r.status));
   out.status = vs::to_string(r.status);
   out.cause = r.cause.describe();
   out.iterations = r.commands;
-  trace = loop.trace();
+  const vs::Trace& trace = loop.trace();
 
   // Errors at the end: detected corners, noise-free corners, and the camera pose.
   double sum = 0, sum_true = 0;
@@ -308,18 +324,29 @@ Outcome run(const std::string& law, const Options& o) {
   out.rms_true_px = std::sqrt(sum_true / 4);
   out.dt_mm = pose_errors(arm.wMe() * scene.camera.pose, scene.wMc_desired, out.dr_deg);
 
-  // Report: trace, error plot, last image with the corner trajectories and the goal.
-  const std::string dir = o.report + "/" + law;
-  examples::make_directory(dir);
-  trace.write_csv(dir + "/trace.csv");
-  examples::write_error_plot(trace, dir, "tag servo, " + law);
+  // Report: the stage, the plot, the last rendered image with the corner trajectories and
+  // the goal, the trace.
+  char text[200];
+  rep.heading(law);
+  std::snprintf(text, sizeof text,
+                "%s in %zu iterations: corners %.3f px (detected), %.3f px (true) from the goal; "
+                "camera %.2f mm, %.3f deg from the desired pose.",
+                out.status.c_str(), out.iterations, out.rms_detected_px, out.rms_true_px, out.dt_mm,
+                out.dr_deg);
+  rep.paragraph(text);
+  rep.stages(*log);
+  rep.error_plot(trace, *log, "tag servo, " + law, law + "/error");
   vpImage<vpRGBa> C;
   vpImageConvert::convert(I, C);
-  for (std::size_t k = 1; k < history.size(); ++k)
-    for (int i = 0; i < 4; ++i)
-      vpImageDraw::drawLine(C, history[k - 1][i], history[k][i], vpColor::red, 1);
-  for (int i = 0; i < 4; ++i) vpImageDraw::drawCross(C, scene.desired_px[i], 12, vpColor::green, 2);
-  vpImageIo::write(C, dir + "/last.png");
+  report::FeatureOverlay overlay;
+  for (int i = 0; i < 4; ++i) {
+    overlay.tracked.push_back("c" + std::to_string(i));
+    overlay.desired.emplace_back("c" + std::to_string(i) + "*", scene.desired_px[i]);
+  }
+  report::draw_feature_overlay(C, trace, 0, overlay, "camera wrist, " + law);
+  rep.image(law + "/last.png", C,
+            law + ": the last rendered image, the detected corners' paths and their goals");
+  rep.trace(trace, *log, {scene.camera.name}, law + "/trace.csv");
   return out;
 }
 
@@ -327,6 +354,7 @@ Outcome run(const std::string& law, const Options& o) {
 
 int main(int argc, char** argv) {
   CLI::App app{"Eye-in-hand servoing to a desired view of a rendered AprilTag"};
+  examples::show_defaults(app);
   std::string law = "all";
   Options o;
   std::vector<double> bar;
@@ -340,27 +368,55 @@ int main(int argc, char** argv) {
   app.add_option("--blur", o.blur, "Gaussian blur sigma [px]")->check(CLI::NonNegativeNumber);
   app.add_option("--corner-noise", o.corner_noise, "noise sigma added to the detected corners [px]")
       ->check(CLI::NonNegativeNumber);
+  std::string eMc_path;
+  app.add_option("--eMc", eMc_path,
+                 "the camera's mount eMc from an eye-in-hand calibration (vpPoseVector YAML, "
+                 "t [m], theta-u [rad]; default: 5 cm along the flange's z)");
   app.add_option("--report", o.report, "report folder");
   app.add_option("--check", bar,
-                 "PX MM DEG: exit 1 unless every law converges with the true corners within PX "
-                 "and the camera within MM and DEG of the desired pose")
+                 "PX MM DEG: exit 1 unless the true corners are within PX and the camera within "
+                 "MM and DEG of the desired pose (without it, exit 1 when a law does not "
+                 "converge)")
       ->expected(3);
-  CLI11_PARSE(app, argc, argv);
+  if (const auto rc = examples::parse_command_line(app, argc, argv)) return *rc;
+  if (!eMc_path.empty()) {
+    try {
+      o.eMc = config::read_pose_file(eMc_path);
+    } catch (const vistask::Error& e) {
+      examples::print_error_line("03_eye_in_hand_tag_servo", e.what());
+      return examples::kExitFailure;
+    }
+    const vpPoseVector p(*o.eMc);
+    std::printf("eMc from %s: t = (%.5f, %.5f, %.5f) m, theta_u = (%.5f, %.5f, %.5f) rad\n",
+                eMc_path.c_str(), p[0], p[1], p[2], p[3], p[4], p[5]);
+  }
+  auto rep = examples::open_report("03_eye_in_hand_tag_servo", o.report,
+                                   "03_eye_in_hand_tag_servo: servoing to a rendered AprilTag");
+  if (!rep) return 1;
   bool ok = true;
+  std::string summary;
   for (const std::string l : {"ibvs", "uvs", "pbvs"}) {
     if (law != "all" && law != l) continue;
-    const Outcome r = run(l, o);
+    Outcome r;
+    try {
+      r = run(l, o, *rep);
+    } catch (const vistask::Error& e) {  // the tag not seen, the start out of reach
+      examples::print_error_line("03_eye_in_hand_tag_servo", l + ": " + e.what());
+      return examples::kExitFailure;
+    }
+    summary += (summary.empty() ? "" : "; ") + l + " " + r.status;
     std::printf(
         "%-4s %-14s %3zu iterations | corners rms %.3f px detected, %.3f px true | "
         "camera pose error %.2f mm, %.3f deg\n",
         l.c_str(), r.status.c_str(), r.iterations, r.rms_detected_px, r.rms_true_px, r.dt_mm,
         r.dr_deg);
     if (!r.cause.empty()) std::printf("     stopped: %s\n", r.cause.c_str());
-    if (bar.size() == 3)
-      ok = ok && r.status == "Converged" && r.rms_true_px < bar[0] && r.dt_mm < bar[1] &&
-           r.dr_deg < bar[2];
+    ok = ok && r.status == "Converged";
+    if (bar.size() == 3) ok = ok && r.rms_true_px < bar[0] && r.dt_mm < bar[1] && r.dr_deg < bar[2];
   }
-  std::printf("report in %s/\n", o.report.c_str());
+  if (bar.size() == 3) summary += std::string("; check ") + (ok ? "passed" : "FAILED");
+  rep->result(summary);
+  if (!examples::finish_report("03_eye_in_hand_tag_servo", *rep)) return 1;
   if (bar.size() == 3) std::printf("check: %s\n", ok ? "passed" : "FAILED");
-  return ok ? 0 : 1;
+  return ok ? examples::kExitSuccess : examples::kExitFailure;
 }

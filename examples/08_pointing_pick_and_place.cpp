@@ -7,12 +7,14 @@
 // examples/common/pointing_world.hpp); everything else is the library: the One Euro filter,
 // the gesture machine, the selection through the cloud's octree, and the dialogue of
 // composed image tasks run by Broyden UVS in a stereo eye-to-hand rig. Each transition of
-// the dialogue is printed with its cause; --report DIR writes the timeline, a per-cycle
-// trace and the sensor's images at each selection and each question
+// the dialogue is printed with its cause; the report (--report DIR) has report.md, the timeline, a
+// per-cycle trace and the sensor's images at each selection and each question
 // (examples/common/pointing_report.hpp).
 //
 // Usage: 08_pointing_pick_and_place [--arm wam|jaco|viper850] [--line] [--no-feedback]
 //                                   [--seed N] [--objects N] [--report DIR]
+// The report folder (report_08_pointing_pick_and_place by default) is checked before the run.
+// Exit status: 0 every object placed, 1 otherwise or when the report cannot be written.
 
 #include <cstdio>
 #include <optional>
@@ -27,6 +29,7 @@
 #include <vistask/interfaces/pointing/pick_and_place.hpp>
 #include <vistask/interfaces/pointing/selector.hpp>
 
+#include "common/cli.hpp"
 #include "common/pointing_report.hpp"
 #include "common/pointing_world.hpp"
 
@@ -35,17 +38,19 @@ using namespace vistask::interfaces::pointing;
 
 int main(int argc, char** argv) {
   CLI::App app{"Pointing pick and place: a person points, the robot confirms, picks and places"};
+  examples::show_defaults(app);
   examples::PointingWorldParams wp;
   bool line = false, no_feedback = false;
   int moves = 2;
-  std::string report_dir;
-  app.add_option("--arm", wp.scene.arm, "wam, jaco or viper850");
+  std::string report_dir = "report_08_pointing_pick_and_place";
+  app.add_option("--arm", wp.scene.arm, "wam, jaco or viper850")
+      ->check(CLI::IsMember({"wam", "jaco", "viper850"}));
   app.add_flag("--line", line, "objects on a line from the person (else spread)");
   app.add_flag("--no-feedback", no_feedback, "pick the first interpretation (no confirmation)");
   app.add_option("--seed", wp.seed, "seed of the scene, the person and the sensors");
   app.add_option("--objects", moves, "objects to move, 1 to 4")->check(CLI::Range(1, 4));
   app.add_option("--report", report_dir, "folder for the timeline, the trace and the images");
-  CLI11_PARSE(app, argc, argv);
+  if (const auto rc = examples::parse_command_line(app, argc, argv)) return *rc;
   wp.scene.seed = wp.person.aiming.seed = wp.tracker.seed = wp.seed;
   wp.scene.arrangement = line ? robots::Arrangement::Line : robots::Arrangement::Normal;
   examples::PointingWorld world(wp);
@@ -56,11 +61,12 @@ int main(int argc, char** argv) {
   gp.up_k = world.wMk_estimated.getRotationMatrix().inverse() * vpTranslationVector(0, 0, 1);
   GestureRecognizer gestures(gp);
   std::optional<examples::PointingReport> report;
+  std::string report_error;  // the first error of the report during the run
   try {
-    if (!report_dir.empty()) report.emplace(report_dir, world, gp.user);
+    report.emplace(report_dir, "08_pointing_pick_and_place", world, gp.user);
   } catch (const Error& e) {
     std::fprintf(stderr, "08_pointing_pick_and_place: %s\n", e.what());
-    return 2;
+    return 1;
   }
   PointingSelector selector;
   Skeleton skeleton;
@@ -68,7 +74,11 @@ int main(int argc, char** argv) {
   hooks.select = [&](const PointingRay& ray_k, SelectPurpose purpose) {
     selector.update(world.cloud(), world.wMk_estimated, &skeleton);
     const Selection s = selector.select(ray_k, purpose);
-    if (report) report->on_selection(ray_k, purpose, s, skeleton);
+    try {
+      if (report) report->on_selection(ray_k, purpose, s, skeleton);
+    } catch (const Error& e) {  // an image not written: the run stops after this cycle
+      if (report_error.empty()) report_error = e.what();
+    }
     return s;
   };
   hooks.close_gripper = [&] { return world.close_gripper(); };
@@ -89,7 +99,12 @@ int main(int argc, char** argv) {
     skeleton = filter.filter(world.skeleton());
     const std::vector<GestureEvent> events = gestures.update(skeleton);
     dialogue.step(world.loop, events);
-    if (report) report->on_cycle(dialogue, skeleton, events);
+    try {
+      if (report) report->on_cycle(dialogue, skeleton, events);
+    } catch (const Error& e) {
+      if (report_error.empty()) report_error = e.what();
+    }
+    if (!report_error.empty()) break;
     for (; printed < dialogue.history().size(); ++printed) {
       const auto& h = dialogue.history()[printed];
       std::printf("%7.2f s  %-12s --%s--> %s%s\n", h.time, h.from.c_str(), h.trigger.c_str(),
@@ -104,6 +119,14 @@ int main(int argc, char** argv) {
     ok += r.success;
   }
   std::printf("08_pointing_pick_and_place: %d of %d placed\n", ok, moves);
-  if (report) std::printf("report: %s (%zu images)\n", report_dir.c_str(), report->write(dialogue));
+  try {
+    if (!report_error.empty()) throw Error(report_error);
+    const std::string page = report->write(
+        dialogue, std::to_string(ok) + " of " + std::to_string(moves) + " objects placed");
+    std::printf("report: %s (%zu images)\n", page.c_str(), report->images());
+  } catch (const Error& e) {
+    std::fprintf(stderr, "08_pointing_pick_and_place: %s\n", e.what());
+    return 1;
+  }
   return ok == moves ? 0 : 1;
 }

@@ -1,10 +1,10 @@
 find_package(CLI11 REQUIRED)
 
-add_library(vistask_example_support STATIC common/report.cpp common/pointing_world.cpp
+add_library(vistask_example_support STATIC common/pointing_world.cpp
             common/pointing_report.cpp)
 target_include_directories(vistask_example_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 # visp_vs: examples 02 and 03 run ViSP's vpServo beside vistask's laws.
-target_link_libraries(vistask_example_support PUBLIC vistask::vs vistask::robots
+target_link_libraries(vistask_example_support PUBLIC vistask::vs vistask::report vistask::robots
                       vistask::perception vistask::interfaces visp_vs visp_vision visp_io
                       PRIVATE vistask_warnings)
 
@@ -14,18 +14,23 @@ function(vistask_add_example name)
 endfunction()
 
 vistask_add_example(01_hexagon_grasp)
+target_link_libraries(01_hexagon_grasp PRIVATE vistask::config)
 vistask_add_example(02_ibvs_four_points)
 vistask_add_example(03_eye_in_hand_tag_servo)
-target_link_libraries(03_eye_in_hand_tag_servo PRIVATE vistask::perception visp_visual_features)
+target_link_libraries(03_eye_in_hand_tag_servo PRIVATE vistask::perception vistask::config
+                      visp_visual_features)
 vistask_add_example(04_hand_eye_calibration)
-target_link_libraries(04_hand_eye_calibration PRIVATE vistask::perception visp_vision)
+target_link_libraries(04_hand_eye_calibration PRIVATE vistask::perception vistask::config
+                      visp_vision)
 add_subdirectory(tools)
 vistask_add_example(05_uvs_eye_in_hand_dots)
 target_link_libraries(05_uvs_eye_in_hand_dots PRIVATE vistask::perception)
 vistask_add_example(06_tabletop_objects)
 # Tasks, the loop and the simulation only (no perception).
 add_executable(07_grasp_dialogue 07_grasp_dialogue.cpp)
-target_link_libraries(07_grasp_dialogue PRIVATE vistask::vs vistask::robots CLI11::CLI11 vistask_warnings)
+target_link_libraries(07_grasp_dialogue PRIVATE vistask::vs vistask::report vistask::robots CLI11::CLI11
+                      vistask_warnings)
+target_include_directories(07_grasp_dialogue PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 vistask_add_example(08_pointing_pick_and_place)
 add_executable(pointing_study studies/pointing_study.cpp)
 target_link_libraries(pointing_study PRIVATE vistask_example_support CLI11::CLI11 vistask_warnings)
