@@ -21,8 +21,8 @@ struct ErrorPlot {
   std::string why_not;
 };
 
-//! Writes dir/<stem>.dat (step, time, the RMS per unit: px, m, rad, N, '?' where a step has
-//! no such row), dir/<stem>.gp, and runs gnuplot in dir for dir/<stem>.png. The steps'
+//! Writes dir/stem.dat (step, time, the RMS per unit: px, m, rad, N, '?' where a step has
+//! no such row), dir/stem.gp, and runs gnuplot in dir for dir/stem.png. The steps'
 //! units come from the task of the stage in `log` that holds them. Throws vistask::Error
 //! naming the file when the data or the script cannot be written; a missing or failing
 //! gnuplot is not an error (ErrorPlot::why_not says it).
