@@ -7,5 +7,9 @@ vistask_add_module(dynamics
     src/dynamic_arm.cpp
     src/joint_control.cpp
     src/dynamic_joint_drive.cpp
+    src/dynamic_world.cpp
+    src/tool_model.cpp
+    src/wrist_sensor.cpp
+    src/pen_trace.cpp
   PUBLIC vistask::robots
   PRIVATE dart)

@@ -70,6 +70,30 @@ std::vector<LinkInertia> cylinder_links(const DhKinematics& arm, const std::vect
 
 }  // namespace
 
+void LinkInertia::validate(const std::string& owner) const {
+  if (!(mass > 0.0) || !std::isfinite(mass))
+    throw Error(owner + ": mass must be finite and > 0 (got " + std::to_string(mass) + ")");
+  if (!std::isfinite(com[0]) || !std::isfinite(com[1]) || !std::isfinite(com[2]))
+    throw Error(owner + ": centre of mass is not finite");
+  if (inertia.getRows() != 3 || inertia.getCols() != 3 || !finite(inertia))
+    throw Error(owner + ": inertia must be a finite 3x3 matrix");
+  for (unsigned r = 0; r < 3; ++r)
+    for (unsigned c = 0; c < r; ++c)
+      if (std::abs(inertia[r][c] - inertia[c][r]) > 1e-12)
+        throw Error(owner + ": inertia is not symmetric");
+  vpColVector moments;
+  vpMatrix axes;
+  vpMatrix(inertia).eigenValues(moments, axes);
+  const double a = moments[0], b = moments[1], c = moments[2];
+  if (!(std::min({a, b, c}) > 0.0))
+    throw Error(owner + ": inertia is not positive definite (smallest principal moment " +
+                std::to_string(std::min({a, b, c})) + " kg m^2)");
+  const double slack = 1e-9 * (a + b + c);
+  if (a + b < c - slack || b + c < a - slack || a + c < b - slack)
+    throw Error(owner + ": principal moments " + std::to_string(a) + ", " + std::to_string(b) +
+                ", " + std::to_string(c) + " kg m^2 violate the triangle inequality");
+}
+
 void ArmDynamicsModel::validate() const {
   const unsigned n = kinematics.dof();
   const auto size_error = [&](const std::string& what, std::size_t got) {
@@ -80,31 +104,8 @@ void ArmDynamicsModel::validate() const {
   if (tau_max.size() != n) size_error("tau_max", tau_max.size());
   if (viscous_friction.size() != n) size_error("viscous_friction", viscous_friction.size());
   if (coulomb_friction.size() != n) size_error("coulomb_friction", coulomb_friction.size());
-  for (std::size_t i = 0; i < links.size(); ++i) {
-    const LinkInertia& l = links[i];
-    const std::string name = kinematics.name() + " " + link_name(i);
-    if (!(l.mass > 0.0) || !std::isfinite(l.mass))
-      throw Error(name + ": mass must be finite and > 0 (got " + std::to_string(l.mass) + ")");
-    if (!std::isfinite(l.com[0]) || !std::isfinite(l.com[1]) || !std::isfinite(l.com[2]))
-      throw Error(name + ": centre of mass is not finite");
-    if (l.inertia.getRows() != 3 || l.inertia.getCols() != 3 || !finite(l.inertia))
-      throw Error(name + ": inertia must be a finite 3x3 matrix");
-    for (unsigned r = 0; r < 3; ++r)
-      for (unsigned c = 0; c < r; ++c)
-        if (std::abs(l.inertia[r][c] - l.inertia[c][r]) > 1e-12)
-          throw Error(name + ": inertia is not symmetric");
-    vpColVector moments;
-    vpMatrix axes;
-    vpMatrix(l.inertia).eigenValues(moments, axes);
-    const double a = moments[0], b = moments[1], c = moments[2];
-    if (!(std::min({a, b, c}) > 0.0))
-      throw Error(name + ": inertia is not positive definite (smallest principal moment " +
-                  std::to_string(std::min({a, b, c})) + " kg m^2)");
-    const double slack = 1e-9 * (a + b + c);
-    if (a + b < c - slack || b + c < a - slack || a + c < b - slack)
-      throw Error(name + ": principal moments " + std::to_string(a) + ", " + std::to_string(b) +
-                  ", " + std::to_string(c) + " kg m^2 violate the triangle inequality");
-  }
+  for (std::size_t i = 0; i < links.size(); ++i)
+    links[i].validate(kinematics.name() + " " + link_name(i));
   for (unsigned j = 0; j < n; ++j) {
     const std::string name = kinematics.name() + " joint " + std::to_string(j + 1);
     if (!(tau_max[j] > 0.0) || !std::isfinite(tau_max[j]))

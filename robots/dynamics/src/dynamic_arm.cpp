@@ -2,47 +2,40 @@
 
 #include <cmath>
 
-#include <dart/constraint/ConstraintSolver.hpp>
+#include <optional>
+
 #include <dart/dynamics/BodyNode.hpp>
 #include <dart/dynamics/RevoluteJoint.hpp>
+#include <dart/dynamics/ShapeNode.hpp>
 #include <dart/dynamics/Skeleton.hpp>
 #include <dart/dynamics/WeldJoint.hpp>
 #include <dart/simulation/World.hpp>
 
 #include <vistask/core/error.hpp>
 
+#include "world_state.hpp"
+
 namespace vistask::robots {
 
 namespace {
 
-Eigen::Isometry3d to_eigen(const vpHomogeneousMatrix& M) {
-  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
-  for (int r = 0; r < 3; ++r) {
-    for (int c = 0; c < 3; ++c) T.linear()(r, c) = M[r][c];
-    T.translation()[r] = M[r][3];
-  }
-  return T;
+// The geometric Jacobian of the point `offset` of `body` (in its frame), rows v then omega in
+// the world frame (DART's rows are angular, then linear).
+vpMatrix world_jacobian(const dart::dynamics::BodyNode* body, const Eigen::Vector3d& offset,
+                        unsigned dof) {
+  const dart::math::Jacobian J = body->getWorldJacobian(offset);
+  vpMatrix out(6, dof);
+  for (unsigned c = 0; c < dof; ++c)
+    for (unsigned r = 0; r < 3; ++r) {
+      out[r][c] = J(r + 3, c);
+      out[r + 3][c] = J(r, c);
+    }
+  return out;
 }
 
-vpHomogeneousMatrix to_visp(const Eigen::Isometry3d& T) {
-  vpHomogeneousMatrix M;
-  for (unsigned r = 0; r < 3; ++r) {
-    for (unsigned c = 0; c < 3; ++c) M[r][c] = T.linear()(r, c);
-    M[r][3] = T.translation()[r];
-  }
-  return M;
-}
-
-Eigen::VectorXd to_eigen(const vpColVector& v) {
-  Eigen::VectorXd e(v.size());
-  for (unsigned i = 0; i < v.size(); ++i) e[i] = v[i];
-  return e;
-}
-
-vpColVector to_visp(const Eigen::VectorXd& e) {
-  vpColVector v(static_cast<unsigned>(e.size()));
-  for (unsigned i = 0; i < v.size(); ++i) v[i] = e[i];
-  return v;
+void check_no_arm(const DynamicWorld& world, const std::string& arm) {
+  if (world.state()->has_arm)
+    throw Error(arm + ": the world already has an arm (one arm per world)");
 }
 
 vpHomogeneousMatrix rz(double theta) {
@@ -50,14 +43,6 @@ vpHomogeneousMatrix rz(double theta) {
 }
 
 }  // namespace
-
-void DynamicsParams::validate() const {
-  if (!(time_step > 0.0) || !std::isfinite(time_step))
-    throw Error("DynamicsParams::time_step must be finite and > 0 (got " +
-                std::to_string(time_step) + " s)");
-  for (unsigned i = 0; i < 3; ++i)
-    if (!std::isfinite(gravity_f[i])) throw Error("DynamicsParams::gravity_f is not finite");
-}
 
 std::string to_string(TorqueStatus s) {
   switch (s) {
@@ -77,16 +62,30 @@ std::string to_string(StepStatus s) {
       return "Ok";
     case StepStatus::JointLimit:
       return "JointLimit";
+    case StepStatus::Penetration:
+      return "Penetration";
   }
   return "?";
 }
 
 struct DynamicArm::Impl {
-  Impl(ArmDynamicsModel m, DynamicsParams p) : model(std::move(m)), params(p) {}
+  Impl(ArmDynamicsModel m, DynamicWorld w) : model(std::move(m)), world(std::move(w)) {}
+  // The world outlives the arm (other handles may hold it): the arm leaves it.
+  ~Impl() {
+    DynamicWorld::State& ws = *world.state();
+    if (skeleton) ws.world->removeSkeleton(skeleton);
+    ws.has_arm = false;
+    ws.tool = nullptr;
+  }
+  Impl(const Impl&) = delete;
+  Impl& operator=(const Impl&) = delete;
   ArmDynamicsModel model;
-  DynamicsParams params;
-  dart::simulation::WorldPtr world;
+  DynamicWorld world;
   dart::dynamics::SkeletonPtr skeleton;
+  std::optional<ToolModel> tool;
+  dart::dynamics::BodyNode* tool_body{nullptr};
+  std::optional<WristSensor> sensor;
+  vpColVector contact_wrench = vpColVector(6, 0.0);
   dart::dynamics::BodyNode* last{nullptr};
   Eigen::Isometry3d last_Me{Eigen::Isometry3d::Identity()};
   Eigen::VectorXd tau;
@@ -114,9 +113,13 @@ struct DynamicArm::Impl {
 };
 
 DynamicArm::DynamicArm(ArmDynamicsModel model, DynamicsParams params, const vpColVector& q0)
-    : impl_(
-          (model.validate(), params.validate(), std::make_unique<Impl>(std::move(model), params))) {
+    : DynamicArm(DynamicWorld(params), std::move(model), q0) {}
+
+DynamicArm::DynamicArm(DynamicWorld world, ArmDynamicsModel model, const vpColVector& q0)
+    : impl_((model.validate(), check_no_arm(world, model.kinematics.name()),
+             std::make_unique<Impl>(std::move(model), std::move(world)))) {
   Impl& m = *impl_;
+  DynamicWorld::State& ws = *m.world.state();
   const DhKinematics& kin = m.model.kinematics;
   const unsigned n = kin.dof();
 
@@ -158,11 +161,8 @@ DynamicArm::DynamicArm(ArmDynamicsModel model, DynamicsParams params, const vpCo
   m.last = parent;
   m.last_Me = to_eigen(kin.flange_Me());
 
-  m.world = dart::simulation::World::create(kin.name());
-  m.world->setTimeStep(params.time_step);
-  m.world->setGravity(
-      Eigen::Vector3d(params.gravity_f[0], params.gravity_f[1], params.gravity_f[2]));
-  m.world->addSkeleton(m.skeleton);
+  ws.world->addSkeleton(m.skeleton);
+  ws.has_arm = true;
 
   vpColVector q = q0;
   if (q.size() == 0) q = 0.5 * (kin.q_min() + kin.q_max());
@@ -178,7 +178,79 @@ const ArmDynamicsModel& DynamicArm::model() const {
   return impl_->model;
 }
 const DynamicsParams& DynamicArm::params() const {
-  return impl_->params;
+  return impl_->world.params();
+}
+
+DynamicWorld DynamicArm::world() const {
+  return impl_->world;
+}
+
+void DynamicArm::attach_tool(const ToolModel& tool, const WristSensorParams& sensor) {
+  Impl& m = *impl_;
+  if (m.tool)
+    throw Error(m.model.kinematics.name() + ": a tool ('" + m.tool->name +
+                "') is already attached");
+  tool.validate();
+  WristSensor s(sensor, params().time_step);
+  dart::dynamics::WeldJoint::Properties jp;
+  jp.mName = "tool_mount";
+  jp.mT_ParentBodyToJoint = m.last_Me;
+  dart::dynamics::BodyNode::Properties bp;
+  bp.mName = "tool";
+  Eigen::Matrix3d I;
+  for (int r = 0; r < 3; ++r)
+    for (int c = 0; c < 3; ++c) I(r, c) = tool.inertia[r][c];
+  bp.mInertia =
+      dart::dynamics::Inertia(tool.mass, Eigen::Vector3d(tool.com[0], tool.com[1], tool.com[2]), I);
+  auto* body =
+      m.skeleton->createJointAndBodyNodePair<dart::dynamics::WeldJoint>(m.last, jp, bp).second;
+  for (const CollisionShape& shape : tool.shapes) {
+    auto* node =
+        body->createShapeNodeWith<dart::dynamics::CollisionAspect, dart::dynamics::DynamicsAspect>(
+            to_dart(shape));
+    node->setRelativeTransform(to_eigen(shape.pose));
+  }
+  m.tool = tool;
+  m.tool_body = body;
+  m.sensor.emplace(s);
+  m.world.state()->tool = body;
+}
+
+bool DynamicArm::has_tool() const {
+  return impl_->tool.has_value();
+}
+
+const ToolModel& DynamicArm::tool() const {
+  if (!impl_->tool) throw Error(impl_->model.kinematics.name() + ": no tool is attached");
+  return *impl_->tool;
+}
+
+vpHomogeneousMatrix DynamicArm::fMt() const {
+  return impl_->tool ? fMe() * impl_->tool->eMt : fMe();
+}
+
+vpMatrix DynamicArm::fJt() const {
+  const Impl& m = *impl_;
+  const Eigen::Vector3d offset =
+      (m.last_Me * to_eigen(m.tool ? m.tool->eMt : vpHomogeneousMatrix())).translation();
+  return world_jacobian(m.last, offset, dof());
+}
+
+vpColVector DynamicArm::contact_wrench_e() const {
+  return impl_->contact_wrench;
+}
+
+vpColVector DynamicArm::sensor_wrench_e() const {
+  return impl_->sensor ? impl_->sensor->reading() : vpColVector(6, 0.0);
+}
+
+std::function<bool(vpColVector&)> DynamicArm::wrench_sensor(const vpHomogeneousMatrix& eMx) const {
+  const Impl* m = impl_.get();
+  return [m, eMx](vpColVector& w) {
+    if (!m->sensor) return false;
+    w = change_wrench_frame(m->sensor->reading(), eMx);
+    return true;
+  };
 }
 unsigned DynamicArm::dof() const {
   return impl_->model.kinematics.dof();
@@ -222,7 +294,18 @@ StepStatus DynamicArm::step() {
   const Eigen::VectorXd limit = to_eigen(m.model.tau_max);
   tau = tau.cwiseMax(-limit).cwiseMin(limit);
   m.skeleton->setForces(tau);
-  m.world->step();
+  DynamicWorld::State& ws = *m.world.state();
+  ws.step();
+  if (m.tool_body) {
+    // The contacts' impulse on the tool over the step, in the tool's frame e (DART's spatial
+    // order: angular, then linear, about e's origin).
+    const Eigen::Vector6d impulse = m.tool_body->getConstraintImpulse();
+    for (unsigned i = 0; i < 3; ++i) {
+      m.contact_wrench[i] = impulse[static_cast<int>(i) + 3] / ws.params.time_step;
+      m.contact_wrench[i + 3] = impulse[static_cast<int>(i)] / ws.params.time_step;
+    }
+    m.sensor->sample(m.contact_wrench);
+  }
   m.at_limit = -1;
   const Eigen::VectorXd q = m.skeleton->getPositions();
   const double tolerance = 1e-6;
@@ -233,6 +316,7 @@ StepStatus DynamicArm::step() {
       break;
     }
   }
+  if (ws.max_depth > ws.params.max_penetration) return StepStatus::Penetration;
   return m.at_limit < 0 ? StepStatus::Ok : StepStatus::JointLimit;
 }
 
@@ -241,7 +325,7 @@ int DynamicArm::joint_at_limit() const {
 }
 
 double DynamicArm::time() const {
-  return impl_->world->getTime();
+  return impl_->world.time();
 }
 
 vpColVector DynamicArm::q() const {
@@ -288,16 +372,7 @@ vpHomogeneousMatrix DynamicArm::fMe() const {
 }
 
 vpMatrix DynamicArm::fJe() const {
-  const Impl& m = *impl_;
-  // DART's rows are angular then linear, at the point of e, in the world frame.
-  const dart::math::Jacobian J = m.last->getWorldJacobian(m.last_Me.translation());
-  vpMatrix out(6, dof());
-  for (unsigned c = 0; c < dof(); ++c)
-    for (unsigned r = 0; r < 3; ++r) {
-      out[r][c] = J(r + 3, c);
-      out[r + 3][c] = J(r, c);
-    }
-  return out;
+  return world_jacobian(impl_->last, impl_->last_Me.translation(), dof());
 }
 
 }  // namespace vistask::robots

@@ -24,6 +24,9 @@ struct LinkInertia {
   //! Inertia tensor about the centre of mass, axes of the link frame [kg m^2]: symmetric,
   //! positive definite, its principal moments obeying the triangle inequality.
   vpMatrix inertia{vpMatrix(3, 3, 0.0)};
+  //! Throws vistask::Error starting with `owner` on a mass <= 0, a non-finite value, or an
+  //! inertia that is not symmetric positive definite or violates the triangle inequality.
+  void validate(const std::string& owner) const;
 };
 
 //! A serial arm with the masses of its links: the kinematic chain of robots/arms (the same

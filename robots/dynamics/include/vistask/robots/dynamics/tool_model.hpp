@@ -1,0 +1,67 @@
+#pragma once
+//! \file dynamics/tool_model.hpp
+//! A tool on an arm's flange: its mass, its collision shapes and its tool point, in the
+//! arm's end-effector frame e. Values only; DynamicArm::attach_tool makes it a body welded
+//! to the last link, behind the wrist sensor.
+
+#include <string>
+#include <vector>
+
+#include <visp3/core/vpHomogeneousMatrix.h>
+#include <visp3/core/vpMatrix.h>
+#include <visp3/core/vpTranslationVector.h>
+
+namespace vistask::robots {
+
+//! A primitive collision shape.
+struct CollisionShape {
+  enum class Kind {
+    Sphere,    //!< radius
+    Box,       //!< size (full extents along x, y, z)
+    Cylinder,  //!< radius, height along z, centred on the frame
+    Capsule,   //!< radius, height of the cylindrical part along z, centred
+  };
+  Kind kind{Kind::Sphere};
+  double radius{0.0};
+  vpTranslationVector size;  //!< Box only [m]
+  double height{0.0};
+  //! Pose of the shape's frame in the frame it is given in [m].
+  vpHomogeneousMatrix pose;
+  //! Throws vistask::Error naming the bad dimension (each > 0 and finite).
+  void validate(const std::string& owner) const;
+
+  static CollisionShape sphere(double radius, const vpHomogeneousMatrix& pose = {});
+  static CollisionShape box(const vpTranslationVector& size, const vpHomogeneousMatrix& pose = {});
+  static CollisionShape cylinder(double radius, double height,
+                                 const vpHomogeneousMatrix& pose = {});
+  static CollisionShape capsule(double radius, double height,
+                                const vpHomogeneousMatrix& pose = {});
+};
+
+//! A rigid tool in the end-effector frame e.
+struct ToolModel {
+  std::string name;
+  //! Mass [kg], > 0; centre of mass in e [m]; inertia about it, axes of e [kg m^2].
+  double mass{0.0};
+  vpTranslationVector com;
+  vpMatrix inertia{vpMatrix(3, 3, 0.0)};
+  //! The tool's collision shapes, poses in e. At least one.
+  std::vector<CollisionShape> shapes;
+  //! Pose of the tool point t in e: the pen's tip, the finger's tip.
+  vpHomogeneousMatrix eMt;
+  //! Throws vistask::Error naming the tool and the bad value (mass, inertia, shapes).
+  void validate() const;
+};
+
+//! A pen: a 0.12 m cylinder of radius 4 mm along z_e whose end is covered by a tip sphere of
+//! radius 5 mm, the sphere's far point the tool point (z_e = 0.125 m); 0.05 kg. The
+//! sphere is wider than the body so that only the tip touches a surface met within 26°
+//! of square.
+ToolModel pen_tool();
+//! A pointing finger: a 0.08 m cylinder of radius 8 mm along z_e ending in a fingertip sphere
+//! of radius 10 mm, the tool point its far point (z_e = 0.09 m); 0.1 kg. (Tips are spheres:
+//! FCL's sphere contacts are analytic; its contacts of capsules and cylinders on other
+//! shapes came out with wrong normals in DART 6.12, measured.)
+ToolModel pointing_finger();
+
+}  // namespace vistask::robots

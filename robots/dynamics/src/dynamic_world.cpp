@@ -1,0 +1,201 @@
+#include <vistask/robots/dynamics/dynamic_world.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <iostream>
+#include <sstream>
+
+#include <dart/collision/CollisionObject.hpp>
+#include <dart/collision/fcl/FCLCollisionDetector.hpp>
+#include <dart/constraint/ConstraintSolver.hpp>
+#include <dart/dynamics/BoxShape.hpp>
+#include <dart/dynamics/CapsuleShape.hpp>
+#include <dart/dynamics/CylinderShape.hpp>
+#include <dart/dynamics/ShapeNode.hpp>
+#include <dart/dynamics/SphereShape.hpp>
+#include <dart/dynamics/WeldJoint.hpp>
+
+#include <vistask/core/error.hpp>
+
+#include "world_state.hpp"
+
+namespace vistask::robots {
+
+Eigen::Isometry3d to_eigen(const vpHomogeneousMatrix& M) {
+  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+  for (int r = 0; r < 3; ++r) {
+    for (int c = 0; c < 3; ++c) T.linear()(r, c) = M[r][c];
+    T.translation()[r] = M[r][3];
+  }
+  return T;
+}
+
+vpHomogeneousMatrix to_visp(const Eigen::Isometry3d& T) {
+  vpHomogeneousMatrix M;
+  for (unsigned r = 0; r < 3; ++r) {
+    for (unsigned c = 0; c < 3; ++c) M[r][c] = T.linear()(r, c);
+    M[r][3] = T.translation()[r];
+  }
+  return M;
+}
+
+Eigen::VectorXd to_eigen(const vpColVector& v) {
+  Eigen::VectorXd e(v.size());
+  for (unsigned i = 0; i < v.size(); ++i) e[i] = v[i];
+  return e;
+}
+
+vpColVector to_visp(const Eigen::VectorXd& e) {
+  vpColVector v(static_cast<unsigned>(e.size()));
+  for (unsigned i = 0; i < v.size(); ++i) v[i] = e[i];
+  return v;
+}
+
+dart::dynamics::ShapePtr to_dart(const CollisionShape& s) {
+  using K = CollisionShape::Kind;
+  switch (s.kind) {
+    case K::Sphere:
+      return std::make_shared<dart::dynamics::SphereShape>(s.radius);
+    case K::Box:
+      return std::make_shared<dart::dynamics::BoxShape>(
+          Eigen::Vector3d(s.size[0], s.size[1], s.size[2]));
+    case K::Cylinder:
+      return std::make_shared<dart::dynamics::CylinderShape>(s.radius, s.height);
+    case K::Capsule:
+      return std::make_shared<dart::dynamics::CapsuleShape>(s.radius, s.height);
+  }
+  throw Error("unknown collision shape kind");
+}
+
+void DynamicsParams::validate() const {
+  if (!(time_step > 0.0) || !std::isfinite(time_step))
+    throw Error("DynamicsParams::time_step must be finite and > 0 (got " +
+                std::to_string(time_step) + " s)");
+  for (unsigned i = 0; i < 3; ++i)
+    if (!std::isfinite(gravity_f[i])) throw Error("DynamicsParams::gravity_f is not finite");
+  if (!(max_penetration > 0.0) || !std::isfinite(max_penetration))
+    throw Error("DynamicsParams::max_penetration must be finite and > 0 (got " +
+                std::to_string(max_penetration) + " m)");
+}
+
+DynamicWorld::State::State(const DynamicsParams& p) : params(p) {
+  world = dart::simulation::World::create("vistask");
+  world->setTimeStep(p.time_step);
+  world->setGravity(Eigen::Vector3d(p.gravity_f[0], p.gravity_f[1], p.gravity_f[2]));
+  // FCL with its analytic primitives: a sphere rests on a box at its radius (FCL's meshes of
+  // primitives would sink it by their facets). DART warns on std::cerr that FCL's primitives
+  // were incomplete before FCL 0.4; Debian 12 has FCL 0.7, and the warning is kept off the
+  // program's output.
+  auto detector = dart::collision::FCLCollisionDetector::create();
+  std::ostringstream sink;
+  std::streambuf* const err = std::cerr.rdbuf(sink.rdbuf());
+  detector->setPrimitiveShapeType(dart::collision::FCLCollisionDetector::PRIMITIVE);
+  std::cerr.rdbuf(err);
+  world->getConstraintSolver()->setCollisionDetector(detector);
+}
+
+void DynamicWorld::State::step() {
+  world->step();
+  max_depth = 0.0;
+  for (const dart::collision::Contact& c : world->getLastCollisionResult().getContacts())
+    max_depth = std::max(max_depth, c.penetrationDepth);
+}
+
+std::string DynamicWorld::State::name_of(const dart::dynamics::BodyNode* body) const {
+  if (body == nullptr) return "?";
+  if (body == tool) return "tool";
+  return body->getSkeleton()->getName();
+}
+
+void DynamicWorld::State::add_surface(const std::string& name,
+                                      const dart::dynamics::ShapePtr& shape,
+                                      const vpHomogeneousMatrix& fMs, double friction) {
+  if (name.empty() || name == "tool")
+    throw Error("DynamicWorld: a surface cannot be named '" + name + "'");
+  if (std::find(surfaces.begin(), surfaces.end(), name) != surfaces.end())
+    throw Error("DynamicWorld: a surface named '" + name + "' is already in the world");
+  if (!(friction >= 0.0) || !std::isfinite(friction))
+    throw Error("DynamicWorld: surface '" + name + "': friction " + std::to_string(friction) +
+                " must be finite and >= 0");
+  auto skeleton = dart::dynamics::Skeleton::create(name);
+  dart::dynamics::WeldJoint::Properties jp;
+  jp.mT_ParentBodyToJoint = to_eigen(fMs);
+  auto* body =
+      skeleton->createJointAndBodyNodePair<dart::dynamics::WeldJoint>(nullptr, jp).second;
+  auto* node = body->createShapeNodeWith<dart::dynamics::CollisionAspect,
+                                         dart::dynamics::DynamicsAspect>(shape);
+  node->getDynamicsAspect()->setFrictionCoeff(friction);
+  skeleton->setMobile(false);
+  world->addSkeleton(skeleton);
+  surfaces.push_back(name);
+}
+
+DynamicWorld::DynamicWorld(DynamicsParams params)
+    : state_((params.validate(), std::make_shared<State>(params))) {}
+
+const DynamicsParams& DynamicWorld::params() const {
+  return state_->params;
+}
+
+double DynamicWorld::time() const {
+  return state_->world->getTime();
+}
+
+namespace {
+
+void check_positive(const std::string& what, const std::string& name, double x) {
+  if (!(x > 0.0) || !std::isfinite(x))
+    throw Error("DynamicWorld: surface '" + name + "': " + what + " " + std::to_string(x) +
+                " m must be finite and > 0");
+}
+
+}  // namespace
+
+void DynamicWorld::add_plane(const std::string& name, const vpHomogeneousMatrix& fMs,
+                             double size_x, double size_y, double friction) {
+  check_positive("size_x", name, size_x);
+  check_positive("size_y", name, size_y);
+  const double thickness = 0.02;
+  const auto box =
+      std::make_shared<dart::dynamics::BoxShape>(Eigen::Vector3d(size_x, size_y, thickness));
+  // The box's centre half its thickness below the plane z_s = 0.
+  state_->add_surface(name, box, fMs * vpHomogeneousMatrix(0, 0, -0.5 * thickness, 0, 0, 0),
+                      friction);
+}
+
+void DynamicWorld::add_ball(const std::string& name, const vpTranslationVector& centre_f,
+                            double radius, double friction) {
+  check_positive("radius", name, radius);
+  state_->add_surface(name, std::make_shared<dart::dynamics::SphereShape>(radius),
+                      vpHomogeneousMatrix(centre_f, vpRotationMatrix()), friction);
+}
+
+std::vector<std::string> DynamicWorld::surfaces() const {
+  return state_->surfaces;
+}
+
+std::vector<ContactPoint> DynamicWorld::contacts() const {
+  std::vector<ContactPoint> out;
+  for (const dart::collision::Contact& c :
+       state_->world->getLastCollisionResult().getContacts()) {
+    ContactPoint p;
+    const auto body = [](const dart::collision::CollisionObject* o) {
+      return o->getShapeFrame()->asShapeNode()->getBodyNodePtr().get();
+    };
+    p.body_a = state_->name_of(body(c.collisionObject1));
+    p.body_b = state_->name_of(body(c.collisionObject2));
+    for (unsigned i = 0; i < 3; ++i) {
+      p.point_f[i] = c.point[static_cast<int>(i)];
+      p.normal_f[i] = c.normal[static_cast<int>(i)];
+    }
+    p.depth = c.penetrationDepth;
+    out.push_back(p);
+  }
+  return out;
+}
+
+double DynamicWorld::max_depth() const {
+  return state_->max_depth;
+}
+
+}  // namespace vistask::robots
