@@ -31,5 +31,5 @@ vistask_add_test(test_people
 
 # The dynamics wing (DART).
 vistask_add_test(test_dynamics
-  SOURCES test_dynamic_arm.cpp test_dynamic_contact.cpp
+  SOURCES test_dynamic_arm.cpp test_dynamic_contact.cpp test_dynamic_objects.cpp
   LIBS vistask::dynamics)

@@ -81,14 +81,14 @@ vpTranslationVector add_surface_ahead(DynamicWorld& world, const vpHomogeneousMa
 }
 
 struct Press {
-  std::vector<vpColVector> q;           // every step's joints
-  vpColVector sensor_e;                 // the sensor's reading at the end
-  vpColVector contact_e;                // the true contact wrench at the end
-  vpHomogeneousMatrix fMe;              // at the end
-  vpTranslationVector normal_f;         // the surface's normal where the pen meets it
-  double max_depth{0.0};                // over the run
+  std::vector<vpColVector> q;    // every step's joints
+  vpColVector sensor_e;          // the sensor's reading at the end
+  vpColVector contact_e;         // the true contact wrench at the end
+  vpHomogeneousMatrix fMe;       // at the end
+  vpTranslationVector normal_f;  // the surface's normal where the pen meets it
+  double max_depth{0.0};         // over the run
   bool penetration_reported{false};
-  std::vector<ContactPoint> contacts;   // of the last step
+  std::vector<ContactPoint> contacts;  // of the last step
 };
 
 // The pen pressed into the surface along its normal with `force` [N] by
@@ -227,8 +227,7 @@ TEST(ToolModel, TheToolsAreValidAndBadToolsAreNamed) {
 TEST(ToolModel, TheToolPointAndItsJacobianAgreeWithFiniteDifferences) {
   DynamicArm arm(barrett_wam_dynamics(), {}, kWamPose);
   arm.attach_tool(pen_tool());
-  EXPECT_LT((arm.fMt().getTranslationVector() -
-             (arm.fMe() * pen_tool().eMt).getTranslationVector())
+  EXPECT_LT((arm.fMt().getTranslationVector() - (arm.fMe() * pen_tool().eMt).getTranslationVector())
                 .frobeniusNorm(),
             1e-12);
   const vpMatrix J = arm.fJt();
@@ -264,7 +263,8 @@ TEST_P(PressOnSurface, FourNewtonsAlongTheNormalReadFourOnTheSensorAfterHalfASec
   // The world pushes the pen back along the surface's normal n with 4 N: in f, the sensor's
   // force is 4 n; across n it is nothing.
   const vpRotationMatrix fRe = r.fMe.getRotationMatrix();
-  const vpTranslationVector f_f = fRe * vpTranslationVector(r.sensor_e[0], r.sensor_e[1], r.sensor_e[2]);
+  const vpTranslationVector f_f =
+      fRe * vpTranslationVector(r.sensor_e[0], r.sensor_e[1], r.sensor_e[2]);
   const double along = f_f[0] * r.normal_f[0] + f_f[1] * r.normal_f[1] + f_f[2] * r.normal_f[2];
   const double across = (f_f - r.normal_f * along).frobeniusNorm();
   std::printf("sensor: %.3f N along the normal, %.3f N across; deepest contact %.2e m\n", along,
@@ -347,7 +347,9 @@ TEST(Contact, TheSensorCallableGivesTheReadingInTheCommandedFrame) {
 TEST(DynamicWorld, SurfacesAndArmsAreCheckedByName) {
   DynamicWorld world;
   world.add_plane("table", vpHomogeneousMatrix(), 1, 1);
-  EXPECT_THAT(error_of([&] { world.add_ball("table", {0, 0, 1}, 0.1); }),
+  EXPECT_THAT(error_of([&] {
+                world.add_ball("table", {0, 0, 1}, 0.1);
+              }),
               HasSubstr("'table' is already"));
   EXPECT_THAT(error_of([&] { world.add_plane("p", {}, 0, 1); }), HasSubstr("size_x 0"));
   EXPECT_THAT(error_of([&] { world.add_ball("b", {0, 0, 1}, -1); }), HasSubstr("radius"));
@@ -438,10 +440,11 @@ TEST(PenTrace, TheTraceIsWhereTheTipTouchedThePlaneItWasDraggedOver) {
     stroke += (trace.points()[i].point_f - trace.points()[i - 1].point_f).frobeniusNorm();
   const double chord =
       (trace.points()[last - 1].point_f - trace.points()[first].point_f).frobeniusNorm();
-  std::printf("trace: %zu strokes, the drag %zu points and %.1f mm (%.1f mm end to end), "
-              "%.3f mm off the plane, %.3f mm from the tip\n",
-              trace.strokes().size(), last - first, 1e3 * stroke, 1e3 * chord, 1e3 * off_plane,
-              1e3 * off_tip);
+  std::printf(
+      "trace: %zu strokes, the drag %zu points and %.1f mm (%.1f mm end to end), "
+      "%.3f mm off the plane, %.3f mm from the tip\n",
+      trace.strokes().size(), last - first, 1e3 * stroke, 1e3 * chord, 1e3 * off_plane,
+      1e3 * off_tip);
   EXPECT_LT(off_plane, 5e-4);
   EXPECT_LT(off_tip, 5e-4);
   EXPECT_GT(chord, 0.04);  // it was dragged some 5 cm

@@ -11,6 +11,8 @@
 #include <dart/dynamics/BoxShape.hpp>
 #include <dart/dynamics/CapsuleShape.hpp>
 #include <dart/dynamics/CylinderShape.hpp>
+#include <dart/dynamics/PrismaticJoint.hpp>
+#include <dart/dynamics/RevoluteJoint.hpp>
 #include <dart/dynamics/ShapeNode.hpp>
 #include <dart/dynamics/SphereShape.hpp>
 #include <dart/dynamics/WeldJoint.hpp>
@@ -99,6 +101,32 @@ void DynamicWorld::State::step() {
   max_depth = 0.0;
   for (const dart::collision::Contact& c : world->getLastCollisionResult().getContacts())
     max_depth = std::max(max_depth, c.penetrationDepth);
+  // A lid turned past its thread comes loose.
+  for (Object& o : objects)
+    if (o.lid && !o.loose && o.joint->getPosition(0) >= o.loose_angle) {
+      o.loose = true;
+      o.joint->setCoulombFriction(0, o.loose_friction);
+    }
+}
+
+void DynamicWorld::State::check_name(const std::string& name) const {
+  if (name.empty() || name == "tool")
+    throw Error("DynamicWorld: a surface or object cannot be named '" + name + "'");
+  const bool surface = std::find(surfaces.begin(), surfaces.end(), name) != surfaces.end();
+  const bool object =
+      std::any_of(objects.begin(), objects.end(), [&](const Object& o) { return o.name == name; });
+  if (surface || object)
+    throw Error("DynamicWorld: a surface or object named '" + name + "' is already in the world");
+}
+
+DynamicWorld::State::Object& DynamicWorld::State::object(const std::string& name) {
+  for (Object& o : objects)
+    if (o.name == name) return o;
+  throw Error("DynamicWorld: no object named '" + name + "'");
+}
+
+const DynamicWorld::State::Object& DynamicWorld::State::object(const std::string& name) const {
+  return const_cast<State*>(this)->object(name);
 }
 
 std::string DynamicWorld::State::name_of(const dart::dynamics::BodyNode* body) const {
@@ -110,20 +138,17 @@ std::string DynamicWorld::State::name_of(const dart::dynamics::BodyNode* body) c
 void DynamicWorld::State::add_surface(const std::string& name,
                                       const dart::dynamics::ShapePtr& shape,
                                       const vpHomogeneousMatrix& fMs, double friction) {
-  if (name.empty() || name == "tool")
-    throw Error("DynamicWorld: a surface cannot be named '" + name + "'");
-  if (std::find(surfaces.begin(), surfaces.end(), name) != surfaces.end())
-    throw Error("DynamicWorld: a surface named '" + name + "' is already in the world");
+  check_name(name);
   if (!(friction >= 0.0) || !std::isfinite(friction))
     throw Error("DynamicWorld: surface '" + name + "': friction " + std::to_string(friction) +
                 " must be finite and >= 0");
   auto skeleton = dart::dynamics::Skeleton::create(name);
   dart::dynamics::WeldJoint::Properties jp;
   jp.mT_ParentBodyToJoint = to_eigen(fMs);
-  auto* body =
-      skeleton->createJointAndBodyNodePair<dart::dynamics::WeldJoint>(nullptr, jp).second;
-  auto* node = body->createShapeNodeWith<dart::dynamics::CollisionAspect,
-                                         dart::dynamics::DynamicsAspect>(shape);
+  auto* body = skeleton->createJointAndBodyNodePair<dart::dynamics::WeldJoint>(nullptr, jp).second;
+  auto* node =
+      body->createShapeNodeWith<dart::dynamics::CollisionAspect, dart::dynamics::DynamicsAspect>(
+          shape);
   node->getDynamicsAspect()->setFrictionCoeff(friction);
   skeleton->setMobile(false);
   world->addSkeleton(skeleton);
@@ -151,8 +176,8 @@ void check_positive(const std::string& what, const std::string& name, double x) 
 
 }  // namespace
 
-void DynamicWorld::add_plane(const std::string& name, const vpHomogeneousMatrix& fMs,
-                             double size_x, double size_y, double friction) {
+void DynamicWorld::add_plane(const std::string& name, const vpHomogeneousMatrix& fMs, double size_x,
+                             double size_y, double friction) {
   check_positive("size_x", name, size_x);
   check_positive("size_y", name, size_y);
   const double thickness = 0.02;
@@ -174,10 +199,154 @@ std::vector<std::string> DynamicWorld::surfaces() const {
   return state_->surfaces;
 }
 
+namespace {
+
+void check_box(const std::string& what, const vpTranslationVector& size) {
+  for (unsigned i = 0; i < 3; ++i)
+    if (!(size[i] > 0.0) || !std::isfinite(size[i]))
+      throw Error(what + " " + std::to_string(size[i]) + " m must be finite and > 0");
+}
+
+void check_value(const std::string& what, double x, bool strictly_positive) {
+  if (!std::isfinite(x) || x < 0.0 || (strictly_positive && x == 0.0))
+    throw Error(what + " = " + std::to_string(x) + " must be finite and " +
+                (strictly_positive ? "> 0" : ">= 0"));
+}
+
+dart::dynamics::Inertia box_inertia(double mass, const vpTranslationVector& size) {
+  const double x = size[0], y = size[1], z = size[2];
+  Eigen::Matrix3d I = Eigen::Matrix3d::Zero();
+  I(0, 0) = mass * (y * y + z * z) / 12.0;
+  I(1, 1) = mass * (x * x + z * z) / 12.0;
+  I(2, 2) = mass * (x * x + y * y) / 12.0;
+  return dart::dynamics::Inertia(mass, Eigen::Vector3d::Zero(), I);
+}
+
+void add_box_shape(dart::dynamics::BodyNode* body, const vpTranslationVector& size,
+                   const vpHomogeneousMatrix& pose, double friction) {
+  auto* node =
+      body->createShapeNodeWith<dart::dynamics::CollisionAspect, dart::dynamics::DynamicsAspect>(
+          std::make_shared<dart::dynamics::BoxShape>(Eigen::Vector3d(size[0], size[1], size[2])));
+  node->setRelativeTransform(to_eigen(pose));
+  node->getDynamicsAspect()->setFrictionCoeff(friction);
+}
+
+// A one-joint skeleton: a body on a joint of type J along or about `axis` at fMj.
+template <class J>
+std::pair<J*, dart::dynamics::BodyNode*> one_joint(const dart::dynamics::SkeletonPtr& skeleton,
+                                                   const vpHomogeneousMatrix& fMj,
+                                                   const Eigen::Vector3d& axis,
+                                                   const dart::dynamics::Inertia& inertia) {
+  typename J::Properties jp;
+  jp.mName = skeleton->getName() + "_joint";
+  jp.mAxis = axis;
+  jp.mT_ParentBodyToJoint = to_eigen(fMj);
+  dart::dynamics::BodyNode::Properties bp;
+  bp.mName = skeleton->getName();
+  bp.mInertia = inertia;
+  return skeleton->createJointAndBodyNodePair<J>(nullptr, jp, bp);
+}
+
+}  // namespace
+
+void DynamicWorld::add_drawer(const std::string& name, const DrawerParams& p) {
+  state_->check_name(name);
+  const std::string who = "DrawerParams of '" + name + "':";
+  check_box(who + " size", p.size);
+  check_box(who + " handle_size", p.handle_size);
+  check_value(who + " mass", p.mass, true);
+  check_value(who + " travel", p.travel, true);
+  check_value(who + " coulomb", p.coulomb, false);
+  check_value(who + " viscous", p.viscous, false);
+  check_value(who + " handle_gap", p.handle_gap, true);
+  auto skeleton = dart::dynamics::Skeleton::create(name);
+  auto [joint, body] = one_joint<dart::dynamics::PrismaticJoint>(
+      skeleton, p.fMd, Eigen::Vector3d::UnitX(), box_inertia(p.mass, p.size));
+  joint->setPositionLowerLimit(0, 0.0);
+  joint->setPositionUpperLimit(0, p.travel);
+  joint->setLimitEnforcement(true);
+  joint->setCoulombFriction(0, p.coulomb);
+  joint->setDampingCoefficient(0, p.viscous);
+  add_box_shape(body, p.size, vpHomogeneousMatrix(), 0.5);
+  const double x = 0.5 * p.size[0] + p.handle_gap + 0.5 * p.handle_size[0];
+  add_box_shape(body, p.handle_size, vpHomogeneousMatrix(x, 0, 0, 0, 0, 0), 0.5);
+  state_->world->addSkeleton(skeleton);
+  state_->objects.push_back({name, skeleton, body, joint});
+}
+
+void DynamicWorld::add_jar_lid(const std::string& name, const JarLidParams& p) {
+  state_->check_name(name);
+  const std::string who = "JarLidParams of '" + name + "':";
+  check_box(who + " size", p.size);
+  check_value(who + " mass", p.mass, true);
+  check_value(who + " breakaway_torque", p.breakaway_torque, false);
+  check_value(who + " loose_angle", p.loose_angle, true);
+  check_value(who + " loose_friction", p.loose_friction, false);
+  check_value(who + " viscous", p.viscous, false);
+  auto skeleton = dart::dynamics::Skeleton::create(name);
+  auto [joint, body] = one_joint<dart::dynamics::RevoluteJoint>(
+      skeleton, p.fMl, Eigen::Vector3d::UnitZ(), box_inertia(p.mass, p.size));
+  joint->setCoulombFriction(0, p.breakaway_torque);
+  joint->setDampingCoefficient(0, p.viscous);
+  add_box_shape(body, p.size, vpHomogeneousMatrix(), 0.8);
+  state_->world->addSkeleton(skeleton);
+  State::Object o{name, skeleton, body, joint};
+  o.lid = true;
+  o.loose_angle = p.loose_angle;
+  o.loose_friction = p.loose_friction;
+  state_->objects.push_back(o);
+}
+
+void DynamicWorld::add_turntable(const std::string& name, const TurntableParams& p) {
+  state_->check_name(name);
+  const std::string who = "TurntableParams of '" + name + "':";
+  check_box(who + " size", p.size);
+  check_value(who + " mass", p.mass, true);
+  check_value(who + " coulomb", p.coulomb, false);
+  check_value(who + " viscous", p.viscous, false);
+  auto skeleton = dart::dynamics::Skeleton::create(name);
+  auto [joint, body] = one_joint<dart::dynamics::RevoluteJoint>(
+      skeleton, p.fMt, Eigen::Vector3d::UnitZ(), box_inertia(p.mass, p.size));
+  joint->setCoulombFriction(0, p.coulomb);
+  joint->setDampingCoefficient(0, p.viscous);
+  add_box_shape(body, p.size, vpHomogeneousMatrix(), 0.5);
+  state_->world->addSkeleton(skeleton);
+  state_->objects.push_back({name, skeleton, body, joint});
+}
+
+double DynamicWorld::joint_position(const std::string& name) const {
+  return state_->object(name).joint->getPosition(0);
+}
+
+double DynamicWorld::joint_velocity(const std::string& name) const {
+  return state_->object(name).joint->getVelocity(0);
+}
+
+vpHomogeneousMatrix DynamicWorld::object_pose(const std::string& name) const {
+  return to_visp(state_->object(name).body->getWorldTransform());
+}
+
+bool DynamicWorld::loose(const std::string& name) const {
+  return state_->object(name).loose;
+}
+
+void DynamicWorld::apply_wrench(const std::string& name, const vpTranslationVector& force_f,
+                                const vpTranslationVector& torque_f) {
+  dart::dynamics::BodyNode* body = state_->object(name).body;
+  body->addExtForce(Eigen::Vector3d(force_f[0], force_f[1], force_f[2]), Eigen::Vector3d::Zero(),
+                    false, true);
+  body->addExtTorque(Eigen::Vector3d(torque_f[0], torque_f[1], torque_f[2]), false);
+}
+
+void DynamicWorld::step() {
+  if (state_->has_arm)
+    throw Error("DynamicWorld::step: the world has an arm; step the arm (DynamicArm::step)");
+  state_->step();
+}
+
 std::vector<ContactPoint> DynamicWorld::contacts() const {
   std::vector<ContactPoint> out;
-  for (const dart::collision::Contact& c :
-       state_->world->getLastCollisionResult().getContacts()) {
+  for (const dart::collision::Contact& c : state_->world->getLastCollisionResult().getContacts()) {
     ContactPoint p;
     const auto body = [](const dart::collision::CollisionObject* o) {
       return o->getShapeFrame()->asShapeNode()->getBodyNodePtr().get();

@@ -29,8 +29,7 @@ PenTrace::PenTrace(double spacing, double lift_time) : spacing_(spacing), lift_t
   if (!(spacing >= 0.0) || !std::isfinite(spacing))
     throw Error("PenTrace: spacing " + std::to_string(spacing) + " m must be finite and >= 0");
   if (!(lift_time >= 0.0) || !std::isfinite(lift_time))
-    throw Error("PenTrace: lift_time " + std::to_string(lift_time) +
-                " s must be finite and >= 0");
+    throw Error("PenTrace: lift_time " + std::to_string(lift_time) + " s must be finite and >= 0");
 }
 
 bool PenTrace::record(const DynamicWorld& world) {

@@ -13,6 +13,14 @@ bool positive(double x) {
   return std::isfinite(x) && x > 0.0;
 }
 
+// A tool's body for collisions: the square prism that fits inside its cylinder of radius r
+// and `length` along z_e (FCL's contacts of cylinders are not reliable; a box's are).
+CollisionShape body_box(double r, double length) {
+  const double side = r * std::sqrt(2.0);
+  return CollisionShape::box(vpTranslationVector(side, side, length),
+                             vpHomogeneousMatrix(0, 0, 0.5 * length, 0, 0, 0));
+}
+
 }  // namespace
 
 void CollisionShape::validate(const std::string& owner) const {
@@ -29,9 +37,9 @@ void CollisionShape::validate(const std::string& owner) const {
     case Kind::Cylinder:
     case Kind::Capsule:
       if (!positive(radius) || !positive(height))
-        throw Error(owner + ": " + (kind == Kind::Cylinder ? "cylinder" : "capsule") +
-                    " radius " + std::to_string(radius) + " m and height " +
-                    std::to_string(height) + " m must be > 0");
+        throw Error(owner + ": " + (kind == Kind::Cylinder ? "cylinder" : "capsule") + " radius " +
+                    std::to_string(radius) + " m and height " + std::to_string(height) +
+                    " m must be > 0");
       return;
   }
   throw Error(owner + ": unknown collision shape kind");
@@ -91,7 +99,7 @@ ToolModel pen_tool() {
   t.mass = body.mass;
   t.com = body.com;
   t.inertia = body.inertia;
-  t.shapes = {CollisionShape::cylinder(r, length, vpHomogeneousMatrix(0, 0, 0.5 * length, 0, 0, 0)),
+  t.shapes = {body_box(r, length),
               CollisionShape::sphere(tip, vpHomogeneousMatrix(0, 0, length, 0, 0, 0))};
   t.eMt = vpHomogeneousMatrix(0, 0, length + tip, 0, 0, 0);
   return t;
@@ -106,7 +114,7 @@ ToolModel pointing_finger() {
   t.mass = body.mass;
   t.com = body.com;
   t.inertia = body.inertia;
-  t.shapes = {CollisionShape::cylinder(r, length, vpHomogeneousMatrix(0, 0, 0.5 * length, 0, 0, 0)),
+  t.shapes = {body_box(r, length),
               CollisionShape::sphere(tip, vpHomogeneousMatrix(0, 0, length, 0, 0, 0))};
   t.eMt = vpHomogeneousMatrix(0, 0, length + tip, 0, 0, 0);
   return t;

@@ -22,6 +22,17 @@ struct DynamicWorld::State {
   DynamicsParams params;
   dart::simulation::WorldPtr world;
   std::vector<std::string> surfaces;
+  // An articulated object: its one-joint skeleton and what its friction does.
+  struct Object {
+    std::string name;
+    dart::dynamics::SkeletonPtr skeleton;
+    dart::dynamics::BodyNode* body{nullptr};
+    dart::dynamics::Joint* joint{nullptr};
+    bool lid{false};
+    double loose_angle{0.0}, loose_friction{0.0};
+    bool loose{false};
+  };
+  std::vector<Object> objects;
   // The body of an arm's tool, when one is attached (its name in contacts: "tool").
   dart::dynamics::BodyNode* tool{nullptr};
   bool has_arm{false};
@@ -33,6 +44,10 @@ struct DynamicWorld::State {
   std::string name_of(const dart::dynamics::BodyNode* body) const;
   void add_surface(const std::string& name, const dart::dynamics::ShapePtr& shape,
                    const vpHomogeneousMatrix& fMs, double friction);
+  // Throws when `name` is taken by a surface or an object, or is empty or "tool".
+  void check_name(const std::string& name) const;
+  Object& object(const std::string& name);
+  const Object& object(const std::string& name) const;
 };
 
 // ViSP <-> Eigen.

@@ -20,8 +20,8 @@ void WristSensorParams::validate(double dt) const {
     throw Error("WristSensor: the sampling period " + std::to_string(dt) + " s must be > 0");
   if (!(std::isfinite(cutoff_hz) && cutoff_hz > 0.0 && cutoff_hz < 0.5 / dt))
     throw Error("WristSensorParams::cutoff_hz = " + std::to_string(cutoff_hz) +
-                " Hz must be > 0 and below half the sampling rate (" +
-                std::to_string(0.5 / dt) + " Hz)");
+                " Hz must be > 0 and below half the sampling rate (" + std::to_string(0.5 / dt) +
+                " Hz)");
 }
 
 WristSensor::WristSensor(WristSensorParams params, double dt)

@@ -14,9 +14,9 @@ namespace vistask::robots {
 
 //! Where the tool touched a surface in one step.
 struct TracePoint {
-  double time{0.0};         //!< simulated time [s]
+  double time{0.0};             //!< simulated time [s]
   vpTranslationVector point_f;  //!< the mean of the step's contact points [m]
-  std::string surface;      //!< the surface touched
+  std::string surface;          //!< the surface touched
 };
 
 //! The tool's contact with the world in the last step: the mean of its contact points on

@@ -34,8 +34,7 @@ struct CollisionShape {
   static CollisionShape box(const vpTranslationVector& size, const vpHomogeneousMatrix& pose = {});
   static CollisionShape cylinder(double radius, double height,
                                  const vpHomogeneousMatrix& pose = {});
-  static CollisionShape capsule(double radius, double height,
-                                const vpHomogeneousMatrix& pose = {});
+  static CollisionShape capsule(double radius, double height, const vpHomogeneousMatrix& pose = {});
 };
 
 //! A rigid tool in the end-effector frame e.
@@ -53,15 +52,17 @@ struct ToolModel {
   void validate() const;
 };
 
-//! A pen: a 0.12 m cylinder of radius 4 mm along z_e whose end is covered by a tip sphere of
+//! A pen: a 0.12 m body of radius 4 mm along z_e whose end is covered by a tip sphere of
 //! radius 5 mm, the sphere's far point the tool point (z_e = 0.125 m); 0.05 kg. The
 //! sphere is wider than the body so that only the tip touches a surface met within 26°
-//! of square.
+//! of square. The body's mass is a uniform cylinder's; for collisions it is the square
+//! prism inscribed in that cylinder. (FCL's contacts of spheres and boxes are analytic;
+//! those of cylinders and capsules came out with wrong normals and phantom contacts in
+//! DART 6.12, measured.)
 ToolModel pen_tool();
-//! A pointing finger: a 0.08 m cylinder of radius 8 mm along z_e ending in a fingertip sphere
-//! of radius 10 mm, the tool point its far point (z_e = 0.09 m); 0.1 kg. (Tips are spheres:
-//! FCL's sphere contacts are analytic; its contacts of capsules and cylinders on other
-//! shapes came out with wrong normals in DART 6.12, measured.)
+//! A pointing finger: a 0.08 m body of radius 8 mm along z_e ending in a fingertip sphere of
+//! radius 10 mm, the tool point its far point (z_e = 0.09 m); 0.1 kg. Collision shapes as
+//! the pen's.
 ToolModel pointing_finger();
 
 }  // namespace vistask::robots

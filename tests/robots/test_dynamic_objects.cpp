@@ -1,0 +1,117 @@
+// Articulated scene objects of the dynamic world (robots/dynamics): the drawer (prismatic,
+// Coulomb + viscous friction, end stop), the jar lid (breakaway torque, loose after its
+// thread), the turntable, each against its equation of motion.
+#include <vistask/robots/dynamics/dynamic_arm.hpp>
+#include <vistask/robots/dynamics/dynamic_world.hpp>
+
+#include <cmath>
+#include <functional>
+#include <string>
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <vistask/core/error.hpp>
+
+using namespace vistask;
+using namespace vistask::robots;
+using ::testing::HasSubstr;
+
+namespace {
+
+std::string error_of(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const vistask::Error& e) {
+    return e.what();
+  }
+  return "(no vistask::Error)";
+}
+
+// Steps a world without an arm for `seconds`, applying `wrench` before each step.
+void run(DynamicWorld& world, double seconds, const std::function<void()>& wrench) {
+  const int steps = static_cast<int>(std::lround(seconds / world.params().time_step));
+  for (int k = 0; k < steps; ++k) {
+    wrench();
+    world.step();
+  }
+}
+
+}  // namespace
+
+TEST(Drawer, HoldsBelowItsCoulombFrictionAndFollowsItsEquationOfMotionAbove) {
+  DynamicWorld world;
+  DrawerParams p;  // 1.5 kg, 3 N, 5 N s/m, 0.25 m
+  world.add_drawer("drawer", p);
+  // 2.5 N pulls less than the 3 N that starts it.
+  run(world, 0.5, [&] { world.apply_wrench("drawer", {2.5, 0, 0}, {0, 0, 0}); });
+  EXPECT_LT(std::abs(world.joint_position("drawer")), 1e-6);
+  // 4 N: m v' = F - F_c - b v from rest, v(t) = (F - F_c) / b (1 - exp(-b t / m)).
+  run(world, 0.5, [&] { world.apply_wrench("drawer", {4.0, 0, 0}, {0, 0, 0}); });
+  const double v = (4.0 - p.coulomb) / p.viscous * (1.0 - std::exp(-p.viscous * 0.5 / p.mass));
+  std::printf("drawer after 0.5 s at 4 N: %.4f m/s (model %.4f)\n",
+              world.joint_velocity("drawer"), v);
+  EXPECT_NEAR(world.joint_velocity("drawer"), v, 0.02 * v);
+  // Pulled on, it stops at its end stop.
+  run(world, 3.0, [&] { world.apply_wrench("drawer", {4.0, 0, 0}, {0, 0, 0}); });
+  EXPECT_NEAR(world.joint_position("drawer"), p.travel, 1e-3);
+  EXPECT_LT(std::abs(world.joint_velocity("drawer")), 1e-3);
+  // The drawer's body moved along x_d with the joint.
+  EXPECT_NEAR(world.object_pose("drawer")[0][3], p.travel, 1e-3);
+}
+
+TEST(JarLid, TurnsOnlyPastItsBreakawayTorqueAndComesLooseAfterItsThread) {
+  DynamicWorld world;
+  JarLidParams p;  // 1.2 N m, loose after 3 pi
+  world.add_jar_lid("lid", p);
+  run(world, 1.0, [&] { world.apply_wrench("lid", {0, 0, 0}, {0, 0, 0.9 * p.breakaway_torque}); });
+  EXPECT_LT(std::abs(world.joint_position("lid")), 1e-6);
+  EXPECT_FALSE(world.loose("lid"));
+  run(world, 0.2, [&] { world.apply_wrench("lid", {0, 0, 0}, {0, 0, 1.5 * p.breakaway_torque}); });
+  const double turned = world.joint_position("lid");
+  EXPECT_GT(turned, 0.1);
+  std::printf("lid: still at 0.9 x the breakaway torque, %.2f rad in 0.2 s at 1.5 x\n", turned);
+  while (!world.loose("lid") && world.time() < 20.0)
+    run(world, 0.01,
+        [&] { world.apply_wrench("lid", {0, 0, 0}, {0, 0, 1.5 * p.breakaway_torque}); });
+  EXPECT_TRUE(world.loose("lid"));
+  EXPECT_GE(world.joint_position("lid"), p.loose_angle);
+  // Loose, its friction is gone: left alone it spins down by the thread's viscous
+  // friction only, omega(t) = omega_0 exp(-b t / I), I the box's moment about z.
+  const double w0 = world.joint_velocity("lid");
+  run(world, 0.1, [] {});
+  const double I = p.mass * (p.size[0] * p.size[0] + p.size[1] * p.size[1]) / 12.0;
+  const double expected = w0 * std::exp(-p.viscous * 0.1 / I);
+  EXPECT_NEAR(world.joint_velocity("lid"), expected, 0.02 * w0);
+}
+
+TEST(Turntable, SpinsUpToItsViscousSteadyState) {
+  DynamicWorld world;
+  TurntableParams p;  // 0.02 N m, 0.05 N m s/rad
+  world.add_turntable("table", p);
+  run(world, 3.0, [&] { world.apply_wrench("table", {0, 0, 0}, {0, 0, 0.2}); });
+  // Steady state: tau = tau_c + b omega.
+  const double omega = (0.2 - p.coulomb) / p.viscous;
+  EXPECT_NEAR(world.joint_velocity("table"), omega, 0.01 * omega);
+}
+
+TEST(SceneObjects, BadParametersAndNamesAreNamed) {
+  DynamicWorld world;
+  DrawerParams d;
+  d.travel = 0;
+  EXPECT_THAT(error_of([&] { world.add_drawer("d", d); }), HasSubstr("travel = 0"));
+  d = {};
+  d.coulomb = -1;
+  EXPECT_THAT(error_of([&] { world.add_drawer("d", d); }), HasSubstr("coulomb"));
+  JarLidParams l;
+  l.size[1] = 0;
+  EXPECT_THAT(error_of([&] { world.add_jar_lid("l", l); }), HasSubstr("size"));
+  TurntableParams t;
+  t.mass = NAN;
+  EXPECT_THAT(error_of([&] { world.add_turntable("t", t); }), HasSubstr("mass"));
+  world.add_plane("floor", {}, 1, 1);
+  EXPECT_THAT(error_of([&] { world.add_drawer("floor", {}); }), HasSubstr("already"));
+  EXPECT_THAT(error_of([&] { world.joint_position("nothing"); }), HasSubstr("'nothing'"));
+  DynamicArm arm(world, barrett_wam_dynamics());
+  EXPECT_THAT(error_of([&] { world.step(); }), HasSubstr("step the arm"));
+}
