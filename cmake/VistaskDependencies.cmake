@@ -19,3 +19,5 @@ find_package(octomap 1.9 REQUIRED)
 
 # Rigid-body dynamics and contact (robots/dynamics only, included from its .cpp files).
 find_package(DART 6.12 REQUIRED COMPONENTS dart CONFIG)
+# URDF files (robots/dynamics/src/urdf_model.cpp), read directly for errors with line numbers.
+find_package(tinyxml2 REQUIRED CONFIG)

@@ -7,5 +7,15 @@ vistask_add_module(dynamics
     src/dynamic_arm.cpp
     src/joint_control.cpp
     src/dynamic_joint_drive.cpp
+    src/urdf_model.cpp
   PUBLIC vistask::robots
-  PRIVATE dart)
+  PRIVATE dart tinyxml2::tinyxml2)
+
+# The URDF files of the built-in arms (to_urdf of the code-built models; the test
+# UrdfModel.CommittedFilesAreTheGeneratedOnes keeps them equal), found by
+# urdf_model_directory().
+install(DIRECTORY models/ DESTINATION ${CMAKE_INSTALL_DATADIR}/vistask/models
+  FILES_MATCHING PATTERN "*.urdf")
+target_compile_definitions(vistask_dynamics PRIVATE
+  VISTASK_URDF_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}/models"
+  VISTASK_URDF_INSTALL_DIR="${CMAKE_INSTALL_FULL_DATADIR}/vistask/models")
