@@ -33,3 +33,13 @@ vistask_add_test(test_people
 vistask_add_test(test_dynamics
   SOURCES test_dynamic_arm.cpp
   LIBS vistask::dynamics)
+
+# Arm models from URDF files; DART's own URDF loader (dart-utils-urdf) reads the same files
+# as the reference.
+find_package(DART 6.12 REQUIRED COMPONENTS utils-urdf CONFIG)
+vistask_add_test(test_urdf_model
+  SOURCES test_urdf_model.cpp
+  LIBS vistask::dynamics dart dart-utils-urdf)
+target_compile_definitions(test_urdf_model PRIVATE
+  VISTASK_URDF_MODELS_DIR="${PROJECT_SOURCE_DIR}/robots/dynamics/models"
+  VISTASK_TEST_BINARY_DIR="${CMAKE_CURRENT_BINARY_DIR}")
