@@ -570,6 +570,13 @@ TEST_F(UrdfFiles, EachMalformedElementIsNamedWithFileAndLine) {
        "joint \"j2\": its parent link \"l0\" is not defined", "<parent link=\"l0\""},
       {"mimic", replaced(T, j2_limit, j2_limit + "\n    <mimic joint=\"j1\"/>"),
        "joint \"j2\" mimics another joint", "<mimic"},
+      {"two parents",
+       replaced(T, "</robot>",
+                "  <joint name=\"j3\" type=\"fixed\">\n    <parent link=\"base\"/>\n"
+                "    <child link=\"l2\"/>\n  </joint>\n</robot>"),
+       "link \"l2\" is the child of two joints, \"j2\" and \"j3\"", "<joint name=\"j3\""},
+      {"two roots", replaced(T, "</robot>", "  <link name=\"stray\"/>\n</robot>"),
+       "two root links, \"base\" (line 3) and \"stray\" (line 32)", nullptr},
       {"branch",
        replaced(T, "</robot>",
                 "  <joint name=\"finger\" type=\"revolute\">\n    <parent link=\"l1\"/>\n"
