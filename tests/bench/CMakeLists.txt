@@ -23,3 +23,4 @@ vistask_add_benchmark(bench_normals SOURCES bench_normals.cpp LIBS vistask::perc
 vistask_add_benchmark(bench_octree SOURCES bench_octree.cpp LIBS vistask::perception vistask::robots)
 vistask_add_benchmark(bench_pointing SOURCES bench_pointing.cpp
   LIBS vistask::interfaces vistask::robots)
+vistask_add_benchmark(bench_dynamics SOURCES bench_dynamics.cpp LIBS vistask::dynamics)

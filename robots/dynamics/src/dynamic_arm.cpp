@@ -2,9 +2,15 @@
 
 #include <cmath>
 
+#include <algorithm>
 #include <optional>
 
+#include <dart/collision/CollisionObject.hpp>
+#include <dart/constraint/ConstraintSolver.hpp>
+#include <dart/constraint/WeldJointConstraint.hpp>
 #include <dart/dynamics/BodyNode.hpp>
+#include <dart/dynamics/BoxShape.hpp>
+#include <dart/dynamics/PrismaticJoint.hpp>
 #include <dart/dynamics/RevoluteJoint.hpp>
 #include <dart/dynamics/ShapeNode.hpp>
 #include <dart/dynamics/Skeleton.hpp>
@@ -72,7 +78,9 @@ struct DynamicArm::Impl {
   Impl(ArmDynamicsModel m, DynamicWorld w) : model(std::move(m)), world(std::move(w)) {}
   // The world outlives the arm (other handles may hold it): the arm leaves it.
   ~Impl() {
+    release();
     DynamicWorld::State& ws = *world.state();
+    ws.fingers.clear();
     if (skeleton) ws.world->removeSkeleton(skeleton);
     ws.has_arm = false;
     ws.tool = nullptr;
@@ -86,6 +94,74 @@ struct DynamicArm::Impl {
   dart::dynamics::BodyNode* tool_body{nullptr};
   std::optional<WristSensor> sensor;
   vpColVector contact_wrench = vpColVector(6, 0.0);
+  // The gripper: its finger joints (closing by s >= 0 each), the target of s, the fingers'
+  // normal forces, and the grasp weld with the object it holds.
+  std::vector<dart::dynamics::PrismaticJoint*> fingers;
+  double finger_target{0.0};
+  std::pair<double, double> finger_force{0.0, 0.0};
+  std::shared_ptr<dart::constraint::WeldJointConstraint> weld;
+  std::string held;
+
+  // The fingers' PD forces into the skeleton's force vector.
+  void apply_gripper(Eigen::VectorXd& forces) const {
+    if (fingers.empty()) return;
+    const GripperModel& g = *tool->gripper;
+    for (auto* joint : fingers) {
+      const double f =
+          g.kp * (finger_target - joint->getPosition(0)) - g.kd * joint->getVelocity(0);
+      forces[static_cast<Eigen::Index>(joint->getIndexInSkeleton(0))] =
+          std::clamp(f, -g.max_force, g.max_force);
+    }
+  }
+
+  // After a step: the fingers' normal forces, and a weld when both squeeze one object.
+  void update_grasp() {
+    if (fingers.empty()) return;
+    DynamicWorld::State& ws = *world.state();
+    const double dt = ws.params.time_step;
+    double normal[2] = {0.0, 0.0};
+    for (int i = 0; i < 2; ++i) {
+      // The constraint impulse on the finger, in its frame: the object pushes it back
+      // against its closing axis (the joint's axis, in the finger's frame too).
+      const Eigen::Vector6d impulse =
+          fingers[static_cast<std::size_t>(i)]->getChildBodyNode()->getConstraintImpulse();
+      const Eigen::Vector3d axis = fingers[static_cast<std::size_t>(i)]->getAxis();
+      normal[i] = std::max(0.0, -impulse.tail<3>().dot(axis) / dt);
+    }
+    finger_force = {normal[0], normal[1]};
+    if (weld || finger_target <= 0.0) return;
+    const GripperModel& g = *tool->gripper;
+    if (normal[0] < g.grip_force || normal[1] < g.grip_force) return;
+    // The free object both fingers touch.
+    const auto body_of = [](const dart::collision::CollisionObject* o) {
+      return o->getShapeFrame()->asShapeNode()->getBodyNodePtr().get();
+    };
+    for (const DynamicWorld::State::Object& o : ws.objects) {
+      if (!o.free) continue;
+      bool touch[2] = {false, false};
+      for (const dart::collision::Contact& c : ws.world->getLastCollisionResult().getContacts()) {
+        const auto* a = body_of(c.collisionObject1);
+        const auto* b = body_of(c.collisionObject2);
+        for (int i = 0; i < 2; ++i) {
+          const auto* finger = fingers[static_cast<std::size_t>(i)]->getChildBodyNode();
+          touch[i] = touch[i] || (a == finger && b == o.body) || (b == finger && a == o.body);
+        }
+      }
+      if (touch[0] && touch[1]) {
+        weld = std::make_shared<dart::constraint::WeldJointConstraint>(tool_body, o.body);
+        ws.world->getConstraintSolver()->addConstraint(weld);
+        held = o.name;
+        return;
+      }
+    }
+  }
+
+  void release() {
+    if (!weld) return;
+    world.state()->world->getConstraintSolver()->removeConstraint(weld);
+    weld.reset();
+    held.clear();
+  }
   dart::dynamics::BodyNode* last{nullptr};
   Eigen::Isometry3d last_Me{Eigen::Isometry3d::Identity()};
   Eigen::VectorXd tau;
@@ -107,8 +183,9 @@ struct DynamicArm::Impl {
   }
 
   Eigen::VectorXd hold_torque() const {
-    return skeleton->getGravityForces() -
-           to_eigen(model.viscous_friction).cwiseProduct(skeleton->getVelocities());
+    const unsigned n = model.kinematics.dof();
+    return skeleton->getGravityForces().head(n) -
+           to_eigen(model.viscous_friction).cwiseProduct(skeleton->getVelocities().head(n));
   }
 };
 
@@ -210,10 +287,76 @@ void DynamicArm::attach_tool(const ToolModel& tool, const WristSensorParams& sen
             to_dart(shape));
     node->setRelativeTransform(to_eigen(shape.pose));
   }
+  if (tool.gripper) {
+    const GripperModel& g = *tool.gripper;
+    for (int side = 0; side < 2; ++side) {
+      // The finger at +x_e closes along -x_e, the other along +x_e; s = 0 is wide open.
+      const double sign = side == 0 ? 1.0 : -1.0;
+      dart::dynamics::PrismaticJoint::Properties fp;
+      fp.mName = side == 0 ? "finger_1" : "finger_2";
+      fp.mAxis = Eigen::Vector3d(-sign, 0.0, 0.0);
+      fp.mT_ParentBodyToJoint = to_eigen(vpHomogeneousMatrix(
+          sign * 0.5 * (g.max_opening + g.finger_size[0]), 0, g.finger_z, 0, 0, 0));
+      dart::dynamics::BodyNode::Properties fb;
+      fb.mName = fp.mName;
+      const double x = g.finger_size[0], y = g.finger_size[1], z = g.finger_size[2];
+      Eigen::Matrix3d If = Eigen::Matrix3d::Zero();
+      If(0, 0) = g.finger_mass * (y * y + z * z) / 12.0;
+      If(1, 1) = g.finger_mass * (x * x + z * z) / 12.0;
+      If(2, 2) = g.finger_mass * (x * x + y * y) / 12.0;
+      fb.mInertia = dart::dynamics::Inertia(g.finger_mass, Eigen::Vector3d::Zero(), If);
+      auto pair =
+          m.skeleton->createJointAndBodyNodePair<dart::dynamics::PrismaticJoint>(body, fp, fb);
+      pair.first->setActuatorType(dart::dynamics::Joint::FORCE);
+      pair.first->setPositionLowerLimit(0, 0.0);
+      pair.first->setPositionUpperLimit(0, 0.5 * g.max_opening);
+      pair.first->setLimitEnforcement(true);
+      auto* node = pair.second->createShapeNodeWith<dart::dynamics::CollisionAspect,
+                                                    dart::dynamics::DynamicsAspect>(
+          std::make_shared<dart::dynamics::BoxShape>(Eigen::Vector3d(x, y, z)));
+      node->getDynamicsAspect()->setFrictionCoeff(1.0);
+      m.fingers.push_back(pair.first);
+      m.world.state()->fingers.push_back(pair.second);
+    }
+  }
   m.tool = tool;
   m.tool_body = body;
   m.sensor.emplace(s);
   m.world.state()->tool = body;
+}
+
+namespace {
+
+const GripperModel& gripper_of(const std::optional<ToolModel>& tool, const std::string& arm) {
+  if (!tool || !tool->gripper) throw Error(arm + ": no gripper is attached");
+  return *tool->gripper;
+}
+
+}  // namespace
+
+void DynamicArm::set_gripper_opening(double opening) {
+  Impl& m = *impl_;
+  const GripperModel& g = gripper_of(m.tool, m.model.kinematics.name());
+  if (!(opening >= 0.0 && opening <= g.max_opening))
+    throw Error(m.model.kinematics.name() + ": gripper opening " + std::to_string(opening) +
+                " m outside [0, " + std::to_string(g.max_opening) + "]");
+  // Wider than the fingers are now: the hand opens, and lets go.
+  if (opening > gripper_opening() + 1e-4) m.release();
+  m.finger_target = 0.5 * (g.max_opening - opening);
+}
+
+double DynamicArm::gripper_opening() const {
+  const Impl& m = *impl_;
+  const GripperModel& g = gripper_of(m.tool, m.model.kinematics.name());
+  return g.max_opening - m.fingers[0]->getPosition(0) - m.fingers[1]->getPosition(0);
+}
+
+std::pair<double, double> DynamicArm::finger_forces() const {
+  return impl_->finger_force;
+}
+
+std::string DynamicArm::grasped() const {
+  return impl_->held;
 }
 
 bool DynamicArm::has_tool() const {
@@ -293,13 +436,28 @@ StepStatus DynamicArm::step() {
   Eigen::VectorXd tau = m.holding ? m.hold_torque() : m.tau;
   const Eigen::VectorXd limit = to_eigen(m.model.tau_max);
   tau = tau.cwiseMax(-limit).cwiseMin(limit);
-  m.skeleton->setForces(tau);
+  Eigen::VectorXd forces =
+      Eigen::VectorXd::Zero(static_cast<Eigen::Index>(m.skeleton->getNumDofs()));
+  forces.head(dof()) = tau;
+  m.apply_gripper(forces);
+  m.skeleton->setForces(forces);
   DynamicWorld::State& ws = *m.world.state();
   ws.step();
   if (m.tool_body) {
     // The contacts' impulse on the tool over the step, in the tool's frame e (DART's spatial
     // order: angular, then linear, about e's origin).
-    const Eigen::Vector6d impulse = m.tool_body->getConstraintImpulse();
+    Eigen::Vector6d impulse = m.tool_body->getConstraintImpulse();
+    // The fingers' contacts reach the palm through their joints: their impulses, moved to
+    // e (a torque about e's origin is R tau_F + p x R f_F).
+    const Eigen::Isometry3d world_Me = m.tool_body->getWorldTransform();
+    for (auto* joint : m.fingers) {
+      const dart::dynamics::BodyNode* finger = joint->getChildBodyNode();
+      const Eigen::Isometry3d eMF = world_Me.inverse() * finger->getWorldTransform();
+      const Eigen::Vector6d i_F = finger->getConstraintImpulse();
+      const Eigen::Vector3d f = eMF.linear() * i_F.tail<3>();
+      impulse.head<3>() += eMF.linear() * i_F.head<3>() + eMF.translation().cross(f);
+      impulse.tail<3>() += f;
+    }
     for (unsigned i = 0; i < 3; ++i) {
       m.contact_wrench[i] = impulse[static_cast<int>(i) + 3] / ws.params.time_step;
       m.contact_wrench[i + 3] = impulse[static_cast<int>(i)] / ws.params.time_step;
@@ -307,7 +465,8 @@ StepStatus DynamicArm::step() {
     m.sensor->sample(m.contact_wrench);
   }
   m.at_limit = -1;
-  const Eigen::VectorXd q = m.skeleton->getPositions();
+  m.update_grasp();
+  const Eigen::VectorXd q = m.skeleton->getPositions().head(dof());
   const double tolerance = 1e-6;
   for (unsigned j = 0; j < dof(); ++j) {
     const DhJoint& dh = m.model.kinematics.joints()[j];
@@ -329,11 +488,11 @@ double DynamicArm::time() const {
 }
 
 vpColVector DynamicArm::q() const {
-  return to_visp(impl_->skeleton->getPositions());
+  return to_visp(impl_->skeleton->getPositions().head(impl_->model.kinematics.dof()));
 }
 
 vpColVector DynamicArm::qdot() const {
-  return to_visp(impl_->skeleton->getVelocities());
+  return to_visp(impl_->skeleton->getVelocities().head(impl_->model.kinematics.dof()));
 }
 
 void DynamicArm::set_state(const vpColVector& q, const vpColVector& qdot) {
@@ -347,12 +506,16 @@ void DynamicArm::set_state(const vpColVector& q, const vpColVector& qdot) {
     if (!std::isfinite(v[j]))
       throw Error(m.model.kinematics.name() + ": qdot of joint " + std::to_string(j + 1) +
                   " is not finite");
-  m.skeleton->setPositions(to_eigen(q));
-  m.skeleton->setVelocities(to_eigen(v));
+  Eigen::VectorXd positions = m.skeleton->getPositions(), velocities = m.skeleton->getVelocities();
+  positions.head(dof()) = to_eigen(q);
+  velocities.head(dof()) = to_eigen(v);
+  m.skeleton->setPositions(positions);
+  m.skeleton->setVelocities(velocities);
 }
 
 vpMatrix DynamicArm::mass_matrix() const {
-  const Eigen::MatrixXd& M = impl_->skeleton->getMassMatrix();
+  const unsigned n = dof();
+  const Eigen::MatrixXd M = impl_->skeleton->getMassMatrix().topLeftCorner(n, n);
   vpMatrix out(static_cast<unsigned>(M.rows()), static_cast<unsigned>(M.cols()));
   for (unsigned r = 0; r < out.getRows(); ++r)
     for (unsigned c = 0; c < out.getCols(); ++c) out[r][c] = M(r, c);
@@ -360,11 +523,11 @@ vpMatrix DynamicArm::mass_matrix() const {
 }
 
 vpColVector DynamicArm::bias_torque() const {
-  return to_visp(impl_->skeleton->getCoriolisAndGravityForces());
+  return to_visp(impl_->skeleton->getCoriolisAndGravityForces().head(dof()));
 }
 
 vpColVector DynamicArm::gravity_torque() const {
-  return to_visp(impl_->skeleton->getGravityForces());
+  return to_visp(impl_->skeleton->getGravityForces().head(dof()));
 }
 
 vpHomogeneousMatrix DynamicArm::fMe() const {

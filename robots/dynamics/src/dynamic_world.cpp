@@ -11,6 +11,7 @@
 #include <dart/dynamics/BoxShape.hpp>
 #include <dart/dynamics/CapsuleShape.hpp>
 #include <dart/dynamics/CylinderShape.hpp>
+#include <dart/dynamics/FreeJoint.hpp>
 #include <dart/dynamics/PrismaticJoint.hpp>
 #include <dart/dynamics/RevoluteJoint.hpp>
 #include <dart/dynamics/ShapeNode.hpp>
@@ -131,7 +132,8 @@ const DynamicWorld::State::Object& DynamicWorld::State::object(const std::string
 
 std::string DynamicWorld::State::name_of(const dart::dynamics::BodyNode* body) const {
   if (body == nullptr) return "?";
-  if (body == tool) return "tool";
+  if (body == tool || std::find(fingers.begin(), fingers.end(), body) != fingers.end())
+    return "tool";
   return body->getSkeleton()->getName();
 }
 
@@ -314,12 +316,46 @@ void DynamicWorld::add_turntable(const std::string& name, const TurntableParams&
   state_->objects.push_back({name, skeleton, body, joint});
 }
 
+void DynamicWorld::add_box(const std::string& name, double mass, const vpTranslationVector& size,
+                           const vpHomogeneousMatrix& fMo, double friction) {
+  state_->check_name(name);
+  const std::string who = "box '" + name + "':";
+  check_box(who + " size", size);
+  check_value(who + " mass", mass, true);
+  check_value(who + " friction", friction, false);
+  auto skeleton = dart::dynamics::Skeleton::create(name);
+  dart::dynamics::FreeJoint::Properties jp;
+  jp.mName = name + "_joint";
+  dart::dynamics::BodyNode::Properties bp;
+  bp.mName = name;
+  bp.mInertia = box_inertia(mass, size);
+  auto [joint, body] =
+      skeleton->createJointAndBodyNodePair<dart::dynamics::FreeJoint>(nullptr, jp, bp);
+  add_box_shape(body, size, vpHomogeneousMatrix(), friction);
+  joint->setTransform(to_eigen(fMo));
+  state_->world->addSkeleton(skeleton);
+  State::Object o{name, skeleton, body, joint};
+  o.free = true;
+  state_->objects.push_back(o);
+}
+
+namespace {
+
+const dart::dynamics::Joint* one_dof_joint(const DynamicWorld::State& s, const std::string& name) {
+  const auto& o = s.object(name);
+  if (o.free)
+    throw Error("DynamicWorld: '" + name + "' is a free body with no joint (object_pose)");
+  return o.joint;
+}
+
+}  // namespace
+
 double DynamicWorld::joint_position(const std::string& name) const {
-  return state_->object(name).joint->getPosition(0);
+  return one_dof_joint(*state_, name)->getPosition(0);
 }
 
 double DynamicWorld::joint_velocity(const std::string& name) const {
-  return state_->object(name).joint->getVelocity(0);
+  return one_dof_joint(*state_, name)->getVelocity(0);
 }
 
 vpHomogeneousMatrix DynamicWorld::object_pose(const std::string& name) const {

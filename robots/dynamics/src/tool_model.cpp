@@ -79,6 +79,26 @@ CollisionShape CollisionShape::capsule(double radius, double height,
   return s;
 }
 
+void GripperModel::validate(const std::string& owner) const {
+  for (unsigned i = 0; i < 3; ++i)
+    if (!positive(finger_size[i]))
+      throw Error(owner + ": finger size " + std::to_string(finger_size[i]) + " m must be > 0");
+  const auto check = [&](const char* what, double x) {
+    if (!positive(x))
+      throw Error(owner + ": gripper " + what + " " + std::to_string(x) + " must be > 0");
+  };
+  check("finger_mass", finger_mass);
+  check("max_opening", max_opening);
+  check("max_force", max_force);
+  check("kp", kp);
+  check("kd", kd);
+  check("grip_force", grip_force);
+  if (grip_force >= max_force)
+    throw Error(owner + ": gripper grip_force " + std::to_string(grip_force) +
+                " N must be below max_force " + std::to_string(max_force) + " N");
+  if (!std::isfinite(finger_z)) throw Error(owner + ": gripper finger_z is not finite");
+}
+
 void ToolModel::validate() const {
   const std::string who = "tool '" + name + "'";
   LinkInertia body;
@@ -88,6 +108,7 @@ void ToolModel::validate() const {
   body.validate(who);
   if (shapes.empty()) throw Error(who + " has no collision shape");
   for (const CollisionShape& s : shapes) s.validate(who);
+  if (gripper) gripper->validate(who);
 }
 
 ToolModel pen_tool() {
@@ -117,6 +138,26 @@ ToolModel pointing_finger() {
   t.shapes = {body_box(r, length),
               CollisionShape::sphere(tip, vpHomogeneousMatrix(0, 0, length, 0, 0, 0))};
   t.eMt = vpHomogeneousMatrix(0, 0, length + tip, 0, 0, 0);
+  return t;
+}
+
+}  // namespace vistask::robots
+
+namespace vistask::robots {
+
+ToolModel two_finger_gripper() {
+  ToolModel t;
+  t.name = "gripper";
+  const vpTranslationVector palm(0.13, 0.05, 0.03);
+  t.mass = 0.3;
+  t.com = vpTranslationVector(0, 0, 0.5 * palm[2]);
+  t.inertia = vpMatrix(3, 3, 0.0);
+  t.inertia[0][0] = t.mass * (palm[1] * palm[1] + palm[2] * palm[2]) / 12.0;
+  t.inertia[1][1] = t.mass * (palm[0] * palm[0] + palm[2] * palm[2]) / 12.0;
+  t.inertia[2][2] = t.mass * (palm[0] * palm[0] + palm[1] * palm[1]) / 12.0;
+  t.shapes = {CollisionShape::box(palm, vpHomogeneousMatrix(0, 0, 0.5 * palm[2], 0, 0, 0))};
+  t.gripper = GripperModel{};
+  t.eMt = vpHomogeneousMatrix(0, 0, t.gripper->finger_z, 0, 0, 0);
   return t;
 }
 

@@ -29,12 +29,15 @@ struct DynamicWorld::State {
     dart::dynamics::BodyNode* body{nullptr};
     dart::dynamics::Joint* joint{nullptr};
     bool lid{false};
+    bool free{false};
     double loose_angle{0.0}, loose_friction{0.0};
     bool loose{false};
   };
   std::vector<Object> objects;
   // The body of an arm's tool, when one is attached (its name in contacts: "tool").
   dart::dynamics::BodyNode* tool{nullptr};
+  // Its fingers (a gripper's), named "tool" in contacts too.
+  std::vector<dart::dynamics::BodyNode*> fingers;
   bool has_arm{false};
   double max_depth{0.0};
 

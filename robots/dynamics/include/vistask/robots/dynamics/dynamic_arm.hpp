@@ -8,6 +8,7 @@
 #include <functional>
 #include <memory>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <visp3/core/vpColVector.h>
@@ -75,6 +76,17 @@ class DynamicArm {
   bool has_tool() const;
   //! The attached tool (throws vistask::Error when none).
   const ToolModel& tool() const;
+  //! The gripper's opening command [m], in [0, max_opening]: each finger is driven to it by
+  //! its PD. Opening wider than the fingers are releases a grasp. Throws vistask::Error
+  //! without a gripper or for an opening outside the range (per-cycle callers clamp).
+  void set_gripper_opening(double opening);
+  //! The distance between the fingers' inner faces [m] (throws without a gripper).
+  double gripper_opening() const;
+  //! Each finger's normal force on what it squeezes, in the last step [N].
+  std::pair<double, double> finger_forces() const;
+  //! The object held by the grasp weld, by name; empty when none.
+  std::string grasped() const;
+
   //! Pose of the tool point t in f (fMe without a tool).
   vpHomogeneousMatrix fMt() const;
   //! Geometric Jacobian of the tool point in f (6 x dof, rows v then omega).
@@ -82,7 +94,9 @@ class DynamicArm {
   //! The wrench the world exerts on the tool through its contacts in the last step
   //! (fx, fy, fz, tx, ty, tz) [N, N m], about e's origin in e's axes, without noise: what
   //! an ideal sensor between the last link and the tool reads once tared with the tool's
-  //! own weight compensated. Zero without a tool or contact.
+  //! own weight compensated. A gripper's fingers count with the palm (the contacts on them
+  //! reach the sensor through their joints), and so does a grasped object through its
+  //! weld. Zero without a tool or contact.
   vpColVector contact_wrench_e() const;
   //! The wrist sensor's reading: contact_wrench_e() with the sensor's noise, low-passed
   //! (zero without a tool).

@@ -115,8 +115,12 @@ class DynamicWorld {
   void add_drawer(const std::string& name, const DrawerParams& params);
   void add_jar_lid(const std::string& name, const JarLidParams& params);
   void add_turntable(const std::string& name, const TurntableParams& params);
+  //! A free box of `mass` [kg] and `size` [m] at fMo, lying on what is under it; a
+  //! gripper can grasp it.
+  void add_box(const std::string& name, double mass, const vpTranslationVector& size,
+               const vpHomogeneousMatrix& fMo, double friction = 0.8);
   //! The object's joint: the drawer's opening [m], the lid's and turntable's angle [rad],
-  //! and its rate. Throws vistask::Error naming an unknown object.
+  //! and its rate. Throws vistask::Error naming an unknown object or a free box.
   double joint_position(const std::string& name) const;
   double joint_velocity(const std::string& name) const;
   //! Pose of the object's moving body in f.

@@ -4,6 +4,7 @@
 //! arm's end-effector frame e. Values only; DynamicArm::attach_tool makes it a body welded
 //! to the last link, behind the wrist sensor.
 
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -37,6 +38,28 @@ struct CollisionShape {
   static CollisionShape capsule(double radius, double height, const vpHomogeneousMatrix& pose = {});
 };
 
+//! Two parallel fingers on a tool, sliding along x_e towards each other, each driven by a
+//! position PD with a force limit. An object both fingers squeeze with at least
+//! `grip_force` is welded to the palm (DynamicArm::grasped) until the gripper opens.
+struct GripperModel {
+  //! Each finger: a box of `finger_size` (x its thickness along the closing direction, y
+  //! its width, z its length along z_e), centred at z_e = finger_z, of `finger_mass`.
+  vpTranslationVector finger_size{0.012, 0.02, 0.05};
+  double finger_z{0.055};
+  double finger_mass{0.05};
+  //! Largest distance between the fingers' inner faces [m].
+  double max_opening{0.09};
+  //! Force limit per finger [N], and the PD gains of each finger's position [N/m, N s/m]:
+  //! 20 N, the order of a Robotiq 2F-85's 20–235 N at its lowest setting.
+  double max_force{20.0};
+  double kp{1000.0};
+  double kd{20.0};
+  //! Normal force of each finger on an object that makes a grasp [N]: 2 N.
+  double grip_force{2.0};
+  //! Throws vistask::Error starting with `owner` on a bad value.
+  void validate(const std::string& owner) const;
+};
+
 //! A rigid tool in the end-effector frame e.
 struct ToolModel {
   std::string name;
@@ -46,8 +69,10 @@ struct ToolModel {
   vpMatrix inertia{vpMatrix(3, 3, 0.0)};
   //! The tool's collision shapes, poses in e. At least one.
   std::vector<CollisionShape> shapes;
-  //! Pose of the tool point t in e: the pen's tip, the finger's tip.
+  //! Pose of the tool point t in e: the pen's tip, the finger's tip, between the fingers.
   vpHomogeneousMatrix eMt;
+  //! The fingers of a gripper (none for a pen or a finger).
+  std::optional<GripperModel> gripper;
   //! Throws vistask::Error naming the tool and the bad value (mass, inertia, shapes).
   void validate() const;
 };
@@ -64,5 +89,9 @@ ToolModel pen_tool();
 //! radius 10 mm, the tool point its far point (z_e = 0.09 m); 0.1 kg. Collision shapes as
 //! the pen's.
 ToolModel pointing_finger();
+//! A two-finger gripper: a 0.3 kg palm (a box 0.13 x 0.05 x 0.03 m on the flange) and two
+//! fingers of GripperModel's defaults, opening 0.09 m; the tool point between the fingers'
+//! centres (z_e = 0.055 m).
+ToolModel two_finger_gripper();
 
 }  // namespace vistask::robots
