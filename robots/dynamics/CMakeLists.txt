@@ -4,6 +4,7 @@
 vistask_add_module(dynamics
   SOURCES
     src/arm_dynamics_model.cpp
+    src/arm_models.cpp
     src/dynamic_arm.cpp
     src/joint_control.cpp
     src/dynamic_joint_drive.cpp

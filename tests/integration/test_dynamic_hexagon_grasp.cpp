@@ -4,21 +4,12 @@
 
 #include <gtest/gtest.h>
 
+#include <vistask/robots/dynamics/arm_models.hpp>
 #include <vistask/robots/dynamics/dynamic_joint_drive.hpp>
 
 #include "hexagon_trial.hpp"
 
 using namespace vistask;
-
-namespace {
-
-robots::ArmDynamicsModel dynamics_of(const std::string& arm) {
-  if (arm == "wam") return robots::barrett_wam_dynamics();
-  if (arm == "jaco") return robots::kinova_jaco_dynamics();
-  return robots::viper850_dynamics();
-}
-
-}  // namespace
 
 class DynamicHexagonGrasp : public ::testing::TestWithParam<const char*> {};
 
@@ -26,7 +17,7 @@ TEST_P(DynamicHexagonGrasp, ConvergesInTheImageAndIn3dAsOnTheKinematicArm) {
   const robots::HexagonScene scene = robots::make_hexagon_scene(GetParam());
   const trials::TrialResult kinematic =
       trials::run_trial(scene, scene.q_pregrasp, 0.0, 7, 300, std::nullopt, 0.25);
-  auto drive = std::make_shared<robots::DynamicJointDrive>(dynamics_of(GetParam()));
+  auto drive = std::make_shared<robots::DynamicJointDrive>(robots::dynamics_model(GetParam()));
   const trials::TrialResult dynamic = trials::run_trial(
       scene, scene.q_pregrasp, 0.0, 7, 300, std::nullopt, 0.25, vs::JacobianSource::Broyden, drive);
   ASSERT_TRUE(dynamic.converged()) << vs::to_string(dynamic.status);

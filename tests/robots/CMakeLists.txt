@@ -33,3 +33,8 @@ vistask_add_test(test_people
 vistask_add_test(test_dynamics
   SOURCES test_dynamic_arm.cpp
   LIBS vistask::dynamics)
+
+# The dynamic arm of each arm name (robots/dynamics/arm_models.hpp).
+vistask_add_test(test_dynamics_arm_models
+  SOURCES test_dynamics_arm_models.cpp
+  LIBS vistask::dynamics)
