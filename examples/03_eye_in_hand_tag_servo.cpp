@@ -135,6 +135,19 @@ perception::TagDetectorParams detector_params(const Scene& s) {
   return tp;
 }
 
+// The detection of the scene's tag (by its id) when it is seen exactly once, else null: from
+// some poses the detector also decodes a spurious tag in the squares of the wall behind.
+perception::TagDetection* find_tag(perception::TagResult& r, int id) {
+  if (r.status != perception::DetectStatus::Ok) return nullptr;
+  perception::TagDetection* found = nullptr;
+  for (perception::TagDetection& t : r.tags) {
+    if (t.id != id) continue;
+    if (found) return nullptr;
+    found = &t;
+  }
+  return found;
+}
+
 // Gaussian noise of sigma [px] on the detected corners, and the tag pose re-estimated from
 // the noisy corners (sigma = 0: the detection as it is).
 class CornerNoise {
@@ -167,11 +180,11 @@ void teach_goal(Scene& s, const Options& o, int frames) {
   for (int k = 0; k < frames; ++k) {
     renderer.render(s.camera, wMe, {}, {s.tag}, s.wall, I);
     perception::TagResult r = detector.detect(I, s.camera.intrinsics);
-    if (r.status != perception::DetectStatus::Ok || r.tags.size() != 1)
-      throw vistask::Error("the tag is not seen from the desired pose");
-    corner_noise.apply(r.tags[0], s.camera.intrinsics, s.tag.size_m);
-    for (int i = 0; i < 4; ++i) mean[i] += r.tags[0].corners_px[i] * (1.0 / frames);
-    guess = r.tags[0].cMt;
+    perception::TagDetection* tag = find_tag(r, s.tag.id);
+    if (!tag) throw vistask::Error("the tag is not seen from the desired pose");
+    corner_noise.apply(*tag, s.camera.intrinsics, s.tag.size_m);
+    for (int i = 0; i < 4; ++i) mean[i] += tag->corners_px[i] * (1.0 / frames);
+    guess = tag->cMt;
   }
   s.desired_px = mean;
   const auto cdMt =
@@ -230,10 +243,11 @@ Outcome run(const std::string& law, const Options& o, report::Report& rep) {
   auto observe = [&](tasks::Views& views) {
     renderer.render(scene.camera, arm.wMe(), {}, {scene.tag}, scene.wall, I);
     perception::TagResult r = detector.detect(I, cam);
-    if (r.status != perception::DetectStatus::Ok || r.tags.size() != 1) return false;
-    corner_noise.apply(r.tags[0], cam, scene.tag.size_m);
-    cMt = r.tags[0].cMt;
-    detected = r.tags[0].corners_px;
+    perception::TagDetection* tag = find_tag(r, scene.tag.id);
+    if (!tag) return false;
+    corner_noise.apply(*tag, cam, scene.tag.size_m);
+    cMt = tag->cMt;
+    detected = tag->corners_px;
     views = tasks::Views(1);
     for (int i = 0; i < 4; ++i) views[0].set("c" + std::to_string(i), detected[i]);
     return true;
