@@ -57,8 +57,7 @@ TEST(DynamicsModel, AnUnknownArmIsRefusedByName) {
       ADD_FAILURE() << "'" << name << "' was accepted";
     } catch (const Error& e) {
       EXPECT_NE(std::string(e.what()).find("'" + name + "'"), std::string::npos) << e.what();
-      EXPECT_NE(std::string(e.what()).find("wam, jaco or viper850"), std::string::npos)
-          << e.what();
+      EXPECT_NE(std::string(e.what()).find("wam, jaco or viper850"), std::string::npos) << e.what();
     }
   }
 }

@@ -12,8 +12,7 @@ ArmDynamicsModel dynamics_model(const std::string& arm) {
   if (arm == "wam") return barrett_wam_dynamics();
   if (arm == "jaco") return kinova_jaco_dynamics();
   if (arm == "viper850") return viper850_dynamics();
-  throw Error("dynamics_model: no dynamic model of the arm '" + arm +
-              "' (wam, jaco or viper850)");
+  throw Error("dynamics_model: no dynamic model of the arm '" + arm + "' (wam, jaco or viper850)");
 }
 
 }  // namespace vistask::robots
