@@ -15,10 +15,15 @@
 // the WAM, so a copy of it is the place to change the scene or the task. The report folder
 // (--report, checked before the run) holds report.md with the stages, the labelled trace,
 // the error plot and each camera's rendered view with the trajectories.
+// --dynamics moves the same arm's joints through its dynamic model instead of integrating the
+// commanded velocities: link inertias and torque limits in DART, a 1 kHz joint loop under
+// the 25 Hz servo step (robots::DynamicJointDrive, docs/dynamics.md); the free-flying camera
+// has none. The report then gives the inner loop's figures.
 //
-// Usage: 01_hexagon_grasp [--arm wam|jaco|viper850|camera | --scene FILE] [--noise PX]
-//                         [--seed N] [--report DIR]
-// Exit status: 0 converged, 1 not converged or the report folder cannot be written.
+// Usage: 01_hexagon_grasp [--arm wam|jaco|viper850|camera | --scene FILE] [--dynamics]
+//                         [--noise PX] [--seed N] [--report DIR]
+// Exit status: 0 converged, 1 not converged or the report folder cannot be written, 2 on a
+// bad command line (--dynamics with --arm camera among them).
 
 #include <algorithm>
 #include <cmath>
@@ -33,12 +38,14 @@
 #include <vistask/config/scene_file.hpp>
 #include <vistask/core/error.hpp>
 #include <vistask/robots/arms/simulated_arm.hpp>
+#include <vistask/robots/dynamics/dynamic_joint_drive.hpp>
 #include <vistask/robots/scenes/hexagon_scene.hpp>
 #include <vistask/vs/servo_loop.hpp>
 
 #include <vistask/report/overlay.hpp>
 #include <vistask/report/stage_log.hpp>
 #include "common/cli.hpp"
+#include "common/dynamic_drive.hpp"
 #include "common/hexagon_render.hpp"
 #include "common/report_folder.hpp"
 
@@ -50,6 +57,7 @@ int main(int argc, char** argv) {
   std::string arm = "wam", report = "report_01_hexagon_grasp", scene_path;
   double noise_px = 0.1;
   unsigned seed = 1;
+  bool dynamics = false;
   auto* o_arm =
       app.add_option("--arm", arm, "wam, jaco, viper850, or camera (a free-flying gripper)")
           ->check(CLI::IsMember({"wam", "jaco", "viper850", "camera"}));
@@ -58,9 +66,17 @@ int main(int argc, char** argv) {
       ->excludes(o_arm);
   app.add_option("--noise", noise_px, "pixel noise sigma [px]")->check(CLI::NonNegativeNumber);
   app.add_option("--seed", seed, "seed of the pixel noise");
+  app.add_flag("--dynamics", dynamics, examples::kDynamicsHelp);
   app.add_option("--report", report, "report folder");
   if (const auto rc = examples::parse_command_line(app, argc, argv)) return *rc;
-  auto rep = examples::open_report("01_hexagon_grasp", report, "01_hexagon_grasp on " + arm);
+  if (dynamics && arm == "camera") {
+    examples::print_error_line("01_hexagon_grasp",
+                               "--dynamics: the free-flying camera has no dynamic model; use "
+                               "--arm wam, jaco or viper850 (see --help)");
+    return examples::kExitUsage;
+  }
+  auto rep = examples::open_report("01_hexagon_grasp", report,
+                                   "01_hexagon_grasp on " + arm + (dynamics ? ", dynamic" : ""));
   if (!rep) return 1;
 
   const double dt = 0.04;
@@ -89,6 +105,7 @@ int main(int argc, char** argv) {
   // (commanded by twists in its own frame) carrying the gripper.
   std::unique_ptr<robots::SimulatedArm> sim_arm;
   std::unique_ptr<vpSimulatorCamera> sim_body;
+  std::shared_ptr<robots::DynamicJointDrive> drive;  // --dynamics
   vpRobot* robot = nullptr;
   vs::ServoParams params;
   params.dt = dt;
@@ -114,6 +131,14 @@ int main(int argc, char** argv) {
   } else {
     sim_arm = std::make_unique<robots::SimulatedArm>(scene.arm, vpHomogeneousMatrix(), dt);
     sim_arm->setPosition(vpRobot::JOINT_STATE, scene.q_pregrasp);
+    if (dynamics) {
+      try {
+        drive = examples::drive_dynamically(*sim_arm, arm);
+      } catch (const Error& e) {
+        examples::print_error_line("01_hexagon_grasp", e.what());
+        return examples::kExitFailure;
+      }
+    }
     params.qdot_max = scene.arm->qdot_max();
     params.exploration.steps.resize(scene.arm->dof());
     for (unsigned i = 0; i < scene.arm->dof(); ++i)
@@ -167,6 +192,7 @@ int main(int argc, char** argv) {
       ok = false;
     }
   }
+  if (drive) std::printf("  dynamic arm: %s\n", examples::describe_inner_loop(*drive).c_str());
 
   // Report: the stages, the labelled trace, the plot, and each camera's rendered view.
   try {
@@ -176,9 +202,10 @@ int main(int argc, char** argv) {
     rep->result(text);
     std::snprintf(text, sizeof text,
                   "Broyden UVS of the hexagon grasp (thesis Fig. 3.7B) on %s in two eye-to-hand "
-                  "cameras, %.2f px of pixel noise, seed %u.",
-                  arm.c_str(), noise_px, seed);
+                  "cameras, %.2f px of pixel noise, seed %u; %.2f s of simulated time.",
+                  arm.c_str(), noise_px, seed, loop.time());
     rep->paragraph(text);
+    if (drive) rep->paragraph(examples::dynamic_arm_paragraph(*drive));
     rep->stages(*log);
     rep->heading("Error");
     rep->error_plot(loop.trace(), *log, "hexagon grasp on " + arm);

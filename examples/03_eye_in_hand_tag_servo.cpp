@@ -25,9 +25,14 @@
 // file, as 04_hand_eye_calibration and ViSP's tutorials write eMc): the simulated camera
 // sits there, and the calibrated laws use it in cVe.
 //
+// --dynamics moves the Viper's joints through its dynamic model instead of integrating the
+// commanded velocities: link inertias and torque limits in DART, a 1 kHz joint loop under
+// the 25 Hz servo step (robots::DynamicJointDrive, docs/dynamics.md). The calibrated laws
+// keep the kinematic model's Jacobian. The report then gives each law's inner-loop figures.
+//
 // Usage: 03_eye_in_hand_tag_servo [--law ibvs|uvs|pbvs|all] [--goal taught|model]
-//          [--noise GREY] [--blur PX] [--corner-noise PX] [--eMc FILE] [--report DIR]
-//          [--check PX MM DEG]
+//          [--noise GREY] [--blur PX] [--corner-noise PX] [--eMc FILE] [--dynamics]
+//          [--report DIR] [--check PX MM DEG]
 //
 // Exit status 0 when every law run converged (and, with --check, met the bar), 1 otherwise
 // or when the report cannot be written, 2 on a bad command line.
@@ -56,6 +61,7 @@
 #include <vistask/robots/arms/simulated_arm.hpp>
 #include <vistask/robots/cameras/image_renderer.hpp>
 #include <vistask/robots/cameras/render_scene.hpp>
+#include <vistask/robots/dynamics/dynamic_joint_drive.hpp>
 #include <vistask/robots/scenes/hexagon_scene.hpp>
 #include <vistask/tasks/cartesian.hpp>
 #include <vistask/vs/interaction.hpp>
@@ -65,6 +71,7 @@
 #include <vistask/report/progress.hpp>
 #include <vistask/report/stage_log.hpp>
 #include "common/cli.hpp"
+#include "common/dynamic_drive.hpp"
 #include "common/report_folder.hpp"
 
 using namespace vistask;
@@ -78,6 +85,7 @@ struct Options {
   std::string goal = "taught", report = "report_03_eye_in_hand_tag_servo";
   double grey_noise = 2.0, blur = 0.0, corner_noise = 0.0;
   std::optional<vpHomogeneousMatrix> eMc;  // the camera's mount, from --eMc
+  bool dynamics = false;                   // the arm through its dynamic model
 };
 
 struct Scene {
@@ -212,6 +220,8 @@ struct Outcome {
   std::string cause;  // why it stopped, when it did not converge
   std::size_t iterations{0};
   double rms_detected_px{0}, rms_true_px{0}, dt_mm{0}, dr_deg{0};
+  double simulated_s{0};   // the loop's clock at the end
+  std::string inner_loop;  // the dynamic arm's figures (--dynamics)
 };
 
 double pose_errors(const vpHomogeneousMatrix& a, const vpHomogeneousMatrix& b, double& dr_deg) {
@@ -230,6 +240,8 @@ Outcome run(const std::string& law, const Options& o, report::Report& rep) {
   const auto q0 = robots::solve_ik(*kinematics, scene.wMe_start, seed);
   if (!q0) throw vistask::Error("the start pose is out of reach");
   arm.setPosition(vpRobot::JOINT_STATE, *q0);
+  const std::shared_ptr<robots::DynamicJointDrive> drive =
+      o.dynamics ? examples::drive_dynamically(arm, "viper850") : nullptr;
 
   robots::ImageRenderer renderer(render_params(o, 3));
   perception::TagDetector detector(detector_params(scene));
@@ -325,6 +337,8 @@ Outcome run(const std::string& law, const Options& o, report::Report& rep) {
   out.status = vs::to_string(r.status);
   out.cause = r.cause.describe();
   out.iterations = r.commands;
+  out.simulated_s = loop.time();
+  if (drive) out.inner_loop = examples::describe_inner_loop(*drive);
   const vs::Trace& trace = loop.trace();
 
   // Errors at the end: detected corners, noise-free corners, and the camera pose.
@@ -344,10 +358,11 @@ Outcome run(const std::string& law, const Options& o, report::Report& rep) {
   rep.heading(law);
   std::snprintf(text, sizeof text,
                 "%s in %zu iterations: corners %.3f px (detected), %.3f px (true) from the goal; "
-                "camera %.2f mm, %.3f deg from the desired pose.",
+                "camera %.2f mm, %.3f deg from the desired pose; %.2f s of simulated time.",
                 out.status.c_str(), out.iterations, out.rms_detected_px, out.rms_true_px, out.dt_mm,
-                out.dr_deg);
+                out.dr_deg, out.simulated_s);
   rep.paragraph(text);
+  if (drive) rep.paragraph(examples::dynamic_arm_paragraph(*drive));
   rep.stages(*log);
   rep.error_plot(trace, *log, "tag servo, " + law, law + "/error");
   vpImage<vpRGBa> C;
@@ -386,6 +401,7 @@ int main(int argc, char** argv) {
   app.add_option("--eMc", eMc_path,
                  "the camera's mount eMc from an eye-in-hand calibration (vpPoseVector YAML, "
                  "t [m], theta-u [rad]; default: 5 cm along the flange's z)");
+  app.add_flag("--dynamics", o.dynamics, examples::kDynamicsHelp);
   app.add_option("--report", o.report, "report folder");
   app.add_option("--check", bar,
                  "PX MM DEG: exit 1 unless the true corners are within PX and the camera within "
@@ -405,7 +421,9 @@ int main(int argc, char** argv) {
                 eMc_path.c_str(), p[0], p[1], p[2], p[3], p[4], p[5]);
   }
   auto rep = examples::open_report("03_eye_in_hand_tag_servo", o.report,
-                                   "03_eye_in_hand_tag_servo: servoing to a rendered AprilTag");
+                                   std::string("03_eye_in_hand_tag_servo: servoing to a rendered "
+                                               "AprilTag") +
+                                       (o.dynamics ? ", dynamic arm" : ""));
   if (!rep) return 1;
   bool ok = true;
   std::string summary;
@@ -425,6 +443,7 @@ int main(int argc, char** argv) {
         l.c_str(), r.status.c_str(), r.iterations, r.rms_detected_px, r.rms_true_px, r.dt_mm,
         r.dr_deg);
     if (!r.cause.empty()) std::printf("     stopped: %s\n", r.cause.c_str());
+    if (!r.inner_loop.empty()) std::printf("     dynamic arm: %s\n", r.inner_loop.c_str());
     ok = ok && r.status == "Converged";
     if (bar.size() == 3) ok = ok && r.rms_true_px < bar[0] && r.dt_mm < bar[1] && r.dr_deg < bar[2];
   }

@@ -14,11 +14,12 @@ function(vistask_add_example name)
 endfunction()
 
 vistask_add_example(01_hexagon_grasp)
-target_link_libraries(01_hexagon_grasp PRIVATE vistask::config)
+# --dynamics (examples/common/dynamic_drive.hpp): the arm through its DART model.
+target_link_libraries(01_hexagon_grasp PRIVATE vistask::config vistask::dynamics)
 vistask_add_example(02_ibvs_four_points)
 vistask_add_example(03_eye_in_hand_tag_servo)
 target_link_libraries(03_eye_in_hand_tag_servo PRIVATE vistask::perception vistask::config
-                      visp_visual_features)
+                      visp_visual_features vistask::dynamics)
 vistask_add_example(04_hand_eye_calibration)
 target_link_libraries(04_hand_eye_calibration PRIVATE vistask::perception vistask::config
                       visp_vision)

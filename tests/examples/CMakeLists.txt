@@ -59,3 +59,35 @@ add_test(NAME example_02_converges
          COMMAND ${CMAKE_COMMAND} "-DCOMMAND=$<TARGET_FILE:02_ibvs_four_points>" -DCODE=0
                  "-DSTDOUT=lambda = 0.5 +Converged[^\n]*\n[^\n]*adaptive gain [^\n]* Converged"
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_status.cmake)
+
+# --dynamics (examples/common/dynamic_drive.hpp): the same examples with the arm's joints
+# moved through its dynamic model (DART) under a 1 kHz joint loop. 01 converges on each arm,
+# says so with the inner loop's figures on stdout and in its report, and refuses the
+# free-flying camera as a usage error (exit 2, one line).
+foreach(arm wam jaco viper850)
+  add_test(NAME example_01_dynamics_converges_on_${arm}
+           COMMAND ${CMAKE_COMMAND}
+                   "-DCOMMAND=$<TARGET_FILE:01_hexagon_grasp>;--arm;${arm};--dynamics;--report;${CMAKE_CURRENT_BINARY_DIR}/report_01_dynamics_${arm}"
+                   -DCODE=0
+                   "-DSTDOUT=stage grasp +Converged [^\n]*\n[^\n]*\n[^\n]*\n  dynamic arm: [0-9.]+ s simulated in [0-9]+ steps of 1 ms under a 5 Hz joint loop, [0-9]+ slowed to fit the torque limits, [0-9]+ clipped\n"
+                   -DFILE=${CMAKE_CURRENT_BINARY_DIR}/report_01_dynamics_${arm}/report.md
+                   "-DFILE_MATCHES=^# 01_hexagon_grasp on ${arm}, dynamic\n.*The arm was dynamic \\(--dynamics\\)[^\n]*Inner loop: [0-9.]+ s simulated in [0-9]+ steps"
+                   -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_status.cmake)
+endforeach()
+add_test(NAME example_01_dynamics_refuses_the_camera
+         COMMAND ${CMAKE_COMMAND}
+                 "-DCOMMAND=$<TARGET_FILE:01_hexagon_grasp>;--arm;camera;--dynamics;--report;${CMAKE_CURRENT_BINARY_DIR}/report_01_dynamics_camera"
+                 -DCODE=2
+                 "-DSTDERR=^01_hexagon_grasp: --dynamics: the free-flying camera has no dynamic model"
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_status.cmake)
+# 03 --dynamics: each of ibvs, uvs and pbvs converges on the dynamic Viper 850 (about 40 s
+# of wall time on a loaded core, against about 25 s on the kinematic arm).
+add_test(NAME example_03_dynamics_converges
+         COMMAND ${CMAKE_COMMAND}
+                 "-DCOMMAND=$<TARGET_FILE:03_eye_in_hand_tag_servo>;--dynamics;--report;${CMAKE_CURRENT_BINARY_DIR}/report_03_dynamics"
+                 -DCODE=0 -DTIMEOUT=280
+                 "-DSTDOUT=ibvs Converged [^\n]*\n     dynamic arm: [^\n]*\nuvs  Converged [^\n]*\n     dynamic arm: [^\n]*\npbvs Converged [^\n]*\n     dynamic arm: "
+                 -DFILE=${CMAKE_CURRENT_BINARY_DIR}/report_03_dynamics/report.md
+                 "-DFILE_MATCHES=The arm was dynamic \\(--dynamics\\)"
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_status.cmake)
+set_tests_properties(example_03_dynamics_converges PROPERTIES TIMEOUT 300)

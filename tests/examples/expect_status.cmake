@@ -1,9 +1,16 @@
 # cmake -DCOMMAND=<program;args...> -DCODE=<exit status> [-DSTDOUT=<regex>] [-DSTDERR=<regex>]
-#       -P expect_status.cmake
-# Runs the program and checks its exit status (a signal or a timeout is text, not a number,
-# and fails), that a failure says at most one line on stderr, and the regexes.
+#       [-DFILE=<path> -DFILE_MATCHES=<regex>] [-DTIMEOUT=<s>] -P expect_status.cmake
+# Runs the program and checks its exit status (a signal or a timeout, 120 s unless TIMEOUT
+# says otherwise, is text, not a number, and fails), that a failure says at most one line on
+# stderr, the regexes, and that FILE (a report page the program wrote) matches FILE_MATCHES.
+if(NOT DEFINED TIMEOUT)
+  set(TIMEOUT 120)
+endif()
+if(DEFINED FILE)
+  file(REMOVE ${FILE})
+endif()
 execute_process(COMMAND ${COMMAND} RESULT_VARIABLE code OUTPUT_VARIABLE out ERROR_VARIABLE err
-                TIMEOUT 120)
+                TIMEOUT ${TIMEOUT})
 if(NOT code STREQUAL "${CODE}")
   message(FATAL_ERROR "exit status '${code}', expected ${CODE}\nstdout: ${out}\nstderr: ${err}")
 endif()
@@ -19,4 +26,13 @@ if(DEFINED STDERR AND NOT err MATCHES "${STDERR}")
 endif()
 if(DEFINED STDOUT AND NOT out MATCHES "${STDOUT}")
   message(FATAL_ERROR "stdout does not match '${STDOUT}':\n${out}")
+endif()
+if(DEFINED FILE)
+  if(NOT EXISTS ${FILE})
+    message(FATAL_ERROR "${FILE} was not written\nstdout: ${out}")
+  endif()
+  file(READ ${FILE} text)
+  if(NOT text MATCHES "${FILE_MATCHES}")
+    message(FATAL_ERROR "${FILE} does not match '${FILE_MATCHES}':\n${text}")
+  endif()
 endif()
