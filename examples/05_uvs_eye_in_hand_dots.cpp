@@ -16,8 +16,11 @@
 // camera pose wMc is compared with its pose at q_goal: cdMc = (wMc_goal)^-1 wMc.
 // The report folder (--report, checked before the run) holds report.md with the stage, the
 // labelled trace, the error plot and the last rendered image with the dots' trajectories.
+// --dynamics moves the Viper's joints through its dynamic model instead of integrating the
+// commanded velocities: link inertias and torque limits in DART, a 1 kHz joint loop under
+// the 25 Hz servo step (robots::DynamicJointDrive, docs/dynamics.md).
 //
-// Usage: 05_uvs_eye_in_hand_dots [--seed N] [--report DIR]
+// Usage: 05_uvs_eye_in_hand_dots [--seed N] [--dynamics] [--report DIR]
 // Exit status: 0 converged, 1 not converged, the dots not tracked, or the report folder
 // cannot be written.
 
@@ -25,6 +28,7 @@
 #include <cmath>
 #include <cstdio>
 #include <map>
+#include <memory>
 #include <string>
 
 #include <visp3/core/vpThetaUVector.h>
@@ -45,6 +49,7 @@
 #include <vistask/report/stage_log.hpp>
 #include "common/cli.hpp"
 #include "common/dot_views.hpp"
+#include "common/dynamic_drive.hpp"
 #include "common/report_folder.hpp"
 
 using namespace vistask;
@@ -81,10 +86,14 @@ int main(int argc, char** argv) {
   unsigned seed = 1;
   std::string report_dir = "report_05_uvs_eye_in_hand_dots";
   app.add_option("--seed", seed, "seed of the start perturbation and of the image noise");
+  bool dynamics = false;
+  app.add_flag("--dynamics", dynamics, examples::kDynamicsHelp);
   app.add_option("--report", report_dir, "report folder");
   if (const auto rc = examples::parse_command_line(app, argc, argv)) return *rc;
   auto rep = examples::open_report("05_uvs_eye_in_hand_dots", report_dir,
-                                   "05_uvs_eye_in_hand_dots: Broyden UVS on four tracked dots");
+                                   std::string("05_uvs_eye_in_hand_dots: Broyden UVS on four "
+                                               "tracked dots") +
+                                       (dynamics ? ", dynamic arm" : ""));
   if (!rep) return 1;
 
   const double dt = 0.04;
@@ -164,6 +173,8 @@ int main(int argc, char** argv) {
 
   robots::SimulatedArm arm(arm_model, vpHomogeneousMatrix(), dt);
   arm.setPosition(vpRobot::JOINT_STATE, q_start);
+  const std::shared_ptr<robots::DynamicJointDrive> drive =
+      dynamics ? examples::drive_dynamically(arm, "viper850") : nullptr;
   renderer.render(cam, arm.wMe(), dots, {}, std::nullopt, I);
   if (!tracker.init(I, seeds_at(arm.wMe())).ok()) {
     std::printf("could not track the dots at the start\n");
@@ -218,10 +229,11 @@ int main(int argc, char** argv) {
   if (!r.reason.empty()) std::printf("  stopped: %s\n", r.cause.describe().c_str());
   std::printf("  camera pose error against the goal: %.2f mm, %.3f deg\n",
               1e3 * cdMc.getTranslationVector().frobeniusNorm(), vpMath::deg(angle));
+  if (drive) std::printf("  dynamic arm: %s\n", examples::describe_inner_loop(*drive).c_str());
 
   // Report: the stage, the plot, the last rendered image with the dots' paths, the trace.
   try {
-    char text[200];
+    char text[300];
     std::snprintf(text, sizeof text,
                   "%s after %zu iterations, rms(e) = %.3f px; camera within %.2f mm, %.3f deg "
                   "of its goal pose",
@@ -231,9 +243,10 @@ int main(int argc, char** argv) {
     std::snprintf(text, sizeof text,
                   "A Viper850 with an eye-in-hand camera, four vpDot2-tracked dots in rendered "
                   "images (0.5 px blur, 2 grey levels of noise), seed %u; the start is %.3f rad "
-                  "from the goal joints (largest joint).",
-                  seed, dq_max);
+                  "from the goal joints (largest joint); %.2f s of simulated time.",
+                  seed, dq_max, loop.time());
     rep->paragraph(text);
+    if (drive) rep->paragraph(examples::dynamic_arm_paragraph(*drive));
     rep->stages(*log);
     rep->heading("Error");
     rep->error_plot(loop.trace(), *log, "05: UVS on four dots");

@@ -15,8 +15,12 @@
 // events of a gesture or a click the same way, between steps. Each transition is printed,
 // and the report folder (--report, checked before the run) holds report.md with the
 // transitions, the stages run, the error plot, both cameras' rendered views and the trace.
+// --dynamics moves the WAM's joints through its dynamic model instead of integrating the
+// commanded velocities: link inertias and torque limits in DART, a 1 kHz joint loop under
+// the 25 Hz servo step (robots::DynamicJointDrive, docs/dynamics.md); while it waits, the
+// arm holds against gravity.
 //
-// Usage: 07_grasp_dialogue [--answers no,yes] [--seed N] [--report DIR]
+// Usage: 07_grasp_dialogue [--answers no,yes] [--seed N] [--dynamics] [--report DIR]
 // Exit status: 0 grasped, 1 not, or the report folder cannot be written.
 
 #include <cstdio>
@@ -35,6 +39,7 @@
 #include <vistask/vs/state_machine.hpp>
 
 #include "common/cli.hpp"
+#include "common/dynamic_drive.hpp"
 #include "common/hexagon_render.hpp"
 #include "common/report_folder.hpp"
 
@@ -48,10 +53,14 @@ int main(int argc, char** argv) {
   std::string report_dir = "report_07_grasp_dialogue";
   app.add_option("--answers", answers, "the user's answers, in order (yes / no)");
   app.add_option("--seed", seed, "seed of the pixel noise");
+  bool dynamics = false;
+  app.add_flag("--dynamics", dynamics, examples::kDynamicsHelp);
   app.add_option("--report", report_dir, "report folder");
   if (const auto rc = examples::parse_command_line(app, argc, argv)) return *rc;
-  auto rep = examples::open_report("07_grasp_dialogue", report_dir,
-                                   "07_grasp_dialogue: the hexagon grasp as a dialogue");
+  auto rep =
+      examples::open_report("07_grasp_dialogue", report_dir,
+                            std::string("07_grasp_dialogue: the hexagon grasp as a dialogue") +
+                                (dynamics ? ", dynamic arm" : ""));
   if (!rep) return 1;
   std::vector<std::string> script;
   std::stringstream list(answers);
@@ -70,6 +79,8 @@ int main(int argc, char** argv) {
   params.stall_steps = 15;
   robots::SimulatedArm arm(scene.arm, vpHomogeneousMatrix(), params.dt);
   arm.setPosition(vpRobot::JOINT_STATE, scene.q_pregrasp);
+  const std::shared_ptr<robots::DynamicJointDrive> drive =
+      dynamics ? examples::drive_dynamically(arm, "wam") : nullptr;
   robots::NoiseSource noise({0.1, seed});
   vs::ServoLoop loop(
       arm,
@@ -126,6 +137,7 @@ int main(int argc, char** argv) {
   std::printf(
       "07_grasp_dialogue: %s after %zu steps; gripper points within %.2f mm of their grasp goals\n",
       dialogue.current().c_str(), steps, 1e3 * scene.gripper_error_m(arm.wMe()));
+  if (drive) std::printf("  dynamic arm: %s\n", examples::describe_inner_loop(*drive).c_str());
 
   // Report: the transitions, the stages run, the plot, the cameras, the trace.
   try {
@@ -135,6 +147,7 @@ int main(int argc, char** argv) {
                   dialogue.current().c_str(), steps, 1e3 * scene.gripper_error_m(arm.wMe()));
     rep->result(text);
     rep->paragraph("The user's answers: " + answers + " (seed " + std::to_string(seed) + ").");
+    if (drive) rep->paragraph(examples::dynamic_arm_paragraph(*drive));
     rep->heading("Transitions");
     rep->table({"time [s]", "from", "trigger", "to", "stage status"}, transitions);
     rep->heading("Stages run");

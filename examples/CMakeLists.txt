@@ -25,12 +25,12 @@ target_link_libraries(04_hand_eye_calibration PRIVATE vistask::perception vistas
                       visp_vision)
 add_subdirectory(tools)
 vistask_add_example(05_uvs_eye_in_hand_dots)
-target_link_libraries(05_uvs_eye_in_hand_dots PRIVATE vistask::perception)
+target_link_libraries(05_uvs_eye_in_hand_dots PRIVATE vistask::perception vistask::dynamics)
 vistask_add_example(06_tabletop_objects)
 # Tasks, the loop and the simulation only (no perception).
 add_executable(07_grasp_dialogue 07_grasp_dialogue.cpp)
-target_link_libraries(07_grasp_dialogue PRIVATE vistask::vs vistask::report vistask::robots CLI11::CLI11
-                      vistask_warnings)
+target_link_libraries(07_grasp_dialogue PRIVATE vistask::vs vistask::report vistask::robots
+                      vistask::dynamics CLI11::CLI11 vistask_warnings)
 target_include_directories(07_grasp_dialogue PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 vistask_add_example(08_pointing_pick_and_place)
 add_executable(pointing_study studies/pointing_study.cpp)
