@@ -81,8 +81,8 @@ add_test(NAME example_01_dynamics_refuses_the_camera
                  "-DSTDERR=^01_hexagon_grasp: --dynamics: the free-flying camera has no dynamic model"
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_status.cmake)
 # 03 --dynamics: each of ibvs, uvs and pbvs converges on the dynamic Viper 850: about 30 s
-# alone, 87 s within the full suite at -j2 on a loaded machine (the kinematic
-# example_03_tag_servo_accuracy: 76 s there), hence the longer timeout.
+# alone, 54 and 87 s in two runs of the full suite at -j2 on a loaded machine (the kinematic
+# example_03_tag_servo_accuracy: 76 s in the second), hence the longer timeout.
 add_test(NAME example_03_dynamics_converges
          COMMAND ${CMAKE_COMMAND}
                  "-DCOMMAND=$<TARGET_FILE:03_eye_in_hand_tag_servo>;--dynamics;--report;${CMAKE_CURRENT_BINARY_DIR}/report_03_dynamics"
