@@ -31,10 +31,20 @@ vistask_add_test(test_people
 
 # The dynamics wing (DART).
 vistask_add_test(test_dynamics
-  SOURCES test_dynamic_arm.cpp test_dynamic_contact.cpp
+  SOURCES test_dynamic_arm.cpp test_dynamic_contact.cpp test_dynamic_objects.cpp
   LIBS vistask::dynamics)
 
 # The dynamic arm of each arm name (robots/dynamics/arm_models.hpp).
 vistask_add_test(test_dynamics_arm_models
   SOURCES test_dynamics_arm_models.cpp
   LIBS vistask::dynamics)
+
+# Arm models from URDF files; DART's own URDF loader (dart-utils-urdf) reads the same files
+# as the reference.
+find_package(DART 6.12 REQUIRED COMPONENTS utils-urdf CONFIG)
+vistask_add_test(test_urdf_model
+  SOURCES test_urdf_model.cpp
+  LIBS vistask::dynamics dart dart-utils-urdf)
+target_compile_definitions(test_urdf_model PRIVATE
+  VISTASK_URDF_MODELS_DIR="${PROJECT_SOURCE_DIR}/robots/dynamics/models"
+  VISTASK_TEST_BINARY_DIR="${CMAKE_CURRENT_BINARY_DIR}")
