@@ -14,22 +14,23 @@ function(vistask_add_example name)
 endfunction()
 
 vistask_add_example(01_hexagon_grasp)
-target_link_libraries(01_hexagon_grasp PRIVATE vistask::config)
+# --dynamics (examples/common/dynamic_drive.hpp): the arm through its DART model.
+target_link_libraries(01_hexagon_grasp PRIVATE vistask::config vistask::dynamics)
 vistask_add_example(02_ibvs_four_points)
 vistask_add_example(03_eye_in_hand_tag_servo)
 target_link_libraries(03_eye_in_hand_tag_servo PRIVATE vistask::perception vistask::config
-                      visp_visual_features)
+                      visp_visual_features vistask::dynamics)
 vistask_add_example(04_hand_eye_calibration)
 target_link_libraries(04_hand_eye_calibration PRIVATE vistask::perception vistask::config
                       visp_vision)
 add_subdirectory(tools)
 vistask_add_example(05_uvs_eye_in_hand_dots)
-target_link_libraries(05_uvs_eye_in_hand_dots PRIVATE vistask::perception)
+target_link_libraries(05_uvs_eye_in_hand_dots PRIVATE vistask::perception vistask::dynamics)
 vistask_add_example(06_tabletop_objects)
 # Tasks, the loop and the simulation only (no perception).
 add_executable(07_grasp_dialogue 07_grasp_dialogue.cpp)
-target_link_libraries(07_grasp_dialogue PRIVATE vistask::vs vistask::report vistask::robots CLI11::CLI11
-                      vistask_warnings)
+target_link_libraries(07_grasp_dialogue PRIVATE vistask::vs vistask::report vistask::robots
+                      vistask::dynamics CLI11::CLI11 vistask_warnings)
 target_include_directories(07_grasp_dialogue PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 vistask_add_example(08_pointing_pick_and_place)
 add_executable(pointing_study studies/pointing_study.cpp)

@@ -34,6 +34,11 @@ vistask_add_test(test_dynamics
   SOURCES test_dynamic_arm.cpp test_dynamic_contact.cpp test_dynamic_objects.cpp
   LIBS vistask::dynamics)
 
+# The dynamic arm of each arm name (robots/dynamics/arm_models.hpp).
+vistask_add_test(test_dynamics_arm_models
+  SOURCES test_dynamics_arm_models.cpp
+  LIBS vistask::dynamics)
+
 # Arm models from URDF files; DART's own URDF loader (dart-utils-urdf) reads the same files
 # as the reference.
 find_package(DART 6.12 REQUIRED COMPONENTS utils-urdf CONFIG)
