@@ -111,12 +111,16 @@ void ToolModel::validate() const {
   if (gripper) gripper->validate(who);
 }
 
-ToolModel pen_tool() {
+namespace {
+
+// A straight tool along z_e: a body of `mass` (a uniform cylinder of radius r and `length`)
+// ending in a tip sphere of radius `tip` centred on its end; the tool point the sphere's
+// far point.
+ToolModel tipped_rod(const std::string& name, double mass, double length, double r, double tip) {
   ToolModel t;
-  t.name = "pen";
-  const double length = 0.12, r = 0.004, tip = 0.005;
+  t.name = name;
   const LinkInertia body =
-      uniform_cylinder(0.05, r, vpTranslationVector(0, 0, 0), vpTranslationVector(0, 0, length));
+      uniform_cylinder(mass, r, vpTranslationVector(0, 0, 0), vpTranslationVector(0, 0, length));
   t.mass = body.mass;
   t.com = body.com;
   t.inertia = body.inertia;
@@ -126,19 +130,14 @@ ToolModel pen_tool() {
   return t;
 }
 
+}  // namespace
+
+ToolModel pen_tool() {
+  return tipped_rod("pen", 0.05, 0.12, 0.004, 0.005);
+}
+
 ToolModel pointing_finger() {
-  ToolModel t;
-  t.name = "finger";
-  const double length = 0.08, r = 0.008, tip = 0.01;
-  const LinkInertia body =
-      uniform_cylinder(0.1, r, vpTranslationVector(0, 0, 0), vpTranslationVector(0, 0, length));
-  t.mass = body.mass;
-  t.com = body.com;
-  t.inertia = body.inertia;
-  t.shapes = {body_box(r, length),
-              CollisionShape::sphere(tip, vpHomogeneousMatrix(0, 0, length, 0, 0, 0))};
-  t.eMt = vpHomogeneousMatrix(0, 0, length + tip, 0, 0, 0);
-  return t;
+  return tipped_rod("finger", 0.1, 0.08, 0.008, 0.01);
 }
 
 }  // namespace vistask::robots
