@@ -2,7 +2,8 @@
 // second: the WAM with the pen pressing a plane under torque control at 1 kHz, the wrist
 // sensor read every step; the same arm behind its vpRobot joint-velocity drive (25 Hz
 // commands, 1 kHz inner loop); and, beside them, the kinematic WAM stepped at 1 kHz and
-// at 25 Hz. One iteration is one simulated second.
+// at 25 Hz. One iteration is one simulated second; sim_s_per_cpu_s is simulated seconds per
+// second of CPU time (one thread).
 #include <benchmark/benchmark.h>
 
 #include <memory>
@@ -64,7 +65,7 @@ void BM_DynamicWamPressingPlane(benchmark::State& state) {
   state.counters["in_contact"] = touching / steps;
   state.counters["sensor_fz_N"] = arm.sensor_wrench_e()[2];
   state.counters["tip_above_mm"] = 1e3 * (arm.fMt()[2][3] - (tip[2] - 0.002));
-  state.counters["sim_s_per_wall_s"] =
+  state.counters["sim_s_per_cpu_s"] =
       benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
 }
 BENCHMARK(BM_DynamicWamPressingPlane)->Unit(benchmark::kMillisecond);
@@ -74,7 +75,7 @@ void BM_DynamicWamInFreeSpace(benchmark::State& state) {
   arm.attach_tool(pen_tool());
   for (auto _ : state)
     for (int k = 0; k < 1000; ++k) press_step(arm, &state);
-  state.counters["sim_s_per_wall_s"] =
+  state.counters["sim_s_per_cpu_s"] =
       benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
 }
 BENCHMARK(BM_DynamicWamInFreeSpace)->Unit(benchmark::kMillisecond);
@@ -97,7 +98,7 @@ void BM_DynamicWamVelocityDrive(benchmark::State& state) {
     }
     sign = -sign;
   }
-  state.counters["sim_s_per_wall_s"] =
+  state.counters["sim_s_per_cpu_s"] =
       benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
 }
 BENCHMARK(BM_DynamicWamVelocityDrive)->Unit(benchmark::kMillisecond);
@@ -118,7 +119,7 @@ void BM_KinematicWam(benchmark::State& state) {
     }
     sign = -sign;
   }
-  state.counters["sim_s_per_wall_s"] =
+  state.counters["sim_s_per_cpu_s"] =
       benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
 }
 BENCHMARK(BM_KinematicWam)->Arg(1000)->Arg(25)->Unit(benchmark::kMillisecond);
