@@ -1,5 +1,5 @@
-// Simulation speed of the dynamic arms (robots/dynamics), in simulated seconds per wall
-// second: the WAM with the pen pressing a plane under torque control at 1 kHz, the wrist
+// Simulation speed of the dynamic arms (robots/dynamics), in simulated seconds per second of
+// CPU time: the WAM with the pen pressing a plane under torque control at 1 kHz, the wrist
 // sensor read every step; the same arm behind its vpRobot joint-velocity drive (25 Hz
 // commands, 1 kHz inner loop); and, beside them, the kinematic WAM stepped at 1 kHz and
 // at 25 Hz. One iteration is one simulated second; sim_s_per_cpu_s is simulated seconds per
