@@ -126,6 +126,19 @@ double ArmDynamicsModel::total_mass() const {
   return m;
 }
 
+LinkInertia uniform_box(double mass, const vpTranslationVector& size,
+                        const vpTranslationVector& centre) {
+  const double x = size[0], y = size[1], z = size[2];
+  LinkInertia l;
+  l.mass = mass;
+  l.com = centre;
+  l.inertia = vpMatrix(3, 3, 0.0);
+  l.inertia[0][0] = mass * (y * y + z * z) / 12.0;
+  l.inertia[1][1] = mass * (x * x + z * z) / 12.0;
+  l.inertia[2][2] = mass * (x * x + y * y) / 12.0;
+  return l;
+}
+
 LinkInertia uniform_cylinder(double mass, double radius, const vpTranslationVector& from,
                              const vpTranslationVector& to) {
   if (!(mass > 0.0) || !(radius > 0.0))

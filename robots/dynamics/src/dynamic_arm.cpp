@@ -215,12 +215,7 @@ DynamicArm::DynamicArm(DynamicWorld world, ArmDynamicsModel model, const vpColVe
     jp.mT_ChildBodyToJoint = to_eigen(joint_Mchild).inverse();
     dart::dynamics::BodyNode::Properties bp;
     bp.mName = "link" + std::to_string(i + 1);
-    const LinkInertia& li = m.model.links[i];
-    Eigen::Matrix3d I;
-    for (int r = 0; r < 3; ++r)
-      for (int c = 0; c < 3; ++c) I(r, c) = li.inertia[r][c];
-    bp.mInertia =
-        dart::dynamics::Inertia(li.mass, Eigen::Vector3d(li.com[0], li.com[1], li.com[2]), I);
+    bp.mInertia = to_dart(m.model.links[i]);
     auto pair =
         m.skeleton->createJointAndBodyNodePair<dart::dynamics::RevoluteJoint>(parent, jp, bp);
     dart::dynamics::RevoluteJoint* joint = pair.first;
@@ -274,11 +269,11 @@ void DynamicArm::attach_tool(const ToolModel& tool, const WristSensorParams& sen
   jp.mT_ParentBodyToJoint = m.last_Me;
   dart::dynamics::BodyNode::Properties bp;
   bp.mName = "tool";
-  Eigen::Matrix3d I;
-  for (int r = 0; r < 3; ++r)
-    for (int c = 0; c < 3; ++c) I(r, c) = tool.inertia[r][c];
-  bp.mInertia =
-      dart::dynamics::Inertia(tool.mass, Eigen::Vector3d(tool.com[0], tool.com[1], tool.com[2]), I);
+  LinkInertia tool_body;
+  tool_body.mass = tool.mass;
+  tool_body.com = tool.com;
+  tool_body.inertia = tool.inertia;
+  bp.mInertia = to_dart(tool_body);
   auto* body =
       m.skeleton->createJointAndBodyNodePair<dart::dynamics::WeldJoint>(m.last, jp, bp).second;
   for (const CollisionShape& shape : tool.shapes) {
@@ -299,12 +294,7 @@ void DynamicArm::attach_tool(const ToolModel& tool, const WristSensorParams& sen
           sign * 0.5 * (g.max_opening + g.finger_size[0]), 0, g.finger_z, 0, 0, 0));
       dart::dynamics::BodyNode::Properties fb;
       fb.mName = fp.mName;
-      const double x = g.finger_size[0], y = g.finger_size[1], z = g.finger_size[2];
-      Eigen::Matrix3d If = Eigen::Matrix3d::Zero();
-      If(0, 0) = g.finger_mass * (y * y + z * z) / 12.0;
-      If(1, 1) = g.finger_mass * (x * x + z * z) / 12.0;
-      If(2, 2) = g.finger_mass * (x * x + y * y) / 12.0;
-      fb.mInertia = dart::dynamics::Inertia(g.finger_mass, Eigen::Vector3d::Zero(), If);
+      fb.mInertia = to_dart(uniform_box(g.finger_mass, g.finger_size));
       auto pair =
           m.skeleton->createJointAndBodyNodePair<dart::dynamics::PrismaticJoint>(body, fp, fb);
       pair.first->setActuatorType(dart::dynamics::Joint::FORCE);
@@ -313,7 +303,8 @@ void DynamicArm::attach_tool(const ToolModel& tool, const WristSensorParams& sen
       pair.first->setLimitEnforcement(true);
       auto* node = pair.second->createShapeNodeWith<dart::dynamics::CollisionAspect,
                                                     dart::dynamics::DynamicsAspect>(
-          std::make_shared<dart::dynamics::BoxShape>(Eigen::Vector3d(x, y, z)));
+          std::make_shared<dart::dynamics::BoxShape>(
+              Eigen::Vector3d(g.finger_size[0], g.finger_size[1], g.finger_size[2])));
       node->getDynamicsAspect()->setFrictionCoeff(1.0);
       m.fingers.push_back(pair.first);
       m.world.state()->fingers.push_back(pair.second);

@@ -54,6 +54,13 @@ vpColVector to_visp(const Eigen::VectorXd& e) {
   return v;
 }
 
+dart::dynamics::Inertia to_dart(const LinkInertia& l) {
+  Eigen::Matrix3d I;
+  for (int r = 0; r < 3; ++r)
+    for (int c = 0; c < 3; ++c) I(r, c) = l.inertia[r][c];
+  return dart::dynamics::Inertia(l.mass, Eigen::Vector3d(l.com[0], l.com[1], l.com[2]), I);
+}
+
 dart::dynamics::ShapePtr to_dart(const CollisionShape& s) {
   using K = CollisionShape::Kind;
   switch (s.kind) {
@@ -216,12 +223,7 @@ void check_value(const std::string& what, double x, bool strictly_positive) {
 }
 
 dart::dynamics::Inertia box_inertia(double mass, const vpTranslationVector& size) {
-  const double x = size[0], y = size[1], z = size[2];
-  Eigen::Matrix3d I = Eigen::Matrix3d::Zero();
-  I(0, 0) = mass * (y * y + z * z) / 12.0;
-  I(1, 1) = mass * (x * x + z * z) / 12.0;
-  I(2, 2) = mass * (x * x + y * y) / 12.0;
-  return dart::dynamics::Inertia(mass, Eigen::Vector3d::Zero(), I);
+  return to_dart(uniform_box(mass, size));
 }
 
 void add_box_shape(dart::dynamics::BodyNode* body, const vpTranslationVector& size,

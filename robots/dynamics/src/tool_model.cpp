@@ -148,12 +148,10 @@ ToolModel two_finger_gripper() {
   ToolModel t;
   t.name = "gripper";
   const vpTranslationVector palm(0.13, 0.05, 0.03);
-  t.mass = 0.3;
-  t.com = vpTranslationVector(0, 0, 0.5 * palm[2]);
-  t.inertia = vpMatrix(3, 3, 0.0);
-  t.inertia[0][0] = t.mass * (palm[1] * palm[1] + palm[2] * palm[2]) / 12.0;
-  t.inertia[1][1] = t.mass * (palm[0] * palm[0] + palm[2] * palm[2]) / 12.0;
-  t.inertia[2][2] = t.mass * (palm[0] * palm[0] + palm[1] * palm[1]) / 12.0;
+  const LinkInertia body = uniform_box(0.3, palm, vpTranslationVector(0, 0, 0.5 * palm[2]));
+  t.mass = body.mass;
+  t.com = body.com;
+  t.inertia = body.inertia;
   t.shapes = {CollisionShape::box(palm, vpHomogeneousMatrix(0, 0, 0.5 * palm[2], 0, 0, 0))};
   t.gripper = GripperModel{};
   t.eMt = vpHomogeneousMatrix(0, 0, t.gripper->finger_z, 0, 0, 0);

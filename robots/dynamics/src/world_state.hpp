@@ -12,6 +12,7 @@
 #include <visp3/core/vpColVector.h>
 #include <visp3/core/vpHomogeneousMatrix.h>
 
+#include <vistask/robots/dynamics/arm_dynamics_model.hpp>
 #include <vistask/robots/dynamics/dynamic_world.hpp>
 #include <vistask/robots/dynamics/tool_model.hpp>
 
@@ -58,6 +59,8 @@ Eigen::Isometry3d to_eigen(const vpHomogeneousMatrix& M);
 vpHomogeneousMatrix to_visp(const Eigen::Isometry3d& T);
 Eigen::VectorXd to_eigen(const vpColVector& v);
 vpColVector to_visp(const Eigen::VectorXd& e);
+// DART's inertia of a body.
+dart::dynamics::Inertia to_dart(const LinkInertia& l);
 // A DART shape of a collision shape.
 dart::dynamics::ShapePtr to_dart(const CollisionShape& s);
 

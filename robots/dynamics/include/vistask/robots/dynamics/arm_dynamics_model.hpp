@@ -56,6 +56,11 @@ struct ArmDynamicsModel {
 //! The inertia of a uniform solid cylinder of `mass` [kg] and `radius` [m] whose axis joins
 //! the points `from` and `to` of a link frame [m]; its centre of mass is their midpoint. A
 //! segment shorter than the radius gives a solid sphere of that radius.
+//! The inertia of a uniform solid box of `mass` [kg] and extents `size` [m] along the axes
+//! of a frame centred on it (centre of mass at `centre`).
+LinkInertia uniform_box(double mass, const vpTranslationVector& size,
+                        const vpTranslationVector& centre = vpTranslationVector(0, 0, 0));
+
 LinkInertia uniform_cylinder(double mass, double radius, const vpTranslationVector& from,
                              const vpTranslationVector& to);
 
