@@ -11,4 +11,6 @@ vistask_add_module(interfaces
     src/pointing/selector.cpp
     src/pointing/robot_actions.cpp
     src/pointing/pick_and_place.cpp
+    # display/ is chapter 5.
+    src/display/click_point.cpp
   PUBLIC vistask::core vistask::tasks vistask::vs vistask::perception visp_core)

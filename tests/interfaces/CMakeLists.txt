@@ -1,3 +1,8 @@
 vistask_add_test(test_interfaces
   SOURCES test_one_euro_filter.cpp test_pointing_ray.cpp test_gestures.cpp
   LIBS vistask::interfaces)
+
+# display/ (chapter 5)
+vistask_add_test(test_display_click_point
+  SOURCES display/test_click_point.cpp
+  LIBS vistask::interfaces)
