@@ -148,10 +148,10 @@ TEST(SimulatedArm, SetPositionOutsideLimitsNamesTheJoint) {
 TEST(SimulatedArm, UnsupportedFramesAreNamed) {
   SimulatedArm arm = velocity_arm(wam());
   try {
-    arm.setVelocity(vpRobot::CAMERA_FRAME, vpColVector(6, 0.0));
+    arm.setVelocity(vpRobot::MIXT_FRAME, vpColVector(6, 0.0));
     FAIL() << "no throw";
   } catch (const vistask::Error& e) {
-    EXPECT_THAT(e.what(), HasSubstr("CAMERA_FRAME"));
+    EXPECT_THAT(e.what(), HasSubstr("MIXT_FRAME"));
   }
   vpColVector v;
   EXPECT_THROW(arm.getPosition(vpRobot::MIXT_FRAME, v), vistask::Error);
@@ -193,6 +193,28 @@ TEST(SimulatedArm, CartesianVelocityMapsThroughThePseudoInverse) {
   arm.get_fJe(fJe);
   arm.setVelocity(vpRobot::REFERENCE_FRAME, v_f);
   EXPECT_LT(max_abs_diff(fJe * arm.qdot(), v_f), 1e-9);
+}
+
+TEST(SimulatedArm, ACameraFrameTwistMovesTheFrameSetByEMcAtThatTwist) {
+  // A tool frame 0.15 m along z_e and turned about x_e: a small step of its twist v_c
+  // moves it by exp(v_c dt), to first order, whatever the joints do to get there.
+  SimulatedArm arm = velocity_arm(wam(), 0.001);
+  arm.setPosition(vpRobot::JOINT_STATE, vpColVector({0.2, 0.6, -0.3, 1.4, 0.2, 0.5, 0.1}));
+  const vpHomogeneousMatrix eMc(0.0, 0.02, 0.15, 0.3, 0.0, 0.1);
+  arm.set_eMc(eMc);
+  EXPECT_EQ(arm.get_eMc(), eMc);
+  vpColVector v_c(6);
+  v_c[0] = 0.03;
+  v_c[1] = -0.01;
+  v_c[5] = 0.2;
+  const vpHomogeneousMatrix fMc0 = arm.fMe() * eMc;
+  arm.setVelocity(vpRobot::CAMERA_FRAME, v_c);
+  const vpHomogeneousMatrix c0Mc1 = fMc0.inverse() * arm.fMe() * eMc;
+  const vpColVector moved = vpColVector(vpPoseVector(c0Mc1));
+  EXPECT_LT(max_abs_diff(moved, v_c * 0.001), 2e-8);  // second order in dt
+  vpHomogeneousMatrix bad;
+  bad[0][0] = 2.0;
+  EXPECT_THROW(arm.set_eMc(bad), vistask::Error);
 }
 
 TEST(SimulatedArm, RejectsBadConfiguration) {

@@ -8,6 +8,7 @@
 
 #include <visp3/core/vpPoseVector.h>
 #include <visp3/core/vpRotationMatrix.h>
+#include <visp3/core/vpVelocityTwistMatrix.h>
 
 #include <vistask/core/error.hpp>
 
@@ -153,6 +154,14 @@ void SimulatedArm::setPosition(const vpRobot::vpControlFrameType frame, const vp
   if (drive_) drive_->reset(q_);
 }
 
+void SimulatedArm::set_eMc(const vpHomogeneousMatrix& eMc) {
+  if (!eMc.isAnHomogeneousMatrix())
+    throw Error(
+        "SimulatedArm::set_eMc: eMc is not a rigid transform (a rotation and a finite "
+        "translation)");
+  eMc_ = eMc;
+}
+
 vpRobot::vpRobotStateType SimulatedArm::setRobotState(const vpRobot::vpRobotStateType state) {
   if (state != vpRobot::STATE_VELOCITY_CONTROL) qdot_ = vpColVector(kinematics_->dof(), 0.0);
   return vpRobot::setRobotState(state);
@@ -175,6 +184,13 @@ void SimulatedArm::setVelocity(const vpRobot::vpControlFrameType frame, const vp
       vpMatrix J_ee;
       get_eJe(J_ee);
       qdot = J_ee.pseudoInverse() * vel;
+      break;
+    }
+    case vpRobot::CAMERA_FRAME: {
+      check_size("setVelocity", vel, 6);
+      vpMatrix J_ee;
+      get_eJe(J_ee);
+      qdot = (vpVelocityTwistMatrix(eMc_.inverse()) * J_ee).pseudoInverse() * vel;
       break;
     }
     default:

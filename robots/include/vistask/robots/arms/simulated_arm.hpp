@@ -44,11 +44,17 @@ class SimulatedArm : public vpRobotSimulator, public tasks::JointLimitsProvider 
   void setPosition(const vpRobot::vpControlFrameType frame, const vpColVector& q) override;
   //! One simulation step, only in STATE_VELOCITY_CONTROL (otherwise ignored).
   //! JOINT_STATE: qdot (rad/s); END_EFFECTOR_FRAME: twist v_e (m/s, rad/s) in e;
-  //! REFERENCE_FRAME: twist in f; both mapped by the Jacobian pseudo-inverse. The joint
+  //! CAMERA_FRAME: twist v_c of the frame c set by set_eMc (a camera or a tool), in c;
+  //! REFERENCE_FRAME: twist in f; all mapped by the Jacobian pseudo-inverse. The joint
   //! velocity is scaled down as a whole until every joint is within qdot_max (keeping its
   //! direction), integrated over the sampling time and clamped to the joint limits.
   //! Throws vistask::Error for another frame or a wrong size (configuration errors).
   void setVelocity(const vpRobot::vpControlFrameType frame, const vpColVector& vel) override;
+  //! The frame c of CAMERA_FRAME velocities, eMc: an eye-in-hand camera, or the tool
+  //! frame whose twist a compliant (admittance) command gives, as vpRobotViper850::set_eMc.
+  //! Identity by default (c = e). Throws vistask::Error when eMc is not a rigid transform.
+  void set_eMc(const vpHomogeneousMatrix& eMc);
+  const vpHomogeneousMatrix& get_eMc() const { return eMc_; }
   //! Leaving velocity control zeroes the last applied velocity.
   vpRobot::vpRobotStateType setRobotState(const vpRobot::vpRobotStateType state) override;
   //! Sets the integration step [s]; throws vistask::Error when not positive.
@@ -93,6 +99,7 @@ class SimulatedArm : public vpRobotSimulator, public tasks::JointLimitsProvider 
   std::shared_ptr<const ArmKinematics> kinematics_;
   std::shared_ptr<JointDrive> drive_;
   vpHomogeneousMatrix wMf_;
+  vpHomogeneousMatrix eMc_;
   vpColVector q_;
   vpColVector q_initial_;
   vpColVector q_last_displacement_;
