@@ -172,6 +172,50 @@ TEST(Admittance, AWrenchDrivesTheDirectionVisionLeavesFree) {
   EXPECT_GT(std::abs(before.qdot[4]), 1e-3);
 }
 
+TEST(Admittance, AStagesAppliedWrenchDrivesTheAdmittanceWithTheMeasuredOne) {
+  // The stage pushes with 3 N along x while the sensor measures 1 N back (a contact's
+  // friction): the admittance is driven by 3 - 1 = 2 N, at 2 / 40 = 0.05 m/s.
+  CameraFixture f{vpHomogeneousMatrix(0, 0, 0, vpMath::rad(2), 0, 0)};
+  vs::ServoParams p = f.params();
+  p.mode = vs::CommandMode::Admittance;
+  p.wrench = [](vpColVector& w) {
+    w = vpColVector(6, 0.0);
+    w[0] = -1.0;
+    return true;
+  };
+  vs::ServoLoop loop(f.robot, f.observe(), p);
+  vs::Stage stage("push",
+                  vs::test::square_task(f.cdMo).only(tasks::DofSelection::only({1, 2, 3, 4, 5})),
+                  1e-9, 100);
+  stage.settings.applied_wrench = vpColVector({3.0, 0, 0, 0, 0, 0});
+  EXPECT_EQ(loop.run(stage).status, ServoStatus::IterationLimit);
+  const vs::TraceRow& before = loop.trace().rows()[loop.trace().size() - 2];
+  EXPECT_NEAR(before.qdot[0], 0.05, 1e-3);
+  // Without it, the same loop yields to the measured wrench: it backs off at -1 / 40.
+  stage.settings.applied_wrench.reset();
+  EXPECT_EQ(loop.run(stage).status, ServoStatus::IterationLimit);
+  EXPECT_NEAR(loop.trace().rows()[loop.trace().size() - 2].qdot[0], -0.025, 1e-3);
+}
+
+TEST(Admittance, AnAppliedWrenchOutsideTheAdmittanceModeStopsAndABadOneIsNamed) {
+  CameraFixture f;
+  vs::ServoLoop loop(f.robot, f.observe(), f.params());
+  vs::Stage stage("push", vs::test::square_task(f.cdMo), 0.3, 100);
+  stage.settings.applied_wrench = vpColVector({0, 0, 4.0, 0, 0, 0});
+  const vs::StageResult r = loop.run(stage);
+  EXPECT_EQ(r.status, ServoStatus::RobotError);
+  EXPECT_NE(r.reason.find("CommandMode::Admittance"), std::string::npos) << r.reason;
+  stage.settings.applied_wrench = vpColVector(3, 0.0);
+  EXPECT_THROW(stage.validate(), vistask::Error);
+  stage.settings.applied_wrench = vpColVector({0, 0, NAN, 0, 0, 0});
+  try {
+    stage.validate();
+    FAIL() << "no throw";
+  } catch (const vistask::Error& e) {
+    EXPECT_NE(std::string(e.what()).find("applied_wrench[2]"), std::string::npos) << e.what();
+  }
+}
+
 TEST(Admittance, ANanWrenchStopsTheRobotInTheSameCycle) {
   CameraFixture f;
   vs::ServoParams p = f.params();

@@ -116,6 +116,7 @@ struct ServoLoop::StageView {
   const UvsLaw* law{nullptr};
   const PriorityLaw* priority{nullptr};
   JacobianSource source{JacobianSource::Broyden};
+  const vpColVector* applied_wrench{nullptr};
 };
 
 namespace {
@@ -661,6 +662,7 @@ ServoStatus ServoLoop::step_impl(const StageView& sv) {
     if (!ok || wrench_.size() != 6 || !detail::all_finite(wrench_.data, 6))
       return stop_with(ServoStatus::SensorError, !ok ? "the wrench sensor gave no reading"
                                                      : "the wrench is not 6 finite values");
+    if (sv.applied_wrench) wrench_ += *sv.applied_wrench;
     st.qdot += admittance_.step(wrench_, params_.dt);
   }
 
@@ -702,6 +704,13 @@ ServoStatus ServoLoop::step(const Stage& stage) {
   sv.law = law ? &*law : &law_;
   sv.priority = priority ? &*priority : &priority_;
   sv.source = stage.settings.source.value_or(params_.source);
+  if (stage.settings.applied_wrench) {
+    if (params_.mode != CommandMode::Admittance)
+      return stop_with(
+          ServoStatus::RobotError,
+          "stage '" + stage.name + "' sets an applied wrench, which needs CommandMode::Admittance");
+    sv.applied_wrench = &*stage.settings.applied_wrench;
+  }
   if (sv.source == JacobianSource::Model && params_.model.empty())
     return stop_with(ServoStatus::RobotError,
                      "stage '" + stage.name + "' asks for the model, which is empty");

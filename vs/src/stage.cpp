@@ -50,6 +50,16 @@ void Stage::validate() const {
     if (!g.when) throw Error(who + ": guard '" + g.name + "' has no condition");
   if (settings.gain && !(std::isfinite(*settings.gain) && *settings.gain > 0.0))
     throw Error(who + ": settings.gain = " + num(*settings.gain) + " must be finite and > 0");
+  if (settings.applied_wrench) {
+    const vpColVector& w = *settings.applied_wrench;
+    if (w.size() != 6)
+      throw Error(who + ": settings.applied_wrench has " + std::to_string(w.size()) +
+                  " entries, not 6 (fx, fy, fz, tx, ty, tz)");
+    for (unsigned i = 0; i < 6; ++i)
+      if (!std::isfinite(w[i]))
+        throw Error(who + ": settings.applied_wrench[" + std::to_string(i) + "] = " + num(w[i]) +
+                    " is not finite");
+  }
 }
 
 Sequence::Sequence(std::vector<Stage> stages) {

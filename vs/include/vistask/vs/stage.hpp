@@ -11,6 +11,8 @@
 #include <string>
 #include <vector>
 
+#include <visp3/core/vpColVector.h>
+
 #include <vistask/tasks/task.hpp>
 #include <vistask/vs/step_summary.hpp>
 
@@ -30,6 +32,14 @@ struct StageSettings {
   std::optional<double> gain;
   //! Where the Jacobian comes from.
   std::optional<JacobianSource> source;
+  //! CommandMode::Admittance: the wrench w_d (fx, fy, fz, tx, ty, tz) [N, N m] that the
+  //! commanded frame applies to what it touches, in that frame, for the stage's duration:
+  //! the admittance is driven by the measured wrench plus w_d, M a + D v + K x = w + w_d.
+  //! Free, the frame moves along w_d at |w_d| / D; against a drawer's friction it slides
+  //! at (|w_d| - F_c) / (D + b); blocked (an end stop, a surface) it presses with w_d, which
+  //! the sensor then reads back as -w_d. A stage that sets it on a loop in another mode is
+  //! stopped (RobotError): no other mode could apply it.
+  std::optional<vpColVector> applied_wrench;
 };
 
 struct Stage {
