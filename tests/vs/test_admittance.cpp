@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <vistask/core/error.hpp>
+#include <vistask/vs/servo_loop.hpp>
 
 using namespace vistask::vs;
 
@@ -42,4 +43,39 @@ TEST(Admittance, BadParamsAreNamed) {
   p = {};
   p.stiffness[0] = NAN;
   EXPECT_THROW(Admittance{p}, vistask::Error);
+}
+
+TEST(Admittance, AnAxisTheStepWouldMakeUnstableIsRefusedAndTheBoundIsTheStepsOwn) {
+  // dt D / M = 0.04 * 40 / 2 = 0.8 by default: stable. D = 120 gives 2.4 on axis 2.
+  AdmittanceParams p;
+  EXPECT_NO_THROW(p.validate(0.04));
+  p.damping[2] = 120.0;
+  try {
+    p.validate(0.04);
+    FAIL() << "no throw";
+  } catch (const vistask::Error& e) {
+    EXPECT_NE(std::string(e.what()).find("axis 2"), std::string::npos) << e.what();
+  }
+  // The same axis stepped: it grows without bound, as the bound says.
+  Admittance a(p);
+  vpColVector w(6, 0.0);
+  w[2] = 1.0;
+  for (int k = 0; k < 50; ++k) a.step(w, 0.04);
+  EXPECT_GT(std::abs(a.twist()[2]), 1e3);
+  // A stiffness alone: dt^2 K / M < 4, i.e. K < 4 M / dt^2 = 5000 N/m here.
+  p = {};
+  p.damping = 0.0;
+  p.stiffness[0] = 4900.0;
+  EXPECT_NO_THROW(p.validate(0.04));
+  p.stiffness[0] = 5100.0;
+  EXPECT_THROW(p.validate(0.04), vistask::Error);
+  // The servo loop checks it at its own step.
+  ServoParams sp;
+  sp.mode = CommandMode::Admittance;
+  sp.wrench = [](vpColVector& v) {
+    v = vpColVector(6, 0.0);
+    return true;
+  };
+  sp.admittance.damping[4] = 200.0;
+  EXPECT_THROW(sp.validate(), vistask::Error);
 }

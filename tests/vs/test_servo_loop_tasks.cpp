@@ -306,6 +306,27 @@ TEST(StageLogic, ATimeLimitCountsTheStagesLoopTime) {
   EXPECT_LT(loop.time(), 1.0 + 2 * 0.04);
 }
 
+TEST(StageLogic, AHoldStageKeepsItsTaskPastConvergenceUntilItsLimit) {
+  ArmFixture f;
+  vs::ServoLoop loop(f.arm, f.observe(), vs::ServoParams{});
+  vs::Stage stage("hold", tasks::point_to_target("tip", f.goal()), 0.1, 1000);
+  stage.hold = true;
+  stage.max_time = 6.0;
+  const vs::StageResult r = loop.run(stage);
+  EXPECT_EQ(r.exit, vs::StageExit::TimeLimit) << r.reason;
+  // Within tolerance long before the end, and still held there at the end.
+  std::size_t within = 0;
+  for (const vs::TraceRow& row : loop.trace().rows())
+    if (row.rms_px < 0.1) ++within;
+  EXPECT_GT(within, 50u);
+  EXPECT_LT(r.rms_px, 0.1);
+  // One without a way to end but its iteration budget is refused.
+  stage.max_time.reset();
+  EXPECT_THROW(stage.validate(), vistask::Error);
+  stage.exit_events = {"done"};
+  EXPECT_NO_THROW(stage.validate());
+}
+
 TEST(StageLogic, PerStageSettingsOverrideTheLoopsGainAndSource) {
   auto iterations = [](std::optional<double> gain) {
     ArmFixture f;

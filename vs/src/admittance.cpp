@@ -8,7 +8,7 @@
 
 namespace vistask::vs {
 
-void AdmittanceParams::validate() const {
+void AdmittanceParams::validate(double dt) const {
   using detail::num;
   const struct {
     const vpColVector& v;
@@ -24,6 +24,15 @@ void AdmittanceParams::validate() const {
         throw Error(std::string("AdmittanceParams::") + p.name + "[" + std::to_string(i) +
                     "] = " + num(p.v[i]) +
                     (p.positive ? " must be finite and > 0" : " must be finite and >= 0"));
+  }
+  if (!(dt > 0.0)) return;
+  for (unsigned i = 0; i < 6; ++i) {
+    const double hd = dt * damping[i] / mass[i], h2k = dt * dt * stiffness[i] / mass[i];
+    if (hd >= 2.0 || h2k + 2.0 * hd >= 4.0)
+      throw Error("AdmittanceParams: axis " + std::to_string(i) + " (mass " + num(mass[i]) +
+                  ", damping " + num(damping[i]) + ", stiffness " + num(stiffness[i]) +
+                  ") is unstable at a step of " + num(dt) +
+                  " s: dt D / M must be < 2 and dt^2 K / M + 2 dt D / M < 4 (raise the mass)");
   }
 }
 

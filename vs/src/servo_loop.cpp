@@ -36,7 +36,7 @@ void ServoParams::validate() const {
     if (!wrench)
       throw Error(
           "ServoParams: mode Admittance needs a wrench sensor (ServoParams::wrench is empty)");
-    admittance.validate();
+    admittance.validate(dt);
   }
   if (q_min.size() != q_max.size())
     throw Error("ServoParams: q_min has size " + std::to_string(q_min.size()) +
@@ -117,6 +117,7 @@ struct ServoLoop::StageView {
   const PriorityLaw* priority{nullptr};
   JacobianSource source{JacobianSource::Broyden};
   const vpColVector* applied_wrench{nullptr};
+  bool hold{false};
 };
 
 namespace {
@@ -401,7 +402,8 @@ ServoStatus ServoLoop::estimate(const tasks::Task& task, JacobianEstimator& est,
   // motion (Broyden cannot learn the directions it does not move along): explore again.
   bool stalled = false;
   if (params_.stall_steps > 0) {
-    if (!same || rms_now < params_.stall_ratio * st.best_rms) {
+    // Within tolerance (a hold stage) nothing is stalled.
+    if (!same || rms_now < 1.0 || rms_now < params_.stall_ratio * st.best_rms) {
       st.best_rms = rms_now;
       st.steps_since_progress = 0;
     } else if (++st.steps_since_progress >= params_.stall_steps) {
@@ -528,7 +530,7 @@ ServoStatus ServoLoop::step_impl(const StageView& sv) {
     }
     if (judged == 0)
       return stop_with(ServoStatus::EmptyTask, "no rows in the levels that judge convergence");
-    if (converged) return stop_with(ServoStatus::Converged);
+    if (converged && !sv.hold) return stop_with(ServoStatus::Converged);
     // Progress for the stall watch, comparable across units: the largest RMS-to-tolerance
     // ratio of the units that judge convergence.
     for (tasks::Unit u : kUnits)
@@ -693,6 +695,7 @@ ServoStatus ServoLoop::step(const Stage& stage) {
   sv.task = &stage.task;
   for (tasks::Unit u : kUnits) sv.tolerance[u] = stage.tolerance(u);
   sv.converge_levels = stage.converge_levels;
+  sv.hold = stage.hold;
   // The loop's laws, or laws of the stage's own gain.
   std::optional<UvsLaw> law;
   std::optional<PriorityLaw> priority;

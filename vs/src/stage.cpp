@@ -46,6 +46,8 @@ void Stage::validate() const {
                 " must be in [1, " + std::to_string(task.level_count()) + "], the task's levels");
   if (max_time && !(std::isfinite(*max_time) && *max_time > 0.0))
     throw Error(who + ": max_time = " + num(*max_time) + " must be finite and > 0");
+  if (hold && !max_time && guards.empty() && exit_events.empty())
+    throw Error(who + ": a hold stage needs max_time, a guard or an exit event to end it");
   for (const Guard& g : guards)
     if (!g.when) throw Error(who + ": guard '" + g.name + "' has no condition");
   if (settings.gain && !(std::isfinite(*settings.gain) && *settings.gain > 0.0))

@@ -132,12 +132,12 @@ struct DynamicArm::Impl {
     if (weld || finger_target <= 0.0) return;
     const GripperModel& g = *tool->gripper;
     if (normal[0] < g.grip_force || normal[1] < g.grip_force) return;
-    // The free object both fingers touch.
+    // The object both fingers touch: a free one, or the moving part of an articulated one
+    // (a drawer's handle, a lid), which the weld then closes a loop through.
     const auto body_of = [](const dart::collision::CollisionObject* o) {
       return o->getShapeFrame()->asShapeNode()->getBodyNodePtr().get();
     };
     for (const DynamicWorld::State::Object& o : ws.objects) {
-      if (!o.free) continue;
       bool touch[2] = {false, false};
       for (const dart::collision::Contact& c : ws.world->getLastCollisionResult().getContacts()) {
         const auto* a = body_of(c.collisionObject1);

@@ -24,8 +24,12 @@ struct AdmittanceParams {
   //! Stiffness per axis [N/m, N m/rad], each >= 0 (size 6); 0 lets the frame drift with
   //! the wrench (pure damping).
   vpColVector stiffness = vpColVector(6, 0.0);
-  //! Throws vistask::Error naming the bad value.
-  void validate() const;
+  //! Throws vistask::Error naming the bad value. With a step dt > 0 [s], also an axis that
+  //! the semi-implicit Euler step below would make unstable at that step: stable when
+  //! dt D / M < 2 and dt² K / M + 2 dt D / M < 4. (Stable is not enough in contact: against
+  //! a stiff environment of stiffness K_e, a loop of gain about K_e dt / D above 1 rings;
+  //! give the axes that a contact or a grasp blocks a large D, and an M to match.)
+  void validate(double dt = 0.0) const;
 };
 
 //! The admittance's state (displacement x and velocity v), stepped by semi-implicit Euler:

@@ -67,6 +67,11 @@ struct Stage {
   //! Levels that must be within tolerance for convergence (the first by default: lower
   //! levels act in its null-space and may be left unsatisfied).
   std::size_t converge_levels{1};
+  //! True: reaching the tolerances does not end the stage, which keeps holding its task
+  //! (while an applied wrench pulls, or a target moves) until an event, a limit or a guard
+  //! ends it. Such a stage needs one of max_time, guards or exit_events besides
+  //! max_iterations.
+  bool hold{false};
   //! Time allowed [s] (TimeLimit); unset means none.
   std::optional<double> max_time;
   //! User exit conditions, checked after every step in order; the first that holds ends

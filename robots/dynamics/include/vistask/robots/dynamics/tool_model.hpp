@@ -40,7 +40,9 @@ struct CollisionShape {
 
 //! Two parallel fingers on a tool, sliding along x_e towards each other, each driven by a
 //! position PD with a force limit. An object both fingers squeeze with at least
-//! `grip_force` is welded to the palm (DynamicArm::grasped) until the gripper opens.
+//! `grip_force` is welded to the palm (DynamicArm::grasped) until the gripper opens: a free
+//! object, or the moving part of an articulated one (a drawer by its handle, a lid), which
+//! the arm then pulls, pushes or turns through the weld.
 struct GripperModel {
   //! Each finger: a box of `finger_size` (x its thickness along the closing direction, y
   //! its width, z its length along z_e), centred at z_e = finger_z, of `finger_mass`.
