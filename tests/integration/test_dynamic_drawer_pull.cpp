@@ -56,8 +56,7 @@ struct DrawerRig {
     if (x[0] * t[0] + x[1] * t[1] > 0.0) x = -x;
     // The handle stands 6 cm off the drawer's face, clear of the palm's 6.5 cm half-length.
     drawer.handle_gap = 0.06;
-    const double to_handle =
-        0.5 * drawer.size[0] + drawer.handle_gap + 0.5 * drawer.handle_size[0];
+    const double to_handle = 0.5 * drawer.size[0] + drawer.handle_gap + 0.5 * drawer.handle_size[0];
     vpRotationMatrix fRd;
     const vpColVector z{0.0, 0.0, 1.0};
     const vpColVector y = vpColVector::crossProd(z, x);
@@ -141,7 +140,8 @@ TEST(DrawerPull, TheAdmittanceOpensTheDrawerToItsEndStopAndTheSensorReadsItsFric
     const vpColVector w = rig.arm.sensor_wrench_e();  // e's axes are t's (eMt translates)
     return -(w[0] * a[0] + w[1] * a[1] + w[2] * a[2]);
   };
-  stage.guards.push_back({"blocked", [&](const vs::StepSummary&) { return held_back() > 0.8 * pull; }});
+  stage.guards.push_back(
+      {"blocked", [&](const vs::StepSummary&) { return held_back() > 0.8 * pull; }});
 
   // The sensor along the axis while the drawer slides, against the model's friction at the
   // drawer's own speed: F_c + b v (the drawer's inertia adds m a, small once steady).
