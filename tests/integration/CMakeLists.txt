@@ -69,5 +69,5 @@ endif()
 
 # The hexagon grasp on the dynamic arms (robots/dynamics, DART).
 vistask_add_test(test_dynamics_integration
-  SOURCES test_dynamic_hexagon_grasp.cpp test_dynamic_drawer_pull.cpp
+  SOURCES test_dynamic_hexagon_grasp.cpp test_dynamic_compliance.cpp
   LIBS vistask_test_support vistask::dynamics)

@@ -7,7 +7,7 @@
 
 namespace vistask::robots {
 
-void InnerLoopParams::validate(double time_step) const {
+void InnerLoopParams::validate(double time_step, unsigned dof) const {
   if (!(bandwidth_hz > 0.0) || !std::isfinite(bandwidth_hz) || bandwidth_hz * time_step > 0.1)
     throw Error(
         "InnerLoopParams::bandwidth_hz must be > 0 and below a tenth of the plant's "
@@ -19,12 +19,19 @@ void InnerLoopParams::validate(double time_step) const {
   if (!(max_lead > 0.0) || !std::isfinite(max_lead))
     throw Error("InnerLoopParams::max_lead must be finite and > 0 (got " +
                 std::to_string(max_lead) + " rad)");
+  if (min_stiffness.size() != 0 && dof != 0 && min_stiffness.size() != dof)
+    throw Error("InnerLoopParams::min_stiffness has " + std::to_string(min_stiffness.size()) +
+                " entries for " + std::to_string(dof) + " joints");
+  for (unsigned j = 0; j < min_stiffness.size(); ++j)
+    if (!(min_stiffness[j] >= 0.0) || !std::isfinite(min_stiffness[j]))
+      throw Error("InnerLoopParams::min_stiffness[" + std::to_string(j) +
+                  "] must be finite and >= 0 (got " + std::to_string(min_stiffness[j]) + ")");
 }
 
 DynamicJointDrive::DynamicJointDrive(ArmDynamicsModel model, InnerLoopParams loop,
                                      DynamicsParams params)
     : arm_(std::move(model), params), loop_(loop) {
-  loop_.validate(arm_.params().time_step);
+  loop_.validate(arm_.params().time_step, arm_.dof());
   q_ref_ = arm_.q();
   t_end_ = arm_.time();
 }
@@ -65,7 +72,14 @@ JointDriveState DynamicJointDrive::follow(const vpColVector& qdot_command, doubl
     // torque is within its limit, so that the joints stay decoupled; clipping M a alone
     // would leave the inertial coupling of the clipped joint on the others (a kick on the
     // light wrist when the shoulder saturates).
-    const vpColVector Ma = arm_.mass_matrix() * a;
+    const vpMatrix M = arm_.mass_matrix();
+    vpColVector Ma = M * a;
+    for (unsigned j = 0; j < loop_.min_stiffness.size(); ++j) {
+      const double k_f = loop_.min_stiffness[j] - M[j][j] * kp;
+      if (k_f <= 0.0) continue;
+      const double d_f = 2.0 * loop_.damping_ratio * std::sqrt(k_f * M[j][j]);
+      Ma[j] += k_f * (q_ref_[j] - q[j]) + d_f * (qdot_command[j] - qdot[j]);
+    }
     vpColVector b = arm_.bias_torque();
     for (unsigned j = 0; j < arm_.dof(); ++j) b[j] += friction[j] * qdot[j];
     double scale = 1.0;

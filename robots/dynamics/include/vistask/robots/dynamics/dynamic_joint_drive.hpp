@@ -26,14 +26,26 @@ struct InnerLoopParams {
   //! Largest lead of the reference over the joint [rad], > 0: the anti-windup bound while
   //! the torque limits hold a joint back. 0.01 rad.
   double max_lead{0.01};
-  //! Throws vistask::Error naming the bad value (time_step: the plant's step [s]).
-  void validate(double time_step) const;
+  //! A floor under each joint's stiffness [N m/rad] (empty: none; else one per joint, each
+  //! finite and >= 0). The computed-torque law below is as stiff as M_jj w² on joint j,
+  //! about 1 N m/rad on the WAM's wrist at 5 Hz: free motion does not care, but a wrist that
+  //! turns a lid or holds a tool against a contact is deflected by radians. A joint whose
+  //! M_jj w² is below its floor gets the difference as a PD of its own (damped to the same
+  //! ratio), as a real arm's joint loop has fixed gains. Set max_lead to match: a blocked
+  //! joint pushes with at most its stiffness times max_lead. Thesis Table 6.1's WAM gains,
+  //! (900, 2500, 600, 500, 50, 50, 8) N m/rad, are such a floor.
+  vpColVector min_stiffness;
+  //! Throws vistask::Error naming the bad value (time_step: the plant's step [s]; dof: the
+  //! arm's joints, to check min_stiffness's size when > 0).
+  void validate(double time_step, unsigned dof = 0) const;
 };
 
 //! The inner loop is a computed-torque law: each step of the DynamicArm, the reference
 //! q_ref advances by qdot_command dt (clamped to the joint limits) and
-//!   tau = M(q) [w^2 (q_ref - q) + 2 zeta w (qdot_command - qdot)] + h(q, qdot) + D qdot,
-//! q_ref kept within max_lead of q (anti-windup),
+//!   tau = M(q) [w^2 (q_ref - q) + 2 zeta w (qdot_command - qdot)] + h(q, qdot) + D qdot
+//!         + K_f (q_ref - q) + D_f (qdot_command - qdot),
+//! q_ref kept within max_lead of q (anti-windup), K_f the stiffness missing under
+//! min_stiffness (zero without one) and D_f = 2 zeta sqrt(K_f M_jj),
 //! D the joints' viscous friction, so that every joint follows the command as a critically
 //! damped second-order system of the stated bandwidth, whatever the arm's inertia. Where a
 //! torque would pass its limit, the acceleration term is scaled down as a whole (the joints
