@@ -24,3 +24,7 @@ install(DIRECTORY models/ DESTINATION ${CMAKE_INSTALL_DATADIR}/vistask/models
 target_compile_definitions(vistask_dynamics PRIVATE
   VISTASK_URDF_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}/models"
   VISTASK_URDF_INSTALL_DIR="${CMAKE_INSTALL_FULL_DATADIR}/vistask/models")
+
+# What the renderers see of a DynamicWorld (scene_view.hpp): solids, tags and dots bound to
+# its bodies.
+target_sources(vistask_dynamics PRIVATE src/scene_view.cpp)

@@ -48,3 +48,8 @@ vistask_add_test(test_urdf_model
 target_compile_definitions(test_urdf_model PRIVATE
   VISTASK_URDF_MODELS_DIR="${PROJECT_SOURCE_DIR}/robots/dynamics/models"
   VISTASK_TEST_BINARY_DIR="${CMAKE_CURRENT_BINARY_DIR}")
+
+# What the renderers see of a dynamic world (robots/dynamics/scene_view.hpp); the tag
+# detector finds the drawer's tag.
+target_sources(test_dynamics PRIVATE test_scene_view.cpp)
+target_link_libraries(test_dynamics PRIVATE vistask::perception)
