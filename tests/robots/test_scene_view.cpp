@@ -87,8 +87,7 @@ std::optional<vpImagePoint> dark_centroid(const vpImage<unsigned char>& I, const
                                           int half) {
   double su = 0, sv = 0, sw = 0;
   for (int v = static_cast<int>(p.get_v()) - half; v <= static_cast<int>(p.get_v()) + half; ++v)
-    for (int u = static_cast<int>(p.get_u()) - half; u <= static_cast<int>(p.get_u()) + half;
-         ++u) {
+    for (int u = static_cast<int>(p.get_u()) - half; u <= static_cast<int>(p.get_u()) + half; ++u) {
       if (u < 0 || v < 0 || u >= static_cast<int>(I.getWidth()) ||
           v >= static_cast<int>(I.getHeight()))
         continue;
@@ -125,10 +124,9 @@ TEST(SceneView, ADrawerPulledOpenShowsInTheDepthByItsOpeningAndItsTagMovesByTheP
   TagBinding tag{"drawer", {}};
   tag.tag.id = 7;
   tag.tag.size_m = 0.06;
-  const vpHomogeneousMatrix dMt(
-      vpTranslationVector(0.5 * p.size[0] + 1e-4, -0.12, 0.0),
-      columns(vpTranslationVector(0, 1, 0), vpTranslationVector(0, 0, -1),
-              vpTranslationVector(-1, 0, 0)));
+  const vpHomogeneousMatrix dMt(vpTranslationVector(0.5 * p.size[0] + 1e-4, -0.12, 0.0),
+                                columns(vpTranslationVector(0, 1, 0), vpTranslationVector(0, 0, -1),
+                                        vpTranslationVector(-1, 0, 0)));
   tag.tag.pose = dMt;
   view.add(tag);
 
@@ -152,7 +150,8 @@ TEST(SceneView, ADrawerPulledOpenShowsInTheDepthByItsOpeningAndItsTagMovesByTheP
   const vpTranslationVector face_point_w = p.fMd * vpTranslationVector(0.15, 0.12, 0.0);
   const auto px = pixel_of(closed, wMk.inverse() * face_point_w);
   ASSERT_TRUE(px);
-  const int u = static_cast<int>(std::lround((*px)[0])), v = static_cast<int>(std::lround((*px)[1]));
+  const int u = static_cast<int>(std::lround((*px)[0])),
+            v = static_cast<int>(std::lround((*px)[1]));
   ASSERT_EQ(closed.label[v][u], 10);
   // The handle's solid is there too, in front of the face's centre.
   const auto handle_px =
@@ -369,9 +368,10 @@ TEST(SceneView, ABoxGraspedByTheGripperAndLiftedIsSeenWhereTheWorldHoldsIt) {
   ASSERT_GT(held.size(), 300u);
   const double on_new = off_box(held, fMo, {0.05, 0.05, 0.06});
   const double on_old = off_box(held, fMo0, {0.05, 0.05, 0.06});
-  std::printf("%zu points seen on the held box: within %.2e m of its surface (%.3f m from the "
-              "resting box's)\n",
-              held.size(), on_new, on_old);
+  std::printf(
+      "%zu points seen on the held box: within %.2e m of its surface (%.3f m from the "
+      "resting box's)\n",
+      held.size(), on_new, on_old);
   EXPECT_LT(on_new, 1e-4);
   EXPECT_GT(on_old, 0.02);
 }

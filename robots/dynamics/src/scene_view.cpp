@@ -64,7 +64,8 @@ std::vector<SolidBinding> collision_solids(const DynamicWorld& world, const std:
     } else if (const auto* capsule = dynamic_cast<const dd::CapsuleShape*>(shape)) {
       // DART's height is the cylindrical part's; the scene's capsule length has both caps.
       s.shape = Shape::Capsule;
-      s.size = {{2.0 * capsule->getRadius(), 0.0, capsule->getHeight() + 2.0 * capsule->getRadius()}};
+      s.size = {
+          {2.0 * capsule->getRadius(), 0.0, capsule->getHeight() + 2.0 * capsule->getRadius()}};
     } else {
       throw Error(who + ": a shape of type " + shape->getType() + " has no scene solid");
     }
