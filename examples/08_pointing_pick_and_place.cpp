@@ -11,12 +11,18 @@
 // per-cycle trace and the sensor's images at each selection and each question
 // (examples/common/pointing_report.hpp).
 //
+// --dynamics runs the arm on its dynamic model (DART) with a two-finger gripper whose grasp
+// is a weld, the objects and containers bodies standing on the table that the RGB-D sensor
+// sees where they are (examples/common/dynamic_pointing.hpp); it then also prints the inner
+// loop's figures and where each object rests in the dynamic world.
+//
 // Usage: 08_pointing_pick_and_place [--arm wam|jaco|viper850] [--line] [--no-feedback]
-//                                   [--seed N] [--objects N] [--report DIR]
+//                                   [--seed N] [--objects N] [--dynamics] [--report DIR]
 // The report folder (report_08_pointing_pick_and_place by default) is checked before the run.
 // Exit status: 0 every object placed, 1 otherwise or when the report cannot be written.
 
 #include <cstdio>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -30,6 +36,7 @@
 #include <vistask/interfaces/pointing/selector.hpp>
 
 #include "common/cli.hpp"
+#include "common/dynamic_pointing.hpp"
 #include "common/pointing_report.hpp"
 #include "common/pointing_world.hpp"
 
@@ -40,7 +47,7 @@ int main(int argc, char** argv) {
   CLI::App app{"Pointing pick and place: a person points, the robot confirms, picks and places"};
   examples::show_defaults(app);
   examples::PointingWorldParams wp;
-  bool line = false, no_feedback = false;
+  bool line = false, no_feedback = false, dynamics = false;
   int moves = 2;
   std::string report_dir = "report_08_pointing_pick_and_place";
   app.add_option("--arm", wp.scene.arm, "wam, jaco or viper850")
@@ -49,11 +56,19 @@ int main(int argc, char** argv) {
   app.add_flag("--no-feedback", no_feedback, "pick the first interpretation (no confirmation)");
   app.add_option("--seed", wp.seed, "seed of the scene, the person and the sensors");
   app.add_option("--objects", moves, "objects to move, 1 to 4")->check(CLI::Range(1, 4));
+  app.add_flag("--dynamics", dynamics,
+               std::string(examples::kDynamicsHelp) +
+                   "; the hand grasps by the gripper's weld, the objects are bodies");
   app.add_option("--report", report_dir, "folder for the timeline, the trace and the images");
   if (const auto rc = examples::parse_command_line(app, argc, argv)) return *rc;
   wp.scene.seed = wp.person.aiming.seed = wp.tracker.seed = wp.seed;
   wp.scene.arrangement = line ? robots::Arrangement::Line : robots::Arrangement::Normal;
   examples::PointingWorld world(wp);
+  std::shared_ptr<examples::DynamicHand> dynamic_hand;
+  if (dynamics) {
+    dynamic_hand = std::make_shared<examples::DynamicHand>(world, wp.scene.arm);
+    world.hand = dynamic_hand;
+  }
 
   // The library's side: filter -> gestures -> dialogue, its selections through the cloud.
   SkeletonFilter filter;
@@ -119,10 +134,21 @@ int main(int argc, char** argv) {
     ok += r.success;
   }
   std::printf("08_pointing_pick_and_place: %d of %d placed\n", ok, moves);
+  std::string result = std::to_string(ok) + " of " + std::to_string(moves) + " objects placed";
+  if (dynamic_hand) {
+    std::printf("  dynamic arm: %s\n",
+                examples::describe_inner_loop(dynamic_hand->drive()).c_str());
+    result += ". " + examples::dynamic_arm_paragraph(dynamic_hand->drive());
+    for (const examples::WishResult& r : person.results()) {
+      if (r.picked == 0) continue;
+      const std::string where = dynamic_hand->describe_placement(r.picked);
+      std::printf("  dynamic world: %s\n", where.c_str());
+      result += " In the dynamic world, " + where + ".";
+    }
+  }
   try {
     if (!report_error.empty()) throw Error(report_error);
-    const std::string page = report->write(
-        dialogue, std::to_string(ok) + " of " + std::to_string(moves) + " objects placed");
+    const std::string page = report->write(dialogue, result);
     std::printf("report: %s (%zu images)\n", page.c_str(), report->images());
   } catch (const Error& e) {
     std::fprintf(stderr, "08_pointing_pick_and_place: %s\n", e.what());

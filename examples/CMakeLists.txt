@@ -33,6 +33,8 @@ target_link_libraries(07_grasp_dialogue PRIVATE vistask::vs vistask::report vist
                       vistask::dynamics CLI11::CLI11 vistask_warnings)
 target_include_directories(07_grasp_dialogue PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 vistask_add_example(08_pointing_pick_and_place)
+# --dynamics (examples/common/dynamic_pointing.hpp): the arm, its gripper and the objects in DART.
+target_link_libraries(08_pointing_pick_and_place PRIVATE vistask::dynamics)
 add_executable(pointing_study studies/pointing_study.cpp)
 target_link_libraries(pointing_study PRIVATE vistask_example_support CLI11::CLI11 vistask_warnings)
 vistask_add_example(09_pizza)

@@ -180,8 +180,7 @@ void PointingReport::on_cycle(const PickAndPlaceDialogue& dialogue, const Skelet
   const vpColVector& q = world_.arm.q();
   for (unsigned i = 0; i < q.size(); ++i) trace_ << ',' << format("%.5f", q[i]);
   const vpTranslationVector tip = fingertip_w(world_);
-  trace_ << ',' << format("%.4f,%.4f,%.4f", tip[0], tip[1], tip[2]) << ',' << world_.gripper.held()
-         << '\n';
+  trace_ << ',' << format("%.4f,%.4f,%.4f", tip[0], tip[1], tip[2]) << ',' << world_.held() << '\n';
 
   // The robot points at its candidate: an image of what it offers.
   const auto& history = dialogue.history();

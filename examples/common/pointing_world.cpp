@@ -35,7 +35,10 @@ PointingWorld::PointingWorld(const PointingWorldParams& p)
           arm,
           [this](tasks::Views& v) {
             v = scene.rig.project(arm.wMe(), scene.hand_markers, &noise);
-            gripper.follow(solids, arm.wMe());
+            if (hand)
+              hand->follow(solids);
+            else
+              gripper.follow(solids, arm.wMe());
             return true;
           },
           servo),
@@ -91,13 +94,21 @@ bool PointingWorld::close_gripper() {
   // Whatever the hand closes on: an object, or a container (the pizza's tray).
   std::vector<std::uint16_t> graspable = scene.object_ids;
   graspable.insert(graspable.end(), scene.container_ids.begin(), scene.container_ids.end());
+  if (hand) {
+    last_held = hand->close(graspable);
+    return last_held.has_value();
+  }
   const bool held = gripper.close(scene, solids, arm.wMe(), graspable);
   last_held = held ? std::optional<std::uint16_t>(gripper.held()) : std::nullopt;
   return held;
 }
 
 void PointingWorld::open_gripper() {
-  last_landed = gripper.open(solids, scene, scene.container_ids);
+  last_landed = hand ? hand->open() : gripper.open(solids, scene, scene.container_ids);
+}
+
+std::uint16_t PointingWorld::held() const {
+  return hand ? hand->held() : gripper.held();
 }
 
 PersonAgent::PersonAgent(PointingWorld& world, std::vector<Wish> wishes,

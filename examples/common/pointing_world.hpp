@@ -15,6 +15,7 @@
 //! answered pointing did.
 
 #include <cstdint>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -68,6 +69,24 @@ class PointingWorld {
   //! Closes and opens the hand on the scene's objects (the dialogue's gripper hooks).
   bool close_gripper();
   void open_gripper();
+  //! The id of the object in the hand (0: none).
+  std::uint16_t held() const;
+
+  //! A hand in the place of the kinematic attach (`gripper`): the dynamic arm's gripper of
+  //! 08 --dynamics (dynamic_pointing.hpp), whose objects are bodies of a dynamic world.
+  class Hand {
+   public:
+    virtual ~Hand() = default;
+    //! Closes the hand; the id of the object it holds among `graspable`, or none.
+    virtual std::optional<std::uint16_t> close(const std::vector<std::uint16_t>& graspable) = 0;
+    //! Opens the hand; the id of the container the object it held landed in (0: the
+    //! table, or anywhere else), none when it held nothing.
+    virtual std::optional<std::uint16_t> open() = 0;
+    //! The id of the object in the hand (0: none).
+    virtual std::uint16_t held() const = 0;
+    //! Writes the solids' poses now into `solids` (before each observation of the rig).
+    virtual void follow(robots::RgbdScene& solids) = 0;
+  };
 
   robots::PointingScene scene;
   //! The solids as they are now (the held object moves with the hand).
@@ -77,6 +96,8 @@ class PointingWorld {
   robots::NoiseSource noise;
   vs::ServoLoop loop;
   robots::KinematicGrasp gripper;
+  //! When set, the hand used in the place of `gripper`.
+  std::shared_ptr<Hand> hand;
   robots::SimulatedPerson person;
   robots::SkeletonTracker tracker;
   robots::RgbdSensor sensor;

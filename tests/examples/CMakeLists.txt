@@ -106,3 +106,25 @@ add_test(NAME example_05_dynamics_converges
                  "-DCOMMAND=$<TARGET_FILE:05_uvs_eye_in_hand_dots>;--dynamics;--seed;2;--report;${CMAKE_CURRENT_BINARY_DIR}/report_05_dynamics"
                  -DCODE=0 "-DSTDOUT=  Converged after [0-9]+ iterations[^\n]*\n[^\n]*\n  dynamic arm: "
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_status.cmake)
+# 08 --dynamics (examples/common/dynamic_pointing.hpp): the pointing dialogue on the dynamic
+# arm, its hand the gripper's weld, the objects and containers bodies on the table. It
+# prints what 08 prints, then the inner loop's figures and where each object it placed rests
+# in the dynamic world: inside the footprint of the container it was wished into (a wish is
+# placed only when the object landed there). 10 s of CPU time for the WAM's two objects
+# (15 to 30 s on a loaded machine); the jaco moves one.
+add_test(NAME example_08_dynamics_places_the_objects_in_the_containers
+         COMMAND ${CMAKE_COMMAND}
+                 "-DCOMMAND=$<TARGET_FILE:08_pointing_pick_and_place>;--dynamics;--report;${CMAKE_CURRENT_BINARY_DIR}/report_08_dynamics"
+                 -DCODE=0
+                 "-DSTDOUT=close +--held--> lift\n.*release +--released--> home\n.*object [0-9]+ -> container [0-9]+: placed [^\n]*\nobject [0-9]+ -> container [0-9]+: placed [^\n]*\n08_pointing_pick_and_place: 2 of 2 placed\n  dynamic arm: [0-9.]+ s simulated in [0-9]+ steps of 1 ms under a 5 Hz joint loop[^\n]*\n  dynamic world: object [0-9]+ rests at [^\n]*, inside container [0-9]+'s footprint [^\n]*\n  dynamic world: object [0-9]+ rests at [^\n]*, inside container [0-9]+'s footprint [^\n]*\nreport: "
+                 -DFILE=${CMAKE_CURRENT_BINARY_DIR}/report_08_dynamics/report.md
+                 "-DFILE_MATCHES=The arm was dynamic \\(--dynamics\\)[^\n]*In the dynamic world, object [0-9]+ rests at [^\n]*inside container"
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_status.cmake)
+add_test(NAME example_08_dynamics_places_on_the_jaco
+         COMMAND ${CMAKE_COMMAND}
+                 "-DCOMMAND=$<TARGET_FILE:08_pointing_pick_and_place>;--dynamics;--arm;jaco;--seed;2;--objects;1;--report;${CMAKE_CURRENT_BINARY_DIR}/report_08_dynamics_jaco"
+                 -DCODE=0
+                 "-DSTDOUT=08_pointing_pick_and_place: 1 of 1 placed\n  dynamic arm: [^\n]*\n  dynamic world: object [0-9]+ rests at [^\n]*, inside container [0-9]+'s footprint "
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_status.cmake)
+set_tests_properties(example_08_dynamics_places_the_objects_in_the_containers
+                     example_08_dynamics_places_on_the_jaco PROPERTIES TIMEOUT 150)
