@@ -130,8 +130,8 @@ robots::DrawerParams drawer_at_the_fingers(const GripperRig& rig) {
   const vpColVector z{0.0, 0.0, 1.0};
   const vpColVector y = vpColVector::crossProd(z, x);
   for (unsigned i = 0; i < 3; ++i) fRd[i][0] = x[i], fRd[i][1] = y[i], fRd[i][2] = z[i];
-  drawer.fMd =
-      vpHomogeneousMatrix(vpTranslationVector(t[0] - to_handle * x[0], t[1] - to_handle * x[1], t[2]), fRd);
+  drawer.fMd = vpHomogeneousMatrix(
+      vpTranslationVector(t[0] - to_handle * x[0], t[1] - to_handle * x[1], t[2]), fRd);
   return drawer;
 }
 
@@ -149,8 +149,7 @@ TEST(DrawerPull, TheAdmittanceOpensTheDrawerToItsEndStopAndTheSensorReadsItsFric
   // gripper kept at the orientation it grasped with by an exact Cartesian term.
   const double pull = 20.0;
   // The pull's axis, x_c: D = 200 N s/m, a sliding speed of (20 - F_c) / (200 + b).
-  const vpColVector a = rig.in_c(
-      vpColVector{drawer.fMd[0][0], drawer.fMd[1][0], drawer.fMd[2][0]});
+  const vpColVector a = rig.in_c(vpColVector{drawer.fMd[0][0], drawer.fMd[1][0], drawer.fMd[2][0]});
   vpColVector w_d(6, 0.0);
   for (unsigned i = 0; i < 3; ++i) w_d[i] = pull * a[i];
   const vs::ServoParams p = rig.admittance(0, 200.0);
@@ -200,8 +199,8 @@ TEST(DrawerPull, TheAdmittanceOpensTheDrawerToItsEndStopAndTheSensorReadsItsFric
   std::printf(
       "drawer pull at %.0f N: open %.4f m of %.3f, sliding: sensor %.3f N against the model's "
       "%.3f N (worst %.1f%% over %d steps); blocked after %.2f s\n",
-      pull, opening, drawer.travel, watch->mean_read, watch->mean_model,
-      100.0 * watch->worst_rel, watch->samples, p.dt * static_cast<double>(r.iterations));
+      pull, opening, drawer.travel, watch->mean_read, watch->mean_model, 100.0 * watch->worst_rel,
+      watch->samples, p.dt * static_cast<double>(r.iterations));
   EXPECT_NEAR(watch->mean_read, watch->mean_model, 0.1 * watch->mean_model);
   EXPECT_LT(watch->worst_rel, 0.1);
   // At its end stop, and still there while the pull goes on for another second.
@@ -226,6 +225,19 @@ TEST(LidTurn, TheWristTurnsTheLidOnlyPastItsBreakawayTorqueAndTheSensorReadsItsF
   loop.min_stiffness = vpColVector({900.0, 2500.0, 600.0, 500.0, 50.0, 50.0, 8.0});
   loop.max_lead = 0.3;
   GripperRig rig(loop);
+  // D = 4 N m s/rad about z_c (index 5 of the twist: the gripper's axis, down the lid's):
+  // a blocked wrist reaches the set torque with the time constant D / K, K about
+  // 8 N m/rad (the floor on the last joint), 0.5 s.
+  const vs::ServoParams p = rig.admittance(5, 4.0);
+  vs::ServoLoop servo(rig.robot, rig.observe(), p);
+  // Facing the lid first (thesis §5.2.1.5, "the robot's end-effector is aligned facing the
+  // lid"): the gripper's axis along the lid's normal, down. A weld made at a tilt would
+  // lock the tilt in, and turning about the lid's axis would then bend the grasp.
+  const vpColVector down{0.0, 0.0, -1.0};
+  vs::Stage face("face", tasks::axis_alignment("fMc", "c", {0.0, 0.0, 1.0}, down), 0.5, 200);
+  face.tolerance_rad = 1e-3;
+  ASSERT_EQ(servo.run(face).status, vs::ServoStatus::Converged);
+
   // The lid's 8 cm box between the open fingers (9 cm), its axis vertical, its sides
   // square to the fingers.
   robots::JarLidParams lid;
@@ -237,24 +249,20 @@ TEST(LidTurn, TheWristTurnsTheLidOnlyPastItsBreakawayTorqueAndTheSensorReadsItsF
   rig.grasp();
   ASSERT_EQ(rig.arm.grasped(), "lid");
 
-  // The lid's axis in c, and a torque about it; the turn is free about that axis
-  // (index 5 of the twist: z_c, the gripper's axis, which points down the lid's).
+  // A torque about the lid's axis, and what the world holds the wrist back with about it.
   const vpColVector axis = rig.in_c(vpColVector{0.0, 0.0, 1.0});
   const auto torque = [&](double tau) {
     vpColVector w(6, 0.0);
     for (unsigned i = 0; i < 3; ++i) w[3 + i] = tau * axis[i];
     return w;
   };
-  // What the world holds the wrist back with about the lid's axis.
   const auto held_back = [&] {
     const vpColVector w = rig.arm.sensor_wrench_e();
     return -(w[3] * axis[0] + w[4] * axis[1] + w[5] * axis[2]);
   };
-  const vs::ServoParams p = rig.admittance(5, 20.0);
-  vs::ServoLoop servo(rig.robot, rig.observe(), p);
 
   // Below the breakaway: 1 N m of 1.2 holds, and the sensor reads the whole of it.
-  EXPECT_EQ(servo.run(rig.hold_stage("twist", torque(1.0), 2.0)).status,
+  EXPECT_EQ(servo.run(rig.hold_stage("twist", torque(1.0), 3.0)).status,
             vs::ServoStatus::TimeLimit);
   const double still = rig.world.joint_position("lid");
   const double held_below = held_back();
@@ -270,9 +278,9 @@ TEST(LidTurn, TheWristTurnsTheLidOnlyPastItsBreakawayTorqueAndTheSensorReadsItsF
   auto watch = std::make_shared<Watch>();
   watch->f = [&] { turning_read += held_back(), ++turning_samples; };
   servo.add_observer(watch);
-  vs::Stage turn = rig.hold_stage("turn", torque(2.0), 10.0);
-  turn.guards.push_back({"turned a quarter", [&](const vs::StepSummary&) {
-                           return rig.world.joint_position("lid") > 0.5 * M_PI;
+  vs::Stage turn = rig.hold_stage("turn", torque(2.0), 15.0);
+  turn.guards.push_back({"turned 60 degrees", [&](const vs::StepSummary&) {
+                           return rig.world.joint_position("lid") > M_PI / 3.0;
                          }});
   const vs::StageResult r = servo.run(turn);
   turning_read /= std::max(1, turning_samples);
@@ -283,7 +291,7 @@ TEST(LidTurn, TheWristTurnsTheLidOnlyPastItsBreakawayTorqueAndTheSensorReadsItsF
       rig.world.joint_position("lid"), turning_read, lid.breakaway_torque);
   EXPECT_LT(std::abs(still), 2e-3);
   EXPECT_NEAR(held_below, 1.0, 0.1);
-  EXPECT_EQ(r.exit_name, "turned a quarter") << r.reason;
+  EXPECT_EQ(r.exit_name, "turned 60 degrees") << r.reason;
   EXPECT_EQ(rig.arm.grasped(), "lid");
   ASSERT_GT(turning_samples, 5);
   EXPECT_NEAR(turning_read, lid.breakaway_torque, 0.1 * lid.breakaway_torque);

@@ -371,6 +371,14 @@ TEST(DynamicJointDrive, BadParametersAreNamed) {
   p.max_lead = -1.0;
   EXPECT_THAT(error_of([&] { DynamicJointDrive(barrett_wam_dynamics(), p); }),
               HasSubstr("max_lead"));
+  p = InnerLoopParams();
+  p.min_stiffness = vpColVector(6, 10.0);
+  EXPECT_THAT(error_of([&] { DynamicJointDrive(barrett_wam_dynamics(), p); }),
+              HasSubstr("min_stiffness has 6 entries for 7 joints"));
+  p.min_stiffness = vpColVector(7, 10.0);
+  p.min_stiffness[3] = -1.0;
+  EXPECT_THAT(error_of([&] { DynamicJointDrive(barrett_wam_dynamics(), p); }),
+              HasSubstr("min_stiffness[3]"));
   DynamicJointDrive drive(barrett_wam_dynamics());
   EXPECT_THAT(error_of([&] { drive.follow(vpColVector(6, 0.0), 0.04); }),
               HasSubstr("the command has 6 entries for 7 joints"));
