@@ -7,6 +7,8 @@
 #include <vistask/core/error.hpp>
 #include <vistask/vs/servo_loop.hpp>
 
+#include <visp3/core/vpRxyzVector.h>
+
 using namespace vistask::vs;
 
 TEST(Admittance, AConstantWrenchSettlesAtItsDampedVelocityOrItsSpringPosition) {
@@ -43,6 +45,30 @@ TEST(Admittance, BadParamsAreNamed) {
   p = {};
   p.stiffness[0] = NAN;
   EXPECT_THROW(Admittance{p}, vistask::Error);
+}
+
+TEST(Admittance, ItsAxesTurnTheWrenchInAndTheTwistBackOut) {
+  // a's x is c's (1, 1, 0) / sqrt 2, its y c's (-1, 1, 0) / sqrt 2: free (D = 10) along x_a,
+  // stiff (D = 1000) along y_a. A 2 N push along x_c is 1.414 N along x_a and -1.414 N
+  // along y_a; it settles at 0.1414 m/s along x_a and -0.001414 along y_a, in c mostly
+  // along x_a.
+  AdmittanceParams p;
+  p.axes = vpRotationMatrix(vpRxyzVector(0.0, 0.0, M_PI / 4.0));
+  p.damping = vpColVector({10.0, 1000.0, 40.0, 40.0, 40.0, 40.0});
+  p.mass = vpColVector({1.0, 20.0, 2.0, 2.0, 2.0, 2.0});
+  Admittance a(p);
+  vpColVector w(6, 0.0);
+  w[0] = 2.0;
+  w[5] = 0.3;  // a torque about z_c is about z_a too
+  for (int k = 0; k < 2000; ++k) a.step(w, 0.01);
+  const double s = std::sqrt(0.5);
+  const double va_x = 2.0 * s / 10.0, va_y = -2.0 * s / 1000.0;
+  EXPECT_NEAR(a.twist()[0], s * va_x - s * va_y, 1e-9);
+  EXPECT_NEAR(a.twist()[1], s * va_x + s * va_y, 1e-9);
+  EXPECT_NEAR(a.twist()[2], 0.0, 1e-12);
+  EXPECT_NEAR(a.twist()[5], 0.3 / 40.0, 1e-9);
+  p.axes[0][0] = 2.0;
+  EXPECT_THROW(p.validate(), vistask::Error);
 }
 
 TEST(Admittance, AnAxisTheStepWouldMakeUnstableIsRefusedAndTheBoundIsTheStepsOwn) {

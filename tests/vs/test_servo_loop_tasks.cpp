@@ -197,6 +197,47 @@ TEST(Admittance, AStagesAppliedWrenchDrivesTheAdmittanceWithTheMeasuredOne) {
   EXPECT_NEAR(loop.trace().rows()[loop.trace().size() - 2].qdot[0], -0.025, 1e-3);
 }
 
+TEST(Admittance, AStagesOwnAdmittanceReplacesTheLoopsForItsDuration) {
+  // The same 2 N push: the loop's D = 40 gives 0.05 m/s, a stage's own D = 80 gives 0.025,
+  // and the next stage without one is back to 0.05.
+  CameraFixture f{vpHomogeneousMatrix(0, 0, 0, vpMath::rad(2), 0, 0)};
+  vs::ServoParams p = f.params();
+  p.mode = vs::CommandMode::Admittance;
+  p.wrench = [](vpColVector& w) {
+    w = vpColVector(6, 0.0);
+    w[0] = 2.0;
+    return true;
+  };
+  vs::ServoLoop loop(f.robot, f.observe(), p);
+  vs::Stage own("own",
+                vs::test::square_task(f.cdMo).only(tasks::DofSelection::only({1, 2, 3, 4, 5})),
+                1e-9, 60);
+  own.guards.push_back(
+      {"60 steps", [](const vs::StepSummary& s) { return s.stage_iteration >= 60; }});
+  vs::AdmittanceParams a;
+  a.damping[0] = 80.0;
+  a.mass[0] = 4.0;
+  own.settings.admittance = a;
+  vs::Stage loops = own;
+  loops.name = "loop's";
+  loops.settings.admittance.reset();
+  const vs::SequenceResult r = loop.run(vs::Sequence({own, loops}));
+  ASSERT_EQ(r.stages.size(), 2u);
+  const auto& rows = loop.trace().rows();
+  double end_own = 0.0, end_loops = 0.0;
+  for (const vs::TraceRow& row : rows) (row.stage == 0 ? end_own : end_loops) = row.qdot[0];
+  EXPECT_NEAR(end_own, 0.025, 1e-3);
+  EXPECT_NEAR(end_loops, 0.05, 1e-3);
+  // Refused outside the admittance mode, and when its step would be unstable.
+  vs::ServoLoop twist(f.robot, f.observe(), f.params());
+  EXPECT_EQ(twist.run(own).status, ServoStatus::RobotError);
+  a.damping[0] = 1000.0;
+  own.settings.admittance = a;
+  const vs::StageResult bad = loop.run(own);
+  EXPECT_EQ(bad.status, ServoStatus::RobotError);
+  EXPECT_NE(bad.reason.find("unstable"), std::string::npos) << bad.reason;
+}
+
 TEST(Admittance, AnAppliedWrenchOutsideTheAdmittanceModeStopsAndABadOneIsNamed) {
   CameraFixture f;
   vs::ServoLoop loop(f.robot, f.observe(), f.params());

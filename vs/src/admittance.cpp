@@ -25,6 +25,8 @@ void AdmittanceParams::validate(double dt) const {
                     "] = " + num(p.v[i]) +
                     (p.positive ? " must be finite and > 0" : " must be finite and >= 0"));
   }
+  if (!axes.isARotationMatrix())
+    throw Error("AdmittanceParams::axes is not a rotation matrix (orthonormal, determinant 1)");
   if (!(dt > 0.0)) return;
   for (unsigned i = 0; i < 6; ++i) {
     const double hd = dt * damping[i] / mass[i], h2k = dt * dt * stiffness[i] / mass[i];
@@ -41,18 +43,29 @@ Admittance::Admittance(AdmittanceParams params) : params_(std::move(params)) {
 }
 
 const vpColVector& Admittance::step(const vpColVector& w, double dt) {
+  const vpRotationMatrix& R = params_.axes;  // cRa
+  double w_a[6];
+  for (unsigned i = 0; i < 3; ++i) {
+    w_a[i] = R[0][i] * w[0] + R[1][i] * w[1] + R[2][i] * w[2];
+    w_a[3 + i] = R[0][i] * w[3] + R[1][i] * w[4] + R[2][i] * w[5];
+  }
   for (unsigned i = 0; i < 6; ++i) {
     const double a =
-        (w[i] - params_.damping[i] * v_[i] - params_.stiffness[i] * x_[i]) / params_.mass[i];
+        (w_a[i] - params_.damping[i] * v_[i] - params_.stiffness[i] * x_[i]) / params_.mass[i];
     v_[i] += dt * a;
     x_[i] += dt * v_[i];
   }
-  return v_;
+  for (unsigned i = 0; i < 3; ++i) {
+    twist_[i] = R[i][0] * v_[0] + R[i][1] * v_[1] + R[i][2] * v_[2];
+    twist_[3 + i] = R[i][0] * v_[3] + R[i][1] * v_[4] + R[i][2] * v_[5];
+  }
+  return twist_;
 }
 
 void Admittance::reset() {
   x_ = 0.0;
   v_ = 0.0;
+  twist_ = 0.0;
 }
 
 }  // namespace vistask::vs

@@ -707,6 +707,17 @@ ServoStatus ServoLoop::step(const Stage& stage) {
   sv.law = law ? &*law : &law_;
   sv.priority = priority ? &*priority : &priority_;
   sv.source = stage.settings.source.value_or(params_.source);
+  if (stage.settings.admittance) {
+    if (params_.mode != CommandMode::Admittance)
+      return stop_with(ServoStatus::RobotError,
+                       "stage '" + stage.name +
+                           "' sets its own admittance, which needs CommandMode::Admittance");
+    try {
+      stage.settings.admittance->validate(params_.dt);
+    } catch (const Error& e) {
+      return stop_with(ServoStatus::RobotError, "stage '" + stage.name + "': " + e.what());
+    }
+  }
   if (stage.settings.applied_wrench) {
     if (params_.mode != CommandMode::Admittance)
       return stop_with(
@@ -770,6 +781,21 @@ ServoStatus ServoLoop::step(const tasks::Task& task, double tolerance_px) {
 }
 
 void ServoLoop::begin_stage(std::size_t index, const Stage& stage) {
+  // A stage's own admittance starts from rest, and so does the loop's when it comes back.
+  if (stage.settings.admittance || stage_admittance_) {
+    const bool valid = !stage.settings.admittance || [&] {
+      try {
+        stage.settings.admittance->validate(params_.dt);
+        return true;
+      } catch (const Error&) {
+        return false;  // the stage's first step stops with the reason
+      }
+    }();
+    if (valid) {
+      admittance_ = Admittance(stage.settings.admittance.value_or(params_.admittance));
+      stage_admittance_ = stage.settings.admittance.has_value();
+    }
+  }
   state_.stage = index;
   state_.stage_name = stage.name;
   state_.stage_iteration = 0;

@@ -52,6 +52,13 @@ void Stage::validate() const {
     if (!g.when) throw Error(who + ": guard '" + g.name + "' has no condition");
   if (settings.gain && !(std::isfinite(*settings.gain) && *settings.gain > 0.0))
     throw Error(who + ": settings.gain = " + num(*settings.gain) + " must be finite and > 0");
+  if (settings.admittance) {
+    try {
+      settings.admittance->validate();
+    } catch (const Error& e) {
+      throw Error(who + ": settings.admittance: " + e.what());
+    }
+  }
   if (settings.applied_wrench) {
     const vpColVector& w = *settings.applied_wrench;
     if (w.size() != 6)

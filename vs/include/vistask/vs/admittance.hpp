@@ -9,6 +9,7 @@
 #include <functional>
 
 #include <visp3/core/vpColVector.h>
+#include <visp3/core/vpRotationMatrix.h>
 
 namespace vistask::vs {
 
@@ -24,6 +25,11 @@ struct AdmittanceParams {
   //! Stiffness per axis [N/m, N m/rad], each >= 0 (size 6); 0 lets the frame drift with
   //! the wrench (pure damping).
   vpColVector stiffness = vpColVector(6, 0.0);
+  //! The admittance's axes in the commanded frame c, cRa (its columns): mass, damping and
+  //! stiffness are per axis of a. Identity: c's own axes. A pull along a drawer's axis
+  //! gives a an x along it, so that only that axis yields freely; a path fixture gives it
+  //! the path frame's normal, side and tangent.
+  vpRotationMatrix axes;
   //! Throws vistask::Error naming the bad value. With a step dt > 0 [s], also an axis that
   //! the semi-implicit Euler step below would make unstable at that step: stable when
   //! dt D / M < 2 and dt² K / M + 2 dt D / M < 4. (Stable is not enough in contact: against
@@ -32,23 +38,25 @@ struct AdmittanceParams {
   void validate(double dt = 0.0) const;
 };
 
-//! The admittance's state (displacement x and velocity v), stepped by semi-implicit Euler:
-//! v ← v + dt M⁻¹ (w − D v − K x), x ← x + dt v.
+//! The admittance's state (displacement x and velocity v, in the axes a), stepped by
+//! semi-implicit Euler: v ← v + dt M⁻¹ (w_a − D v − K x), x ← x + dt v, with w_a the wrench
+//! in a (aRc on forces and on torques) and the twist returned in c (cRa on both).
 class Admittance {
  public:
   //! Validates params (throws vistask::Error).
   explicit Admittance(AdmittanceParams params = {});
-  //! One step of dt [s] under wrench w (size 6, finite); returns the new twist.
+  //! One step of dt [s] under wrench w (size 6, finite, in c); returns the new twist in c.
   const vpColVector& step(const vpColVector& w, double dt);
   //! Back to rest (x = v = 0).
   void reset();
-  const vpColVector& twist() const { return v_; }
+  //! The twist in c, and the displacement in a.
+  const vpColVector& twist() const { return twist_; }
   const vpColVector& displacement() const { return x_; }
   const AdmittanceParams& params() const { return params_; }
 
  private:
   AdmittanceParams params_;
-  vpColVector x_ = vpColVector(6, 0.0), v_ = vpColVector(6, 0.0);
+  vpColVector x_ = vpColVector(6, 0.0), v_ = vpColVector(6, 0.0), twist_ = vpColVector(6, 0.0);
 };
 
 }  // namespace vistask::vs

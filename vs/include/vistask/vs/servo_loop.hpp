@@ -283,6 +283,8 @@ class ServoLoop {
   UvsLaw law_, unit_law_;
   PriorityLaw priority_;
   Admittance admittance_;
+  //! True while admittance_ is a stage's own (StageSettings::admittance).
+  bool stage_admittance_{false};
   ServoState state_;
   std::deque<std::string> events_;
   std::vector<std::shared_ptr<Observer>> observers_;

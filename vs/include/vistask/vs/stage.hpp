@@ -14,6 +14,7 @@
 #include <visp3/core/vpColVector.h>
 
 #include <vistask/tasks/task.hpp>
+#include <vistask/vs/admittance.hpp>
 #include <vistask/vs/step_summary.hpp>
 
 namespace vistask::vs {
@@ -40,6 +41,10 @@ struct StageSettings {
   //! the sensor then reads back as -w_d. A stage that sets it on a loop in another mode is
   //! stopped (RobotError): no other mode could apply it.
   std::optional<vpColVector> applied_wrench;
+  //! CommandMode::Admittance: the stage's own admittance (its axes, masses, dampings,
+  //! stiffnesses) in place of ServoParams::admittance. The admittance starts from rest
+  //! (x = v = 0) when a stage brings its own, and again when the loop's comes back.
+  std::optional<AdmittanceParams> admittance;
 };
 
 struct Stage {
