@@ -13,4 +13,5 @@ vistask_add_module(interfaces
     src/pointing/pick_and_place.cpp
     # display/ is chapter 5.
     src/display/click_point.cpp
+    src/display/compliant_tasks.cpp
   PUBLIC vistask::core vistask::tasks vistask::vs vistask::perception visp_core)

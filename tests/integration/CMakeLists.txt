@@ -70,4 +70,4 @@ endif()
 # The hexagon grasp on the dynamic arms (robots/dynamics, DART).
 vistask_add_test(test_dynamics_integration
   SOURCES test_dynamic_hexagon_grasp.cpp test_dynamic_compliance.cpp
-  LIBS vistask_test_support vistask::dynamics)
+  LIBS vistask_test_support vistask::dynamics vistask::interfaces)

@@ -11,6 +11,7 @@
 
 #include <gtest/gtest.h>
 
+#include <vistask/interfaces/display/compliant_tasks.hpp>
 #include <vistask/robots/arms/arm_models.hpp>
 #include <vistask/robots/arms/dh_kinematics.hpp>
 #include <vistask/robots/arms/simulated_arm.hpp>
@@ -66,12 +67,8 @@ struct GripperRig {
     return vpColVector{d[0], d[1], d[2]};
   }
 
-  // The admittance loop: every axis the grasp blocks gets a large damping (2000 N s/m,
-  // 200 N m s/rad), the free one (`free_axis`, 0..5) `free_damping`, each with the mass
-  // that keeps its step stable (dt D / M = 0.8). Against a constraint as stiff as a grasp
-  // the default D = 40 N s/m rings: the loop gain is about K dt / D, K the arm's stiffness
-  // through its joint loop (measured on the drawer: a period-2 oscillation of ±40 N).
-  vs::ServoParams admittance(unsigned free_axis, double free_damping) const {
+  // The admittance loop; each compliant stage brings its own admittance.
+  vs::ServoParams loop_params() const {
     vs::ServoParams p;
     p.mode = vs::CommandMode::Admittance;
     p.source = vs::JacobianSource::Model;
@@ -85,11 +82,13 @@ struct GripperRig {
     // vpRobot's default 0.2 m/s.
     p.exploration.step = 0.005;
     p.wrench = arm.wrench_sensor(arm.tool().eMt);
-    for (unsigned i = 0; i < 6; ++i) {
-      p.admittance.damping[i] = i == free_axis ? free_damping : i < 3 ? 2000.0 : 200.0;
-      p.admittance.mass[i] = p.admittance.damping[i] * p.dt / 0.8;
-    }
     return p;
+  }
+
+  // The gripper's axis now, in f.
+  vpColVector z_f() const {
+    const vpHomogeneousMatrix fMt = arm.fMt();
+    return vpColVector{fMt[0][2], fMt[1][2], fMt[2][2]};
   }
 
   vs::Observe observe() {
@@ -98,18 +97,6 @@ struct GripperRig {
       views.set_pose("fMc", arm.fMt());
       return true;
     };
-  }
-
-  // A hold stage that keeps the gripper's axis where it is now, applying w_d.
-  vs::Stage hold_stage(const std::string& name, const vpColVector& w_d, double seconds) const {
-    const vpHomogeneousMatrix fMt = arm.fMt();
-    const vpColVector z_f{fMt[0][2], fMt[1][2], fMt[2][2]};
-    vs::Stage stage(name, tasks::axis_alignment("fMc", "c", {0.0, 0.0, 1.0}, z_f), 0.5, 1000);
-    stage.tolerance_rad = 0.01;
-    stage.hold = true;
-    stage.max_time = seconds;
-    stage.settings.applied_wrench = w_d;
-    return stage;
   }
 };
 
@@ -145,25 +132,21 @@ TEST(DrawerPull, TheAdmittanceOpensTheDrawerToItsEndStopAndTheSensorReadsItsFric
   ASSERT_EQ(rig.arm.grasped(), "drawer");
   EXPECT_LT(std::abs(rig.world.joint_position("drawer")), 1e-3);
 
-  // The pull: 20 N along the drawer's axis, applied through the admittance, and the
-  // gripper kept at the orientation it grasped with by an exact Cartesian term.
-  const double pull = 20.0;
-  // The pull's axis, x_c: D = 200 N s/m, a sliding speed of (20 - F_c) / (200 + b).
+  // The pull: 20 N along the drawer's axis through the admittance (CompliantParams's
+  // defaults), the gripper's axis held where it grasped.
   const vpColVector a = rig.in_c(vpColVector{drawer.fMd[0][0], drawer.fMd[1][0], drawer.fMd[2][0]});
-  vpColVector w_d(6, 0.0);
-  for (unsigned i = 0; i < 3; ++i) w_d[i] = pull * a[i];
-  const vs::ServoParams p = rig.admittance(0, 200.0);
+  const vs::ServoParams p = rig.loop_params();
   vs::ServoLoop loop(rig.robot, rig.observe(), p);
-  vs::Stage stage = rig.hold_stage("pull", w_d, 8.0);
+  interfaces::display::CompliantParams cp;
+  cp.max_time = 8.0;
+  const double pull = cp.force;
+  vs::Stage stage = interfaces::display::pull_stage("pull", a, rig.z_f(), p.wrench, cp, p.dt);
   // The force along the axis that the world holds the tool back with: the friction while
-  // the drawer slides, most of the pull once the stop blocks it. What ends the pull, as on
-  // a real arm, is the sensor: held back by 80% of the pull.
+  // the drawer slides, most of the pull once the stop blocks it (the stage's "blocked").
   const auto held_back = [&rig, a] {
     const vpColVector w = rig.arm.sensor_wrench_e();  // e's axes are t's (eMt translates)
     return -(w[0] * a[0] + w[1] * a[1] + w[2] * a[2]);
   };
-  stage.guards.push_back(
-      {"blocked", [&](const vs::StepSummary&) { return held_back() > 0.8 * pull; }});
 
   // The sensor along the axis while the drawer slides, against the model's friction at the
   // drawer's own speed: F_c + b v (the drawer's inertia adds m a, small once steady).
@@ -225,10 +208,7 @@ TEST(LidTurn, TheWristTurnsTheLidOnlyPastItsBreakawayTorqueAndTheSensorReadsItsF
   loop.min_stiffness = vpColVector({900.0, 2500.0, 600.0, 500.0, 50.0, 50.0, 8.0});
   loop.max_lead = 0.3;
   GripperRig rig(loop);
-  // D = 4 N m s/rad about z_c (index 5 of the twist: the gripper's axis, down the lid's):
-  // a blocked wrist reaches the set torque with the time constant D / K, K about
-  // 8 N m/rad (the floor on the last joint), 0.5 s.
-  const vs::ServoParams p = rig.admittance(5, 4.0);
+  const vs::ServoParams p = rig.loop_params();
   vs::ServoLoop servo(rig.robot, rig.observe(), p);
   // Facing the lid first (thesis §5.2.1.5, "the robot's end-effector is aligned facing the
   // lid"): the gripper's axis along the lid's normal, down. A weld made at a tilt would
@@ -249,12 +229,15 @@ TEST(LidTurn, TheWristTurnsTheLidOnlyPastItsBreakawayTorqueAndTheSensorReadsItsF
   rig.grasp();
   ASSERT_EQ(rig.arm.grasped(), "lid");
 
-  // A torque about the lid's axis, and what the world holds the wrist back with about it.
+  // The lid's axis, and the turn about it at a torque (CompliantParams's dampings: a
+  // blocked wrist reaches the set torque with the time constant D / K, K about 8 N m/rad,
+  // the floor on the last joint: 0.5 s).
   const vpColVector axis = rig.in_c(vpColVector{0.0, 0.0, 1.0});
-  const auto torque = [&](double tau) {
-    vpColVector w(6, 0.0);
-    for (unsigned i = 0; i < 3; ++i) w[3 + i] = tau * axis[i];
-    return w;
+  const auto turn_at = [&](const char* name, double tau, double seconds) {
+    interfaces::display::CompliantParams cp;
+    cp.torque = tau;
+    cp.max_time = seconds;
+    return interfaces::display::rotate_stage(name, axis, rig.z_f(), cp, p.dt);
   };
   const auto held_back = [&] {
     const vpColVector w = rig.arm.sensor_wrench_e();
@@ -262,8 +245,7 @@ TEST(LidTurn, TheWristTurnsTheLidOnlyPastItsBreakawayTorqueAndTheSensorReadsItsF
   };
 
   // Below the breakaway: 1 N m of 1.2 holds, and the sensor reads the whole of it.
-  EXPECT_EQ(servo.run(rig.hold_stage("twist", torque(1.0), 3.0)).status,
-            vs::ServoStatus::TimeLimit);
+  EXPECT_EQ(servo.run(turn_at("twist", 1.0, 3.0)).status, vs::ServoStatus::TimeLimit);
   const double still = rig.world.joint_position("lid");
   const double held_below = held_back();
   // Past it: 2 N m turns the lid, against its Coulomb friction.
@@ -278,7 +260,7 @@ TEST(LidTurn, TheWristTurnsTheLidOnlyPastItsBreakawayTorqueAndTheSensorReadsItsF
   auto watch = std::make_shared<Watch>();
   watch->f = [&] { turning_read += held_back(), ++turning_samples; };
   servo.add_observer(watch);
-  vs::Stage turn = rig.hold_stage("turn", torque(2.0), 15.0);
+  vs::Stage turn = turn_at("turn", 2.0, 15.0);
   turn.guards.push_back({"turned 60 degrees", [&](const vs::StepSummary&) {
                            return rig.world.joint_position("lid") > M_PI / 3.0;
                          }});
