@@ -13,4 +13,6 @@ vistask_add_module(interfaces
     src/pointing/pick_and_place.cpp
     # display/ is chapter 5.
     src/display/click_point.cpp
+    # display/ tools: grasp cursor, calibration by clicks, presets, click distances.
+    src/display/grasp_cursor.cpp
   PUBLIC vistask::core vistask::tasks vistask::vs vistask::perception visp_core)

@@ -6,3 +6,8 @@ vistask_add_test(test_interfaces
 vistask_add_test(test_display_click_point
   SOURCES display/test_click_point.cpp
   LIBS vistask::interfaces)
+
+# display/ tools: grasp cursor, calibration by clicks, presets, click distances.
+vistask_add_test(test_display_tools
+  SOURCES display/test_grasp_cursor.cpp
+  LIBS vistask::interfaces vistask::robots)
