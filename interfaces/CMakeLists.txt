@@ -15,4 +15,5 @@ vistask_add_module(interfaces
     src/display/click_point.cpp
     # display/ tools: grasp cursor, calibration by clicks, presets, click distances.
     src/display/grasp_cursor.cpp
+    src/display/click_distance.cpp
   PUBLIC vistask::core vistask::tasks vistask::vs vistask::perception visp_core)

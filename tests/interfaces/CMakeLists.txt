@@ -9,5 +9,5 @@ vistask_add_test(test_display_click_point
 
 # display/ tools: grasp cursor, calibration by clicks, presets, click distances.
 vistask_add_test(test_display_tools
-  SOURCES display/test_grasp_cursor.cpp
+  SOURCES display/test_grasp_cursor.cpp display/test_click_distance.cpp
   LIBS vistask::interfaces vistask::robots)
