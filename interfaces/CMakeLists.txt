@@ -16,4 +16,5 @@ vistask_add_module(interfaces
     # display/ tools: grasp cursor, calibration by clicks, presets, click distances.
     src/display/grasp_cursor.cpp
     src/display/click_distance.cpp
+    src/display/click_calibration.cpp
   PUBLIC vistask::core vistask::tasks vistask::vs vistask::perception visp_core)
