@@ -17,4 +17,7 @@ vistask_add_module(interfaces
     src/display/grasp_cursor.cpp
     src/display/click_distance.cpp
     src/display/click_calibration.cpp
-  PUBLIC vistask::core vistask::tasks vistask::vs vistask::perception visp_core)
+    src/display/presets.cpp
+  PUBLIC vistask::core vistask::tasks vistask::vs vistask::perception visp_core
+  # display/presets.cpp reads and writes the thumbnails.
+  PRIVATE visp_io)

@@ -10,5 +10,5 @@ vistask_add_test(test_display_click_point
 # display/ tools: grasp cursor, calibration by clicks, presets, click distances.
 vistask_add_test(test_display_tools
   SOURCES display/test_grasp_cursor.cpp display/test_click_distance.cpp
-    display/test_click_calibration.cpp
-  LIBS vistask::interfaces vistask::robots)
+    display/test_click_calibration.cpp display/test_presets.cpp
+  LIBS vistask::interfaces vistask::robots visp_io)
