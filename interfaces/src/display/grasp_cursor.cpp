@@ -175,6 +175,7 @@ GraspCursorResult make_grasp_cursor(const GraspTarget& target, const vpHomogeneo
   g.a_w = ring_axis(g.normal_w);
   g.b_w = vpTranslationVector::cross(g.a_w, g.normal_w);
   g.radius_m = 0.5 * target.width_m + params.standoff_m;
+  g.ring_spheres = params.ring_spheres;
   const vpTranslationVector& n = g.normal_w;
 
   // The user's right: the image's x axis, projected on the plane.
@@ -206,6 +207,44 @@ GraspCursorResult make_grasp_cursor(const GraspTarget& target, const vpHomogeneo
 void check_reachability(GraspCursor& cursor, const ReachabilityCheck& reachable) {
   for (ApproachPose& p : cursor.approaches)
     p.reach = reachable && reachable(p.wMe) ? Reach::Reachable : Reach::Unreachable;
+}
+
+namespace {
+
+std::optional<vpImagePoint> project(const vpTranslationVector& p_w, const vpCameraParameters& cam,
+                                    const vpHomogeneousMatrix& kMw) {
+  const vpTranslationVector p_k = kMw * p_w;
+  if (!(p_k[2] > 1e-9)) return std::nullopt;
+  return vpImagePoint(cam.get_v0() + cam.get_py() * p_k[1] / p_k[2],
+                      cam.get_u0() + cam.get_px() * p_k[0] / p_k[2]);
+}
+
+}  // namespace
+
+CursorPixels project_cursor(const GraspCursor& cursor, const vpCameraParameters& cam,
+                            const vpHomogeneousMatrix& wMk) {
+  const vpHomogeneousMatrix kMw = wMk.inverse();
+  CursorPixels out;
+  for (const vpTranslationVector& X : cursor.ring(cursor.ring_spheres))
+    out.ring.push_back(project(X, cam, kMw));
+  for (std::size_t i = 0; i < cursor.approaches.size(); ++i)
+    out.approaches[i] = project(cursor.approaches[i].wMe.getTranslationVector(), cam, kMw);
+  return out;
+}
+
+std::optional<Approach> approach_under(const CursorPixels& pixels, const vpImagePoint& pointer,
+                                       double radius_px) {
+  std::optional<Approach> best;
+  double best_d = radius_px;
+  for (std::size_t i = 0; i < pixels.approaches.size(); ++i) {
+    if (!pixels.approaches[i]) continue;
+    const double d = vpImagePoint::distance(*pixels.approaches[i], pointer);
+    if (d <= best_d) {
+      best_d = d;
+      best = kApproaches[i];
+    }
+  }
+  return best;
 }
 
 const char* to_string(CommitStatus status) {

@@ -225,6 +225,36 @@ TEST(GraspReachability, IsRedPastAJointLimit) {
   for (Approach a : kApproaches) EXPECT_EQ(g.at(a).reach, Reach::Unreachable) << to_string(a);
 }
 
+TEST(GraspCursorPixels, AreTheProjectionsAndHoverFindsTheDotUnderThePointer) {
+  const vpTranslationVector c(0.6, 0.0, 0.0);
+  const vpHomogeneousMatrix wMk = viewer_of(c);
+  const vpCameraParameters cam(525.0, 525.0, 319.5, 239.5);
+  const auto g = make_grasp_cursor(target_at(c, {0, 0, 1}), wMk).cursor;
+  const CursorPixels px = project_cursor(g, cam, wMk);
+  ASSERT_EQ(px.ring.size(), 12u);
+  for (std::size_t i = 0; i < 4; ++i) {
+    const Approach a = kApproaches[i];
+    ASSERT_TRUE(px.approaches[i].has_value());
+    // The pixel is where the point is: back along its ray at its depth, it is the point.
+    const vpTranslationVector p_k = wMk.inverse() * g.at(a).wMe.getTranslationVector();
+    const double x = (px.approaches[i]->get_u() - 319.5) / 525.0;
+    const double y = (px.approaches[i]->get_v() - 239.5) / 525.0;
+    EXPECT_NEAR((vpTranslationVector(x, y, 1.0) * p_k[2] - p_k).frobeniusNorm(), 0.0, 1e-12);
+    // A pointer 5 px off the dot is over it.
+    const vpImagePoint near(px.approaches[i]->get_i() + 3.0, px.approaches[i]->get_j() - 4.0);
+    EXPECT_EQ(approach_under(px, near), a) << to_string(a);
+  }
+  // The right dot is right of the object's centre in the image, the left one left of it.
+  EXPECT_GT(px.approaches[0]->get_u(), px.approaches[1]->get_u());
+  EXPECT_FALSE(approach_under(px, vpImagePoint(5, 5)).has_value());
+  // Points behind the sensor have no pixel.
+  const auto behind = project_cursor(
+      g, cam,
+      vistask::look_at(c + vpTranslationVector(-1, 0, 0), c + vpTranslationVector(-2, 0, 0)));
+  for (const auto& p : behind.approaches) EXPECT_FALSE(p.has_value());
+  EXPECT_FALSE(approach_under(behind, vpImagePoint(240, 320)).has_value());
+}
+
 TEST(GraspCursorInput, BadValuesGiveAStatusAndBadParamsAreNamed) {
   const vpTranslationVector c(0.5, 0.0, 0.0);
   const auto view = viewer_of(c);

@@ -31,9 +31,12 @@
 
 #include <array>
 #include <functional>
+#include <optional>
 #include <vector>
 
+#include <visp3/core/vpCameraParameters.h>
 #include <visp3/core/vpHomogeneousMatrix.h>
+#include <visp3/core/vpImagePoint.h>
 #include <visp3/core/vpRGBa.h>
 #include <visp3/core/vpTranslationVector.h>
 
@@ -118,6 +121,8 @@ struct GraspCursor {
   vpTranslationVector b_w;
   //! r [m].
   double radius_m{0.0};
+  //! How many spheres are drawn on the ring (GraspCursorParams::ring_spheres).
+  unsigned ring_spheres{12};
   //! In the order of kApproaches.
   std::array<ApproachPose, 4> approaches;
 
@@ -162,6 +167,27 @@ using ReachabilityCheck = std::function<bool(const vpHomogeneousMatrix& wMe)>;
 //! Runs the check on each approach and marks it Reachable or Unreachable (all Unreachable
 //! when `reachable` is empty: no answer is no green). The check must not throw.
 void check_reachability(GraspCursor& cursor, const ReachabilityCheck& reachable);
+
+//! The cursor as the user sees it in the sensor's image, for the view model to draw and
+//! for hovering (Fig. 5.7: "by placing the mouse cursor over one of the blue dots of the
+//! grasping cursor, the system displays a green or red dot").
+struct CursorPixels {
+  //! The ring's spheres (GraspCursor::ring_spheres of them, from Θ = 0), nullopt
+  //! for one behind the sensor.
+  std::vector<std::optional<vpImagePoint>> ring;
+  //! The approaches' origins, in the order of kApproaches, nullopt behind the sensor.
+  std::array<std::optional<vpImagePoint>, 4> approaches;
+};
+
+//! Projects the cursor through the sensor's pinhole intrinsics `cam` (no distortion) at
+//! pose wMk.
+CursorPixels project_cursor(const GraspCursor& cursor, const vpCameraParameters& cam,
+                            const vpHomogeneousMatrix& wMk);
+
+//! The approach whose dot is under the pointer: the nearest within radius_px of `pointer`
+//! [px], else nullopt. 12 px: twice a drawn dot's 6 px radius, a touch pad's slop.
+std::optional<Approach> approach_under(const CursorPixels& pixels, const vpImagePoint& pointer,
+                                       double radius_px = 12.0);
 
 enum class CommitStatus {
   Ok,           //!< the approach is reachable: wMe is the pose to go to
