@@ -14,4 +14,11 @@ vistask_add_module(interfaces
     # display/ is chapter 5.
     src/display/click_point.cpp
     src/display/compliant_tasks.cpp
-  PUBLIC vistask::core vistask::tasks vistask::vs vistask::perception visp_core)
+    # display/ tools: grasp cursor, calibration by clicks, presets, click distances.
+    src/display/grasp_cursor.cpp
+    src/display/click_distance.cpp
+    src/display/click_calibration.cpp
+    src/display/presets.cpp
+  PUBLIC vistask::core vistask::tasks vistask::vs vistask::perception visp_core
+  # display/presets.cpp reads and writes the thumbnails.
+  PRIVATE visp_io)

@@ -6,3 +6,9 @@ vistask_add_test(test_interfaces
 vistask_add_test(test_display_click_point
   SOURCES display/test_click_point.cpp
   LIBS vistask::interfaces)
+
+# display/ tools: grasp cursor, calibration by clicks, presets, click distances.
+vistask_add_test(test_display_tools
+  SOURCES display/test_grasp_cursor.cpp display/test_click_distance.cpp
+    display/test_click_calibration.cpp display/test_presets.cpp
+  LIBS vistask::interfaces vistask::robots visp_io)
