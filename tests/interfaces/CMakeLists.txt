@@ -4,7 +4,7 @@ vistask_add_test(test_interfaces
 
 # display/ (chapter 5)
 vistask_add_test(test_display_click_point
-  SOURCES display/test_click_point.cpp
+  SOURCES display/test_click_point.cpp display/test_compliant_tasks.cpp
   LIBS vistask::interfaces)
 
 # display/ tools: grasp cursor, calibration by clicks, presets, click distances.

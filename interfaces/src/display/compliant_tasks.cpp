@@ -18,8 +18,7 @@ std::string num(double v) {
 
 void positive(const char* name, double v) {
   if (!(std::isfinite(v) && v > 0.0))
-    throw Error(std::string("CompliantParams::") + name + " must be finite and > 0, got " +
-                num(v));
+    throw Error(std::string("CompliantParams::") + name + " must be finite and > 0, got " + num(v));
 }
 
 // The unit vector of a 3-vector, naming it when it has no direction.
@@ -104,12 +103,13 @@ vs::Stage pull_stage(const std::string& name, const vpColVector& d_c, const vpCo
   for (unsigned i = 0; i < 3; ++i) w[i] = params.force * d[i];
   stage.settings.applied_wrench = w;
   const double limit = params.blocked_fraction * params.force;
-  stage.guards.push_back({"blocked", [sensor = std::move(sensor), d, limit](const vs::StepSummary&) {
-                            vpColVector r;
-                            if (!sensor(r) || r.size() != 6) return false;
-                            // The world holds the tool back: its force against d.
-                            return -(r[0] * d[0] + r[1] * d[1] + r[2] * d[2]) > limit;
-                          }});
+  stage.guards.push_back(
+      {"blocked", [sensor = std::move(sensor), d, limit](const vs::StepSummary&) {
+         vpColVector r;
+         if (!sensor(r) || r.size() != 6) return false;
+         // The world holds the tool back: its force against d.
+         return -(r[0] * d[0] + r[1] * d[1] + r[2] * d[2]) > limit;
+       }});
   return stage;
 }
 
