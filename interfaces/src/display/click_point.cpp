@@ -8,9 +8,12 @@ namespace vistask::interfaces::display {
 
 const char* to_string(ClickStatus status) {
   switch (status) {
-    case ClickStatus::Ok: return "ok";
-    case ClickStatus::OutsideImage: return "outside image";
-    case ClickStatus::NoDepth: return "no depth";
+    case ClickStatus::Ok:
+      return "ok";
+    case ClickStatus::OutsideImage:
+      return "outside image";
+    case ClickStatus::NoDepth:
+      return "no depth";
   }
   return "unknown";
 }
