@@ -13,4 +13,11 @@ vistask_add_module(interfaces
     src/pointing/pick_and_place.cpp
     # display/ is chapter 5.
     src/display/click_point.cpp
+    # display/ core: events, modes, the view model, the scripted front end.
+    src/display/input_event.cpp
+    src/display/mode.cpp
+    src/display/joystick_trigger.cpp
+    src/display/view_model.cpp
+    src/display/display_interface.cpp
+    src/display/event_script.cpp
   PUBLIC vistask::core vistask::tasks vistask::vs vistask::perception visp_core)

@@ -6,3 +6,9 @@ vistask_add_test(test_interfaces
 vistask_add_test(test_display_click_point
   SOURCES display/test_click_point.cpp
   LIBS vistask::interfaces)
+
+# display/ core (issue 14): events, modes, the view model, the scripted front end, on the
+# simulated tabletop.
+vistask_add_test(test_display_core
+  SOURCES display/test_display_click_snap.cpp
+  LIBS vistask::interfaces vistask::robots)
