@@ -10,5 +10,6 @@ vistask_add_test(test_display_click_point
 # display/ core (issue 14): events, modes, the view model, the scripted front end, on the
 # simulated tabletop.
 vistask_add_test(test_display_core
-  SOURCES display/test_display_click_snap.cpp
+  SOURCES display/test_display_click_snap.cpp display/test_display_modes.cpp
+          display/test_display_trigger.cpp display/test_display_event_script.cpp
   LIBS vistask::interfaces vistask::robots)
