@@ -325,7 +325,10 @@ void DisplayInterface::build_mode(Mode m, Mode next) {
   sm.on(p + "advance", "reached", p + "reached");
   sm.on(p + "paused", "confirm", p + "move");
   sm.on(p + "paused", "step", p + "move");
-  if (hooks_.finish) sm.on(p + "reached", "confirm", p + "finish");
+  if (hooks_.finish) {
+    sm.on(p + "reached", "confirm", p + "finish");
+    sm.on(p + "reached", "step", p + "finish");
+  }
   sm.on(p + "finish", "converged", p + "finished");
   sm.on(p + "finished", "ok", idle);
   for (const std::string& s : {p + "move", p + "paused", p + "reached", p + "finish"})

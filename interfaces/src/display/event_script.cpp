@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <fstream>
 #include <sstream>
 
@@ -96,22 +97,29 @@ std::vector<InputEvent> read_event_file(const std::string& path) {
   return parse_events(in, path);
 }
 
+namespace {
+
+// The shortest %g form that reads back as the same double.
+std::string shortest(double x) {
+  char buf[32];
+  for (int precision = 6; precision <= 17; ++precision) {
+    std::snprintf(buf, sizeof buf, "%.*g", precision, x);
+    if (std::strtod(buf, nullptr) == x) break;
+  }
+  return buf;
+}
+
+}  // namespace
+
 std::string format_event(const InputEvent& e) {
-  char time[32];
-  std::snprintf(time, sizeof time, "%.17g", e.time);
-  std::string s = std::string(time) + " " + to_string(e.kind);
-  const auto num = [](double x) {
-    char buf[32];
-    std::snprintf(buf, sizeof buf, "%.17g", x);
-    return std::string(buf);
-  };
+  std::string s = shortest(e.time) + " " + to_string(e.kind);
   switch (e.kind) {
     case InputKind::Click:
     case InputKind::Hover:
-      s += " " + e.view + " " + num(e.pixel.get_u()) + " " + num(e.pixel.get_v());
+      s += " " + e.view + " " + shortest(e.pixel.get_u()) + " " + shortest(e.pixel.get_v());
       break;
     case InputKind::Joystick:
-      s += " " + num(e.magnitude);
+      s += " " + shortest(e.magnitude);
       break;
     default:
       break;

@@ -14,7 +14,8 @@
 //!   <m>/advance   (choice)   the next waypoint, a pause (step-through), or reached
 //!   <m>/paused    (waiting)  step-through: confirm or a joystick step moves one more
 //!   <m>/reached   (waiting)  at the pre-grasp: the user finishes by teleoperation, or
-//!                            confirm runs the finish stage (DisplayHooks::finish)
+//!                            confirm (or a joystick step, for a single-trigger user) runs
+//!                            the finish stage (DisplayHooks::finish)
 //!   <m>/finish    (moving)   then back to <m>/idle
 //! 1D list:   list/idle -step-> list/browse (waiting, dwell): a step highlights the next
 //!            object (left to right in the image), then the mode label; a dwell of
