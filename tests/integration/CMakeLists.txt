@@ -71,3 +71,25 @@ endif()
 vistask_add_test(test_dynamics_integration
   SOURCES test_dynamic_hexagon_grasp.cpp
   LIBS vistask_test_support vistask::dynamics)
+
+# Example 10: the display interface's built-in scripted session (1D list, then 2D click):
+# both commits reached within 1 cm; its event file written, run again from the file; a
+# malformed event file refused with exit 1 and one line naming the file and line.
+if(TARGET 10_display_selection)
+  add_test(NAME example_10_display_selection
+           COMMAND 10_display_selection --write-events ${CMAKE_CURRENT_BINARY_DIR}/display_session.events)
+  set_tests_properties(example_10_display_selection PROPERTIES
+    FIXTURES_SETUP display_session
+    PASS_REGULAR_EXPRESSION "1D list +object [0-9]+ .*top approach.*2D click +object [0-9]+ .*10_display_selection: 2 of 2 commits reached within 1 cm, trigger steps 5, done")
+  add_test(NAME example_10_display_selection_from_file
+           COMMAND 10_display_selection --events ${CMAKE_CURRENT_BINARY_DIR}/display_session.events)
+  set_tests_properties(example_10_display_selection_from_file PROPERTIES
+    FIXTURES_REQUIRED display_session
+    PASS_REGULAR_EXPRESSION "2 of 2 commits reached within 1 cm, trigger steps 5, done")
+  file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/display_bad.events "0 confirm\n0.5 cycle\n1 jump\n")
+  add_test(NAME example_10_display_selection_malformed_events
+           COMMAND ${CMAKE_COMMAND}
+                   "-DCOMMAND=$<TARGET_FILE:10_display_selection>;--events;${CMAKE_CURRENT_BINARY_DIR}/display_bad.events"
+                   -DCODE=1 "-DSTDERR=^10_display_selection: [^\n]*/display_bad.events:3: unknown event 'jump'"
+                   -P ${PROJECT_SOURCE_DIR}/tests/examples/expect_status.cmake)
+endif()
