@@ -217,3 +217,23 @@ TEST(DisplayClickSnap, AClickAwayFromTheCursorSelectsAgain) {
   EXPECT_EQ(w.ui->state(), "click/cursor") << w.trace();
   EXPECT_EQ(*w.ui->selected_object(), 3u);
 }
+
+TEST(DisplayClickSnap, AClickInAnotherViewIsRefusedAndDecoratorsAddTheirOverlays) {
+  // The decorate hook is where presets and click distances add their overlays.
+  DisplayHooks extra;
+  extra.decorate = [](ViewModel& vm) {
+    Overlay d;
+    d.kind = OverlayKind::Distance;
+    d.text = "0.42 m";
+    vm.overlays.push_back(d);
+  };
+  DisplayWorld w(click_first(), 2, extra);
+  w.post(InputEvent::click(0, 100, 100, "hand"));
+  EXPECT_EQ(w.ui->state(), "click/idle");
+  EXPECT_EQ(w.ui->status(), DisplayStatus::OtherView);
+  EXPECT_NE(w.ui->status_text().find("hand"), std::string::npos);
+  const ViewModel vm = w.ui->view();
+  ASSERT_EQ(vm.of(OverlayKind::Distance).size(), 1u);
+  EXPECT_EQ(vm.of(OverlayKind::Distance)[0].text, "0.42 m");
+  EXPECT_EQ(vm.of(OverlayKind::RobotState).at(0).text, "still");
+}
