@@ -19,6 +19,13 @@ vistask_add_module(interfaces
     src/display/click_distance.cpp
     src/display/click_calibration.cpp
     src/display/presets.cpp
+    # display/ core: events, modes, the view model, the scripted front end.
+    src/display/input_event.cpp
+    src/display/mode.cpp
+    src/display/joystick_trigger.cpp
+    src/display/view_model.cpp
+    src/display/display_interface.cpp
+    src/display/event_script.cpp
   PUBLIC vistask::core vistask::tasks vistask::vs vistask::perception visp_core
   # display/presets.cpp reads and writes the thumbnails.
   PRIVATE visp_io)

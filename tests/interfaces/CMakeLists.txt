@@ -12,3 +12,10 @@ vistask_add_test(test_display_tools
   SOURCES display/test_grasp_cursor.cpp display/test_click_distance.cpp
     display/test_click_calibration.cpp display/test_presets.cpp
   LIBS vistask::interfaces vistask::robots visp_io)
+
+# display/ core (issue 14): events, modes, the view model, the scripted front end, on the
+# simulated tabletop.
+vistask_add_test(test_display_core
+  SOURCES display/test_display_click_snap.cpp display/test_display_modes.cpp
+          display/test_display_trigger.cpp display/test_display_event_script.cpp
+  LIBS vistask::interfaces vistask::robots)
