@@ -69,7 +69,7 @@ std::vector<InputEvent> built_in_session(const examples::DisplayWorld& w) {
   ev.push_back(InputEvent::click(35.0, width - 40.0, 12.0));
   const vpImagePoint o = w.object_pixel(right);
   ev.push_back(InputEvent::click(36.0, o.get_u(), o.get_v()));
-  GraspTarget t;
+  SelectionTarget t;
   t.object_k = w.frame.objects[right];
   t.point_w = w.frame.wMk * w.frame.objects[right].centroid;
   t.normal_w = w.frame.wMk.getRotationMatrix() * w.frame.plane->normal;
@@ -137,7 +137,7 @@ int main(int argc, char** argv) {
         const ApproachPoint& a = w.ui->cursor().at(*w.ui->committed_approach());
         const double err = (w.hand_w() - a.p_w).frobeniusNorm();
         good += err < 0.01 ? 1 : 0;
-        const GraspTarget& t = *w.ui->target();
+        const SelectionTarget& t = *w.ui->target();
         std::printf("  t = %5.2f s  %-13s ", w.loop.time(), to_string(w.ui->mode()));
         if (t.object_index) {
           const vpTranslationVector top_w = w.frame.wMk * t.object_k->top_centroid;

@@ -97,12 +97,12 @@ struct DisplayWorld {
     arm.setPosition(vpRobot::JOINT_STATE, scene.q_home);
     frame = scene_frame(scene, solids);
     display::DisplayHooks h = std::move(extra);
-    h.cursor = [this](const display::GraspTarget& t) { return cursor(t); };
+    h.cursor = [this](const display::SelectionTarget& t) { return cursor(t); };
     h.reachable = [this](const display::ApproachPoint& a) { return reachable(a); };
     h.hand_w = [this] { return hand_w(); };
     h.move_to = [this](const display::Waypoint& w) { return to_point(w.p_w); };
     if (!h.finish)
-      h.finish = [this](const display::ApproachPoint&, const display::GraspTarget& t) {
+      h.finish = [this](const display::ApproachPoint&, const display::SelectionTarget& t) {
         return to_point(t.point_w + vpTranslationVector(0, 0, 0.05));
       };
     ui = std::make_unique<display::DisplayInterface>(std::move(h), dp);
@@ -112,7 +112,7 @@ struct DisplayWorld {
 
   //! The plain cursor: top above the object (or the point), right (-y_w) and front (-x_w,
   //! the robot's side) beside it.
-  std::vector<display::ApproachPoint> cursor(const display::GraspTarget& t) const {
+  std::vector<display::ApproachPoint> cursor(const display::SelectionTarget& t) const {
     const double top = t.object_k ? 0.5 * t.object_k->extents[2] : 0.0;
     std::vector<display::ApproachPoint> out;
     out.push_back({display::Approach::Right, t.point_w + vpTranslationVector(0, -side, 0),

@@ -31,20 +31,6 @@ constexpr double kDefaultImageWidth = 640.0;
 
 }  // namespace
 
-const char* to_string(Approach a) {
-  switch (a) {
-    case Approach::Right:
-      return "right";
-    case Approach::Left:
-      return "left";
-    case Approach::Top:
-      return "top";
-    case Approach::Front:
-      return "front";
-  }
-  return "unknown";
-}
-
 const char* to_string(Reachability r) {
   switch (r) {
     case Reachability::Unknown:
@@ -421,7 +407,7 @@ std::optional<std::size_t> DisplayInterface::selected_object() const {
   return std::nullopt;
 }
 
-void DisplayInterface::make_cursor(GraspTarget target) {
+void DisplayInterface::make_cursor(SelectionTarget target) {
   target_ = std::move(target);
   cursor_.clear();
   reach_.clear();
@@ -441,8 +427,8 @@ void DisplayInterface::make_cursor(GraspTarget target) {
 namespace {
 
 // The target of an object of a frame.
-GraspTarget object_target(Mode m, const SceneFrame& scene, std::size_t index) {
-  GraspTarget t;
+SelectionTarget object_target(Mode m, const SceneFrame& scene, std::size_t index) {
+  SelectionTarget t;
   t.mode = m;
   t.object_k = scene.objects[index];
   t.object_index = index;
@@ -516,7 +502,7 @@ std::string DisplayInterface::lift_general(Mode m) {
     return "refused";
   }
   const double offset = m == Mode::GeneralPlace ? params_.place_offset : params_.pick_offset;
-  GraspTarget t;
+  SelectionTarget t;
   t.mode = m;
   t.normal_w = scene_->wMk.getRotationMatrix() * scene_->plane->normal;
   t.point_w = scene_->wMk * c.p_k + t.normal_w * offset;

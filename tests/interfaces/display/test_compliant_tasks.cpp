@@ -7,16 +7,16 @@
 
 #include <cmath>
 #include <functional>
-#include <vector>
 #include <string>
+#include <vector>
 
 #include <vistask/core/error.hpp>
 #include <vistask/interfaces/display/compliant_tasks.hpp>
 
 namespace {
 
-using vistask::interfaces::display::CompliantParams;
 using vistask::interfaces::display::compliant_admittance;
+using vistask::interfaces::display::CompliantParams;
 using vistask::interfaces::display::pull_stage;
 using vistask::interfaces::display::rotate_stage;
 
@@ -83,16 +83,21 @@ TEST(CompliantStages, BadInputIsNamed) {
     w = vpColVector(6, 0.0);
     return true;
   };
-  EXPECT_NE(error_of([&] { pull_stage("p", {1, 0, 0}, {0, 0, -1}, none, p, 0.04); })
-                .find("wrench sensor"),
+  EXPECT_NE(error_of([&] {
+              pull_stage("p", {1, 0, 0}, {0, 0, -1}, none, p, 0.04);
+            }).find("wrench sensor"),
             std::string::npos);
-  EXPECT_NE(error_of([&] { pull_stage("p", {0, 0, 0}, {0, 0, -1}, zero, p, 0.04); })
-                .find("pulling direction"),
+  EXPECT_NE(error_of([&] {
+              pull_stage("p", {0, 0, 0}, {0, 0, -1}, zero, p, 0.04);
+            }).find("pulling direction"),
             std::string::npos);
-  EXPECT_NE(error_of([&] { rotate_stage("r", {0, 0, 1}, {0, NAN, -1}, p, 0.04); })
-                .find("gripper's axis"),
+  EXPECT_NE(error_of([&] {
+              rotate_stage("r", {0, 0, 1}, {0, NAN, -1}, p, 0.04);
+            }).find("gripper's axis"),
             std::string::npos);
-  EXPECT_NE(error_of([&] { compliant_admittance({1, 0, 0}, false, p, 0.0); }).find("dt"),
+  EXPECT_NE(error_of([&] {
+              compliant_admittance({1, 0, 0}, false, p, 0.0);
+            }).find("dt"),
             std::string::npos);
   p.blocked_fraction = 1.5;
   EXPECT_NE(error_of([&] { p.validate(); }).find("blocked_fraction"), std::string::npos);

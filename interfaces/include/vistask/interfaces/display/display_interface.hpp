@@ -58,6 +58,7 @@
 #include <visp3/core/vpTranslationVector.h>
 
 #include <vistask/interfaces/display/click_point.hpp>
+#include <vistask/interfaces/display/grasp_cursor.hpp>
 #include <vistask/interfaces/display/input_event.hpp>
 #include <vistask/interfaces/display/joystick_trigger.hpp>
 #include <vistask/interfaces/display/mode.hpp>
@@ -69,13 +70,10 @@
 
 namespace vistask::interfaces::display {
 
-//! The approaches of the grasp cursor (thesis Fig. 5.3C: right, left, top; after the pilot
-//! study, front instead of left, §5.3).
-enum class Approach { Right, Left, Top, Front };
-const char* to_string(Approach a);
+// Approach (right, left, top, front) is the grasp cursor's (grasp_cursor.hpp).
 
 //! What the grasp cursor is built around.
-struct GraspTarget {
+struct SelectionTarget {
   Mode mode{Mode::Click};
   //! The point to grasp or to place at, in w: the object's centroid (object modes) or the
   //! clicked point lifted by the mode's offset (General Pick / Place).
@@ -135,7 +133,7 @@ struct SceneFrame {
 //! What the interface needs from the world, as callables.
 struct DisplayHooks {
   //! The grasp cursor's points around a target (grasp_cursor plugs in here). Required.
-  std::function<std::vector<ApproachPoint>(const GraspTarget&)> cursor;
+  std::function<std::vector<ApproachPoint>(const SelectionTarget&)> cursor;
   //! Whether the arm can take an approach point (inverse kinematics within the joint
   //! limits). Optional: without it the dot is grey and commits are not refused.
   std::function<Reachability(const ApproachPoint&)> reachable;
@@ -145,7 +143,7 @@ struct DisplayHooks {
   std::function<vs::Stage(const Waypoint&)> move_to;
   //! A stage from the pre-grasp along the approach to the target (the grasp, the place).
   //! Optional: without it the user finishes by teleoperation (thesis Fig. 5.3F).
-  std::function<vs::Stage(const ApproachPoint&, const GraspTarget&)> finish;
+  std::function<vs::Stage(const ApproachPoint&, const SelectionTarget&)> finish;
   //! Compliant mode: the surface normal at a clicked point (in k; PCL's integral normals
   //! in a real system), none where there is no surface. Without it Compliant refuses
   //! every click with NoNormal.
@@ -257,7 +255,7 @@ class DisplayInterface {
   std::optional<std::size_t> highlighted_object() const { return highlight_object_; }
   std::optional<std::size_t> selected_object() const;
   //! The target the cursor was built around, once selected.
-  const std::optional<GraspTarget>& target() const { return target_; }
+  const std::optional<SelectionTarget>& target() const { return target_; }
   //! The cursor's points and their reachability.
   const std::vector<ApproachPoint>& cursor() const { return cursor_; }
   const std::vector<Reachability>& reachability() const { return reach_; }
@@ -295,7 +293,7 @@ class DisplayInterface {
   std::string commit(std::optional<std::size_t> approach);
   std::string cursor_click(Mode m);
   std::string select_list_item();
-  void make_cursor(GraspTarget target);
+  void make_cursor(SelectionTarget target);
   bool step_through(Mode m) const;
   std::vector<std::string> still_states(Mode m) const;
 
@@ -313,7 +311,7 @@ class DisplayInterface {
   std::optional<ClickPoint> click_;
   std::optional<std::size_t> highlight_object_;
   bool highlight_label_{false};
-  std::optional<GraspTarget> target_;
+  std::optional<SelectionTarget> target_;
   std::vector<ApproachPoint> cursor_;
   std::vector<Reachability> reach_;
   std::optional<std::size_t> highlight_approach_, committed_;
