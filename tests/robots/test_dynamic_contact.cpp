@@ -1,5 +1,5 @@
 // Contact on the dynamic arms (robots/dynamics): tools with collision shapes, fixed surfaces
-// (a plane at any tilt, a ball), the wrist force/torque sensor, the penetration
+// (a plane at any tilt, a ball, a cylinder), the wrist force/torque sensor, the penetration
 // bound, and the wrench algebra they rest on.
 #include <vistask/robots/dynamics/dynamic_arm.hpp>
 #include <vistask/robots/dynamics/dynamic_world.hpp>
@@ -53,7 +53,35 @@ vpTranslationVector cross(const vpTranslationVector& a, const vpTranslationVecto
 const vpColVector kWamPose = column({0.2, 0.6, -0.1, 1.7, 0.1, 0.7, 0.0});
 
 // The surface put in front of the pen's tip, `gap` [m] beyond it along the pen's axis z_t.
-enum class Surface { Plane, TiltedPlane, Ball };
+// A cylinder (radius 6 cm, 30 cm long, its axis along the pen's x_t) is met square on its
+// top line, or aside, 0.3 rad round its axis from there.
+enum class Surface { Plane, TiltedPlane, Ball, Cylinder, CylinderAside };
+
+constexpr double kCylinderRadius = 0.06;
+constexpr double kCylinderLength = 0.3;
+
+// The cylinder's frame c in the pen's frame t at the start: its axis z_c along x_t, x_c along
+// -z_t, so that the pen's axis meets the surface at (R cos phi, R sin phi, 0) in c, `gap`
+// beyond the tip, phi radians round the axis from the top line.
+vpHomogeneousMatrix cylinder_in_pen_frame(double gap, double phi) {
+  // The outward normal there is (0, sin phi, -cos phi) in t; the axis R behind it.
+  const vpHomogeneousMatrix tRc(0, 0, 0, 0, M_PI / 2, 0);
+  return vpHomogeneousMatrix(0, -kCylinderRadius * std::sin(phi),
+                             gap + kCylinderRadius * std::cos(phi), 0, 0, 0) *
+         tRc;
+}
+
+// The distance [m] of a point in f from the cylinder's axis, and the unit radial direction
+// from the axis to it.
+double from_axis(const vpHomogeneousMatrix& fMc, const vpTranslationVector& p_f,
+                 vpTranslationVector* radial_f = nullptr) {
+  const vpHomogeneousMatrix cMf = fMc.inverse();
+  const vpTranslationVector p_c = cMf.getRotationMatrix() * p_f + cMf.getTranslationVector();
+  const double r = std::hypot(p_c[0], p_c[1]);
+  if (radial_f)
+    *radial_f = fMc.getRotationMatrix() * vpTranslationVector(p_c[0] / r, p_c[1] / r, 0.0);
+  return r;
+}
 
 // Returns the surface's outward normal at the point the pen's axis meets it, in f.
 vpTranslationVector add_surface_ahead(DynamicWorld& world, const vpHomogeneousMatrix& fMt,
@@ -75,6 +103,15 @@ vpTranslationVector add_surface_ahead(DynamicWorld& world, const vpHomogeneousMa
       const double r = 0.08;
       world.add_ball("ball", tip + z * (gap + r), r);
       return z * -1.0;
+    }
+    case Surface::Cylinder:
+    case Surface::CylinderAside: {
+      const double phi = kind == Surface::CylinderAside ? 0.3 : 0.0;
+      const vpHomogeneousMatrix fMc = fMt * cylinder_in_pen_frame(gap, phi);
+      world.add_cylinder("cylinder", fMc, kCylinderRadius, kCylinderLength);
+      // The outward normal there: x_c turned by phi about z_c.
+      const vpRotationMatrix fRc = fMc.getRotationMatrix();
+      return fRc * vpTranslationVector(std::cos(phi), std::sin(phi), 0.0);
     }
   }
   return {};
@@ -285,7 +322,8 @@ TEST_P(PressOnSurface, FourNewtonsAlongTheNormalReadFourOnTheSensorAfterHalfASec
 }
 
 INSTANTIATE_TEST_SUITE_P(Surfaces, PressOnSurface,
-                         ::testing::Values(Surface::Plane, Surface::TiltedPlane, Surface::Ball));
+                         ::testing::Values(Surface::Plane, Surface::TiltedPlane, Surface::Ball,
+                                           Surface::Cylinder, Surface::CylinderAside));
 
 TEST(Contact, OnABallTheContactLiesOnTheSphereAndItsNormalIsRadial) {
   // The ball of add_surface_ahead: radius 0.08 m, centred on the pen's axis.
@@ -308,6 +346,52 @@ TEST(Contact, OnABallTheContactLiesOnTheSphereAndItsNormalIsRadial) {
   const vpTranslationVector z(R[0][2], R[1][2], R[2][2]);
   const vpTranslationVector expected = fMt.getTranslationVector() + z * 0.085;
   EXPECT_LT((centre - expected).frobeniusNorm(), 1e-3);
+}
+
+TEST(Contact, OnACylinderTheContactLiesOnItsSurfaceAndItsNormalIsRadial) {
+  // The cylinder met aside, 0.3 rad round its axis from the top line: the normal is not
+  // the pen's axis there. Each contact point lies on the surface (FCL puts it half the
+  // depth inside), and its normal is the radial direction from the axis to the point.
+  vpHomogeneousMatrix tip_centre;  // of the tip sphere, at the end
+  const Press r = press(Surface::CylinderAside, 4.0, 0.3, 0.005, [&](const DynamicArm& arm) {
+    tip_centre = arm.fMe() * pen_tool().shapes.back().pose;
+  });
+  ASSERT_FALSE(r.contacts.empty());
+  DynamicArm start(barrett_wam_dynamics(), {}, kWamPose);
+  start.attach_tool(pen_tool());
+  const vpHomogeneousMatrix fMc = start.fMt() * cylinder_in_pen_frame(0.005, 0.3);
+  const vpRotationMatrix fRc = fMc.getRotationMatrix();
+  const vpTranslationVector axis(fRc[0][2], fRc[1][2], fRc[2][2]);
+  double off_surface = 0, off_radial = 0, along_axis = 0;
+  for (const ContactPoint& c : r.contacts) {
+    EXPECT_TRUE((c.body_a == "tool" && c.body_b == "cylinder") ||
+                (c.body_a == "cylinder" && c.body_b == "tool"));
+    const vpTranslationVector n = c.normal_f * (c.body_a == "tool" ? 1.0 : -1.0);
+    vpTranslationVector radial;
+    const double d = from_axis(fMc, c.point_f, &radial);
+    off_surface = std::max(off_surface, std::abs(d - kCylinderRadius));
+    off_radial = std::max(off_radial, cross(n, radial).frobeniusNorm());
+    along_axis = std::max(along_axis, std::abs(n[0] * axis[0] + n[1] * axis[1] + n[2] * axis[2]));
+    EXPECT_GT(n[0] * radial[0] + n[1] * radial[1] + n[2] * radial[2], 0.0);  // outwards
+    EXPECT_LE(std::abs(d - kCylinderRadius), 0.5 * c.depth + 1e-9);
+  }
+  // And it is where the tip sphere touches the cylinder: the sphere's centre, on the
+  // radial line of the contact, one tip radius (less the depth) outside the surface.
+  const vpTranslationVector centre = tip_centre.getTranslationVector();
+  vpTranslationVector radial;
+  const double d = from_axis(fMc, centre, &radial);
+  const vpTranslationVector nearest = centre - radial * (d - kCylinderRadius);
+  const ContactPoint& c = r.contacts.front();
+  const double from_tip = (c.point_f - nearest).frobeniusNorm();
+  std::printf(
+      "cylinder: %zu contacts, %.4f mm off the surface, normal %.1e off radial and %.1e along "
+      "the axis; %.4f mm from the surface point nearest the tip's centre, %.4f mm deep\n",
+      r.contacts.size(), 1e3 * off_surface, off_radial, along_axis, 1e3 * from_tip,
+      1e3 * (pen_tool().shapes.back().radius - (d - kCylinderRadius)));
+  EXPECT_LE(from_tip, 0.5 * c.depth + 1e-9);
+  EXPECT_LT(off_surface, 1e-4);
+  EXPECT_LT(off_radial, 1e-9);
+  EXPECT_LT(along_axis, 1e-9);
 }
 
 TEST(Contact, APenetrationBeyondTheBoundIsReported) {
@@ -355,7 +439,27 @@ TEST(DynamicWorld, SurfacesAndArmsAreCheckedByName) {
   EXPECT_THAT(error_of([&] { world.add_ball("b", {0, 0, 1}, -1); }), HasSubstr("radius"));
   EXPECT_THAT(error_of([&] { world.add_plane("f", {}, 1, 1, -0.5); }), HasSubstr("friction"));
   EXPECT_THAT(error_of([&] { world.add_plane("tool", {}, 1, 1); }), HasSubstr("'tool'"));
+  EXPECT_THAT(error_of([&] { world.add_cylinder("table", {}, 0.1, 0.3); }),
+              HasSubstr("'table' is already"));
+  EXPECT_THAT(error_of([&] { world.add_cylinder("c", {}, 0, 0.3); }), HasSubstr("radius 0"));
+  EXPECT_THAT(error_of([&] { world.add_cylinder("c", {}, 0.1, -0.3); }), HasSubstr("length -0.3"));
+  EXPECT_THAT(error_of([&] { world.add_cylinder("c", {}, NAN, 0.3); }), HasSubstr("radius nan"));
+  EXPECT_THAT(error_of([&] { world.add_cylinder("c", {}, 0.1, 0.3, -1); }), HasSubstr("friction"));
+  vpHomogeneousMatrix skewed;
+  skewed[0][1] = 0.2;
+  EXPECT_THAT(error_of([&] { world.add_cylinder("c", skewed, 0.1, 0.3); }),
+              HasSubstr("'c': fMc is not a pose"));
+  vpHomogeneousMatrix mirrored;
+  mirrored[2][2] = -1;
+  EXPECT_THAT(error_of([&] { world.add_cylinder("c", mirrored, 0.1, 0.3); }),
+              HasSubstr("fMc is not a pose"));
+  vpHomogeneousMatrix lost;
+  lost[1][3] = NAN;
+  EXPECT_THAT(error_of([&] { world.add_cylinder("c", lost, 0.1, 0.3); }),
+              HasSubstr("fMc is not finite"));
   EXPECT_EQ(world.surfaces(), std::vector<std::string>{"table"});
+  world.add_cylinder("c", vpHomogeneousMatrix(0, 0, 0.5, 0.3, 0, 0), 0.1, 0.3);
+  EXPECT_EQ(world.surfaces(), (std::vector<std::string>{"table", "c"}));
   DynamicsParams p;
   p.max_penetration = 0;
   EXPECT_THAT(error_of([&] { DynamicWorld{p}; }), HasSubstr("max_penetration"));
@@ -449,6 +553,103 @@ TEST(PenTrace, TheTraceIsWhereTheTipTouchedThePlaneItWasDraggedOver) {
   EXPECT_LT(off_tip, 5e-4);
   EXPECT_GT(chord, 0.04);  // it was dragged some 5 cm
   EXPECT_LT(stroke, 1.3 * chord);
+}
+
+TEST(PenTrace, OnACylinderTheTraceFollowsTheTipAlongTheAxisAndAroundIt) {
+  // The pen landed on the cylinder's top line from 2 mm and pressed with 2 N along the
+  // inward normal (the radial direction at the tip sphere's centre, the spring's part along
+  // it removed), then dragged 4 cm along the axis in 0.8 s and 0.4 rad round it (24 mm of
+  // arc) in 0.8 s by a Cartesian spring on the tip sphere's centre (600 N/m, 40 N s/m,
+  // tangential) and an orientation spring (5 N m/rad, 0.5 N m s/rad) that turns the pen
+  // with the goal, square to the surface. The drag is one stroke; every point of it lies on
+  // the cylinder, where the tip sphere touches it (its centre minus its radius along the
+  // radial direction), and it covers both drags.
+  DynamicWorld world;
+  DynamicArm arm(world, barrett_wam_dynamics(), kWamPose);
+  arm.attach_tool(pen_tool());
+  const vpHomogeneousMatrix fMt0 = arm.fMt();
+  const vpHomogeneousMatrix fMc = fMt0 * cylinder_in_pen_frame(0.002, 0.0);
+  world.add_cylinder("cylinder", fMc, kCylinderRadius, kCylinderLength);
+  const vpRotationMatrix R_d = fMt0.getRotationMatrix();
+  const CollisionShape tip = pen_tool().shapes.back();
+  PenTrace trace;
+  std::vector<vpTranslationVector> touch;  // where the tip sphere meets the cylinder
+  std::vector<double> times;
+  const vpColVector damping = column({2.0, 2.0, 1.0, 1.0, 0.2, 0.2, 0.05});
+  for (int k = 0; k < 2100; ++k) {
+    const double t = 0.001 * k;
+    const vpHomogeneousMatrix fMt = arm.fMt();
+    const vpColVector v = arm.fJt() * arm.qdot();
+    // The goal of the tip sphere's centre, a tip radius outside the surface in c: along
+    // z_c, then round it from x_c, the pen's axis turned with it (the pen held square to
+    // the surface, as round a bottle).
+    const double along = 0.04 * std::clamp((t - 0.3) / 0.8, 0.0, 1.0);
+    const double round = 0.4 * std::clamp((t - 1.1) / 0.8, 0.0, 1.0);
+    const double rho = kCylinderRadius + tip.radius;
+    const vpTranslationVector goal =
+        fMc.getRotationMatrix() *
+            vpTranslationVector(rho * std::cos(round), rho * std::sin(round), along) +
+        fMc.getTranslationVector();
+    const vpRotationMatrix R_goal = fMc.getRotationMatrix() *
+                                    vpRotationMatrix(vpThetaUVector(0, 0, round)) *
+                                    fMc.getRotationMatrix().t() * R_d;
+    const vpTranslationVector x = (arm.fMe() * tip.pose).getTranslationVector();
+    vpTranslationVector n;
+    from_axis(fMc, x, &n);
+    vpColVector F(6, 0.0);
+    const vpThetaUVector err(R_goal * fMt.getRotationMatrix().t());
+    double along_n = 0;
+    for (unsigned i = 0; i < 3; ++i) {
+      F[i] = 600.0 * (goal[i] - x[i]) - 40.0 * v[i];
+      along_n += F[i] * n[i];
+      F[i + 3] = 5.0 * err[i] - 0.5 * v[i + 3];
+    }
+    for (unsigned i = 0; i < 3; ++i) F[i] -= (along_n + 2.0) * n[i];
+    vpColVector tau = gravity_compensation(arm) + arm.fJt().t() * F;
+    const vpColVector qd = arm.qdot();
+    for (unsigned j = 0; j < arm.dof(); ++j) tau[j] -= damping[j] * qd[j];
+    arm.set_torque(tau);
+    ASSERT_NE(arm.step(), StepStatus::Penetration) << k;
+    trace.record(world);
+    const vpTranslationVector centre = (arm.fMe() * tip.pose).getTranslationVector();
+    vpTranslationVector radial;
+    from_axis(fMc, centre, &radial);
+    touch.push_back(centre - radial * tip.radius);
+    times.push_back(arm.time());
+  }
+  ASSERT_FALSE(trace.strokes().empty());
+  const auto [first, last] = trace.strokes().back();
+  EXPECT_LT(trace.points()[first].time, 0.3);
+  EXPECT_GT(trace.points()[last - 1].time, 1.9);
+  ASSERT_GT(last - first, 50u);
+  const vpHomogeneousMatrix cMf = fMc.inverse();
+  double off_surface = 0, off_tip = 0, z_min = 1, z_max = -1, a_min = 1, a_max = -1;
+  for (std::size_t i = first; i < last; ++i) {
+    const TracePoint& p = trace.points()[i];
+    EXPECT_EQ(p.surface, "cylinder");
+    off_surface = std::max(off_surface, std::abs(from_axis(fMc, p.point_f) - kCylinderRadius));
+    const std::size_t k = static_cast<std::size_t>(
+        std::lower_bound(times.begin(), times.end(), p.time - 1e-9) - times.begin());
+    ASSERT_LT(k, touch.size());
+    off_tip = std::max(off_tip, (p.point_f - touch[k]).frobeniusNorm());
+    const vpTranslationVector p_c =
+        cMf.getRotationMatrix() * p.point_f + cMf.getTranslationVector();
+    z_min = std::min(z_min, p_c[2]), z_max = std::max(z_max, p_c[2]);
+    const double a = std::atan2(p_c[1], p_c[0]);
+    a_min = std::min(a_min, a), a_max = std::max(a_max, a);
+  }
+  double stroke = 0;
+  for (std::size_t i = first + 1; i < last; ++i)
+    stroke += (trace.points()[i].point_f - trace.points()[i - 1].point_f).frobeniusNorm();
+  std::printf(
+      "cylinder trace: %zu strokes, the drag %zu points and %.1f mm, %.1f mm along the axis and "
+      "%.3f rad round it, %.3f mm off the surface, %.3f mm from the tip\n",
+      trace.strokes().size(), last - first, 1e3 * stroke, 1e3 * (z_max - z_min), a_max - a_min,
+      1e3 * off_surface, 1e3 * off_tip);
+  EXPECT_LT(off_surface, 2e-4);
+  EXPECT_LT(off_tip, 5e-4);
+  EXPECT_GT(z_max - z_min, 0.03);  // dragged some 4 cm along the axis
+  EXPECT_GT(a_max - a_min, 0.3);   // and 0.4 rad round it
 }
 
 TEST(PenTrace, NoContactNoPointAndABadSpacingIsNamed) {

@@ -5,8 +5,10 @@
 #include <iostream>
 #include <sstream>
 
+#include <fcl/geometry/shape/cylinder.h>
 #include <dart/collision/CollisionObject.hpp>
 #include <dart/collision/fcl/FCLCollisionDetector.hpp>
+#include <dart/collision/fcl/FCLCollisionObject.hpp>
 #include <dart/constraint/ConstraintSolver.hpp>
 #include <dart/dynamics/BoxShape.hpp>
 #include <dart/dynamics/CapsuleShape.hpp>
@@ -77,6 +79,66 @@ dart::dynamics::ShapePtr to_dart(const CollisionShape& s) {
   throw Error("unknown collision shape kind");
 }
 
+namespace {
+
+// FCL's analytic cylinder for a CylinderShape. DART 6.12's FCL detector turns every
+// cylinder into a mesh of 16 slices and 16 stacks, even in PRIMITIVE mode, and FCL 0.7's
+// sphere-triangle test, which a sphere meets a mesh with, gives a contact a negative depth
+// (so DART's constraint never pushes the sphere back out) and, inside the facet's plane, a
+// normal pointing into the mesh: a pen's tip pressed on such a mesh sank 5 mm into it, on
+// DART's mesh and on finer ones alike (64 to 1024 slices, measured). FCL's sphere-cylinder
+// test (sphere_cylinder-inl.h) is exact: the contact point half the depth inside the
+// surface, the normal radial (or along the axis on a cap). Only CylinderShapes take this
+// path; every other shape is DART's as before.
+class AnalyticCylinderObject : public dart::collision::FCLCollisionObject {
+ public:
+  AnalyticCylinderObject(dart::collision::CollisionDetector* detector,
+                         const dart::dynamics::ShapeFrame* frame,
+                         const std::shared_ptr<::fcl::CollisionGeometryd>& geometry)
+      : FCLCollisionObject(detector, frame, geometry) {}
+  void refresh(const std::shared_ptr<::fcl::CollisionGeometryd>& geometry) {
+    mFCLCollisionObject = std::make_unique<::fcl::CollisionObjectd>(geometry);
+    mFCLCollisionObject->setUserData(this);
+  }
+};
+
+std::shared_ptr<::fcl::CollisionGeometryd> analytic_cylinder(const dart::dynamics::Shape& shape) {
+  const auto& c = static_cast<const dart::dynamics::CylinderShape&>(shape);
+  return std::make_shared<::fcl::Cylinderd>(c.getRadius(), c.getHeight());
+}
+
+bool is_cylinder(const dart::dynamics::ConstShapePtr& shape) {
+  return shape && shape->getType() == dart::dynamics::CylinderShape::getStaticType();
+}
+
+class AnalyticCylinderFCL : public dart::collision::FCLCollisionDetector {
+ public:
+  static std::shared_ptr<AnalyticCylinderFCL> create() {
+    return std::shared_ptr<AnalyticCylinderFCL>(new AnalyticCylinderFCL());
+  }
+  std::shared_ptr<dart::collision::CollisionDetector> cloneWithoutCollisionObjects()
+      const override {
+    return create();
+  }
+
+ protected:
+  std::unique_ptr<dart::collision::CollisionObject> createCollisionObject(
+      const dart::dynamics::ShapeFrame* frame) override {
+    if (is_cylinder(frame->getShape()))
+      return std::make_unique<AnalyticCylinderObject>(this, frame,
+                                                      analytic_cylinder(*frame->getShape()));
+    return FCLCollisionDetector::createCollisionObject(frame);
+  }
+  void refreshCollisionObject(dart::collision::CollisionObject* object) override {
+    if (auto* c = dynamic_cast<AnalyticCylinderObject*>(object))
+      c->refresh(analytic_cylinder(*object->getShape()));
+    else
+      FCLCollisionDetector::refreshCollisionObject(object);
+  }
+};
+
+}  // namespace
+
 void DynamicsParams::validate() const {
   if (!(time_step > 0.0) || !std::isfinite(time_step))
     throw Error("DynamicsParams::time_step must be finite and > 0 (got " +
@@ -93,10 +155,10 @@ DynamicWorld::State::State(const DynamicsParams& p) : params(p) {
   world->setTimeStep(p.time_step);
   world->setGravity(Eigen::Vector3d(p.gravity_f[0], p.gravity_f[1], p.gravity_f[2]));
   // FCL with its analytic primitives: a sphere rests on a box at its radius (FCL's meshes of
-  // primitives would sink it by their facets). DART warns on std::cerr that FCL's primitives
-  // were incomplete before FCL 0.4; Debian 12 has FCL 0.7, and the warning is kept off the
-  // program's output.
-  auto detector = dart::collision::FCLCollisionDetector::create();
+  // primitives would sink it by their facets); cylinders too (AnalyticCylinderFCL). DART warns on
+  // std::cerr that FCL's primitives were incomplete before FCL 0.4; Debian 12 has FCL 0.7, and the
+  // warning is kept off the program's output.
+  auto detector = AnalyticCylinderFCL::create();
   std::ostringstream sink;
   std::streambuf* const err = std::cerr.rdbuf(sink.rdbuf());
   detector->setPrimitiveShapeType(dart::collision::FCLCollisionDetector::PRIMITIVE);
@@ -183,6 +245,21 @@ void check_positive(const std::string& what, const std::string& name, double x) 
                 " m must be finite and > 0");
 }
 
+// A pose: finite, its rotation orthonormal with determinant 1.
+void check_pose(const std::string& what, const std::string& name, const vpHomogeneousMatrix& M) {
+  for (unsigned r = 0; r < 4; ++r)
+    for (unsigned c = 0; c < 4; ++c)
+      if (!std::isfinite(M[r][c]))
+        throw Error("DynamicWorld: surface '" + name + "': " + what + " is not finite");
+  const vpRotationMatrix R = M.getRotationMatrix();
+  const double det = R[0][0] * (R[1][1] * R[2][2] - R[1][2] * R[2][1]) -
+                     R[0][1] * (R[1][0] * R[2][2] - R[1][2] * R[2][0]) +
+                     R[0][2] * (R[1][0] * R[2][1] - R[1][1] * R[2][0]);
+  if (!M.isAnHomogeneousMatrix(1e-9) || !(std::abs(det - 1.0) < 1e-9))
+    throw Error("DynamicWorld: surface '" + name + "': " + what +
+                " is not a pose (its rotation is not orthonormal with determinant 1)");
+}
+
 }  // namespace
 
 void DynamicWorld::add_plane(const std::string& name, const vpHomogeneousMatrix& fMs, double size_x,
@@ -202,6 +279,15 @@ void DynamicWorld::add_ball(const std::string& name, const vpTranslationVector& 
   check_positive("radius", name, radius);
   state_->add_surface(name, std::make_shared<dart::dynamics::SphereShape>(radius),
                       vpHomogeneousMatrix(centre_f, vpRotationMatrix()), friction);
+}
+
+void DynamicWorld::add_cylinder(const std::string& name, const vpHomogeneousMatrix& fMc,
+                                double radius, double length, double friction) {
+  check_positive("radius", name, radius);
+  check_positive("length", name, length);
+  check_pose("fMc", name, fMc);
+  state_->add_surface(name, std::make_shared<dart::dynamics::CylinderShape>(radius, length), fMc,
+                      friction);
 }
 
 std::vector<std::string> DynamicWorld::surfaces() const {

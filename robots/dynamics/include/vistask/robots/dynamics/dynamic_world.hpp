@@ -107,6 +107,12 @@ class DynamicWorld {
   //! A fixed ball of `radius` [m] centred at centre_f.
   void add_ball(const std::string& name, const vpTranslationVector& centre_f, double radius,
                 double friction = 0.5);
+  //! A fixed cylinder of `radius` and `length` [m] with flat caps, its axis z_c, centred at
+  //! the origin of its frame c (fMc its pose). Its contacts are FCL's exact sphere-cylinder
+  //! ones (point, radial normal, depth). Throws vistask::Error naming the bad value (radius
+  //! and length > 0, fMc a pose, friction >= 0, the name taken).
+  void add_cylinder(const std::string& name, const vpHomogeneousMatrix& fMc, double radius,
+                    double length, double friction = 0.5);
   //! The names of the surfaces, in the order they were added.
   std::vector<std::string> surfaces() const;
 
