@@ -1,11 +1,12 @@
 // Simulation speed of the dynamic arms (robots/dynamics), in simulated seconds per second of
-// CPU time: the WAM with the pen pressing a plane under torque control at 1 kHz, the wrist
-// sensor read every step; the same arm behind its vpRobot joint-velocity drive (25 Hz
-// commands, 1 kHz inner loop); and, beside them, the kinematic WAM stepped at 1 kHz and
-// at 25 Hz. One iteration is one simulated second; sim_s_per_cpu_s is simulated seconds per
-// second of CPU time (one thread).
+// CPU time: the WAM with the pen pressing a plane, and a cylinder, under torque control at
+// 1 kHz, the wrist sensor read every step; the same arm behind its vpRobot joint-velocity drive (25
+// Hz commands, 1 kHz inner loop); and, beside them, the kinematic WAM stepped at 1 kHz and at 25
+// Hz. One iteration is one simulated second; sim_s_per_cpu_s is simulated seconds per second of CPU
+// time (one thread).
 #include <benchmark/benchmark.h>
 
+#include <cmath>
 #include <memory>
 
 #include <vistask/robots/arms/arm_models.hpp>
@@ -46,13 +47,9 @@ void press_step(DynamicArm& arm, benchmark::State* state) {
   if (state) benchmark::DoNotOptimize(w.data);
 }
 
-void BM_DynamicWamPressingPlane(benchmark::State& state) {
-  DynamicWorld world;
-  DynamicArm arm(world, barrett_wam_dynamics(), wam_pose());
-  arm.attach_tool(pen_tool());
-  // The plane 2 mm below the pen's tip, level; the pen lands before timing starts.
-  const vpTranslationVector tip = arm.fMt().getTranslationVector();
-  world.add_plane("table", vpHomogeneousMatrix(tip[0], tip[1], tip[2] - 0.002, 0, 0, 0), 1, 1);
+// The timed press on a surface whose top is at height `top_z` under the pen, after 0.3 s to
+// land.
+void time_press(benchmark::State& state, DynamicWorld& world, DynamicArm& arm, double top_z) {
   for (int k = 0; k < 300; ++k) press_step(arm, nullptr);
   double steps = 0, touching = 0;
   for (auto _ : state)
@@ -61,14 +58,38 @@ void BM_DynamicWamPressingPlane(benchmark::State& state) {
       steps += 1;
       touching += world.contacts().empty() ? 0 : 1;
     }
-  // The share of steps with the pen on the plane (a pressed rigid contact chatters).
+  // The share of steps with the pen on the surface (a pressed rigid contact chatters).
   state.counters["in_contact"] = touching / steps;
   state.counters["sensor_fz_N"] = arm.sensor_wrench_e()[2];
-  state.counters["tip_above_mm"] = 1e3 * (arm.fMt()[2][3] - (tip[2] - 0.002));
+  state.counters["tip_above_mm"] = 1e3 * (arm.fMt()[2][3] - top_z);
   state.counters["sim_s_per_cpu_s"] =
       benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
 }
+
+void BM_DynamicWamPressingPlane(benchmark::State& state) {
+  DynamicWorld world;
+  DynamicArm arm(world, barrett_wam_dynamics(), wam_pose());
+  arm.attach_tool(pen_tool());
+  // The plane 2 mm below the pen's tip, level.
+  const vpTranslationVector tip = arm.fMt().getTranslationVector();
+  world.add_plane("table", vpHomogeneousMatrix(tip[0], tip[1], tip[2] - 0.002, 0, 0, 0), 1, 1);
+  time_press(state, world, arm, tip[2] - 0.002);
+}
 BENCHMARK(BM_DynamicWamPressingPlane)->Unit(benchmark::kMillisecond);
+
+// The same press on a level cylinder (radius 6 cm, its axis along x_f), its top line 2 mm
+// below the pen's tip.
+void BM_DynamicWamPressingCylinder(benchmark::State& state) {
+  DynamicWorld world;
+  DynamicArm arm(world, barrett_wam_dynamics(), wam_pose());
+  arm.attach_tool(pen_tool());
+  const vpTranslationVector tip = arm.fMt().getTranslationVector();
+  const double r = 0.06;
+  world.add_cylinder(
+      "bottle", vpHomogeneousMatrix(tip[0], tip[1], tip[2] - 0.002 - r, 0, M_PI / 2, 0), r, 0.3);
+  time_press(state, world, arm, tip[2] - 0.002);
+}
+BENCHMARK(BM_DynamicWamPressingCylinder)->Unit(benchmark::kMillisecond);
 
 void BM_DynamicWamInFreeSpace(benchmark::State& state) {
   DynamicArm arm(barrett_wam_dynamics(), {}, wam_pose());
