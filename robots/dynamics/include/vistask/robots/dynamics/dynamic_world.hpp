@@ -63,8 +63,9 @@ struct DrawerParams {
 //! A jar lid on a revolute joint about the z axis of its frame l: it holds until the
 //! torque about the axis passes `breakaway_torque`, turns against that Coulomb friction,
 //! and comes loose (its friction falls to `loose_friction`) once turned by `loose_angle`
-//! in the opening (positive) direction. The lid is a box (FCL's contacts on cylinders are
-//! not reliable) of `size`.
+//! in the opening (positive) direction. The lid is a box of `size`: a gripper's box fingers
+//! on a cylinder would meet FCL's general convex test, which is not checked (a sphere on a
+//! cylinder is exact, add_cylinder).
 struct JarLidParams {
   vpHomogeneousMatrix fMl;
   vpTranslationVector size{0.08, 0.08, 0.02};
