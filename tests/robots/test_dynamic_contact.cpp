@@ -54,8 +54,9 @@ const vpColVector kWamPose = column({0.2, 0.6, -0.1, 1.7, 0.1, 0.7, 0.0});
 
 // The surface put in front of the pen's tip, `gap` [m] beyond it along the pen's axis z_t.
 // A cylinder (radius 6 cm, 30 cm long, its axis along the pen's x_t) is met square on its
-// top line, or aside, 0.3 rad round its axis from there.
-enum class Surface { Plane, TiltedPlane, Ball, Cylinder, CylinderAside };
+// top line, or aside, 0.3 rad round its axis from there; or on its flat cap, its axis the
+// pen's.
+enum class Surface { Plane, TiltedPlane, Ball, Cylinder, CylinderAside, CylinderCap };
 
 constexpr double kCylinderRadius = 0.06;
 constexpr double kCylinderLength = 0.3;
@@ -112,6 +113,14 @@ vpTranslationVector add_surface_ahead(DynamicWorld& world, const vpHomogeneousMa
       // The outward normal there: x_c turned by phi about z_c.
       const vpRotationMatrix fRc = fMc.getRotationMatrix();
       return fRc * vpTranslationVector(std::cos(phi), std::sin(phi), 0.0);
+    }
+    case Surface::CylinderCap: {
+      // Its axis z_c against the pen's z_t (turned by pi about x_t), its cap z_c = L/2 `gap`
+      // beyond the tip.
+      const vpHomogeneousMatrix fMc =
+          fMt * vpHomogeneousMatrix(0, 0, gap + 0.5 * kCylinderLength, M_PI, 0, 0);
+      world.add_cylinder("cylinder", fMc, kCylinderRadius, kCylinderLength);
+      return z * -1.0;
     }
   }
   return {};
@@ -323,7 +332,8 @@ TEST_P(PressOnSurface, FourNewtonsAlongTheNormalReadFourOnTheSensorAfterHalfASec
 
 INSTANTIATE_TEST_SUITE_P(Surfaces, PressOnSurface,
                          ::testing::Values(Surface::Plane, Surface::TiltedPlane, Surface::Ball,
-                                           Surface::Cylinder, Surface::CylinderAside));
+                                           Surface::Cylinder, Surface::CylinderAside,
+                                           Surface::CylinderCap));
 
 TEST(Contact, OnABallTheContactLiesOnTheSphereAndItsNormalIsRadial) {
   // The ball of add_surface_ahead: radius 0.08 m, centred on the pen's axis.
@@ -407,11 +417,13 @@ TEST(Contact, APenetrationBeyondTheBoundIsReported) {
 }
 
 TEST(Contact, TheSamePressGivesTheSameTrajectoryBitForBit) {
-  const Press a = press(Surface::TiltedPlane, 4.0, 0.3), b = press(Surface::TiltedPlane, 4.0, 0.3);
-  ASSERT_EQ(a.q.size(), b.q.size());
-  for (std::size_t k = 0; k < a.q.size(); ++k)
-    for (unsigned j = 0; j < a.q[k].size(); ++j) ASSERT_EQ(a.q[k][j], b.q[k][j]) << k;
-  for (unsigned i = 0; i < 6; ++i) EXPECT_EQ(a.sensor_e[i], b.sensor_e[i]);
+  for (Surface kind : {Surface::TiltedPlane, Surface::CylinderAside}) {
+    const Press a = press(kind, 4.0, 0.3), b = press(kind, 4.0, 0.3);
+    ASSERT_EQ(a.q.size(), b.q.size());
+    for (std::size_t k = 0; k < a.q.size(); ++k)
+      for (unsigned j = 0; j < a.q[k].size(); ++j) ASSERT_EQ(a.q[k][j], b.q[k][j]) << k;
+    for (unsigned i = 0; i < 6; ++i) EXPECT_EQ(a.sensor_e[i], b.sensor_e[i]);
+  }
 }
 
 TEST(Contact, TheSensorCallableGivesTheReadingInTheCommandedFrame) {
