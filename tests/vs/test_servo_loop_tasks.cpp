@@ -172,6 +172,50 @@ TEST(Admittance, AWrenchDrivesTheDirectionVisionLeavesFree) {
   EXPECT_GT(std::abs(before.qdot[4]), 1e-3);
 }
 
+TEST(Admittance, AStagesAppliedWrenchDrivesTheAdmittanceWithTheMeasuredOne) {
+  // The stage pushes with 3 N along x while the sensor measures 1 N back (a contact's
+  // friction): the admittance is driven by 3 - 1 = 2 N, at 2 / 40 = 0.05 m/s.
+  CameraFixture f{vpHomogeneousMatrix(0, 0, 0, vpMath::rad(2), 0, 0)};
+  vs::ServoParams p = f.params();
+  p.mode = vs::CommandMode::Admittance;
+  p.wrench = [](vpColVector& w) {
+    w = vpColVector(6, 0.0);
+    w[0] = -1.0;
+    return true;
+  };
+  vs::ServoLoop loop(f.robot, f.observe(), p);
+  vs::Stage stage("push",
+                  vs::test::square_task(f.cdMo).only(tasks::DofSelection::only({1, 2, 3, 4, 5})),
+                  1e-9, 100);
+  stage.settings.applied_wrench = vpColVector({3.0, 0, 0, 0, 0, 0});
+  EXPECT_EQ(loop.run(stage).status, ServoStatus::IterationLimit);
+  const vs::TraceRow& before = loop.trace().rows()[loop.trace().size() - 2];
+  EXPECT_NEAR(before.qdot[0], 0.05, 1e-3);
+  // Without it, the same loop yields to the measured wrench: it backs off at -1 / 40.
+  stage.settings.applied_wrench.reset();
+  EXPECT_EQ(loop.run(stage).status, ServoStatus::IterationLimit);
+  EXPECT_NEAR(loop.trace().rows()[loop.trace().size() - 2].qdot[0], -0.025, 1e-3);
+}
+
+TEST(Admittance, AnAppliedWrenchOutsideTheAdmittanceModeStopsAndABadOneIsNamed) {
+  CameraFixture f;
+  vs::ServoLoop loop(f.robot, f.observe(), f.params());
+  vs::Stage stage("push", vs::test::square_task(f.cdMo), 0.3, 100);
+  stage.settings.applied_wrench = vpColVector({0, 0, 4.0, 0, 0, 0});
+  const vs::StageResult r = loop.run(stage);
+  EXPECT_EQ(r.status, ServoStatus::RobotError);
+  EXPECT_NE(r.reason.find("CommandMode::Admittance"), std::string::npos) << r.reason;
+  stage.settings.applied_wrench = vpColVector(3, 0.0);
+  EXPECT_THROW(stage.validate(), vistask::Error);
+  stage.settings.applied_wrench = vpColVector({0, 0, NAN, 0, 0, 0});
+  try {
+    stage.validate();
+    FAIL() << "no throw";
+  } catch (const vistask::Error& e) {
+    EXPECT_NE(std::string(e.what()).find("applied_wrench[2]"), std::string::npos) << e.what();
+  }
+}
+
 TEST(Admittance, ANanWrenchStopsTheRobotInTheSameCycle) {
   CameraFixture f;
   vs::ServoParams p = f.params();
@@ -260,6 +304,27 @@ TEST(StageLogic, ATimeLimitCountsTheStagesLoopTime) {
   // 16 exploratory moves and the steps, 0.04 s each, until 1 s had passed.
   EXPECT_GE(loop.time(), 1.0);
   EXPECT_LT(loop.time(), 1.0 + 2 * 0.04);
+}
+
+TEST(StageLogic, AHoldStageKeepsItsTaskPastConvergenceUntilItsLimit) {
+  ArmFixture f;
+  vs::ServoLoop loop(f.arm, f.observe(), vs::ServoParams{});
+  vs::Stage stage("hold", tasks::point_to_target("tip", f.goal()), 0.1, 1000);
+  stage.hold = true;
+  stage.max_time = 6.0;
+  const vs::StageResult r = loop.run(stage);
+  EXPECT_EQ(r.exit, vs::StageExit::TimeLimit) << r.reason;
+  // Within tolerance long before the end, and still held there at the end.
+  std::size_t within = 0;
+  for (const vs::TraceRow& row : loop.trace().rows())
+    if (row.rms_px < 0.1) ++within;
+  EXPECT_GT(within, 50u);
+  EXPECT_LT(r.rms_px, 0.1);
+  // One without a way to end but its iteration budget is refused.
+  stage.max_time.reset();
+  EXPECT_THROW(stage.validate(), vistask::Error);
+  stage.exit_events = {"done"};
+  EXPECT_NO_THROW(stage.validate());
 }
 
 TEST(StageLogic, PerStageSettingsOverrideTheLoopsGainAndSource) {

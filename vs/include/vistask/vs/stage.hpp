@@ -11,6 +11,8 @@
 #include <string>
 #include <vector>
 
+#include <visp3/core/vpColVector.h>
+
 #include <vistask/tasks/task.hpp>
 #include <vistask/vs/step_summary.hpp>
 
@@ -30,6 +32,14 @@ struct StageSettings {
   std::optional<double> gain;
   //! Where the Jacobian comes from.
   std::optional<JacobianSource> source;
+  //! CommandMode::Admittance: the wrench w_d (fx, fy, fz, tx, ty, tz) [N, N m] that the
+  //! commanded frame applies to what it touches, in that frame, for the stage's duration:
+  //! the admittance is driven by the measured wrench plus w_d, M a + D v + K x = w + w_d.
+  //! Free, the frame moves along w_d at |w_d| / D; against a drawer's friction it slides
+  //! at (|w_d| - F_c) / (D + b); blocked (an end stop, a surface) it presses with w_d, which
+  //! the sensor then reads back as -w_d. A stage that sets it on a loop in another mode is
+  //! stopped (RobotError): no other mode could apply it.
+  std::optional<vpColVector> applied_wrench;
 };
 
 struct Stage {
@@ -57,6 +67,11 @@ struct Stage {
   //! Levels that must be within tolerance for convergence (the first by default: lower
   //! levels act in its null-space and may be left unsatisfied).
   std::size_t converge_levels{1};
+  //! True: reaching the tolerances does not end the stage, which keeps holding its task
+  //! (while an applied wrench pulls, or a target moves) until an event, a limit or a guard
+  //! ends it. Such a stage needs one of max_time, guards or exit_events besides
+  //! max_iterations.
+  bool hold{false};
   //! Time allowed [s] (TimeLimit); unset means none.
   std::optional<double> max_time;
   //! User exit conditions, checked after every step in order; the first that holds ends
