@@ -63,8 +63,9 @@ struct DrawerParams {
 //! A jar lid on a revolute joint about the z axis of its frame l: it holds until the
 //! torque about the axis passes `breakaway_torque`, turns against that Coulomb friction,
 //! and comes loose (its friction falls to `loose_friction`) once turned by `loose_angle`
-//! in the opening (positive) direction. The lid is a box (FCL's contacts on cylinders are
-//! not reliable) of `size`.
+//! in the opening (positive) direction. The lid is a box of `size`: a gripper's box fingers
+//! on a cylinder would meet FCL's general convex test, which is not checked (a sphere on a
+//! cylinder is exact, add_cylinder).
 struct JarLidParams {
   vpHomogeneousMatrix fMl;
   vpTranslationVector size{0.08, 0.08, 0.02};
@@ -107,6 +108,12 @@ class DynamicWorld {
   //! A fixed ball of `radius` [m] centred at centre_f.
   void add_ball(const std::string& name, const vpTranslationVector& centre_f, double radius,
                 double friction = 0.5);
+  //! A fixed cylinder of `radius` and `length` [m] with flat caps, its axis z_c, centred at
+  //! the origin of its frame c (fMc its pose). Its contacts are FCL's exact sphere-cylinder
+  //! ones (point, radial normal, depth). Throws vistask::Error naming the bad value (radius
+  //! and length > 0, fMc a pose, friction >= 0, the name taken).
+  void add_cylinder(const std::string& name, const vpHomogeneousMatrix& fMc, double radius,
+                    double length, double friction = 0.5);
   //! The names of the surfaces, in the order they were added.
   std::vector<std::string> surfaces() const;
 
