@@ -11,6 +11,8 @@
 
 #include <gtest/gtest.h>
 
+#include "../robots/gripper_rig.hpp"
+
 #include <vistask/interfaces/display/compliant_tasks.hpp>
 #include <vistask/robots/arms/arm_models.hpp>
 #include <vistask/robots/arms/dh_kinematics.hpp>
@@ -25,39 +27,11 @@ using namespace vistask;
 
 namespace {
 
-// The WAM with the two-finger gripper pointing down behind its joint-velocity drive, the
-// tool point (between the fingers) the commanded frame c. The fingers close along x_e.
-struct GripperRig {
-  std::shared_ptr<robots::DynamicJointDrive> drive;
-  robots::SimulatedArm robot{std::make_shared<const robots::DhKinematics>(robots::barrett_wam()),
-                             vpHomogeneousMatrix(), 0.04};
-  robots::DynamicWorld world;
-  robots::DynamicArm& arm;
-
-  explicit GripperRig(robots::InnerLoopParams loop = {})
-      : drive(std::make_shared<robots::DynamicJointDrive>(robots::barrett_wam_dynamics(), loop)),
-        world(drive->arm().world()),
-        arm(drive->arm()) {
-    arm.attach_tool(robots::two_finger_gripper());
-    robot.set_joint_drive(drive);
-    vpColVector q0(7, 0.0);
-    q0[1] = 0.5, q0[3] = 1.8, q0[5] = 0.8;
-    robot.setPosition(vpRobot::JOINT_STATE, q0);
-    robot.setRobotState(vpRobot::STATE_VELOCITY_CONTROL);
+// The WAM with the two-finger gripper pointing down (gripper_rig.hpp), the tool point
+// (between the fingers) the commanded frame c. The fingers close along x_e.
+struct CompliantRig : robots::test::GripperRig {
+  explicit CompliantRig(robots::InnerLoopParams loop = {}) : GripperRig(loop) {
     robot.set_eMc(arm.tool().eMt);
-  }
-
-  // Servo periods of 40 ms at rest.
-  void hold(double seconds) {
-    for (int k = 0; k < static_cast<int>(std::lround(seconds / 0.04)); ++k)
-      robot.setVelocity(vpRobot::JOINT_STATE, vpColVector(7, 0.0));
-  }
-
-  // Closes the gripper on what lies between the fingers.
-  void grasp() {
-    hold(0.2);
-    arm.set_gripper_opening(0.0);
-    hold(0.4);
   }
 
   // A direction of f in the tool frame c.
@@ -102,7 +76,7 @@ struct GripperRig {
 
 // A drawer whose handle lies between the open fingers: it opens along x_e's horizontal
 // direction, towards the robot's base, so the fingers pinch the handle bar front and back.
-robots::DrawerParams drawer_at_the_fingers(const GripperRig& rig) {
+robots::DrawerParams drawer_at_the_fingers(const CompliantRig& rig) {
   robots::DrawerParams drawer;
   const vpHomogeneousMatrix fMt = rig.arm.fMt();
   const vpTranslationVector t = fMt.getTranslationVector();
@@ -125,7 +99,7 @@ robots::DrawerParams drawer_at_the_fingers(const GripperRig& rig) {
 }  // namespace
 
 TEST(DrawerPull, TheAdmittanceOpensTheDrawerToItsEndStopAndTheSensorReadsItsFriction) {
-  GripperRig rig;
+  CompliantRig rig;
   const robots::DrawerParams drawer = drawer_at_the_fingers(rig);
   rig.world.add_drawer("drawer", drawer);
   rig.grasp();
@@ -151,7 +125,7 @@ TEST(DrawerPull, TheAdmittanceOpensTheDrawerToItsEndStopAndTheSensorReadsItsFric
   // The sensor along the axis while the drawer slides, against the model's friction at the
   // drawer's own speed: F_c + b v (the drawer's inertia adds m a, small once steady).
   struct Watch final : vs::Observer {
-    GripperRig* rig{nullptr};
+    CompliantRig* rig{nullptr};
     robots::DrawerParams drawer;
     std::function<double()> held_back;
     double worst_rel{0.0}, mean_read{0.0}, mean_model{0.0};
@@ -207,7 +181,7 @@ TEST(LidTurn, TheWristTurnsTheLidOnlyPastItsBreakawayTorqueAndTheSensorReadsItsF
   robots::InnerLoopParams loop;
   loop.min_stiffness = vpColVector({900.0, 2500.0, 600.0, 500.0, 50.0, 50.0, 8.0});
   loop.max_lead = 0.3;
-  GripperRig rig(loop);
+  CompliantRig rig(loop);
   const vs::ServoParams p = rig.loop_params();
   vs::ServoLoop servo(rig.robot, rig.observe(), p);
   // Facing the lid first (thesis §5.2.1.5, "the robot's end-effector is aligned facing the

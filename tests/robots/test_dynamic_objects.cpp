@@ -15,6 +15,8 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include "gripper_rig.hpp"
+
 #include <vistask/core/error.hpp>
 #include <vistask/robots/arms/arm_models.hpp>
 #include <vistask/robots/arms/simulated_arm.hpp>
@@ -125,33 +127,10 @@ TEST(SceneObjects, BadParametersAndNamesAreNamed) {
 
 namespace {
 
-// The WAM with the gripper behind its vpRobot joint-velocity drive, pointing down, a 0.3 kg
-// box of 5 x 5 x 6 cm between its open fingers, on a table.
-struct GraspRig {
-  std::shared_ptr<DynamicJointDrive> drive =
-      std::make_shared<DynamicJointDrive>(barrett_wam_dynamics());
-  SimulatedArm robot{std::make_shared<const DhKinematics>(barrett_wam()), vpHomogeneousMatrix(),
-                     0.04};
-  DynamicWorld world = drive->arm().world();
-  DynamicArm& arm = drive->arm();
-
-  GraspRig() {
-    arm.attach_tool(two_finger_gripper());
-    robot.set_joint_drive(drive);
-    vpColVector q0(7, 0.0);
-    q0[1] = 0.5, q0[3] = 1.8, q0[5] = 0.8;
-    robot.setPosition(vpRobot::JOINT_STATE, q0);
-    robot.setRobotState(vpRobot::STATE_VELOCITY_CONTROL);
-    const vpTranslationVector t = arm.fMt().getTranslationVector();
-    world.add_plane("table", vpHomogeneousMatrix(t[0], t[1], t[2] - 0.03, 0, 0, 0), 0.5, 0.5);
-    world.add_box("box", 0.3, {0.05, 0.05, 0.06}, vpHomogeneousMatrix(t[0], t[1], t[2], 0, 0, 0));
-  }
-
-  // Servo periods of 40 ms with a joint velocity command.
-  void hold(double seconds, const vpColVector& qdot = vpColVector(7, 0.0)) {
-    for (int k = 0; k < static_cast<int>(std::lround(seconds / 0.04)); ++k)
-      robot.setVelocity(vpRobot::JOINT_STATE, qdot);
-  }
+// The WAM and its gripper over a table, a 0.3 kg box of 5 x 5 x 6 cm between the open
+// fingers (gripper_rig.hpp).
+struct GraspRig : test::GripperRig {
+  GraspRig() { add_table_and_box(); }
 };
 
 }  // namespace

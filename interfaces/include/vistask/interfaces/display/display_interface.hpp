@@ -5,18 +5,18 @@
 //! the grasp cursor, reachability and the compliant controllers plug in through
 //! DisplayHooks; the perception of each frame through SceneFrame.
 //!
-//! States are named "<mode>/<state>" (mode.hpp gives the prefixes). In every mode:
-//!   <m>/idle      (waiting)  the objects are shown; the mode's selection input starts
-//!   <m>/cursor    (waiting)  the grasp cursor around the target: hover shows the
+//! States are named "m/state", m the mode (mode.hpp gives the prefixes). In every mode:
+//!   m/idle      (waiting)  the objects are shown; the mode's selection input starts
+//!   m/cursor    (waiting)  the grasp cursor around the target: hover shows the
 //!                            reachability dot, a click on a cursor point (or confirm on the
 //!                            hovered one) commits, refused when it is unreachable
-//!   <m>/move      (moving)   the hand to the next waypoint of the trajectory
-//!   <m>/advance   (choice)   the next waypoint, a pause (step-through), or reached
-//!   <m>/paused    (waiting)  step-through: confirm or a joystick step moves one more
-//!   <m>/reached   (waiting)  at the pre-grasp: the user finishes by teleoperation, or
+//!   m/move      (moving)   the hand to the next waypoint of the trajectory
+//!   m/advance   (choice)   the next waypoint, a pause (step-through), or reached
+//!   m/paused    (waiting)  step-through: confirm or a joystick step moves one more
+//!   m/reached   (waiting)  at the pre-grasp: the user finishes by teleoperation, or
 //!                            confirm (or a joystick step, for a single-trigger user) runs
 //!                            the finish stage (DisplayHooks::finish)
-//!   <m>/finish    (moving)   then back to <m>/idle
+//!   m/finish    (moving)   then back to m/idle
 //! 1D list:   list/idle -step-> list/browse (waiting, dwell): a step highlights the next
 //!            object (left to right in the image), then the mode label; a dwell of
 //!            list_dwell or confirm selects the highlighted item (the label: the next mode).
@@ -39,7 +39,7 @@
 //!            (repeated until the lid is loose); cancel in active stops it there.
 //!
 //! Cancel, from every state but idle, ends the running stage in the same step (zero
-//! velocity) and drops the selection: <m>/idle (compliant/active: compliant/adjust). A
+//! velocity) and drops the selection: m/idle (compliant/active: compliant/adjust). A
 //! failed or unfinished stage does the same with a status. A mode cycle (ModeCycle, or a
 //! click on the mode label) is taken only where the arm is still and nothing is committed
 //! (idle, browse, cursor, choose states): the arm never changes what it does because the
