@@ -439,26 +439,34 @@ SelectionTarget object_target(Mode m, const SceneFrame& scene, std::size_t index
 
 }  // namespace
 
-std::string DisplayInterface::snap_click() {
+// The current event's click on the scene view, lifted through the registered depth into
+// click_; false, with the status set, without a scene, for a click in another view, or
+// for one with no 3D point.
+bool DisplayInterface::lift_scene_click() {
   if (!scene_) {
     set_status(DisplayStatus::NoScene);
-    return "refused";
+    return false;
   }
   if (!event_ || event_->view != kSceneView) {
     set_status(DisplayStatus::OtherView);
-    return "refused";
+    return false;
   }
-  const ClickPoint c = lift_click(scene_->cloud, event_->pixel, params_.click);
-  click_ = c;
-  if (c.status == ClickStatus::OutsideImage) {
+  click_ = lift_click(scene_->cloud, event_->pixel, params_.click);
+  if (click_->status == ClickStatus::OutsideImage) {
     set_status(DisplayStatus::OutsideImage);
-    return "refused";
+    return false;
   }
-  if (c.status == ClickStatus::NoDepth) {
+  if (click_->status == ClickStatus::NoDepth) {
     set_status(DisplayStatus::NoDepth,
                "none within " + format_value(params_.click.search_radius_px) + " px");
-    return "refused";
+    return false;
   }
+  return true;
+}
+
+std::string DisplayInterface::snap_click() {
+  if (!lift_scene_click()) return "refused";
+  const ClickPoint& c = *click_;
   if (scene_->objects.empty()) {
     set_status(DisplayStatus::NoObjects);
     return "refused";
@@ -482,21 +490,8 @@ std::string DisplayInterface::snap_click() {
 }
 
 std::string DisplayInterface::lift_general(Mode m) {
-  if (!scene_) {
-    set_status(DisplayStatus::NoScene);
-    return "refused";
-  }
-  if (!event_ || event_->view != kSceneView) {
-    set_status(DisplayStatus::OtherView);
-    return "refused";
-  }
-  const ClickPoint c = lift_click(scene_->cloud, event_->pixel, params_.click);
-  click_ = c;
-  if (c.status != ClickStatus::Ok) {
-    set_status(c.status == ClickStatus::OutsideImage ? DisplayStatus::OutsideImage
-                                                     : DisplayStatus::NoDepth);
-    return "refused";
-  }
+  if (!lift_scene_click()) return "refused";
+  const ClickPoint& c = *click_;
   if (!scene_->plane) {
     set_status(DisplayStatus::NoPlane);
     return "refused";
@@ -518,21 +513,8 @@ std::string DisplayInterface::lift_general(Mode m) {
 }
 
 std::string DisplayInterface::snap_surface() {
-  if (!scene_) {
-    set_status(DisplayStatus::NoScene);
-    return "refused";
-  }
-  if (!event_ || event_->view != kSceneView) {
-    set_status(DisplayStatus::OtherView);
-    return "refused";
-  }
-  const ClickPoint c = lift_click(scene_->cloud, event_->pixel, params_.click);
-  click_ = c;
-  if (c.status != ClickStatus::Ok) {
-    set_status(c.status == ClickStatus::OutsideImage ? DisplayStatus::OutsideImage
-                                                     : DisplayStatus::NoDepth);
-    return "refused";
-  }
+  if (!lift_scene_click()) return "refused";
+  const ClickPoint& c = *click_;
   std::optional<vpTranslationVector> n_k;
   if (hooks_.surface_normal) {
     try {

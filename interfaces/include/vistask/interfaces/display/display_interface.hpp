@@ -288,6 +288,7 @@ class DisplayInterface {
   std::optional<std::size_t> cursor_point_at(const vpImagePoint& pixel) const;
   //! Choices: each returns the trigger to take.
   std::string snap_click();
+  bool lift_scene_click();
   std::string lift_general(Mode m);
   std::string snap_surface();
   std::string commit(std::optional<std::size_t> approach);
