@@ -13,6 +13,8 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include "../support/error_of.hpp"
+
 #include <vistask/core/error.hpp>
 #include <vistask/robots/arms/arm_models.hpp>
 #include <vistask/robots/arms/simulated_arm.hpp>
@@ -26,14 +28,7 @@ using vistask::robots::testing::random_q;
 
 namespace {
 
-std::string error_of(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const vistask::Error& e) {
-    return e.what();
-  }
-  return "(no vistask::Error)";
-}
+using vistask::test::error_of;
 
 struct Case {
   const char* name;

@@ -18,6 +18,8 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include "../support/error_of.hpp"
+
 #include <visp3/core/vpRotationMatrix.h>
 #include <visp3/core/vpThetaUVector.h>
 
@@ -28,14 +30,7 @@ using ::testing::HasSubstr;
 
 namespace {
 
-std::string error_of(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const vistask::Error& e) {
-    return e.what();
-  }
-  return "(no vistask::Error)";
-}
+using vistask::test::error_of;
 
 vpColVector column(std::initializer_list<double> values) {
   vpColVector v(static_cast<unsigned>(values.size()));

@@ -16,6 +16,8 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include "../support/error_of.hpp"
+
 #include "gripper_rig.hpp"
 
 #include <vistask/core/error.hpp>
@@ -34,14 +36,7 @@ using ::testing::HasSubstr;
 
 namespace {
 
-std::string error_of(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const vistask::Error& e) {
-    return e.what();
-  }
-  return "(no vistask::Error)";
-}
+using vistask::test::error_of;
 
 // Steps a world without an arm for `seconds`, applying `wrench` before each step.
 void run(DynamicWorld& world, double seconds, const std::function<void()>& wrench) {
@@ -279,7 +274,7 @@ namespace {
 
 // The WAM and its gripper over a table, a 0.3 kg box of 5 x 5 x 6 cm between the open
 // fingers (gripper_rig.hpp).
-struct GraspRig : test::GripperRig {
+struct GraspRig : robots::test::GripperRig {
   GraspRig() { add_table_and_box(); }
 };
 

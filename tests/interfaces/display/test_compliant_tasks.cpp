@@ -5,6 +5,8 @@
 
 #include <gtest/gtest.h>
 
+#include "../../support/error_of.hpp"
+
 #include <cmath>
 #include <functional>
 #include <string>
@@ -20,14 +22,7 @@ using vistask::interfaces::display::CompliantParams;
 using vistask::interfaces::display::pull_stage;
 using vistask::interfaces::display::rotate_stage;
 
-std::string error_of(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const vistask::Error& e) {
-    return e.what();
-  }
-  return "(no vistask::Error)";
-}
+using vistask::test::error_of;
 
 TEST(CompliantAdmittance, YieldsFreelyAlongItsDirectionOnlyAndEveryStepIsStable) {
   const vpColVector d{0.0, 0.6, 0.8};
