@@ -1,9 +1,11 @@
 #pragma once
 // The WAM with the two-finger gripper behind its vpRobot joint-velocity drive (a
 // DynamicJointDrive at 1 kHz under 25 Hz servo periods), pointing down over the floor of
-// its workspace: the rig of the grasp, scene-view and compliance tests.
+// its workspace: the rig of the grasp, scene-view and compliance tests; and a world stepped
+// without an arm.
 
 #include <cmath>
+#include <functional>
 #include <memory>
 
 #include <vistask/robots/arms/arm_models.hpp>
@@ -14,6 +16,15 @@
 #include <vistask/robots/dynamics/tool_model.hpp>
 
 namespace vistask::robots::test {
+
+// Steps a world without an arm for `seconds`, applying `wrench` before each step.
+inline void run(DynamicWorld& world, double seconds, const std::function<void()>& wrench) {
+  const int steps = static_cast<int>(std::lround(seconds / world.params().time_step));
+  for (int k = 0; k < steps; ++k) {
+    wrench();
+    world.step();
+  }
+}
 
 struct GripperRig {
   std::shared_ptr<DynamicJointDrive> drive;

@@ -38,14 +38,7 @@ namespace {
 
 using vistask::test::error_of;
 
-// Steps a world without an arm for `seconds`, applying `wrench` before each step.
-void run(DynamicWorld& world, double seconds, const std::function<void()>& wrench) {
-  const int steps = static_cast<int>(std::lround(seconds / world.params().time_step));
-  for (int k = 0; k < steps; ++k) {
-    wrench();
-    world.step();
-  }
-}
+using robots::test::run;
 
 // An RGB-D sensor with exact depth (no noise, no quantisation, no missing data).
 RgbdSensor exact_sensor() {
