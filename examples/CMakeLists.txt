@@ -39,4 +39,4 @@ add_executable(pointing_study studies/pointing_study.cpp)
 target_link_libraries(pointing_study PRIVATE vistask_example_support CLI11::CLI11 vistask_warnings)
 vistask_add_example(09_pizza)
 # 10: a scripted session of the display-based selection interface (thesis ch. 5).
-vistask_add_example(10_display_selection)
+vistask_add_example(10_display_pick)

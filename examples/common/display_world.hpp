@@ -5,9 +5,11 @@
 //! segmented from the rendered cloud (the scene camera's view), and the simulated WAM
 //! servoed by Broyden UVS in the stereo eye-to-hand rig. The interface's seams are wired to
 //! it: the reaching stages are the pointing interface's hand-vertical pre-grasp stages
-//! (RobotActions), and reachability is the arm's inverse kinematics within its joint
-//! limits. The grasp cursor is a plain one here (a top point above the object, side points
-//! beside it); the geometry of the thesis's ring is the grasp cursor's own.
+//! (RobotActions), which bring the hand's grasp point to an approach's position with the
+//! hand held vertical as at home; reachability is the arm's inverse kinematics, within its
+//! joint limits, of that pose (the hand vertical, its grasp point at the approach), the one
+//! the stages will take. The approaches' own orientations (ApproachPoint::wMe) are not
+//! servoed by these stages.
 
 #include <cmath>
 #include <memory>
@@ -30,11 +32,14 @@ namespace vistask::examples {
 
 namespace display = interfaces::display;
 
-//! A frame of the scene's sensor with the objects and the plane segmented from it.
+//! A frame of the scene's sensor with the objects and the plane segmented from it; its
+//! colour image (what the user sees) in `colour` when given.
 inline display::SceneFrame scene_frame(const robots::PointingScene& scene,
-                                       const robots::RgbdScene& world) {
+                                       const robots::RgbdScene& world,
+                                       vpImage<vpRGBa>* colour = nullptr) {
   robots::RgbdSensor sensor;
   const robots::RgbdFrame f = sensor.render(world, scene.wMk);
+  if (colour) *colour = f.colour;
   display::SceneFrame frame;
   frame.cloud = perception::cloud_from_depth(f.depth, f.colour, f.intrinsics);
   frame.wMk = scene.wMk;
@@ -57,13 +62,9 @@ struct DisplayWorld {
   vs::ServoLoop loop;
   interfaces::pointing::RobotActions actions;
   display::SceneFrame frame;
+  //! The scene view's colour image of `frame`.
+  vpImage<vpRGBa> image;
   std::unique_ptr<display::DisplayInterface> ui;
-  //! The side points of the plain cursor are this far from the target [m], the top point
-  //! this far above the object's top.
-  double side{0.12};
-  double above{0.10};
-  //! An extra cursor point far out of the arm's reach, when set.
-  bool add_unreachable{false};
 
   static robots::PointingScene make_scene(unsigned seed) {
     robots::PointingSceneParams p;
@@ -95,10 +96,10 @@ struct DisplayWorld {
             params),
         actions(make_actions(scene)) {
     arm.setPosition(vpRobot::JOINT_STATE, scene.q_home);
-    frame = scene_frame(scene, solids);
+    frame = scene_frame(scene, solids, &image);
     display::DisplayHooks h = std::move(extra);
-    h.cursor = [this](const display::SelectionTarget& t) { return cursor(t); };
-    h.reachable = [this](const display::ApproachPoint& a) { return reachable(a); };
+    if (!h.reachable)
+      h.reachable = [this](const display::ApproachPoint& a) { return reachable(a); };
     h.hand_w = [this] { return hand_w(); };
     h.move_to = [this](const display::Waypoint& w) { return to_point(w.p_w); };
     if (!h.finish)
@@ -110,23 +111,6 @@ struct DisplayWorld {
     ui->start();
   }
 
-  //! The plain cursor: top above the object (or the point), right (-y_w) and front (-x_w,
-  //! the robot's side) beside it.
-  std::vector<display::ApproachPoint> cursor(const display::SelectionTarget& t) const {
-    const double top = t.object_k ? 0.5 * t.object_k->extents[2] : 0.0;
-    std::vector<display::ApproachPoint> out;
-    out.push_back({display::Approach::Right, t.point_w + vpTranslationVector(0, -side, 0),
-                   vpTranslationVector(0, 1, 0)});
-    out.push_back(
-        {display::Approach::Top, t.point_w + t.normal_w * (top + above), t.normal_w * -1.0});
-    out.push_back({display::Approach::Front, t.point_w + vpTranslationVector(-side, 0, 0),
-                   vpTranslationVector(1, 0, 0)});
-    if (add_unreachable)
-      out.push_back({display::Approach::Front, t.point_w + vpTranslationVector(2.5, 0, 0),
-                     vpTranslationVector(-1, 0, 0)});
-    return out;
-  }
-
   //! The hand as the stages hold it (vertical, as at home) with its grasp point at p_w.
   vpHomogeneousMatrix hand_pose(const vpTranslationVector& p_w) const {
     vpHomogeneousMatrix wMe = arm.kinematics().fMe(scene.q_home);
@@ -134,11 +118,13 @@ struct DisplayWorld {
     wMe.insert(wMe.getTranslationVector() + (p_w - now));
     return wMe;
   }
-  display::Reachability reachable(const display::ApproachPoint& a) const {
+  display::Reach reachable(const display::ApproachPoint& a) const {
     return robots::solve_ik(arm.kinematics(), hand_pose(a.p_w), scene.q_home)
-               ? display::Reachability::Reachable
-               : display::Reachability::Unreachable;
+               ? display::Reach::Reachable
+               : display::Reach::Unreachable;
   }
+  //! The index of an approach in the interface's cursor (it must have one).
+  std::size_t approach(display::Approach a) const { return ui->approach_index(a).value(); }
   vpTranslationVector hand_w() const { return scene.hand_point_w("grasp_point", arm.wMe()); }
   //! The pre-grasp stage of the pointing interface with its grasp point at p_w.
   vs::Stage to_point(const vpTranslationVector& p_w) const {
@@ -146,6 +132,12 @@ struct DisplayWorld {
     c.top_w = p_w - vpTranslationVector(0, 0, actions.params().approach_height);
     c.centroid_w = c.top_w;
     return actions.pre_grasp(c);
+  }
+
+  //! A new frame of the sensor (after objects moved), given to the interface.
+  bool refresh() {
+    frame = scene_frame(scene, solids, &image);
+    return ui->update_scene(frame);
   }
 
   vpColVector q() {

@@ -72,24 +72,27 @@ vistask_add_test(test_dynamics_integration
   SOURCES test_dynamic_hexagon_grasp.cpp test_dynamic_compliance.cpp
   LIBS vistask_test_support vistask::dynamics vistask::interfaces)
 
-# Example 10: the display interface's built-in scripted session (1D list, then 2D click):
-# both commits reached within 1 cm; its event file written, run again from the file; a
-# malformed event file refused with exit 1 and one line naming the file and line.
-if(TARGET 10_display_selection)
-  add_test(NAME example_10_display_selection
-           COMMAND 10_display_selection --write-events ${CMAKE_CURRENT_BINARY_DIR}/display_session.events)
-  set_tests_properties(example_10_display_selection PROPERTIES
+# Example 10: pick and place through the display interface (1D list, General Place, 2D
+# click): the right objects grasped, placed within 3 cm of the clicks; the events the user
+# gave written, and run again from the file to the same result; a malformed event file
+# refused with exit 1 and one line naming the file and line.
+if(TARGET 10_display_pick)
+  add_test(NAME example_10_display_pick
+           COMMAND 10_display_pick --write-events ${CMAKE_CURRENT_BINARY_DIR}/display_session.events
+                   --report ${CMAKE_CURRENT_BINARY_DIR}/report_10_display_pick)
+  set_tests_properties(example_10_display_pick PROPERTIES
     FIXTURES_SETUP display_session
-    PASS_REGULAR_EXPRESSION "1D list +object [0-9]+ .*top approach.*2D click +object [0-9]+ .*10_display_selection: 2 of 2 commits reached within 1 cm, trigger steps 5, done")
-  add_test(NAME example_10_display_selection_from_file
-           COMMAND 10_display_selection --events ${CMAKE_CURRENT_BINARY_DIR}/display_session.events)
-  set_tests_properties(example_10_display_selection_from_file PROPERTIES
+    PASS_REGULAR_EXPRESSION "1D list +at the top approach.*grasped scene solid [0-9]+, the selected object.*placed scene solid [0-9]+ [0-2][.][0-9] cm.*2D click +at the top approach.*10_display_pick: 4 of 4 commits reached within 1 cm, 2 of 2 picks the selected object, 2 of 2 places within 3 cm.*done")
+  add_test(NAME example_10_display_pick_from_file
+           COMMAND 10_display_pick --events ${CMAKE_CURRENT_BINARY_DIR}/display_session.events
+                   --report ${CMAKE_CURRENT_BINARY_DIR}/report_10_display_pick_replay)
+  set_tests_properties(example_10_display_pick_from_file PROPERTIES
     FIXTURES_REQUIRED display_session
-    PASS_REGULAR_EXPRESSION "2 of 2 commits reached within 1 cm, trigger steps 5, done")
+    PASS_REGULAR_EXPRESSION "4 of 4 commits reached within 1 cm, 2 of 2 picks the selected object, 2 of 2 places within 3 cm.*done")
   file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/display_bad.events "0 confirm\n0.5 cycle\n1 jump\n")
-  add_test(NAME example_10_display_selection_malformed_events
+  add_test(NAME example_10_display_pick_malformed_events
            COMMAND ${CMAKE_COMMAND}
-                   "-DCOMMAND=$<TARGET_FILE:10_display_selection>;--events;${CMAKE_CURRENT_BINARY_DIR}/display_bad.events"
-                   -DCODE=1 "-DSTDERR=^10_display_selection: [^\n]*/display_bad.events:3: unknown event 'jump'"
+                   "-DCOMMAND=$<TARGET_FILE:10_display_pick>;--events;${CMAKE_CURRENT_BINARY_DIR}/display_bad.events;--report;${CMAKE_CURRENT_BINARY_DIR}/report_10_bad"
+                   -DCODE=1 "-DSTDERR=^10_display_pick: [^\n]*/display_bad.events:3: unknown event 'jump'"
                    -P ${PROJECT_SOURCE_DIR}/tests/examples/expect_status.cmake)
 endif()

@@ -31,18 +31,6 @@ constexpr double kDefaultImageWidth = 640.0;
 
 }  // namespace
 
-const char* to_string(Reachability r) {
-  switch (r) {
-    case Reachability::Unknown:
-      return "unknown";
-    case Reachability::Reachable:
-      return "reachable";
-    case Reachability::Unreachable:
-      return "unreachable";
-  }
-  return "unknown";
-}
-
 const char* to_string(CompliantAction a) {
   switch (a) {
     case CompliantAction::PullPush:
@@ -97,6 +85,7 @@ void DisplayParams::validate() const {
       throw Error(std::string("DisplayParams: cycle names the mode '") + to_string(m) + "' twice");
   trigger.validate();
   click.validate();
+  cursor.validate();
   const auto positive = [](double x, const char* name) {
     if (!std::isfinite(x) || x <= 0.0)
       throw Error(std::string("DisplayParams: ") + name + " must be finite and > 0, got " +
@@ -122,7 +111,6 @@ void DisplayParams::validate() const {
 DisplayInterface::DisplayInterface(DisplayHooks hooks, DisplayParams params)
     : hooks_(std::move(hooks)), params_(std::move(params)), trigger_(params_.trigger) {
   params_.validate();
-  if (!hooks_.cursor) throw Error("DisplayInterface: the cursor hook is required");
   if (!hooks_.hand_w) throw Error("DisplayInterface: the hand_w hook is required");
   if (!hooks_.move_to) throw Error("DisplayInterface: the move_to hook is required");
   build();
@@ -340,6 +328,7 @@ void DisplayInterface::clear_selection() {
   highlight_object_.reset();
   highlight_label_ = false;
   target_.reset();
+  ring_.reset();
   cursor_.clear();
   reach_.clear();
   highlight_approach_.reset();
@@ -409,19 +398,53 @@ std::optional<std::size_t> DisplayInterface::selected_object() const {
 
 void DisplayInterface::make_cursor(SelectionTarget target) {
   target_ = std::move(target);
+  ring_.reset();
   cursor_.clear();
   reach_.clear();
   highlight_approach_.reset();
   committed_.reset();
-  try {
-    cursor_ = hooks_.cursor(*target_);
-    for (const ApproachPoint& a : cursor_)
-      reach_.push_back(hooks_.reachable ? hooks_.reachable(a) : Reachability::Unknown);
-  } catch (const std::exception& e) {
-    cursor_.clear();
-    reach_.clear();
-    set_status(DisplayStatus::Failed, std::string("the grasp cursor threw: ") + e.what());
+  if (!scene_) {
+    set_status(DisplayStatus::NoScene);
+    return;
   }
+  // An object's cursor is around its bounding box; a General Pick / Place point's around
+  // the point, with no size.
+  GraspTarget g;
+  if (target_->object_k) {
+    g = grasp_target(*target_->object_k, scene_->wMk);
+  } else {
+    g.centre_w = target_->point_w;
+    g.normal_w = target_->normal_w;
+  }
+  const GraspCursorResult r = make_grasp_cursor(g, scene_->wMk, params_.cursor);
+  if (!r.ok()) {
+    set_status(DisplayStatus::Failed, std::string("the grasp cursor: ") + to_string(r.status));
+    return;
+  }
+  ring_ = r.cursor;
+  for (const ApproachPose& pose : ring_->approaches) {
+    ApproachPoint a;
+    a.approach = pose.approach;
+    a.wMe = pose.wMe;
+    a.p_w = pose.wMe.getTranslationVector();
+    a.direction_w = vpTranslationVector(pose.wMe[0][2], pose.wMe[1][2], pose.wMe[2][2]);
+    Reach reach = Reach::Unchecked;
+    if (hooks_.reachable) {
+      try {
+        reach = hooks_.reachable(a) == Reach::Reachable ? Reach::Reachable : Reach::Unreachable;
+      } catch (const std::exception&) {
+        reach = Reach::Unreachable;
+      }
+    }
+    cursor_.push_back(a);
+    reach_.push_back(reach);
+  }
+}
+
+std::optional<std::size_t> DisplayInterface::approach_index(Approach a) const {
+  for (std::size_t i = 0; i < cursor_.size(); ++i)
+    if (cursor_[i].approach == a) return i;
+  return std::nullopt;
 }
 
 namespace {
@@ -542,7 +565,7 @@ std::string DisplayInterface::commit(std::optional<std::size_t> approach) {
     set_status(DisplayStatus::None, "no grasp point highlighted");
     return "refused";
   }
-  if (reach_.at(*approach) == Reachability::Unreachable) {
+  if (reach_.at(*approach) == Reach::Unreachable) {
     set_status(DisplayStatus::Unreachable, to_string(cursor_[*approach].approach));
     return "refused";
   }
@@ -729,6 +752,21 @@ ViewModel DisplayInterface::view() const {
       vm.overlays.push_back(c);
     }
   }
+  if (ring_) {
+    // The ring's spheres (thesis Fig. 5.7B), under the approaches' dots.
+    const std::vector<vpTranslationVector> ring = ring_->ring(ring_->ring_spheres);
+    for (std::size_t i = 0; i < ring.size(); ++i) {
+      const std::optional<vpImagePoint> q = project_w(ring[i]);
+      if (!q) continue;
+      Overlay o;
+      o.kind = OverlayKind::CursorRing;
+      o.colour = OverlayColour::Blue;
+      o.index = i;
+      o.at = *q;
+      o.radius_px = 3.0;
+      vm.overlays.push_back(o);
+    }
+  }
   const std::optional<std::size_t> shown = committed_ ? committed_ : highlight_approach_;
   for (std::size_t i = 0; i < cursor_.size(); ++i) {
     const std::optional<vpImagePoint> q = project_w(cursor_[i].p_w);
@@ -749,9 +787,9 @@ ViewModel DisplayInterface::view() const {
       r.index = i;
       r.at = *q;
       r.radius_px = 4.0;
-      r.colour = reach_[i] == Reachability::Reachable     ? OverlayColour::Green
-                 : reach_[i] == Reachability::Unreachable ? OverlayColour::Red
-                                                          : OverlayColour::Grey;
+      r.colour = reach_[i] == Reach::Reachable     ? OverlayColour::Green
+                 : reach_[i] == Reach::Unreachable ? OverlayColour::Red
+                                                   : OverlayColour::Grey;
       r.text = to_string(reach_[i]);
       vm.overlays.push_back(r);
     }

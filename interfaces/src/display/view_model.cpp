@@ -8,6 +8,8 @@ const char* to_string(OverlayKind kind) {
       return "object ring";
     case OverlayKind::ClickPoint:
       return "click point";
+    case OverlayKind::CursorRing:
+      return "cursor ring";
     case OverlayKind::GraspPoint:
       return "grasp point";
     case OverlayKind::Reachability:

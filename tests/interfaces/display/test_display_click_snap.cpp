@@ -63,17 +63,27 @@ TEST(DisplayClickSnap, ClickSelectsTheNearestCentroidAndTheArmReachesTheCommitte
   EXPECT_EQ(*w.ui->selected_object(), nearest_object(w.frame, w.ui->last_click()->p_k));
   EXPECT_EQ(*w.ui->selected_object(), target);
 
-  // The view: the selected object's ring red, the others green; the cursor's three points.
+  // The view: the selected object's ring red, the others green; the cursor's ring and its
+  // four approaches.
   ViewModel vm = w.ui->view();
   EXPECT_EQ(vm.of(OverlayKind::ObjectRing).size(), w.frame.objects.size());
   for (const Overlay& o : vm.of(OverlayKind::ObjectRing))
     EXPECT_EQ(o.colour, *o.index == target ? OverlayColour::Red : OverlayColour::Green);
-  ASSERT_EQ(vm.of(OverlayKind::GraspPoint).size(), 3u);
+  ASSERT_EQ(vm.of(OverlayKind::GraspPoint).size(), 4u);
+  ASSERT_TRUE(w.ui->grasp_cursor());
+  const std::vector<Overlay> ring = vm.of(OverlayKind::CursorRing);
+  ASSERT_EQ(ring.size(), w.ui->grasp_cursor()->ring_spheres);
+  // Each sphere is X(theta) projected: the ring's own points, as the grasp cursor gives them.
+  for (const Overlay& o : ring) {
+    const vpTranslationVector x =
+        w.ui->grasp_cursor()->ring_point(2.0 * M_PI * double(*o.index) / ring.size());
+    EXPECT_LT(vpImagePoint::distance(o.at, w.pixel_w(x)), 1e-6);
+  }
   EXPECT_TRUE(vm.of(OverlayKind::Reachability).empty());  // nothing hovered yet
   EXPECT_EQ(vm.of(OverlayKind::ModeLabel).at(0).text, "2D click");
 
   // Hover over the top point: the reachability dot, green (the IK reaches it).
-  const std::size_t top = 1;
+  const std::size_t top = w.approach(Approach::Top);
   ASSERT_EQ(w.ui->cursor()[top].approach, Approach::Top);
   const vpImagePoint top_px = w.pixel_w(w.ui->cursor()[top].p_w);
   w.hover(top_px + vpImagePoint(3, -2));
@@ -185,14 +195,22 @@ TEST(DisplayClickSnap, OutsideTheImageNoObjectsAndNothingNearAreRefusedWithTheir
 }
 
 TEST(DisplayClickSnap, AnUnreachableCursorPointIsRedAndItsCommitRefused) {
-  DisplayWorld w(click_first());
-  w.add_unreachable = true;
+  // A ring 0.6 m out from the object: some of its approaches are beyond the WAM's reach,
+  // by the arm's inverse kinematics within its joint limits.
+  DisplayParams p = click_first();
+  p.cursor.standoff_m = 0.6;
+  DisplayWorld w(p);
   w.click(w.object_pixel(0));
   ASSERT_EQ(w.ui->state(), "click/cursor");
   ASSERT_EQ(w.ui->cursor().size(), 4u);
-  EXPECT_EQ(w.ui->reachability()[3], Reachability::Unreachable);
-  EXPECT_EQ(w.ui->reachability()[1], Reachability::Reachable);
-  const vpImagePoint far = w.pixel_w(w.ui->cursor()[3].p_w);
+  std::optional<std::size_t> unreachable;
+  for (std::size_t i = 0; i < 4; ++i) {
+    const Reach expected = w.reachable(w.ui->cursor()[i]);
+    EXPECT_EQ(w.ui->reachability()[i], expected);
+    if (expected == Reach::Unreachable && !unreachable) unreachable = i;
+  }
+  ASSERT_TRUE(unreachable) << "every approach of the 0.6 m ring is reachable";
+  const vpImagePoint far = w.pixel_w(w.ui->cursor()[*unreachable].p_w);
   w.hover(far);
   ViewModel vm = w.ui->view();
   ASSERT_EQ(vm.of(OverlayKind::Reachability).size(), 1u);

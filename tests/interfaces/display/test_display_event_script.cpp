@@ -168,7 +168,7 @@ TEST(DisplayEventScript, AScriptedSessionSelectsAnObjectAndTheArmReachesIt) {
   EXPECT_EQ(*w.ui->selected_object(), 2u);
 
   // The second part of the script is written against the cursor the session shows.
-  const vpImagePoint top = w.pixel_w(w.ui->cursor().at(1).p_w);
+  const vpImagePoint top = w.pixel_w(w.ui->cursor()[w.approach(Approach::Top)].p_w);
   const double t0 = w.loop.time();
   std::stringstream more;
   more << t0 + 0.2 << " hover scene " << top.get_u() + 2 << " " << top.get_v() << "\n"
@@ -180,5 +180,5 @@ TEST(DisplayEventScript, AScriptedSessionSelectsAnObjectAndTheArmReachesIt) {
   }
   EXPECT_TRUE(second.finished());
   ASSERT_EQ(w.ui->state(), "click/reached") << w.trace();
-  EXPECT_LT((w.hand_w() - w.ui->cursor()[1].p_w).frobeniusNorm(), 0.01);
+  EXPECT_LT((w.hand_w() - w.ui->cursor()[w.approach(Approach::Top)].p_w).frobeniusNorm(), 0.01);
 }

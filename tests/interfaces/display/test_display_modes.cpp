@@ -82,19 +82,21 @@ TEST(DisplayList, ASpasmDoesNotStepAndADwellSelectsThenCommitsAnApproach) {
   EXPECT_EQ(*w.ui->selected_object(), chosen);
   EXPECT_EQ(w.ui->status(), DisplayStatus::Selected);
   EXPECT_LT((w.q() - q0).frobeniusNorm(), 1e-12);  // selecting moved nothing
-  // The approaches in turn: right, then top; the dwell commits top.
+  // The approaches in turn: right, left, then top; the dwell commits top.
   press(w);
   EXPECT_EQ(w.ui->state(), "list/cursor_browse");
-  EXPECT_EQ(*w.ui->highlighted_approach(), 0u);
+  EXPECT_EQ(*w.ui->highlighted_approach(), w.approach(Approach::Right));
   press(w);
-  EXPECT_EQ(*w.ui->highlighted_approach(), 1u);
+  EXPECT_EQ(*w.ui->highlighted_approach(), w.approach(Approach::Left));
+  press(w);
+  EXPECT_EQ(*w.ui->highlighted_approach(), w.approach(Approach::Top));
   EXPECT_EQ(w.ui->view().of(OverlayKind::Reachability).at(0).colour, OverlayColour::Green);
   ASSERT_TRUE(w.run_until("list/move", 100)) << w.trace();
-  EXPECT_EQ(*w.ui->committed_approach(), 1u);
+  EXPECT_EQ(*w.ui->committed_approach(), w.approach(Approach::Top));
   // The object modes run the trajectory through without pausing.
   ASSERT_TRUE(w.run_until("list/reached")) << w.trace();
   for (const auto& t : w.ui->history()) EXPECT_NE(t.to, "list/paused");
-  EXPECT_LT((w.hand_w() - w.ui->cursor()[1].p_w).frobeniusNorm(), 0.01);
+  EXPECT_LT((w.hand_w() - w.ui->cursor()[w.approach(Approach::Top)].p_w).frobeniusNorm(), 0.01);
 }
 
 TEST(DisplayList, SelectingTheLabelCyclesTheModeAndConfirmSelectsWithoutDwell) {
@@ -151,7 +153,7 @@ TEST(DisplayModes, TheCycleGoesListClickPickPlaceCompliantAndWraps) {
 TEST(DisplayModes, ACycleWhileTheArmMovesIsIgnored) {
   DisplayWorld w(starting_with(Mode::Click));
   w.click(w.object_pixel(0));
-  w.click(w.pixel_w(w.ui->cursor()[1].p_w));
+  w.click(w.pixel_w(w.ui->cursor()[w.approach(Approach::Top)].p_w));
   ASSERT_EQ(w.ui->state(), "click/move");
   w.steps(5);
   w.post(InputEvent::cycle(0));
@@ -178,7 +180,7 @@ TEST(DisplayModes, ACycleOrderWithARepeatedModeOrMissingHooksIsRefused) {
     DisplayInterface ui(h);
     FAIL();
   } catch (const Error& e) {
-    EXPECT_NE(std::string(e.what()).find("cursor"), std::string::npos);
+    EXPECT_NE(std::string(e.what()).find("hand_w"), std::string::npos);
   }
 }
 
@@ -200,7 +202,7 @@ TEST(DisplayGeneralPick, AClickGivesAPointAboveThePlaneAndTheTrajectoryIsStepped
   EXPECT_NEAR(w.ui->target()->normal_w[2], 1.0, 0.01);
 
   // Commit top by hover and confirm.
-  w.hover(w.pixel_w(w.ui->cursor()[1].p_w));
+  w.hover(w.pixel_w(w.ui->cursor()[w.approach(Approach::Top)].p_w));
   w.post(InputEvent::confirm(0));
   ASSERT_EQ(w.ui->state(), "pick/move") << w.trace();
   const std::size_t n = w.ui->trajectory().size();
@@ -223,7 +225,7 @@ TEST(DisplayGeneralPick, AClickGivesAPointAboveThePlaneAndTheTrajectoryIsStepped
     EXPECT_EQ(w.ui->state(), "pick/move");
   }
   ASSERT_TRUE(w.run_until("pick/reached")) << w.trace();
-  EXPECT_LT((w.hand_w() - w.ui->cursor()[1].p_w).frobeniusNorm(), 0.01);
+  EXPECT_LT((w.hand_w() - w.ui->cursor()[w.approach(Approach::Top)].p_w).frobeniusNorm(), 0.01);
 }
 
 TEST(DisplayGeneralPlace, ThePlaceOffsetIsItsOwn) {
@@ -243,7 +245,7 @@ TEST(DisplayCancel, CancelStopsTheArmInTheSameStepFromEveryState) {
     w.click(w.pixel_w(vpTranslationVector(o_w[0] - 0.08, o_w[1], w.scene.table_z)));
     ASSERT_EQ(w.ui->state(), "pick/cursor");
     if (at != "cursor") {
-      w.click(w.pixel_w(w.ui->cursor()[1].p_w));
+      w.click(w.pixel_w(w.ui->cursor()[w.approach(Approach::Top)].p_w));
       ASSERT_EQ(w.ui->state(), "pick/move");
       if (at == "move") {
         const vpColVector q = w.q();

@@ -1,15 +1,17 @@
 #pragma once
 //! \file display/display_interface.hpp
 //! The display-based selection interface of thesis chapter 5, headless: input events in,
-//! a view model and the arm's stages out, written as data on vs::StateMachine. The arm,
-//! the grasp cursor, reachability and the compliant controllers plug in through
-//! DisplayHooks; the perception of each frame through SceneFrame.
+//! a view model and the arm's stages out, written as data on vs::StateMachine. The grasp
+//! cursor is the thesis's ring (grasp_cursor.hpp, built here around each selection); the
+//! arm, its reachability and the compliant controllers plug in through DisplayHooks; the
+//! perception of each frame through SceneFrame.
 //!
 //! States are named "m/state", m the mode (mode.hpp gives the prefixes). In every mode:
 //!   m/idle      (waiting)  the objects are shown; the mode's selection input starts
-//!   m/cursor    (waiting)  the grasp cursor around the target: hover shows the
-//!                            reachability dot, a click on a cursor point (or confirm on the
-//!                            hovered one) commits, refused when it is unreachable
+//!   m/cursor    (waiting)  the grasp cursor around the target (its ring and its four
+//!                            approaches): hover shows the reachability dot, a click on an
+//!                            approach (or confirm on the hovered one) commits, refused
+//!                            when it is unreachable
 //!   m/move      (moving)   the hand to the next waypoint of the trajectory
 //!   m/advance   (choice)   the next waypoint, a pause (step-through), or reached
 //!   m/paused    (waiting)  step-through: confirm or a joystick step moves one more
@@ -70,7 +72,8 @@
 
 namespace vistask::interfaces::display {
 
-// Approach (right, left, top, front) is the grasp cursor's (grasp_cursor.hpp).
+// Approach (right, left, top, front) and Reach (unchecked, reachable, unreachable) are the
+// grasp cursor's (grasp_cursor.hpp).
 
 //! What the grasp cursor is built around.
 struct SelectionTarget {
@@ -85,18 +88,17 @@ struct SelectionTarget {
   vpTranslationVector normal_w{0.0, 0.0, 1.0};
 };
 
-//! One point of the grasp cursor: where the hand's grasp point goes before the grasp, and
-//! the direction it then moves along to grasp.
+//! One approach of the grasp cursor: where the hand's grasp point goes before the grasp,
+//! and the direction it then moves along to grasp.
 struct ApproachPoint {
   Approach approach{Approach::Top};
-  //! The pre-grasp position of the grasp point, in w [m].
+  //! The pre-grasp position of the grasp point, in w [m]: the origin of wMe.
   vpTranslationVector p_w;
-  //! Unit direction of the final approach (towards the target), in w.
+  //! Unit direction of the final approach (towards the target), in w: z of wMe.
   vpTranslationVector direction_w{0.0, 0.0, -1.0};
+  //! The approach's gripper pose (ApproachPose::wMe of the grasp cursor).
+  vpHomogeneousMatrix wMe;
 };
-
-enum class Reachability { Unknown, Reachable, Unreachable };
-const char* to_string(Reachability r);
 
 //! One waypoint of the trajectory to an approach point.
 struct Waypoint {
@@ -132,11 +134,12 @@ struct SceneFrame {
 
 //! What the interface needs from the world, as callables.
 struct DisplayHooks {
-  //! The grasp cursor's points around a target (grasp_cursor plugs in here). Required.
-  std::function<std::vector<ApproachPoint>(const SelectionTarget&)> cursor;
-  //! Whether the arm can take an approach point (inverse kinematics within the joint
-  //! limits). Optional: without it the dot is grey and commits are not refused.
-  std::function<Reachability(const ApproachPoint&)> reachable;
+  //! Whether the arm can take an approach (inverse kinematics within the joint limits, of
+  //! the pose the arm's stages will hold: ApproachPoint::wMe, or the hand's own orientation
+  //! at p_w for stages that keep it). Reachable or Unreachable; it must not throw (a throw
+  //! counts as Unreachable). Optional: without it every approach is Unchecked, its dot grey,
+  //! and a commit is taken (the user watches the arm, as when finishing by teleoperation).
+  std::function<Reach(const ApproachPoint&)> reachable;
   //! The hand's grasp point now, in w: the trajectory starts there. Required.
   std::function<vpTranslationVector()> hand_w;
   //! A stage that brings the hand's grasp point to a waypoint. Required.
@@ -162,6 +165,8 @@ struct DisplayHooks {
 struct DisplayParams {
   //! The modes, in cycle order; the first is the one start() enters.
   std::vector<Mode> cycle{default_mode_cycle()};
+  //! The grasp cursor's ring (standoff, top height, spheres drawn).
+  GraspCursorParams cursor;
   //! The joystick as a trigger (1D list, step-through trajectories, Compliant).
   TriggerParams trigger;
   //! 1D list: a highlighted item is selected after this long without another step [s],
@@ -257,8 +262,13 @@ class DisplayInterface {
   //! The target the cursor was built around, once selected.
   const std::optional<SelectionTarget>& target() const { return target_; }
   //! The cursor's points and their reachability.
+  //! The approaches in kApproaches' order (right, left, top, front); empty when no target.
   const std::vector<ApproachPoint>& cursor() const { return cursor_; }
-  const std::vector<Reachability>& reachability() const { return reach_; }
+  const std::vector<Reach>& reachability() const { return reach_; }
+  //! The index in cursor() of an approach, none when there is no cursor.
+  std::optional<std::size_t> approach_index(Approach a) const;
+  //! The ring the approaches lie on (for drawing), once a target is selected.
+  const std::optional<GraspCursor>& grasp_cursor() const { return ring_; }
   //! The highlighted (hovered) cursor point and the committed one.
   std::optional<std::size_t> highlighted_approach() const { return highlight_approach_; }
   std::optional<std::size_t> committed_approach() const { return committed_; }
@@ -313,8 +323,9 @@ class DisplayInterface {
   std::optional<std::size_t> highlight_object_;
   bool highlight_label_{false};
   std::optional<SelectionTarget> target_;
+  std::optional<GraspCursor> ring_;
   std::vector<ApproachPoint> cursor_;
-  std::vector<Reachability> reach_;
+  std::vector<Reach> reach_;
   std::optional<std::size_t> highlight_approach_, committed_;
   std::vector<Waypoint> trajectory_;
   std::size_t waypoint_{0};

@@ -21,7 +21,8 @@ namespace vistask::interfaces::display {
 enum class OverlayKind {
   ObjectRing,       //!< a detected object (index: its index in the scene's objects)
   ClickPoint,       //!< the 3D point of the last click, projected (the red sphere, Fig. 5.7B)
-  GraspPoint,       //!< a point of the grasp cursor (index: the approach)
+  CursorRing,       //!< a sphere of the grasp cursor's ring (index: its number from Θ = 0)
+  GraspPoint,       //!< an approach of the grasp cursor (index: the approach)
   Reachability,     //!< the dot telling whether the highlighted approach is reachable
   ModeLabel,        //!< the mode's label, a box at the top right; clicking it cycles (1D
                     //!< list: the list's last item, red when highlighted)
