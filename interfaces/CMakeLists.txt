@@ -29,3 +29,8 @@ vistask_add_module(interfaces
   PUBLIC vistask::core vistask::tasks vistask::vs vistask::perception visp_core
   # display/presets.cpp reads and writes the thumbnails.
   PRIVATE visp_io)
+
+# display/ front ends: the view model drawn on a view's image (with the report module's
+# drawing), and the vpDisplayX window.
+target_sources(vistask_interfaces PRIVATE src/display/view_image.cpp)
+target_link_libraries(vistask_interfaces PRIVATE vistask::report)

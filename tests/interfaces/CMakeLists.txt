@@ -19,3 +19,8 @@ vistask_add_test(test_display_core
   SOURCES display/test_display_click_snap.cpp display/test_display_modes.cpp
           display/test_display_trigger.cpp display/test_display_event_script.cpp
   LIBS vistask::interfaces vistask::robots)
+
+# display/ front ends: the view model drawn on an image, and the vpDisplayX window.
+vistask_add_test(test_display_view_image
+  SOURCES display/test_view_image.cpp
+  LIBS vistask::interfaces vistask::report)
