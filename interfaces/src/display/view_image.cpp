@@ -15,7 +15,9 @@ namespace vistask::interfaces::display {
 
 namespace {
 
-bool finite(const vpImagePoint& p) { return std::isfinite(p.get_u()) && std::isfinite(p.get_v()); }
+bool finite(const vpImagePoint& p) {
+  return std::isfinite(p.get_u()) && std::isfinite(p.get_v());
+}
 
 // Paints the pixels whose distance to c is in [r_in, r_out], clipped to the image. The
 // caller's radii are overlay values: a non-finite or negative outer radius draws nothing.
@@ -176,9 +178,8 @@ RenderStatus draw_view(vpImage<vpRGBa>& I, const ViewModel& vm, const std::strin
        [&](const Overlay& o, const vpColor& c) { draw_cross_and_text(I, o, c); });
   each(OverlayKind::Distance,
        [&](const Overlay& o, const vpColor& c) { draw_cross_and_text(I, o, c); });
-  each(OverlayKind::RobotState, [&](const Overlay& o, const vpColor& c) {
-    draw_text_at(I, "robot: " + o.text, o.at, c);
-  });
+  each(OverlayKind::RobotState,
+       [&](const Overlay& o, const vpColor& c) { draw_text_at(I, "robot: " + o.text, o.at, c); });
   each(OverlayKind::Status,
        [&](const Overlay& o, const vpColor& c) { draw_text_at(I, o.text, o.at, c); });
   each(OverlayKind::Text,

@@ -39,13 +39,12 @@ bool is(const vpRGBa& p, OverlayColour c) {
   return p.R == e.R && p.G == e.G && p.B == e.B;
 }
 
-::testing::AssertionResult pixel_is(const vpImage<vpRGBa>& I, double u, double v,
-                                    OverlayColour c) {
+::testing::AssertionResult pixel_is(const vpImage<vpRGBa>& I, double u, double v, OverlayColour c) {
   const vpRGBa& p = I[static_cast<unsigned>(v)][static_cast<unsigned>(u)];
   if (is(p, c)) return ::testing::AssertionSuccess();
-  return ::testing::AssertionFailure() << "pixel (" << u << ", " << v << ") is (" << int(p.R)
-                                       << ", " << int(p.G) << ", " << int(p.B) << "), not "
-                                       << to_string(c);
+  return ::testing::AssertionFailure()
+         << "pixel (" << u << ", " << v << ") is (" << int(p.R) << ", " << int(p.G) << ", "
+         << int(p.B) << "), not " << to_string(c);
 }
 
 bool untouched(const vpImage<vpRGBa>& I, double u, double v) {
@@ -70,9 +69,8 @@ TEST(ViewImage, RingsAreDrawnOnTheirRadiusInTheirColourAndLeaveTheInside) {
   sel.highlighted = true;
   vm.overlays.push_back(sel);
   const vpImage<vpRGBa> I = render_view(grey_image(), vm);
-  for (const auto& [u, v, r, c] :
-       {std::tuple{80.0, 100.0, 20.0, OverlayColour::Green},
-        std::tuple{200.0, 100.0, 25.0, OverlayColour::Red}}) {
+  for (const auto& [u, v, r, c] : {std::tuple{80.0, 100.0, 20.0, OverlayColour::Green},
+                                   std::tuple{200.0, 100.0, 25.0, OverlayColour::Red}}) {
     EXPECT_TRUE(pixel_is(I, u + r, v, c));
     EXPECT_TRUE(pixel_is(I, u - r, v, c));
     EXPECT_TRUE(pixel_is(I, u, v + r, c));
@@ -261,8 +259,8 @@ TEST(ViewImage, OverlaysOffTheImageAreClippedWithoutACrash) {
   vm.overlays.push_back(make(OverlayKind::GraspPoint, OverlayColour::Blue, -1e12, 1e12, 6));
   vm.overlays.push_back(make(OverlayKind::Reachability, OverlayColour::Red,
                              std::numeric_limits<double>::quiet_NaN(), 10, 4));
-  vm.overlays.push_back(
-      make(OverlayKind::ClickPoint, OverlayColour::Red, 10, 10, std::numeric_limits<double>::infinity()));
+  vm.overlays.push_back(make(OverlayKind::ClickPoint, OverlayColour::Red, 10, 10,
+                             std::numeric_limits<double>::infinity()));
   Overlay box = make(OverlayKind::ModeLabel, OverlayColour::Blue, 300, 230);
   box.width_px = 160;
   box.height_px = 32;
@@ -275,15 +273,15 @@ TEST(ViewImage, OverlaysOffTheImageAreClippedWithoutACrash) {
   icon.height_px = 48;
   vm.overlays.push_back(icon);
   for (std::size_t k = 0; k < 2; ++k) {
-    Overlay s = make(OverlayKind::TrajectoryStep, OverlayColour::Yellow, -100.0 + 500.0 * k,
-                     120, 3);
+    Overlay s =
+        make(OverlayKind::TrajectoryStep, OverlayColour::Yellow, -100.0 + 500.0 * k, 120, 3);
     s.index = k;
     vm.overlays.push_back(s);
   }
 
   const vpImage<vpRGBa> I = render_view(grey_image(), vm);
-  EXPECT_TRUE(pixel_is(I, 20, 100, OverlayColour::Green));  // -10 + 30
-  EXPECT_TRUE(pixel_is(I, 305, 235, OverlayColour::Blue));  // the label's visible corner
+  EXPECT_TRUE(pixel_is(I, 20, 100, OverlayColour::Green));    // -10 + 30
+  EXPECT_TRUE(pixel_is(I, 305, 235, OverlayColour::Blue));    // the label's visible corner
   EXPECT_TRUE(pixel_is(I, 160, 120, OverlayColour::Yellow));  // the clipped segment
   EXPECT_TRUE(pixel_is(I, 0, 17, OverlayColour::White));      // the icon's bottom edge
   // The far text is kept inside the image (at its top-right corner).
