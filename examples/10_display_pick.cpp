@@ -26,7 +26,8 @@
 //   --events FILE        run these events instead of the simulated user
 //   --write-events FILE  write the events the user gave (replaying them gives the same run)
 // The report folder (report_10_display_pick by default: report.md, the interface's frames
-// as the user saw them, the stages and the trace) is checked before the run.
+// as the user saw them at each selection, commit, approach, grasp and place, the stages
+// and the trace) is checked before the run.
 // Exit status: 0 when every commit was reached within 1 cm, every pick closed on the
 // selected object and every place landed within 3 cm of the clicked point (and the
 // simulated user made both picks and places), 1 otherwise or on a bad event file or report
@@ -47,6 +48,7 @@
 
 #include <vistask/core/error.hpp>
 #include <vistask/interfaces/display/event_script.hpp>
+#include <vistask/interfaces/display/view_image.hpp>
 #include <vistask/interfaces/pointing/selection.hpp>
 #include <vistask/report/stage_log.hpp>
 
@@ -344,6 +346,16 @@ int main(int argc, char** argv) {
       script.emplace(read_event_file(events_file));
     }
 
+    // The report's frames: the scene view with the overlays as the user saw them.
+    int frames = 0;
+    const auto frame = [&](const std::string& what) {
+      char name[64], caption[200];
+      std::snprintf(name, sizeof name, "frames/%02d_%s.png", frames++,
+                    w.ui->state().substr(w.ui->state().find('/') + 1).c_str());
+      std::snprintf(caption, sizeof caption, "t = %.2f s, %s: %s", w.loop.time(),
+                    w.ui->state().c_str(), what.c_str());
+      rep->image(name, render_view(w.image, w.ui->view()), caption);
+    };
     int picked = 0, right_picks = 0, placed = 0, good_places = 0, reached = 0, good_reaches = 0;
     std::optional<SelectionTarget> finishing;
     std::string last_state, last_status;
@@ -361,7 +373,12 @@ int main(int argc, char** argv) {
       const std::string from = last_state;
       last_state = state;
       const double t = w.loop.time();
+      if (ends_with(state, "/cursor") || ends_with(state, "/cursor_browse"))
+        frame("the grasp cursor around the selection");
+      if (ends_with(state, "/move") && !ends_with(from, "/paused") && !ends_with(from, "/advance"))
+        frame("committed: the reachability dot on the approach, the trajectory");
       if (ends_with(state, "/reached")) {
+        frame("at the approach");
         ++reached;
         const ApproachPoint& a = w.ui->cursor().at(*w.ui->committed_approach());
         const double err = (w.hand_w() - a.p_w).frobeniusNorm();
@@ -404,6 +421,7 @@ int main(int argc, char** argv) {
         }
         finishing.reset();
         w.refresh();
+        frame(hand.holding() ? "grasped: the hand holds the object" : "placed");
       } else if (!w.ui->status_text().empty() && w.ui->status_text() != last_status &&
                  w.ui->status() != DisplayStatus::Reached) {
         std::printf("  t = %6.2f s  %-13s %s (%s)\n", t, to_string(w.ui->mode()),

@@ -156,6 +156,8 @@ RenderStatus draw_view(vpImage<vpRGBa>& I, const ViewModel& vm, const std::strin
   each(OverlayKind::ObjectRing, [&](const Overlay& o, const vpColor& c) {
     fill_annulus(I, o.at, o.radius_px - half, o.radius_px + half, c);
   });
+  each(OverlayKind::CursorRing,
+       [&](const Overlay& o, const vpColor& c) { fill_disc(I, o.at, o.radius_px, c); });
   each(OverlayKind::GraspPoint, [&](const Overlay& o, const vpColor& c) {
     highlight_ring(o);
     fill_disc(I, o.at, o.radius_px, c);

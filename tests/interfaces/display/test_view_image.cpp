@@ -90,6 +90,19 @@ TEST(ViewImage, RingsAreDrawnOnTheirRadiusInTheirColourAndLeaveTheInside) {
   EXPECT_TRUE(untouched(J, 80 + 20 + 5, 100));
 }
 
+TEST(ViewImage, TheCursorRingIsDrawnUnderItsApproaches) {
+  ViewModel vm;
+  vm.overlays.push_back(make(OverlayKind::CursorRing, OverlayColour::Blue, 100, 60, 3));
+  vm.overlays.push_back(make(OverlayKind::CursorRing, OverlayColour::Blue, 130, 60, 3));
+  vm.overlays.push_back(make(OverlayKind::GraspPoint, OverlayColour::Purple, 130, 60, 6));
+  const vpImage<vpRGBa> I = render_view(grey_image(), vm);
+  EXPECT_TRUE(pixel_is(I, 100, 60, OverlayColour::Blue));
+  EXPECT_TRUE(pixel_is(I, 100 + 3, 60, OverlayColour::Blue));
+  EXPECT_TRUE(untouched(I, 100 + 5, 60));
+  // A sphere under an approach's dot is hidden by it.
+  EXPECT_TRUE(pixel_is(I, 130, 60, OverlayColour::Purple));
+}
+
 TEST(ViewImage, GraspPointsReachabilityClickPointAndStepsAreFilledDiscs) {
   ViewModel vm;
   Overlay top = make(OverlayKind::GraspPoint, OverlayColour::Blue, 100, 60, 6);

@@ -9,8 +9,8 @@
 //! or a ring when its distance d to the overlay's centre `at` satisfies
 //!  - ObjectRing: |d − radius_px| ≤ ring_thickness_px / 2 (default 3 px thick: the pixels
 //!    at (u ± r, v) and (u, v ± r) are the ring's colour), the inside left as it was;
-//!  - ClickPoint, GraspPoint, Reachability, TrajectoryStep: d ≤ radius_px (filled discs);
-//!    a highlighted grasp point or trajectory step also gets a white ring
+//!  - ClickPoint, CursorRing, GraspPoint, Reachability, TrajectoryStep: d ≤ radius_px
+//!    (filled discs); a highlighted grasp point or trajectory step also gets a white ring
 //!    |d − (radius_px + highlight_gap_px)| ≤ 1;
 //!  - TrajectoryStep: consecutive steps (by index) are joined by a 1 px yellow segment;
 //!  - ModeLabel: the box [at.u, at.u + width_px) × [at.v, at.v + height_px) filled with its
@@ -23,11 +23,11 @@
 //!    "robot: <text>". CompliantAction and Distance also put a 2 px cross of 12 px at `at`
 //!    and their text 10 px right of and below it.
 //!
-//! Layers, bottom to top: trajectory segments and steps, object rings, grasp points, the
-//! click point, the reachability dot (on top of its grasp point: its centre pixel is the
-//! dot's colour), preset icons, the mode label, then the texts. Every shape is clipped to
-//! the image: an overlay partly or wholly outside draws what falls inside, and one at a
-//! non-finite position draws nothing.
+//! Layers, bottom to top: trajectory segments and steps, object rings, the cursor's ring,
+//! grasp points, the click point, the reachability dot (on top of its grasp point: its
+//! centre pixel is the dot's colour), preset icons, the mode label, then the texts. Every
+//! shape is clipped to the image: an overlay partly or wholly outside draws what falls inside, and
+//! one at a non-finite position draws nothing.
 
 #include <string>
 
