@@ -142,7 +142,7 @@ std::vector<std::string> DisplayInterface::still_states(Mode m) const {
     case Mode::List:
       return {p + "idle", p + "browse", p + "cursor", p + "cursor_browse"};
     case Mode::Compliant:
-      return {p + "idle", p + "choose"};
+      return {p + "idle", p + "browse", p + "choose", p + "chosen"};
     default:
       return {p + "idle", p + "cursor"};
   }
@@ -190,11 +190,32 @@ void DisplayInterface::build_mode(Mode m, Mode next) {
     sm.on(idle, "click", p + "snap");
     sm.on(p + "snap", "selected", p + "choose");
     sm.on(p + "snap", "refused", idle);
-    sm.on(p + "choose", "step", p + "toggle");
-    sm.on(p + "toggle", "ok", p + "choose");
-    sm.on(p + "choose", "click", p + "snap");
-    sm.on(p + "choose", "confirm", p + "align");
-    sm.on(p + "choose", "cancel", idle);
+    // A single trigger: the objects in turn (then the mode label), a dwell selects the
+    // surface at the highlighted object's centroid pixel.
+    sm.choice(p + "next_item", [this] { return next_list_item(); });
+    sm.waiting(p + "browse", dwell);
+    sm.choice(p + "select", [this] { return select_surface_item(); });
+    sm.on(idle, "step", p + "next_item");
+    sm.on(p + "next_item", "ok", p + "browse");
+    sm.on(p + "browse", "step", p + "next_item");
+    sm.on(p + "browse", "timeout", p + "select");
+    sm.on(p + "browse", "confirm", p + "select");
+    sm.on(p + "browse", "cancel", idle);
+    sm.on(p + "browse", "click", p + "snap");
+    sm.on(p + "select", "selected", p + "choose");
+    sm.on(p + "select", "label", next_idle);
+    sm.on(p + "select", "refused", idle);
+    // The action: a step toggles it, and after a step a dwell (or confirm) takes it, as the
+    // 1D list commits an approach; confirm takes it at once.
+    sm.waiting(p + "chosen", dwell);
+    for (const std::string& s : {p + "choose", p + "chosen"}) {
+      sm.on(s, "step", p + "toggle");
+      sm.on(s, "click", p + "snap");
+      sm.on(s, "confirm", p + "align");
+      sm.on(s, "cancel", idle);
+    }
+    sm.on(p + "toggle", "ok", p + "chosen");
+    sm.on(p + "chosen", "timeout", p + "align");
     sm.on(p + "align", "converged", p + "adjust");
     sm.on(p + "align", "done", p + "adjust");
     for (const char* f : {"failed", "iteration_limit", "time_limit"}) {
@@ -220,19 +241,7 @@ void DisplayInterface::build_mode(Mode m, Mode next) {
   sm.on(p + "commit", "go", p + "move");
   sm.on(p + "commit", "refused", p + "cursor");
   if (m == Mode::List) {
-    sm.choice(p + "next_item", [this] {
-      // Items: the objects in order, then the mode label; after the label, the first again.
-      const std::vector<std::size_t> order = list_order();
-      std::size_t item = 0;
-      if (!highlight_label_ && highlight_object_) {
-        const auto it = std::find(order.begin(), order.end(), *highlight_object_);
-        if (it != order.end()) item = std::size_t(it - order.begin()) + 1;
-      }
-      highlight_label_ = item >= order.size();
-      highlight_object_ = highlight_label_ ? std::nullopt : std::optional<std::size_t>(order[item]);
-      if (order.empty()) set_status(DisplayStatus::NoObjects);
-      return std::string("ok");
-    });
+    sm.choice(p + "next_item", [this] { return next_list_item(); });
     sm.waiting(p + "browse", dwell);
     sm.choice(p + "select", [this] { return select_list_item(); });
     sm.choice(p + "next_approach", [this] {
@@ -602,6 +611,36 @@ std::string DisplayInterface::cursor_click(Mode) {
   if (!at) return "snap";  // a click away from the cursor selects again
   highlight_approach_ = at;
   return commit(at);
+}
+
+std::string DisplayInterface::next_list_item() {
+  // Items: the objects in order, then the mode label; after the label, the first again.
+  const std::vector<std::size_t> order = list_order();
+  std::size_t item = 0;
+  if (!highlight_label_ && highlight_object_) {
+    const auto it = std::find(order.begin(), order.end(), *highlight_object_);
+    if (it != order.end()) item = std::size_t(it - order.begin()) + 1;
+  }
+  highlight_label_ = item >= order.size();
+  highlight_object_ = highlight_label_ ? std::nullopt : std::optional<std::size_t>(order[item]);
+  if (order.empty()) set_status(DisplayStatus::NoObjects);
+  return "ok";
+}
+
+std::string DisplayInterface::select_surface_item() {
+  if (highlight_label_) return "label";
+  if (!highlight_object_ || !scene_ || *highlight_object_ >= scene_->objects.size()) {
+    set_status(DisplayStatus::NoObjects);
+    return "refused";
+  }
+  const std::optional<vpImagePoint> q = project_k(scene_->objects[*highlight_object_].centroid);
+  if (!q) {
+    set_status(DisplayStatus::OutsideImage);
+    return "refused";
+  }
+  // As a click on the object's centroid pixel: the surface seen there.
+  event_ = InputEvent::click(0.0, q->get_u(), q->get_v());
+  return snap_surface();
 }
 
 std::string DisplayInterface::select_list_item() {

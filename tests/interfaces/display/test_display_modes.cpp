@@ -355,3 +355,51 @@ TEST(DisplayCompliant, WithoutItsHooksTheModeRefusesOrFailsWithTheArmStill) {
   EXPECT_NE(v.ui->status_text().find("compliant_align"), std::string::npos) << v.ui->status_text();
   EXPECT_LT((v.q() - q0).frobeniusNorm(), 1e-12);
 }
+
+TEST(DisplayCompliant, ASingleTriggerUserEntersSelectsChoosesAndRunsWithoutAClick) {
+  // A cycle of the two modes a single trigger drives: the 1D list's label leads to
+  // Compliant, where the objects are stepped through and a dwell takes each choice.
+  DisplayParams p;
+  p.cycle = {Mode::List, Mode::Compliant};
+  DisplayHooks extra;
+  extra.surface_normal = [](const ClickPoint&, const SceneFrame& f) {
+    return f.plane ? std::optional<vpTranslationVector>(f.plane->normal) : std::nullopt;
+  };
+  DisplayWorld* world = nullptr;
+  std::vector<CompliantAction> ran;
+  extra.compliant_align = [&world](const CompliantTarget& t) {
+    return world->to_point(t.point_w + t.normal_w * 0.20);
+  };
+  extra.compliant_run = [&world, &ran](const CompliantTarget& t, CompliantAction a) {
+    ran.push_back(a);
+    return world->to_point(t.point_w + t.normal_w * 0.25);
+  };
+  DisplayWorld w(p, 2, extra);
+  world = &w;
+  const vpColVector q0 = w.q();
+  for (std::size_t k = 0; k <= w.frame.objects.size(); ++k) press(w);  // to the label
+  ASSERT_TRUE(w.run_until("compliant/idle", 100)) << w.trace();
+  press(w);
+  EXPECT_EQ(w.ui->state(), "compliant/browse");
+  const std::size_t first = w.ui->list_order().front();
+  EXPECT_EQ(*w.ui->highlighted_object(), first);
+  ASSERT_TRUE(w.run_until("compliant/choose", 100)) << w.trace();
+  // The surface seen at the object's centroid pixel, lifted through the depth.
+  ASSERT_TRUE(w.ui->compliant_target() && w.ui->last_click());
+  const vpImagePoint c = w.object_pixel(first);
+  EXPECT_LE(std::hypot(w.ui->last_click()->u - c.get_u(), w.ui->last_click()->v - c.get_v()),
+            w.ui->params().click.search_radius_px + 1.0);
+  EXPECT_LT((w.q() - q0).frobeniusNorm(), 1e-12);  // nothing moved yet
+  // Waiting in choose does not start the arm; a step toggles, then the dwell takes it.
+  w.steps(100);
+  EXPECT_EQ(w.ui->state(), "compliant/choose");
+  press(w);
+  EXPECT_EQ(w.ui->compliant_action(), CompliantAction::Rotate);
+  ASSERT_TRUE(w.run_until("compliant/align", 100)) << w.trace();
+  ASSERT_TRUE(w.run_until("compliant/adjust")) << w.trace();
+  press(w);
+  EXPECT_EQ(w.ui->state(), "compliant/active");
+  ASSERT_TRUE(w.run_until("compliant/adjust")) << w.trace();
+  EXPECT_EQ(w.ui->status(), DisplayStatus::Finished);
+  EXPECT_EQ(ran, (std::vector<CompliantAction>{CompliantAction::Rotate}));
+}

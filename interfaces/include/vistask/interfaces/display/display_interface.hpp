@@ -33,8 +33,13 @@
 //!            pick_offset (place_offset) along the table's normal is the target; the
 //!            trajectory is stepped through (step_through_general).
 //! Compliant: compliant/idle -click-> compliant/snap: the clicked point and its surface
-//!            normal (DisplayHooks::surface_normal) -> compliant/choose (a joystick step or
-//!            a click toggles pull/push and rotate) -confirm-> compliant/align (moving,
+//!            normal (DisplayHooks::surface_normal) -> compliant/choose. A single trigger:
+//!            compliant/idle -step-> compliant/browse (dwell), the objects in turn as in the
+//!            1D list, then the mode label; a dwell or confirm selects the surface seen at
+//!            the highlighted object's centroid pixel (the label: the next mode). In
+//!            compliant/choose a joystick step toggles pull/push and rotate
+//!            (compliant/chosen, where a dwell of list_dwell takes the action, as the 1D list
+//!            commits an approach) -confirm-> compliant/align (moving,
 //!            DisplayHooks::compliant_align: facing the surface) -> compliant/adjust (the
 //!            user's fine alignment by teleoperation) -confirm-> compliant/active (moving,
 //!            DisplayHooks::compliant_run: the admittance mode) -> compliant/adjust again
@@ -303,7 +308,9 @@ class DisplayInterface {
   std::string snap_surface();
   std::string commit(std::optional<std::size_t> approach);
   std::string cursor_click(Mode m);
+  std::string next_list_item();
   std::string select_list_item();
+  std::string select_surface_item();
   void make_cursor(SelectionTarget target);
   bool step_through(Mode m) const;
   std::vector<std::string> still_states(Mode m) const;
