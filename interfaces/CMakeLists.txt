@@ -30,6 +30,9 @@ vistask_add_module(interfaces
   # display/presets.cpp reads and writes the thumbnails.
   PRIVATE visp_io)
 
+# fixtures/ is chapter 6: the path virtual fixtures and the measures of their study.
+target_sources(vistask_interfaces PRIVATE src/fixtures/metrics.cpp)
+
 # display/ front ends: the view model drawn on a view's image (with the report module's
 # drawing), and the vpDisplayX window.
 target_sources(vistask_interfaces PRIVATE src/display/view_image.cpp)
