@@ -31,7 +31,7 @@ vistask_add_module(interfaces
   PRIVATE visp_io)
 
 # fixtures/ is chapter 6: the path virtual fixtures and the measures of their study.
-target_sources(vistask_interfaces PRIVATE src/fixtures/metrics.cpp)
+target_sources(vistask_interfaces PRIVATE src/fixtures/metrics.cpp src/fixtures/clicked_path.cpp)
 
 # display/ front ends: the view model drawn on a view's image (with the report module's
 # drawing), and the vpDisplayX window.

@@ -25,7 +25,7 @@ vistask_add_test(test_display_view_image
   SOURCES display/test_view_image.cpp
   LIBS vistask::interfaces vistask::report)
 
-# fixtures/ (chapter 6): the study's measures.
+# fixtures/ (chapter 6): the clicked path, the study's measures.
 vistask_add_test(test_fixtures
-  SOURCES fixtures/test_metrics.cpp
+  SOURCES fixtures/test_clicked_path.cpp fixtures/test_metrics.cpp
   LIBS vistask::interfaces)
