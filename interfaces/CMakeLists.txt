@@ -26,6 +26,8 @@ vistask_add_module(interfaces
     src/display/view_model.cpp
     src/display/display_interface.cpp
     src/display/event_script.cpp
+    # display/ coarse-then-fine reaching: the fine stage in the hand camera.
+    src/display/fine_reach.cpp
   PUBLIC vistask::core vistask::tasks vistask::vs vistask::perception visp_core
   # display/presets.cpp reads and writes the thumbnails.
   PRIVATE visp_io)
