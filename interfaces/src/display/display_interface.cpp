@@ -133,6 +133,8 @@ void DisplayInterface::start() {
   mode_ = params_.cycle.front();
   clear_selection();
   trigger_.reset();
+  taken_over_ = false;
+  stick_at_rest_ = true;
   inputs_.clear();
   set_status(DisplayStatus::None);
   machine_.start(std::string(state_prefix(mode_)) + "/idle");
@@ -322,6 +324,23 @@ void DisplayInterface::build_mode(Mode m, Mode next) {
   for (const char* f : {"failed", "iteration_limit", "time_limit"}) {
     sm.on(p + "move", f, idle);
     sm.on(p + "finish", f, idle);
+  }
+
+  // Coarse-then-fine: the fine stage from a click in the hand view, back to reached.
+  if (hooks_.fine) {
+    sm.moving(p + "fine", vs::StateMachine::StageFactory([this] {
+                return hooks_.fine(*hand_click_, cursor_.at(*committed_), *target_);
+              }));
+    sm.choice(p + "fine_done", [this] {
+      set_status(DisplayStatus::Reached, "fine reach done");
+      return std::string("ok");
+    });
+    sm.on(p + "reached", "hand_click", p + "fine");
+    sm.on(p + "fine", "converged", p + "fine_done");
+    sm.on(p + "fine", "done", p + "fine_done");
+    sm.on(p + "fine_done", "ok", p + "reached");
+    sm.on(p + "fine", "cancel", idle);
+    for (const char* f : {"failed", "iteration_limit", "time_limit"}) sm.on(p + "fine", f, idle);
   }
 }
 
@@ -607,6 +626,24 @@ bool DisplayInterface::take(const InputEvent& e) {
       return false;
     }
     case InputKind::Joystick:
+      // Take-over: a new push in a reaching motion stops it; then nothing until released.
+      if (params_.joystick_take_over) {
+        const std::string s = suffix(st);
+        const bool from_rest = stick_at_rest_;
+        if (e.magnitude < params_.trigger.release) stick_at_rest_ = true;
+        if (e.magnitude >= params_.trigger.threshold) stick_at_rest_ = false;
+        if ((s == "move" || s == "fine" || s == "finish") && from_rest &&
+            e.magnitude >= params_.trigger.threshold) {
+          taken_over_ = true;
+          trigger_.reset();
+          machine_.post("cancel");
+          return true;
+        }
+        if (taken_over_) {
+          if (!(e.magnitude < params_.trigger.release)) return false;
+          taken_over_ = false;
+        }
+      }
       if (trigger_.sample(e.time, e.magnitude)) {
         machine_.post("step");
         return true;
@@ -616,6 +653,11 @@ bool DisplayInterface::take(const InputEvent& e) {
       if (!std::isfinite(e.pixel.get_u()) || !std::isfinite(e.pixel.get_v())) {
         set_status(DisplayStatus::OutsideImage);
         return false;
+      }
+      if (e.view == kHandView && hooks_.fine && ends_with(st, "/reached")) {
+        hand_click_ = e.pixel;
+        machine_.post("hand_click");
+        return true;
       }
       if (e.view != kSceneView) {
         set_status(DisplayStatus::OtherView, e.view);
@@ -676,7 +718,7 @@ ViewModel DisplayInterface::view() const {
   if (s == "move") {
     vm.robot = "moving: step " + std::to_string(waypoint_ + 1) + " of " +
                std::to_string(trajectory_.size());
-  } else if (s == "finish" || s == "align" || s == "active") {
+  } else if (s == "finish" || s == "align" || s == "active" || s == "fine") {
     vm.robot = "moving";
   } else if (s == "paused") {
     vm.robot = "paused after step " + std::to_string(waypoint_) + " of " +

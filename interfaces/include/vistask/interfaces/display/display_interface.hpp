@@ -38,6 +38,18 @@
 //!            DisplayHooks::compliant_run: the admittance mode) -> compliant/adjust again
 //!            (repeated until the lid is loose); cancel in active stops it there.
 //!
+//! Coarse-then-fine (thesis §5.4.2, with DisplayHooks::fine): in m/reached, a click in the
+//!            hand view (kHandView) -> m/fine (moving, DisplayHooks::fine: the bearing-only
+//!            stage to the clicked target, fine_reach.hpp) -> m/reached again, where another
+//!            click in the hand view reaches again from there; cancel in m/fine stops it.
+//! Take-over: in the reaching motions (m/move, m/fine, m/finish) a new joystick push, from
+//!            rest (below the trigger's release level) to its threshold, is a cancel in the
+//!            step it is read, with no hold time (DisplayParams::joystick_take_over): the
+//!            user taking the stick means to drive, and a spasm that stops the arm is safe.
+//!            The push that started or continued a motion (a single-trigger user's step)
+//!            does not stop it: the stick must have come back to rest first. After a
+//!            take-over the stick must come back to rest before it steps anything again.
+//!
 //! Cancel, from every state but idle, ends the running stage in the same step (zero
 //! velocity) and drops the selection: m/idle (compliant/active: compliant/adjust). A
 //! failed or unfinished stage does the same with a status. A mode cycle (ModeCycle, or a
@@ -58,6 +70,7 @@
 #include <visp3/core/vpTranslationVector.h>
 
 #include <vistask/interfaces/display/click_point.hpp>
+#include <vistask/interfaces/display/fine_reach.hpp>
 #include <vistask/interfaces/display/grasp_cursor.hpp>
 #include <vistask/interfaces/display/input_event.hpp>
 #include <vistask/interfaces/display/joystick_trigger.hpp>
@@ -154,6 +167,10 @@ struct DisplayHooks {
   //! fail with a status and the arm holds.
   std::function<vs::Stage(const CompliantTarget&)> compliant_align;
   std::function<vs::Stage(const CompliantTarget&, CompliantAction)> compliant_run;
+  //! Coarse-then-fine: the fine stage from a click in the hand view (kHandView, pixel in
+  //! the hand camera's image), at the reached approach point (fine_reach.hpp builds it).
+  //! Optional: without it clicks in the hand view are refused with OtherView.
+  std::function<vs::Stage(const vpImagePoint&, const ApproachPoint&, const SelectionTarget&)> fine;
   //! Adds overlays to the view model (presets, click distances, calibration residuals).
   //! Optional.
   std::function<void(ViewModel&)> decorate;
@@ -196,6 +213,9 @@ struct DisplayParams {
   //! and at least ring_min_radius_px [px].
   double ring_margin_px{4.0};
   double ring_min_radius_px{8.0};
+  //! In the reaching motions, a joystick deflection at or above trigger.threshold stops the
+  //! arm in the same step (see the take-over above).
+  bool joystick_take_over{true};
 
   //! Throws vistask::Error naming the bad value.
   void validate() const;
@@ -321,6 +341,11 @@ class DisplayInterface {
   std::optional<CompliantTarget> compliant_;
   CompliantAction action_{CompliantAction::PullPush};
   std::size_t history_seen_{0};
+  //! Coarse-then-fine: the last click in the hand view; a take-over waiting for the stick's
+  //! release.
+  std::optional<vpImagePoint> hand_click_;
+  bool taken_over_{false};
+  bool stick_at_rest_{true};
 };
 
 }  // namespace vistask::interfaces::display
