@@ -32,8 +32,9 @@ namespace display = interfaces::display;
 
 //! A frame of the scene's sensor with the objects and the plane segmented from it.
 inline display::SceneFrame scene_frame(const robots::PointingScene& scene,
-                                       const robots::RgbdScene& world) {
-  robots::RgbdSensor sensor;
+                                       const robots::RgbdScene& world,
+                                       const robots::RgbdSensorParams& sensor_params = {}) {
+  robots::RgbdSensor sensor(sensor_params);
   const robots::RgbdFrame f = sensor.render(world, scene.wMk);
   display::SceneFrame frame;
   frame.cloud = perception::cloud_from_depth(f.depth, f.colour, f.intrinsics);

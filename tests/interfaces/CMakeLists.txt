@@ -19,3 +19,9 @@ vistask_add_test(test_display_core
   SOURCES display/test_display_click_snap.cpp display/test_display_modes.cpp
           display/test_display_trigger.cpp display/test_display_event_script.cpp
   LIBS vistask::interfaces vistask::robots)
+
+# display/ coarse-then-fine reaching: the fine stage, its states in the core, the take-over,
+# in example 12's world.
+vistask_add_test(test_display_fine
+  SOURCES display/test_display_fine.cpp
+  LIBS vistask::interfaces vistask::robots)
