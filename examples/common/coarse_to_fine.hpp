@@ -29,9 +29,9 @@
 //!
 //! Ground truth: the straw's axis. The coarse error is the grasp point's distance, at the
 //! pre-grasp, from the point of the straw's axis at the pre-grasp's intended height (the
-//! cup's true rim plus the cursor's 0.10 m); the fine error its distance, at the end of the
-//! fine stage, from the point of the straw's axis at the fine goal's intended height (the
-//! true rim plus FineReachParams::stop_short_m).
+//! cup's true rim plus the cursor's standoff, GraspCursorParams::standoff_m); the fine error its
+//! distance, at the end of the fine stage, from the point of the straw's axis at the fine goal's
+//! intended height (the true rim plus FineReachParams::stop_short_m).
 
 #include <algorithm>
 #include <cmath>
@@ -105,7 +105,8 @@ class CoarseToFine {
       : params_(std::move(p)),
         rng_(params_.seed),
         w_(display_params(), params_.scene_seed, fine_hooks()),
-        loop_(w_.arm, [this](tasks::Views& v) { return observe(v); }, servo_params()),
+        loop_(
+            w_.arm, [this](tasks::Views& v) { return observe(v); }, servo_params()),
         hand_sensor_(hand_sensor_params()) {
     params_.fine.validate();
     // On the tool plate (the origin of e), its axes those of e: z_c = z_e.
@@ -207,14 +208,15 @@ class CoarseToFine {
       if (k == 20) return fail(why, "the clicks in the hand view missed the straw");
     }
     post(display::InputEvent::click(0.0, click.get_u(), click.get_v(), display::kHandView));
-    if (w_.ui->state() != "click/fine") return fail(why, "the hand click did not start the fine stage");
+    if (w_.ui->state() != "click/fine")
+      return fail(why, "the hand click did not start the fine stage");
     if (!run_until("click/reached")) return fail(why, "the fine reach did not end");
     return true;
   }
 
   //! The coarse error now (at the pre-grasp) or the fine error (at the fine goal).
   double coarse_error(double* lateral = nullptr) const {
-    return error_at(rim_z() + w_.above, lateral);
+    return error_at(rim_z() + w_.ui->params().cursor.standoff_m, lateral);
   }
   double fine_error(double* lateral = nullptr) const {
     return error_at(rim_z() + params_.fine.stop_short_m, lateral);
@@ -358,8 +360,8 @@ class CoarseToFine {
     straw.id = straw_id_;
     straw.shape = robots::Shape::Cylinder;
     straw.size = {params_.straw_diameter, params_.straw_diameter, params_.straw_length};
-    straw.wMo.buildFrom(straw_foot_w_[0], straw_foot_w_[1],
-                        s.table_z + 0.5 * params_.straw_length, 0, 0, 0);
+    straw.wMo.buildFrom(straw_foot_w_[0], straw_foot_w_[1], s.table_z + 0.5 * params_.straw_length,
+                        0, 0, 0);
     straw.colour = vpRGBa(220, 40, 40, 255);
     w_.solids.solids.push_back(straw);
   }
@@ -373,7 +375,7 @@ class CoarseToFine {
 
   // The scene frame with the straw in place, its wMk the calibration's when calibrated.
   void refresh_scene() {
-    w_.frame = scene_frame(w_.scene, w_.solids, scene_sensor_params());
+    w_.frame = scene_frame(w_.scene, w_.solids, &w_.image, scene_sensor_params());
     if (params_.calibrate && calibration_.ok()) w_.frame.wMk = calibration_.wMk;
     straw_pixels_ = straw_depth_pixels_ = 0;
     straw_depth_top_m_ = 0.0;
@@ -401,8 +403,8 @@ class CoarseToFine {
   void calibrate() {
     display::ClickCalibrationParams cp;
     const vpTranslationVector& c = w_.scene.table_centre_w;
-    cp.points_w = display::octahedron_points(
-        vpTranslationVector(c[0], c[1], w_.scene.table_z + 0.25), 0.12);
+    cp.points_w =
+        display::octahedron_points(vpTranslationVector(c[0], c[1], w_.scene.table_z + 0.25), 0.12);
     display::ClickCalibration calib(cp);
     robots::RgbdSensorParams sp = scene_sensor_params();
     sp.seed = derive_seed(params_.seed, 11);

@@ -20,6 +20,11 @@ vistask_add_test(test_display_core
           display/test_display_trigger.cpp display/test_display_event_script.cpp
   LIBS vistask::interfaces vistask::robots)
 
+# display/ front ends: the view model drawn on an image, and the vpDisplayX window.
+vistask_add_test(test_display_view_image
+  SOURCES display/test_view_image.cpp
+  LIBS vistask::interfaces vistask::report)
+
 # display/ coarse-then-fine reaching: the fine stage, its states in the core, the take-over,
 # in example 12's world.
 vistask_add_test(test_display_fine
