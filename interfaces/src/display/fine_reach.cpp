@@ -56,8 +56,7 @@ ApproachDistance::ApproachDistance(std::string pose, std::string frame,
     throw Error("approach_distance: the pose and the frame must be named");
   if (pose_.size() <= frame_.size() + 1 ||
       pose_.compare(pose_.size() - frame_.size() - 1, frame_.size() + 1, "M" + frame_) != 0)
-    throw Error("approach_distance: the pose '" + pose_ + "' does not end with 'M" + frame_ +
-                "'");
+    throw Error("approach_distance: the pose '" + pose_ + "' does not end with 'M" + frame_ + "'");
   check_finite(goal_a, "the goal");
   check_finite(direction_a, "the direction");
   const double n = direction_a.frobeniusNorm();
@@ -79,8 +78,7 @@ tasks::EvalResult ApproachDistance::evaluate(const tasks::EvalContext& ctx, doub
   return {};
 }
 
-tasks::EvalResult ApproachDistance::twist_jacobian(const tasks::EvalContext& ctx,
-                                                   double* J) const {
+tasks::EvalResult ApproachDistance::twist_jacobian(const tasks::EvalContext& ctx, double* J) const {
   const vpHomogeneousMatrix* aMb = nullptr;
   if (tasks::EvalResult r = read_pose(ctx, pose_, aMb); !r.ok()) return r;
   // d e / d v_b = d_aᵀ aRb for the translation, nothing for the rotation.
@@ -178,18 +176,16 @@ vs::Stage fine_reach_stage(const FineGoal& goal, const FineReachParams& params) 
   const vpTranslationVector goal_w = goal.goal_w;
   const double tol_m = params.tolerance_m, tol_px = s.tolerance_px, tol_rad = *s.tolerance_rad;
   // A holding stage never reports Converged: the guard judges level 0 by its tolerances.
-  s.guards.push_back({"done", [grasp_pose, goal_w, d, tol_m, tol_px,
-                               tol_rad](const vs::StepSummary& sum) {
-                        if (!sum.evaluated || sum.views == nullptr ||
-                            !(sum.rms[tasks::Unit::Pixel] < tol_px) ||
-                            !(sum.rms[tasks::Unit::Radian] < tol_rad))
-                          return false;
-                        const vpHomogeneousMatrix* wMg = sum.views->pose(grasp_pose);
-                        if (wMg == nullptr) return false;
-                        const double along =
-                            dot(goal_w - wMg->getTranslationVector(), d);
-                        return std::abs(along) < tol_m;
-                      }});
+  s.guards.push_back(
+      {"done", [grasp_pose, goal_w, d, tol_m, tol_px, tol_rad](const vs::StepSummary& sum) {
+         if (!sum.evaluated || sum.views == nullptr || !(sum.rms[tasks::Unit::Pixel] < tol_px) ||
+             !(sum.rms[tasks::Unit::Radian] < tol_rad))
+           return false;
+         const vpHomogeneousMatrix* wMg = sum.views->pose(grasp_pose);
+         if (wMg == nullptr) return false;
+         const double along = dot(goal_w - wMg->getTranslationVector(), d);
+         return std::abs(along) < tol_m;
+       }});
   s.exit_events.push_back("cancel");
   s.validate();
   return s;

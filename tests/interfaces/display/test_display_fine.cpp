@@ -12,6 +12,7 @@
 
 #include <vistask/core/error.hpp>
 #include <vistask/interfaces/display/fine_reach.hpp>
+#include <vistask/tasks/testing.hpp>
 
 #include "../../../examples/common/coarse_to_fine.hpp"
 
@@ -51,11 +52,45 @@ TEST(FineGoal, StopsShortOfTheFaceOnTheApproachLine) {
   EXPECT_NEAR(fine_goal({0, 0, 1}, {1, 0, 0}, {0.4, 0.2, 0.7}, kHandCam, p).goal_w[0], 0.37, 1e-12);
 }
 
+TEST(ApproachDistance, ItsJacobianMatchesFiniteDifferencesOfItsRow) {
+  // A tilted goal direction and a rotated, offset grasp frame: e = d · (t_wg − g), and its
+  // twist Jacobian against central differences (tasks/testing.hpp's checker).
+  const vpTranslationVector goal(0.5, 0.1, 0.8), d(0.2, -0.3, -1.0);
+  const ApproachDistance term("wMg", "g", goal, d);
+  const ApproachDistance equal("wMg", "g", goal, d);
+  const ApproachDistance other("wMg", "g", goal + vpTranslationVector(0, 0, 0.01), d);
+  vistask::tasks::Views views(1);
+  views.set_pose("wMg", vpHomogeneousMatrix(0.45, 0.12, 1.0, 0.3, -0.2, 1.1));
+  vistask::tasks::testing::CheckOptions options;
+  options.moving_poses = {{"wMg", vistask::tasks::testing::PoseSide::Child}};
+  options.equal = &equal;
+  options.different = &other;
+  const auto r = vistask::tasks::testing::check_primitive(term, views, vpColVector(), options);
+  EXPECT_TRUE(r.ok) << r.message();
+  // The row: the distance to go along the unit direction.
+  double e = 0.0;
+  const vpColVector q;
+  ASSERT_TRUE(term.evaluate({views, 0, 0.0, q}, &e).ok());
+  const vpTranslationVector u = d / d.frobeniusNorm(),
+                            g = views.pose("wMg")->getTranslationVector();
+  EXPECT_NEAR(e, (g[0] - goal[0]) * u[0] + (g[1] - goal[1]) * u[1] + (g[2] - goal[2]) * u[2],
+              1e-12);
+  EXPECT_NE(error_of([] {
+              ApproachDistance("wMe", "g", {0, 0, 0}, {0, 0, 1});
+            }).find("does not end with 'Mg'"),
+            std::string::npos);
+  EXPECT_NE(error_of([] {
+              ApproachDistance("wMg", "g", {0, 0, 0}, {0, 0, 0});
+            }).find("direction is zero"),
+            std::string::npos);
+}
+
 TEST(FineReachStage, CentringAboveAnApproachInTheNullSpace) {
   const FineGoal g = fine_goal({0.5, 0.1, 1.05}, {0, 0, -1}, {0.5, 0.1, 0.8}, kHandCam);
   const vistask::vs::Stage s = fine_reach_stage(g);
   EXPECT_EQ(s.task.level_count(), 2u);
-  // Level 0: 2 pixel rows in the one hand camera and the axis's 3; level 1 the distance along the approach.
+  // Level 0: 2 pixel rows in the one hand camera and the axis's 3; level 1 the distance along the
+  // approach.
   EXPECT_EQ(s.task.rows(0, 1), 5u);
   EXPECT_EQ(s.task.rows(1, 1), 1u);
   EXPECT_TRUE(s.hold);
@@ -73,11 +108,13 @@ TEST(FineReachStage, BadValuesAreNamed) {
   p.grasp_pose = "grasp";
   EXPECT_NE(error_of([&] { p.validate(); }).find("grasp_pose 'grasp'"), std::string::npos);
   p = {};
-  EXPECT_NE(error_of([&] { fine_goal({0, 0, 1}, {0, 0, 0}, {0, 0, 0}, kHandCam, p); })
-                .find("direction is zero"),
+  EXPECT_NE(error_of([&] {
+              fine_goal({0, 0, 1}, {0, 0, 0}, {0, 0, 0}, kHandCam, p);
+            }).find("direction is zero"),
             std::string::npos);
-  EXPECT_NE(error_of([&] { fine_goal({NAN, 0, 1}, {0, 0, -1}, {0, 0, 0}, kHandCam, p); })
-                .find("pre-grasp is not finite"),
+  EXPECT_NE(error_of([&] {
+              fine_goal({NAN, 0, 1}, {0, 0, -1}, {0, 0, 0}, kHandCam, p);
+            }).find("pre-grasp is not finite"),
             std::string::npos);
 }
 
@@ -182,7 +219,8 @@ TEST(DisplayTakeOver, CancelMidCoarseAndMidFineStopsInTheSameStep) {
     } else {
       std::string why;
       ASSERT_TRUE(c.coarse(&why)) << why;
-      const auto px = vistask::robots::pixel_of(c.hand_frame(), c.wMc().inverse() * c.straw_top_w());
+      const auto px =
+          vistask::robots::pixel_of(c.hand_frame(), c.wMc().inverse() * c.straw_top_w());
       ASSERT_TRUE(px);
       c.post(InputEvent::click(0, (*px)[0], (*px)[1], kHandView));
     }
