@@ -40,3 +40,9 @@ target_link_libraries(pointing_study PRIVATE vistask_example_support CLI11::CLI1
 vistask_add_example(09_pizza)
 # 10: a scripted session of the display-based selection interface (thesis ch. 5).
 vistask_add_example(10_display_pick)
+# 12: coarse-then-fine reaching (thesis §5.4.2): the straw, the scene view then the hand view.
+vistask_add_example(12_coarse_to_fine)
+# Study 1 of the display interface: reaching precision, coarse only and coarse + fine.
+add_executable(display_reaching_study studies/display_reaching_study.cpp)
+target_link_libraries(display_reaching_study PRIVATE vistask_example_support CLI11::CLI11
+                      vistask_warnings)

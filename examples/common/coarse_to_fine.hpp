@@ -167,12 +167,10 @@ class CoarseToFine {
   const std::optional<vpImagePoint>& hand_click() const { return hand_click_; }
   const std::optional<vpTranslationVector>& target_w() const { return target_w_; }
 
-  //! The scene view's colour image (what the user sees), and the hand view's now.
-  vpImage<vpRGBa> scene_image() {
-    robots::RgbdSensor s;
-    return s.render(w_.solids, w_.scene.wMk).colour;
-  }
+  //! The hand camera's frame now (its colour image is the hand view the user sees).
   robots::RgbdFrame hand_frame() { return hand_sensor_.render(w_.solids, wMc()); }
+  //! The fine stage's goal, once a hand click started it.
+  const std::optional<interfaces::display::FineGoal>& fine_goal() const { return fine_goal_; }
 
   //! The user's scene click on the cup and then on its top approach; the coarse reach to
   //! it. False (with the trace in *why) when a step did not go as the user meant.
@@ -268,7 +266,43 @@ class CoarseToFine {
     display::DisplayHooks h;
     h.fine = [this](const vpImagePoint& click, const display::ApproachPoint& a,
                     const display::SelectionTarget& t) { return fine_stage(click, a, t); };
+    h.decorate = [this](display::ViewModel& vm) { decorate_hand_view(vm); };
     return h;
+  }
+
+  // The hand view's overlays: the pixel under the grasp point (a blue dot) and the clicked
+  // target where it is now (a yellow ring; Fig. 5.18D's is red, as the straw is here).
+  void decorate_hand_view(display::ViewModel& vm) const {
+    const vpCameraParameters& cam = hand_intrinsics();
+    display::Overlay g;
+    g.kind = display::OverlayKind::GraspPoint;
+    g.view = display::kHandView;
+    g.colour = display::OverlayColour::Blue;
+    g.at = params_.fine.grasp_pixel ? *params_.fine.grasp_pixel
+                                    : vpImagePoint(cam.get_v0(), cam.get_u0());
+    g.radius_px = 4.0;
+    g.text = "grasp point";
+    vm.overlays.push_back(g);
+    if (target_w_) {
+      const vpTranslationVector p_c = wMc().inverse() * *target_w_;
+      if (p_c[2] > 1e-3) {
+        display::Overlay o;
+        o.kind = display::OverlayKind::ObjectRing;
+        o.view = display::kHandView;
+        o.colour = display::OverlayColour::Yellow;
+        o.at = vpImagePoint(cam.get_v0() + cam.get_py() * p_c[1] / p_c[2],
+                            cam.get_u0() + cam.get_px() * p_c[0] / p_c[2]);
+        o.radius_px = 12.0;
+        o.highlighted = true;
+        vm.overlays.push_back(o);
+      }
+    }
+    display::Overlay label;
+    label.kind = display::OverlayKind::Text;
+    label.view = display::kHandView;
+    label.at = vpImagePoint(10.0, 10.0);
+    label.text = "hand camera: " + vm.state + ", robot " + vm.robot;
+    vm.overlays.push_back(label);
   }
 
   // The hook: the tracker starts on the clicked pixel; the goal from the scene's estimate

@@ -10,6 +10,8 @@ endif()
 set(programs 01_hexagon_grasp 02_ibvs_four_points 03_eye_in_hand_tag_servo
     04_hand_eye_calibration 05_uvs_eye_in_hand_dots 06_tabletop_objects 07_grasp_dialogue
     08_pointing_pick_and_place 09_pizza pointing_study vistask_detect_tags vistask_tabletop_pcd)
+# Coarse-then-fine reaching: example 12 and the reaching study.
+list(APPEND programs 12_coarse_to_fine display_reaching_study)
 set(entries "")
 foreach(p IN LISTS programs)
   string(APPEND entries "${p}=$<TARGET_FILE:${p}>,")
@@ -128,3 +130,22 @@ add_test(NAME example_08_dynamics_places_on_the_jaco
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_status.cmake)
 set_tests_properties(example_08_dynamics_places_the_objects_in_the_containers
                      example_08_dynamics_places_on_the_jaco PROPERTIES TIMEOUT 150)
+
+# Example 12 (coarse-then-fine reaching to the straw) and the reaching study: with no
+# arguments, 12 reaches the straw within its tolerance, writes its report, and exits 0;
+# --no-report writes none; the study's short run meets 5 mm for coarse + fine.
+if(TARGET 12_coarse_to_fine)
+  add_test(NAME example_12_coarse_to_fine COMMAND 12_coarse_to_fine
+           WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+  set_tests_properties(example_12_coarse_to_fine PROPERTIES
+    PASS_REGULAR_EXPRESSION "12_coarse_to_fine: coarse [0-9.]+ mm, coarse \\+ fine [0-4]\\.[0-9] mm from the straw's axis .*, done.*report: report_12_coarse_to_fine/report.md")
+  add_test(NAME example_12_coarse_to_fine_no_report COMMAND 12_coarse_to_fine --no-report --true-wMk
+           --report /dev/null/report_12)
+  set_tests_properties(example_12_coarse_to_fine_no_report PROPERTIES
+    PASS_REGULAR_EXPRESSION ", done\n$")
+endif()
+if(TARGET display_reaching_study)
+  add_test(NAME study_display_reaching_short COMMAND display_reaching_study --trials 2)
+  set_tests_properties(study_display_reaching_short PROPERTIES
+    PASS_REGULAR_EXPRESSION "2 of 2 trials reached.*coarse \\+ fine within 5 mm across the approach in 2 of 2.*goal 5 mm: met")
+endif()
