@@ -86,7 +86,7 @@ int main(int argc, char** argv) {
   int trials = 30;
   std::string out_file;
   app.add_option("--trials", trials, "trials (tabletops), each with its own noise")
-      ->check(CLI::Range(1, 100000));
+      ->check(CLI::PositiveNumber);
   app.add_option("--out", out_file, "write the Markdown table here too");
   if (const auto code = examples::parse_command_line(app, argc, argv)) return *code;
 
