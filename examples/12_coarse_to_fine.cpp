@@ -50,9 +50,10 @@ constexpr double kTolerance = 0.015;
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{"Coarse-then-fine reaching to a straw through the display interface (thesis "
-               "§5.4.2)",
-               kProgram};
+  CLI::App app{
+      "Coarse-then-fine reaching to a straw through the display interface (thesis "
+      "§5.4.2)",
+      kProgram};
   examples::show_defaults(app);
   examples::CoarseToFineParams p;
   bool true_wMk = false, no_report = false;
@@ -75,10 +76,11 @@ int main(int argc, char** argv) {
     examples::DisplayWorld& w = c.world();
     const auto log = std::make_shared<report::StageLog>();
     c.loop().add_observer(log);
-    std::printf("%s: a %.0f mm straw in a cup; the scene's depth has %zu of its %zu pixels, none "
-                "more than %.0f mm above the rim\n",
-                kProgram, 1000.0 * p.straw_diameter, c.straw_depth_pixels(), c.straw_pixels(),
-                1000.0 * c.straw_depth_max_above_rim_m());
+    std::printf(
+        "%s: a %.0f mm straw in a cup; the scene's depth has %zu of its %zu pixels, none "
+        "more than %.0f mm above the rim\n",
+        kProgram, 1000.0 * p.straw_diameter, c.straw_depth_pixels(), c.straw_pixels(),
+        1000.0 * c.straw_depth_max_above_rim_m());
     if (p.calibrate)
       std::printf("  calibration by 6 clicks: residuals rms %.1f mm, max %.1f mm\n",
                   1000.0 * c.calibration().rms_m, 1000.0 * c.calibration().max_m);
@@ -93,7 +95,8 @@ int main(int argc, char** argv) {
     };
     const auto hand_frame = [&](const std::string& name, const std::string& caption) {
       if (rep)
-        frames.push_back({name, caption, render_view(c.hand_frame().colour, w.ui->view(), kHandView)});
+        frames.push_back(
+            {name, caption, render_view(c.hand_frame().colour, w.ui->view(), kHandView)});
     };
 
     std::string why;
@@ -103,22 +106,26 @@ int main(int argc, char** argv) {
       double lat = 0.0;
       coarse = c.coarse_error(&lat);
       coarse_lateral = lat;
-      std::printf("  t = %5.2f s  coarse: at the pre-grasp, %.1f mm from the straw's axis "
-                  "across the approach (%.1f mm in 3D)\n",
-                  c.loop().time(), 1000.0 * lat, 1000.0 * *coarse);
+      std::printf(
+          "  t = %5.2f s  coarse: at the pre-grasp, %.1f mm from the straw's axis "
+          "across the approach (%.1f mm in 3D)\n",
+          c.loop().time(), 1000.0 * lat, 1000.0 * *coarse);
       scene_frame("scene_reached.png", "The scene view at the pre-grasp, after the coarse reach");
-      hand_frame("hand_reached.png", "The hand view at the pre-grasp: the straw off the grasp point");
+      hand_frame("hand_reached.png",
+                 "The hand view at the pre-grasp: the straw off the grasp point");
       ok = c.fine(&why);
     }
     if (ok) {
       double lat = 0.0;
       fine = c.fine_error(&lat);
       fine_lateral = lat;
-      std::printf("  t = %5.2f s  fine: clicked the straw at (%.1f, %.1f) px in the hand view; "
-                  "%.1f mm from its axis across the approach (%.1f mm in 3D)\n",
-                  c.loop().time(), c.hand_click()->get_u(), c.hand_click()->get_v(),
-                  1000.0 * lat, 1000.0 * *fine);
-      hand_frame("hand_fine.png", "The hand view after the fine reach: the straw under the grasp point");
+      std::printf(
+          "  t = %5.2f s  fine: clicked the straw at (%.1f, %.1f) px in the hand view; "
+          "%.1f mm from its axis across the approach (%.1f mm in 3D)\n",
+          c.loop().time(), c.hand_click()->get_u(), c.hand_click()->get_v(), 1000.0 * lat,
+          1000.0 * *fine);
+      hand_frame("hand_fine.png",
+                 "The hand view after the fine reach: the straw under the grasp point");
       scene_frame("scene_fine.png", "The scene view after the fine reach");
     } else {
       examples::print_error_line(kProgram, why);

@@ -79,9 +79,10 @@ struct Stats {
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{"Reaching precision of the display interface, coarse only and coarse + fine "
-               "(thesis §5.3.2)",
-               kProgram};
+  CLI::App app{
+      "Reaching precision of the display interface, coarse only and coarse + fine "
+      "(thesis §5.3.2)",
+      kProgram};
   examples::show_defaults(app);
   int trials = 30;
   std::string out_file;
@@ -129,8 +130,8 @@ int main(int argc, char** argv) {
        << "|---|---|---|---|---|\n"
        << "| thesis §5.3.2 (a click on the table's grid, its calibration by clicks) | 17.8 ± "
           "6.7 | - | - | - |\n"
-       << "| coarse only (the pre-grasp by UVS in the scene cameras) | " << coarse_lat.mm()
-       << " | " << coarse_3d.mm() << " |\n"
+       << "| coarse only (the pre-grasp by UVS in the scene cameras) | " << coarse_lat.mm() << " | "
+       << coarse_3d.mm() << " |\n"
        << "| coarse + fine (the hand camera, bearing-only) | " << fine_lat.mm() << " | "
        << fine_3d.mm() << " |\n\n"
        << n << " of " << trials << " trials reached (" << failed << " failed"
