@@ -33,11 +33,13 @@ namespace vistask::examples {
 namespace display = interfaces::display;
 
 //! A frame of the scene's sensor with the objects and the plane segmented from it; its
-//! colour image (what the user sees) in `colour` when given.
+//! colour image (what the user sees) in `colour` when given; the sensor's noise and seed
+//! from `sensor_params` (the defaults: a Kinect v1, seed 1).
 inline display::SceneFrame scene_frame(const robots::PointingScene& scene,
                                        const robots::RgbdScene& world,
-                                       vpImage<vpRGBa>* colour = nullptr) {
-  robots::RgbdSensor sensor;
+                                       vpImage<vpRGBa>* colour = nullptr,
+                                       const robots::RgbdSensorParams& sensor_params = {}) {
+  robots::RgbdSensor sensor(sensor_params);
   const robots::RgbdFrame f = sensor.render(world, scene.wMk);
   if (colour) *colour = f.colour;
   display::SceneFrame frame;

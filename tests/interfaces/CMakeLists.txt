@@ -29,3 +29,9 @@ vistask_add_test(test_display_view_image
 vistask_add_test(test_fixtures
   SOURCES fixtures/test_clicked_path.cpp fixtures/test_metrics.cpp
   LIBS vistask::interfaces)
+
+# display/ coarse-then-fine reaching: the fine stage, its states in the core, the take-over,
+# in example 12's world.
+vistask_add_test(test_display_fine
+  SOURCES display/test_display_fine.cpp
+  LIBS vistask::interfaces vistask::robots)
