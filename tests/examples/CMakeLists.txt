@@ -128,3 +128,6 @@ add_test(NAME example_08_dynamics_places_on_the_jaco
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_status.cmake)
 set_tests_properties(example_08_dynamics_places_the_objects_in_the_containers
                      example_08_dynamics_places_on_the_jaco PROPERTIES TIMEOUT 150)
+
+# Issue 14, study 2: the simulated joystick user (examples/common/joystick_user.hpp).
+vistask_add_test(test_joystick_user SOURCES test_joystick_user.cpp LIBS vistask_example_support)
