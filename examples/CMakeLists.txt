@@ -37,9 +37,9 @@ vistask_add_example(08_pointing_pick_and_place)
 target_link_libraries(08_pointing_pick_and_place PRIVATE vistask::dynamics)
 add_executable(pointing_study studies/pointing_study.cpp)
 target_link_libraries(pointing_study PRIVATE vistask_example_support CLI11::CLI11 vistask_warnings)
-vistask_add_example(09_pizza)
-# 10: a scripted session of the display-based selection interface (thesis ch. 5).
-vistask_add_example(10_display_selection)
 # Issue 14, study 2 (inputs needed per task): the simulated Jaco-style joystick user
 # (common/joystick_user.hpp) and the study of the display interface against it.
 target_sources(vistask_example_support PRIVATE common/joystick_user.cpp)
+vistask_add_example(09_pizza)
+# 10: a scripted session of the display-based selection interface (thesis ch. 5).
+vistask_add_example(10_display_pick)
