@@ -12,18 +12,24 @@ namespace vistask::examples {
 
 const char* to_string(JoystickMode mode) {
   switch (mode) {
-    case JoystickMode::Translation: return "translation";
-    case JoystickMode::Wrist: return "wrist";
-    case JoystickMode::Fingers: return "fingers";
+    case JoystickMode::Translation:
+      return "translation";
+    case JoystickMode::Wrist:
+      return "wrist";
+    case JoystickMode::Fingers:
+      return "fingers";
   }
   return "?";
 }
 
 const char* to_string(JoystickStatus status) {
   switch (status) {
-    case JoystickStatus::Moved: return "moved";
-    case JoystickStatus::BadInput: return "bad input";
-    case JoystickStatus::Limited: return "limited";
+    case JoystickStatus::Moved:
+      return "moved";
+    case JoystickStatus::BadInput:
+      return "bad input";
+    case JoystickStatus::Limited:
+      return "limited";
   }
   return "?";
 }
@@ -77,8 +83,7 @@ JoystickRun& JoystickRun::operator+=(const JoystickRun& other) {
 void pose_error(const vpHomogeneousMatrix& wMp_target, const vpHomogeneousMatrix& wMp_now,
                 vpTranslationVector& e_position, vpTranslationVector& e_rotation) {
   e_position = wMp_target.getTranslationVector() - wMp_now.getTranslationVector();
-  const vpRotationMatrix R =
-      wMp_target.getRotationMatrix() * wMp_now.getRotationMatrix().inverse();
+  const vpRotationMatrix R = wMp_target.getRotationMatrix() * wMp_now.getRotationMatrix().inverse();
   const vpThetaUVector tu(R);
   e_rotation = vpTranslationVector(tu[0], tu[1], tu[2]);
 }
@@ -104,7 +109,9 @@ bool JoystickArm::set_mode(JoystickMode mode) {
   return changed;
 }
 
-vpHomogeneousMatrix JoystickArm::wMp() const { return arm_.wMe() * eMp_; }
+vpHomogeneousMatrix JoystickArm::wMp() const {
+  return arm_.wMe() * eMp_;
+}
 
 void JoystickArm::command(const vpColVector& v_w) {
   // The twist of p is commanded in p (CAMERA_FRAME, c = p): its base-frame components
@@ -136,7 +143,9 @@ JoystickStatus JoystickArm::deflect(unsigned axis, double deflection) {
   return arm_.joint_limit_reached() ? JoystickStatus::Limited : JoystickStatus::Moved;
 }
 
-void JoystickArm::hold() { command(vpColVector(6, 0.0)); }
+void JoystickArm::hold() {
+  command(vpColVector(6, 0.0));
+}
 
 // ---- the user -------------------------------------------------------------------------------
 
@@ -160,7 +169,8 @@ JoystickRun JoystickUser::drive_to(const vpHomogeneousMatrix& wMp_target) {
     errors();
     run.position_error_m = ep.frobeniusNorm();
     run.rotation_error_rad = er.frobeniusNorm();
-    run.reached = run.position_error_m <= P.tolerance_m && run.rotation_error_rad <= P.tolerance_rad;
+    run.reached =
+        run.position_error_m <= P.tolerance_m && run.rotation_error_rad <= P.tolerance_rad;
     run.status = status;
     total_ += run;
     return run;
@@ -200,12 +210,13 @@ JoystickRun JoystickUser::drive_to(const vpHomogeneousMatrix& wMp_target) {
     run.user_time_s += P.reaction_s;
     double best = std::abs((m == 0 ? ep : er)[axis]);
     unsigned no_progress = 0;
+    bool limited = false;
     while (std::abs((m == 0 ? ep : er)[axis]) > 0.05 * tol_axis[m]) {
       if (run.robot_time_s >= P.max_time_s) return finish("time limit");
       const double e = (m == 0 ? ep : er)[axis];
       // Full deflection, eased off in the last step so that it stops on the target.
       const double d = std::clamp(e / (speed[m] * dt), -1.0, 1.0);
-      stick_.deflect(axis, d);
+      limited = stick_.deflect(axis, d) == JoystickStatus::Limited || limited;
       run.robot_time_s += dt;
       errors();
       const double now = std::abs((m == 0 ? ep : er)[axis]);
@@ -215,7 +226,7 @@ JoystickRun JoystickUser::drive_to(const vpHomogeneousMatrix& wMp_target) {
       } else if (++no_progress >= P.stall_steps) {
         stick_.hold();
         return finish(std::string("stalled on ") + to_string(modes[m]) + " axis " +
-                      std::to_string(axis));
+                      std::to_string(axis) + (limited ? " at a joint limit" : ""));
       }
     }
     stick_.hold();
