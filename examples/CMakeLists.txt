@@ -40,6 +40,9 @@ target_link_libraries(pointing_study PRIVATE vistask_example_support CLI11::CLI1
 # Issue 14, study 2 (inputs needed per task): the simulated Jaco-style joystick user
 # (common/joystick_user.hpp) and the study of the display interface against it.
 target_sources(vistask_example_support PRIVATE common/joystick_user.cpp)
+add_executable(display_inputs_study studies/display_inputs_study.cpp)
+target_link_libraries(display_inputs_study PRIVATE vistask_example_support CLI11::CLI11
+                      vistask_warnings)
 vistask_add_example(09_pizza)
 # 10: a scripted session of the display-based selection interface (thesis ch. 5).
 vistask_add_example(10_display_pick)

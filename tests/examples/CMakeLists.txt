@@ -131,3 +131,19 @@ set_tests_properties(example_08_dynamics_places_the_objects_in_the_containers
 
 # Issue 14, study 2: the simulated joystick user (examples/common/joystick_user.hpp).
 vistask_add_test(test_joystick_user SOURCES test_joystick_user.cpp LIBS vistask_example_support)
+# The display inputs study (examples/studies/display_inputs_study.cpp), a short run: two
+# tabletops, each task done in every condition; the 2D click orientation task takes its 2
+# clicks and no mode switch, the place in General Place its 2 mode-label clicks; the table
+# written to --out. About 10 s.
+add_test(NAME display_inputs_study_short_run
+         COMMAND ${CMAKE_COMMAND}
+                 "-DCOMMAND=$<TARGET_FILE:display_inputs_study>;--trials;2;--out;${CMAKE_CURRENT_BINARY_DIR}/display_inputs.md"
+                 -DCODE=0
+                 "-DSTDOUT=\\| right \\| interface, 2D click \\| 2/2 \\| 2\\.0 ± 0\\.0 \\| 0\\.0 ± 0\\.0 \\|.*\\| right \\| interface, 1D list \\| 2/2 \\|.*\\| right \\| joystick user \\| 2/2 \\|.*\\| top \\| joystick user \\| 2/2 \\|.*\\| front \\| joystick user \\| 2/2 \\|.*\\| pick and place \\| interface, 2D click \\| 2/2 \\| [0-9.]+ ± [0-9.]+ \\| 2\\.0 ± 0\\.0 \\|.*\\| pick and place \\| interface, 1D list \\| 2/2 \\|.*\\| pick and place \\| joystick user \\| 2/2 \\|"
+                 -DFILE=${CMAKE_CURRENT_BINARY_DIR}/display_inputs.md
+                 "-DFILE_MATCHES=^Produced by `display_inputs_study --trials 2`"
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_status.cmake)
+add_test(NAME display_inputs_study_unknown_option
+         COMMAND ${CMAKE_COMMAND} "-DCOMMAND=$<TARGET_FILE:display_inputs_study>;--trails;2"
+                 -DCODE=2 "-DSTDERR=^display_inputs_study: .*--trails"
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_status.cmake)
