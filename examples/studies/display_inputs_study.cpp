@@ -58,8 +58,8 @@
 
 #include <vistask/core/error.hpp>
 #include <vistask/core/random.hpp>
-#include <vistask/robots/arms/kinematics.hpp>
 #include <vistask/report/progress.hpp>
+#include <vistask/robots/arms/kinematics.hpp>
 
 #include "common/cli.hpp"
 #include "common/display_world.hpp"
@@ -104,10 +104,14 @@ struct Stats {
 enum class Task { Right, Top, Front, PickPlace };
 const char* name(Task t) {
   switch (t) {
-    case Task::Right: return "right";
-    case Task::Top: return "top";
-    case Task::Front: return "front";
-    case Task::PickPlace: return "pick and place";
+    case Task::Right:
+      return "right";
+    case Task::Top:
+      return "top";
+    case Task::Front:
+      return "front";
+    case Task::PickPlace:
+      return "pick and place";
   }
   return "?";
 }
@@ -118,10 +122,14 @@ Approach approach_of(Task t) {
 enum class Condition { Click, List, Joystick, JoystickOriented };
 const char* name(Condition c) {
   switch (c) {
-    case Condition::Click: return "interface, 2D click";
-    case Condition::List: return "interface, 1D list";
-    case Condition::Joystick: return "joystick user";
-    case Condition::JoystickOriented: return "joystick user, cursor's orientation";
+    case Condition::Click:
+      return "interface, 2D click";
+    case Condition::List:
+      return "interface, 1D list";
+    case Condition::Joystick:
+      return "joystick user";
+    case Condition::JoystickOriented:
+      return "joystick user, cursor's orientation";
   }
   return "?";
 }
@@ -131,7 +139,8 @@ struct Outcome {
   bool ok{false};
   std::size_t inputs{0}, switches{0};
   double robot_s{0.0}, task_s{0.0};
-  std::string why;
+  //! Why it failed (the table's words), and the interface's state and status then.
+  std::string why, detail;
   // Where the hand's point p (the grasp point, e's axes) was at each target the interface
   // reached, in order; "finger" marks a finger action between them.
   std::vector<std::optional<vpHomogeneousMatrix>> targets;
@@ -254,7 +263,8 @@ class InterfaceSession {
 
   Outcome finish(bool ok, const std::string& why = {}) {
     out_.ok = ok;
-    out_.why = ok ? "" : why + " (" + ui().state() + ", " + ui().status_text() + ")";
+    out_.why = ok ? "" : why;
+    out_.detail = ok ? "" : ui().state() + ": " + ui().status_text();
     out_.task_s = world_.loop.time() - start_;
     return out_;
   }
@@ -381,7 +391,8 @@ bool select_and_reach(InterfaceSession& s, Condition c, std::size_t object, Appr
       return false;
     }
   }
-  if (!s.run_until([&](const std::string& st) { return st == p + "reached" || ends_with(st, "/idle"); })) {
+  if (!s.run_until(
+          [&](const std::string& st) { return st == p + "reached" || ends_with(st, "/idle"); })) {
     why = "the reach did not end";
     return false;
   }
@@ -542,9 +553,10 @@ std::string pm(const Stats& s, int decimals) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{"The display interface's inputs per task beside a simulated joystick user's "
-               "(thesis §5.3.3.1)",
-               kProgram};
+  CLI::App app{
+      "The display interface's inputs per task beside a simulated joystick user's "
+      "(thesis §5.3.3.1)",
+      kProgram};
   examples::show_defaults(app);
   int trials = 10, first_seed = 1;
   std::string out_file;
@@ -578,9 +590,14 @@ int main(int argc, char** argv) {
           cells[task][c].add(o);
           if (o.ok && !reference) reference = o;
           if (verbose)
-            std::fprintf(stderr, "seed %u %s %s: %s, %zu inputs, %zu switches, %.1f s robot, %.1f s task%s\n",
-                         seed, name(task), name(c), o.ok ? "ok" : "FAILED", o.inputs, o.switches,
-                         o.robot_s, o.task_s, o.why.empty() ? "" : (": " + o.why).c_str());
+            std::fprintf(
+                stderr,
+                "seed %u %s %s: %s, %zu inputs, %zu switches, %.1f s robot, %.1f s task%s\n", seed,
+                name(task), name(c), o.ok ? "ok" : "FAILED", o.inputs, o.switches, o.robot_s,
+                o.task_s,
+                o.why.empty()
+                    ? ""
+                    : (": " + o.why + (o.detail.empty() ? "" : " (" + o.detail + ")")).c_str());
         }
         for (Condition c : {Condition::Joystick, Condition::JoystickOriented}) {
           if (c == Condition::JoystickOriented && task == Task::PickPlace) continue;
@@ -591,9 +608,14 @@ int main(int argc, char** argv) {
             o.why = "no interface run to follow";
           cells[task][c].add(o);
           if (verbose)
-            std::fprintf(stderr, "seed %u %s %s: %s, %zu inputs, %zu switches, %.1f s robot, %.1f s task%s\n",
-                         seed, name(task), name(c), o.ok ? "ok" : "FAILED", o.inputs, o.switches,
-                         o.robot_s, o.task_s, o.why.empty() ? "" : (": " + o.why).c_str());
+            std::fprintf(
+                stderr,
+                "seed %u %s %s: %s, %zu inputs, %zu switches, %.1f s robot, %.1f s task%s\n", seed,
+                name(task), name(c), o.ok ? "ok" : "FAILED", o.inputs, o.switches, o.robot_s,
+                o.task_s,
+                o.why.empty()
+                    ? ""
+                    : (": " + o.why + (o.detail.empty() ? "" : " (" + o.detail + ")")).c_str());
         }
       }
       progress.advance("seed " + std::to_string(seed));
@@ -602,8 +624,8 @@ int main(int argc, char** argv) {
 
     std::ostringstream md;
     md << "Produced by `" << kProgram << " --trials " << trials
-       << (first_seed != 1 ? " --first-seed " + std::to_string(first_seed) : "") << "`: "
-       << tables << " of " << trials
+       << (first_seed != 1 ? " --first-seed " + std::to_string(first_seed) : "") << "`: " << tables
+       << " of " << trials
        << " tabletops had an object whose right, top and front approaches are all reachable. "
           "Mean ± sd over the successful runs; time saved is 1 − T / T_joystick on the mean "
           "times (the thesis's \"faster by\"), against the joystick user to the interface's "
@@ -615,8 +637,8 @@ int main(int argc, char** argv) {
     std::ostringstream summary;
     for (Task task : tasks) {
       const Cell& joy = cells[task][Condition::Joystick];
-      for (Condition c : {Condition::Click, Condition::List, Condition::Joystick,
-                          Condition::JoystickOriented}) {
+      for (Condition c :
+           {Condition::Click, Condition::List, Condition::Joystick, Condition::JoystickOriented}) {
         if (c == Condition::JoystickOriented && task == Task::PickPlace) continue;
         const Cell& cell = cells[task][c];
         if (c != Condition::JoystickOriented) every = every && cell.ok > 0;
