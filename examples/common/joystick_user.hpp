@@ -69,7 +69,8 @@ struct JoystickUserParams {
   //! 1.0 s, chosen; the study charges the same to the interface's side.
   double finger_time_s{1.0};
   //! Done when the hand's point is within this of its target [m] and its orientation
-  //! within tolerance_rad [rad] (the study passes the interface's own tolerances).
+  //! within tolerance_rad [rad]: 1 cm, the bound example 10 checks the interface's reaches
+  //! against, and 5 deg, chosen (a hand turned that little still closes on the object).
   double tolerance_m{0.01};
   double tolerance_rad{5.0 * 3.14159265358979323846 / 180.0};
   //! The user gives up after this much robot time in one drive_to [s], or when an axis
