@@ -32,5 +32,6 @@ vistask_add_module(interfaces
 
 # display/ front ends: the view model drawn on a view's image (with the report module's
 # drawing), and the vpDisplayX window.
-target_sources(vistask_interfaces PRIVATE src/display/view_image.cpp)
-target_link_libraries(vistask_interfaces PRIVATE vistask::report)
+target_sources(vistask_interfaces PRIVATE src/display/view_image.cpp
+  src/display/display_window.cpp)
+target_link_libraries(vistask_interfaces PRIVATE vistask::report visp_gui)
