@@ -20,6 +20,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <array>
 #include <chrono>
 #include <cmath>
@@ -446,6 +447,62 @@ TEST_F(DisplayWindowX, KeysAndTheRightButtonBecomeConfirmCancelCycleAndAPush) {
     EXPECT_LT(pushes[k].time, t0 + window_->params().push_duration_s);
   }
   EXPECT_GE(pushes.back().time, t0 + window_->params().push_duration_s);
+}
+
+TEST_F(DisplayWindowX, HoverShowsTheReachabilityDotAndEscapeStopsTheArmInTheSameCycle) {
+  const std::size_t target = 1;
+  const vpImagePoint at = world_->object_pixel(target);
+  ASSERT_TRUE(xdotool("mousemove --window " + window_id_ + " --sync " +
+                      std::to_string(std::lround(at.get_u())) + " " +
+                      std::to_string(std::lround(at.get_v())) + " click 1"));
+  ASSERT_TRUE(until([&] { return world_->ui->state() == "click/cursor"; })) << world_->trace();
+
+  // The pointer over the top grasp point: a Hover, and the green dot in the window.
+  const std::size_t top = 1;
+  ASSERT_EQ(world_->ui->cursor().at(top).approach, Approach::Top);
+  const vpImagePoint top_px = world_->pixel_w(world_->ui->cursor()[top].p_w);
+  ASSERT_TRUE(move_to(top_px.get_u(), top_px.get_v()));
+  ASSERT_TRUE(until([&] { return !world_->ui->view().of(OverlayKind::Reachability).empty(); }))
+      << "the hover did not reach the interface";
+  cycle();
+  const Overlay dot = world_->ui->view().of(OverlayKind::Reachability).at(0);
+  EXPECT_EQ(dot.colour, OverlayColour::Green);
+  const vpImage<vpRGBa> shot = screenshot("display_window_reachable.png");
+  EXPECT_TRUE(
+      same(shot[unsigned(std::lround(dot.at.get_v()))][unsigned(std::lround(dot.at.get_u()))],
+           overlay_colour(OverlayColour::Green)));
+  EXPECT_LT((world_->q() - world_->scene.q_home).frobeniusNorm(), 1e-12) << "moved unasked";
+
+  // A click on it commits: the arm moves.
+  ASSERT_TRUE(xdotool("click 1"));
+  ASSERT_TRUE(until([&] { return world_->ui->state() == "click/move"; })) << world_->trace();
+  const vpColVector q_start = world_->q();
+  ASSERT_TRUE(until([&] { return (world_->q() - q_start).frobeniusNorm() > 1e-3; }));
+  ASSERT_EQ(world_->ui->state(), "click/move") << world_->trace();
+
+  // Escape: the cycle that takes the Cancel commands nothing, nor do the ones after.
+  ASSERT_TRUE(xdotool("key Escape"));
+  seen_.clear();
+  bool cancelled = false;
+  const auto end = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+  while (!cancelled && std::chrono::steady_clock::now() < end) {
+    const std::vector<InputEvent> in = window_->poll(world_->loop.time(), *world_->ui);
+    cancelled = std::any_of(in.begin(), in.end(),
+                            [](const InputEvent& e) { return e.kind == InputKind::Cancel; });
+    const vpColVector q_before = world_->q();
+    world_->ui->step(world_->loop);
+    if (cancelled) {
+      EXPECT_LT((world_->q() - q_before).frobeniusNorm(), 1e-12);
+      EXPECT_EQ(world_->ui->state(), "click/idle") << world_->trace();
+      EXPECT_EQ(world_->ui->status(), DisplayStatus::Stopped);
+    }
+    window_->show(world_->ui->view(), scene_, &hand_);
+  }
+  ASSERT_TRUE(cancelled) << "Escape did not reach the window";
+  const vpColVector q_stop = world_->q();
+  for (int k = 0; k < 25; ++k) cycle();
+  EXPECT_LT((world_->q() - q_stop).frobeniusNorm(), 1e-12);
+  EXPECT_FALSE(world_->ui->selected_object());
 }
 
 TEST_F(DisplayWindowX, AClickInTheSecondViewIsInThatViewsPixels) {
