@@ -447,6 +447,24 @@ TEST_F(DisplayWindowX, KeysAndTheRightButtonBecomeConfirmCancelCycleAndAPush) {
     EXPECT_LT(pushes[k].time, t0 + window_->params().push_duration_s);
   }
   EXPECT_GE(pushes.back().time, t0 + window_->params().push_duration_s);
+
+  // In the 1D list (two more cycles: Compliant, then List), the push is long enough for
+  // the trigger's hold time: it highlights the list's first object.
+  one("key m", InputKind::ModeCycle);
+  one("key m", InputKind::ModeCycle);
+  ASSERT_TRUE(until([&] { return world_->ui->mode() == Mode::List; })) << world_->trace();
+  EXPECT_FALSE(world_->ui->highlighted_object());
+  // The trigger re-arms after rearm_time released (the first push ended a few cycles ago).
+  ASSERT_TRUE(until([&] { return world_->ui->trigger().state() == TriggerState::Released; }));
+  const std::size_t steps = world_->ui->trigger().steps();
+  seen_.clear();
+  ASSERT_TRUE(xdotool("key j"));
+  ASSERT_TRUE(until([&] { return world_->ui->highlighted_object().has_value(); }))
+      << world_->trace() << of(InputKind::Joystick).size() << " joystick readings, "
+      << world_->ui->trigger().steps() << " trigger steps, state "
+      << int(world_->ui->trigger().state());
+  EXPECT_EQ(*world_->ui->highlighted_object(), world_->ui->list_order().at(0));
+  EXPECT_EQ(world_->ui->trigger().steps(), steps + 1);
 }
 
 TEST_F(DisplayWindowX, HoverShowsTheReachabilityDotAndEscapeStopsTheArmInTheSameCycle) {
