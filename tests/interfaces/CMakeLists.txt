@@ -21,10 +21,10 @@ vistask_add_test(test_display_core
   LIBS vistask::interfaces vistask::robots)
 
 # display/ front ends: the view model drawn on an image, and the vpDisplayX window.
-vistask_add_test(test_display_view_image
-  SOURCES display/test_view_image.cpp
-  LIBS vistask::interfaces vistask::report)
 # Under Xvfb, which the test starts itself (skipped only without the Xvfb or xdotool binary).
 vistask_add_test(test_display_window
   SOURCES display/test_display_window.cpp
   LIBS vistask::interfaces vistask::robots vistask::report visp_io)
+vistask_add_test(test_display_view_image
+  SOURCES display/test_view_image.cpp
+  LIBS vistask::interfaces vistask::report)
