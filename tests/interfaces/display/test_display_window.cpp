@@ -476,8 +476,10 @@ TEST_F(DisplayWindowX, HoverShowsTheReachabilityDotAndEscapeStopsTheArmInTheSame
   ASSERT_TRUE(until([&] { return world_->ui->state() == "click/cursor"; })) << world_->trace();
 
   // The pointer over the top grasp point: a Hover, and the green dot in the window.
-  const std::size_t top = 1;
-  ASSERT_EQ(world_->ui->cursor().at(top).approach, Approach::Top);
+  std::size_t top = 0;
+  while (top < world_->ui->cursor().size() && world_->ui->cursor()[top].approach != Approach::Top)
+    ++top;
+  ASSERT_LT(top, world_->ui->cursor().size()) << "the cursor has no top approach";
   const vpImagePoint top_px = world_->pixel_w(world_->ui->cursor()[top].p_w);
   ASSERT_TRUE(move_to(top_px.get_u(), top_px.get_v()));
   ASSERT_TRUE(until([&] { return !world_->ui->view().of(OverlayKind::Reachability).empty(); }))
