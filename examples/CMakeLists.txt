@@ -40,3 +40,7 @@ target_link_libraries(pointing_study PRIVATE vistask_example_support CLI11::CLI1
 vistask_add_example(09_pizza)
 # 10: a scripted session of the display-based selection interface (thesis ch. 5).
 vistask_add_example(10_display_selection)
+
+# 11: the display interface's Compliant mode on the dynamic WAM (thesis §5.2.1.5, §5.2.2.4).
+vistask_add_example(11_display_compliant)
+target_link_libraries(11_display_compliant PRIVATE vistask::dynamics)
