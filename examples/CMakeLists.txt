@@ -44,3 +44,7 @@ vistask_add_example(10_display_selection)
 # 11: the display interface's Compliant mode on the dynamic WAM (thesis §5.2.1.5, §5.2.2.4).
 vistask_add_example(11_display_compliant)
 target_link_libraries(11_display_compliant PRIVATE vistask::dynamics)
+# Study 3: the Compliant tasks repeated with seeded variations (thesis §5.3).
+add_executable(display_compliant_study studies/display_compliant_study.cpp)
+target_link_libraries(display_compliant_study PRIVATE vistask_example_support vistask::dynamics
+                      CLI11::CLI11 vistask_warnings)
