@@ -54,6 +54,7 @@
 #include <vistask/perception/normals.hpp>
 #include <vistask/robots/arms/arm_models.hpp>
 #include <vistask/robots/arms/dh_kinematics.hpp>
+#include <vistask/robots/arms/joint_drive.hpp>
 #include <vistask/robots/arms/simulated_arm.hpp>
 #include <vistask/robots/dynamics/arm_models.hpp>
 #include <vistask/robots/dynamics/dynamic_joint_drive.hpp>
@@ -121,7 +122,9 @@ class ApproachTerm final : public tasks::Primitive {
   }
   std::size_t rows() const override { return 3; }
   tasks::Decidability decidability() const override { return tasks::Decidability::Euclidean; }
-  std::size_t constrained_dof(std::size_t) const override { return part_ == Part::Position ? 3 : 2; }
+  std::size_t constrained_dof(std::size_t) const override {
+    return part_ == Part::Position ? 3 : 2;
+  }
   std::string twist_frame() const override { return "c"; }
   bool time_varying() const override { return false; }
 
@@ -179,6 +182,27 @@ class ApproachTerm final : public tasks::Primitive {
   Part part_;
 };
 
+//! The dynamic drive, keeping the last joint velocity the arm was commanded: what a test of
+//! "zero velocity in the same cycle" reads (the arm's own qdot() is the drive's measured
+//! velocity, which a dynamic arm cannot zero in one cycle).
+class RecordingDrive final : public robots::JointDrive {
+ public:
+  explicit RecordingDrive(std::shared_ptr<robots::JointDrive> drive) : drive_(std::move(drive)) {}
+  void reset(const vpColVector& q) override {
+    command_ = vpColVector(q.size(), 0.0);
+    drive_->reset(q);
+  }
+  robots::JointDriveState follow(const vpColVector& qdot_command, double dt) override {
+    command_ = qdot_command;
+    return drive_->follow(qdot_command, dt);
+  }
+  const vpColVector& command() const { return command_; }
+
+ private:
+  std::shared_ptr<robots::JointDrive> drive_;
+  vpColVector command_;
+};
+
 //! What varies between runs of the compliant world (study 3 draws them; the defaults are
 //! example 11's).
 struct CompliantWorldParams {
@@ -208,7 +232,7 @@ class CompliantWorld {
   explicit CompliantWorld(const CompliantWorldParams& wp = {})
       : wp_(wp),
         drive_(std::make_shared<robots::DynamicJointDrive>(robots::barrett_wam_dynamics(),
-                                                             inner_loop())),
+                                                           inner_loop())),
         robot(std::make_shared<const robots::DhKinematics>(robots::barrett_wam()),
               vpHomogeneousMatrix(), kDt),
         world(drive_->arm().world()),
@@ -217,7 +241,8 @@ class CompliantWorld {
         sensor_(sensor_params(wp.seed)),
         normals_(normal_params()) {
     arm.attach_tool(robots::two_finger_gripper());
-    robot.set_joint_drive(drive_);
+    recorder_ = std::make_shared<RecordingDrive>(drive_);
+    robot.set_joint_drive(recorder_);
     robot.setPosition(vpRobot::JOINT_STATE, wp.q0);
     robot.setRobotState(vpRobot::STATE_VELOCITY_CONTROL);
     robot.set_eMc(arm.tool().eMt);
@@ -226,7 +251,9 @@ class CompliantWorld {
     params = loop_params();
     loop = std::make_unique<vs::ServoLoop>(robot, observe(), params);
     display::DisplayHooks h;
-    h.cursor = [](const display::SelectionTarget&) { return std::vector<display::ApproachPoint>{}; };
+    h.cursor = [](const display::SelectionTarget&) {
+      return std::vector<display::ApproachPoint>{};
+    };
     h.hand_w = [this] { return arm.fMt().getTranslationVector(); };
     // Only the Compliant mode is on the cycle here: the object modes' trajectory is unused.
     h.move_to = [](const display::Waypoint& w) {
@@ -304,6 +331,8 @@ class CompliantWorld {
   const vpImage<vpRGBa>& colour() const { return rgbd_.colour; }
   const vpHomogeneousMatrix& wMk() const { return wMk_; }
 
+  //! The joint velocity commanded in the last servo period [rad/s].
+  const vpColVector& commanded() const { return recorder_->command(); }
   //! The stages' joint readout.
   vpColVector q() const { return robot.q(); }
 
@@ -367,8 +396,7 @@ class CompliantWorld {
     // The fingers are symmetric: of x and -x, the one nearer the gripper's x now (the
     // wrist's range is left for the turns).
     const vpHomogeneousMatrix fMc_now = arm.fMt();
-    if (fMc_now[0][0] * plan->x_f[0] + fMc_now[1][0] * plan->x_f[1] +
-            fMc_now[2][0] * plan->x_f[2] <
+    if (fMc_now[0][0] * plan->x_f[0] + fMc_now[1][0] * plan->x_f[1] + fMc_now[2][0] * plan->x_f[2] <
         0.0)
       plan->x_f = -plan->x_f;
     plan->pre_f = plan->grasp_f + vpTranslationVector(0.0, 0.0, kPreGraspHeight);
@@ -390,17 +418,16 @@ class CompliantWorld {
     s.hold = true;
     s.max_time = 40.0;
     auto closing = std::make_shared<std::optional<double>>();
-    s.guards.push_back({"done", [this, plan, closing](const vs::StepSummary& st) {
-                          const vpHomogeneousMatrix fMc = arm.fMt();
-                          if (!*closing && plan->phase(fMc) == ApproachPlan::Phase::Down &&
-                              (fMc.getTranslationVector() - plan->grasp_f).frobeniusNorm() <
-                                  kGraspTolerance) {
-                            arm.set_gripper_opening(0.0);
-                            *closing = st.stage_time;
-                          }
-                          return *closing && !arm.grasped().empty() &&
-                                 st.stage_time - **closing > kGraspSettle;
-                        }});
+    s.guards.push_back(
+        {"done", [this, plan, closing](const vs::StepSummary& st) {
+           const vpHomogeneousMatrix fMc = arm.fMt();
+           if (!*closing && plan->phase(fMc) == ApproachPlan::Phase::Down &&
+               (fMc.getTranslationVector() - plan->grasp_f).frobeniusNorm() < kGraspTolerance) {
+             arm.set_gripper_opening(0.0);
+             *closing = st.stage_time;
+           }
+           return *closing && !arm.grasped().empty() && st.stage_time - **closing > kGraspSettle;
+         }});
     return s;
   }
 
@@ -414,7 +441,8 @@ class CompliantWorld {
     if (a == display::CompliantAction::Rotate) {
       cp.max_time = kTurnTime + 1.0;
       vs::Stage s = display::rotate_stage("rotate", in_c(vpColVector{0.0, 0.0, 1.0}), z_f, cp, kDt);
-      s.guards.push_back({"done", [](const vs::StepSummary& st) { return st.stage_time >= kTurnTime; }});
+      s.guards.push_back(
+          {"done", [](const vs::StepSummary& st) { return st.stage_time >= kTurnTime; }});
       return s;
     }
     vpColVector h{t.normal_w[0], t.normal_w[1], 0.0};
@@ -517,7 +545,8 @@ class CompliantWorld {
 
     drawer_.handle_gap = 0.06;
     drawer_.coulomb = wp_.drawer_coulomb;
-    const double to_handle = 0.5 * drawer_.size[0] + drawer_.handle_gap + 0.5 * drawer_.handle_size[0];
+    const double to_handle =
+        0.5 * drawer_.size[0] + drawer_.handle_gap + 0.5 * drawer_.handle_size[0];
     vpRotationMatrix fRd;
     for (unsigned i = 0; i < 3; ++i) fRd[i][0] = h[i], fRd[i][1] = l[i], fRd[i][2] = z[i];
     const vpTranslationVector handle = at(0.0, kDrawerSide, kDrawerDrop);
@@ -559,7 +588,8 @@ class CompliantWorld {
       const vpTranslationVector d = q_w - p_w;
       const double along = d[0] * n_w[0] + d[1] * n_w[1] + d[2] * n_w[2];
       if (std::abs(along) > 0.005 || d.frobeniusNorm() > 0.07) continue;
-      for (unsigned i = 0; i < 2; ++i) lo[i] = std::min(lo[i], q_w[i]), hi[i] = std::max(hi[i], q_w[i]);
+      for (unsigned i = 0; i < 2; ++i)
+        lo[i] = std::min(lo[i], q_w[i]), hi[i] = std::max(hi[i], q_w[i]);
       z += q_w[2];
       ++count;
     }
@@ -569,6 +599,7 @@ class CompliantWorld {
 
   CompliantWorldParams wp_;
   std::shared_ptr<robots::DynamicJointDrive> drive_;
+  std::shared_ptr<RecordingDrive> recorder_;
 
  public:
   robots::SimulatedArm robot;

@@ -19,3 +19,10 @@ vistask_add_test(test_display_core
   SOURCES display/test_display_click_snap.cpp display/test_display_modes.cpp
           display/test_display_trigger.cpp display/test_display_event_script.cpp
   LIBS vistask::interfaces vistask::robots)
+
+# display/ Compliant mode (issue 14) on the dynamic WAM, in example 11's world.
+if(TARGET vistask_example_support)
+  vistask_add_test(test_display_compliant
+    SOURCES display/test_display_compliant.cpp
+    LIBS vistask_example_support vistask::dynamics)
+endif()
