@@ -128,3 +128,23 @@ add_test(NAME example_08_dynamics_places_on_the_jaco
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_status.cmake)
 set_tests_properties(example_08_dynamics_places_the_objects_in_the_containers
                      example_08_dynamics_places_on_the_jaco PROPERTIES TIMEOUT 150)
+
+# 11 with no arguments: the scripted Compliant session on the dynamic WAM opens the drawer to
+# its end stop and turns the lid loose, by the world's ground truth, and writes its report
+# (the frames the user saw, the trace) in the working directory.
+add_test(NAME example_11_display_compliant_no_arguments
+         COMMAND ${CMAKE_COMMAND} "-DCOMMAND=$<TARGET_FILE:11_display_compliant>" -DCODE=0
+                 "-DSTDOUT=compliant/align +-> compliant/adjust[^\n]*\n.*compliant/adjust +-> compliant/active[^\n]*\n.*ground truth: drawer open 0\\.2[45][0-9]+ m of 0\\.250 \\(at its end stop\\); lid turned [0-9.]+ rad, loose past 0\\.90 rad \\(loose\\)\n.*11_display_compliant: done\n"
+                 -DFILE=${CMAKE_CURRENT_BINARY_DIR}/report_11_display_compliant/report.md
+                 "-DFILE_MATCHES=^# 11_display_compliant\n\n\\*\\*Result:\\*\\* Done.*frames/00\\.png.*trace\\.csv"
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_status.cmake)
+add_test(NAME example_11_display_compliant_no_report
+         COMMAND ${CMAKE_COMMAND} "-DCOMMAND=$<TARGET_FILE:11_display_compliant>;--no-report"
+                 -DCODE=0 "-DSTDOUT=11_display_compliant: done\n$"
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_status.cmake)
+# Study 3, one trial: the drawer opened and closed and the lid loose, in the table.
+add_test(NAME display_compliant_study_one_trial
+         COMMAND ${CMAKE_COMMAND} "-DCOMMAND=$<TARGET_FILE:display_compliant_study>;--trials;1"
+                 -DCODE=0
+                 "-DSTDOUT=\\| drawer: open, then close \\| 1/1 \\| [0-9.]+ ± [0-9.]+ s [^\n]*\\| 76 ± 8 s \\| 118 ± 9 s \\|\n\\| jar: lid turned loose \\| 1/1 \\| [0-9.]+ ± [0-9.]+ s \\| 127 ± 20 s \\| 223 ± 14 s \\|\n"
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_status.cmake)
