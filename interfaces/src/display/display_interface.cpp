@@ -31,18 +31,6 @@ constexpr double kDefaultImageWidth = 640.0;
 
 }  // namespace
 
-const char* to_string(Reachability r) {
-  switch (r) {
-    case Reachability::Unknown:
-      return "unknown";
-    case Reachability::Reachable:
-      return "reachable";
-    case Reachability::Unreachable:
-      return "unreachable";
-  }
-  return "unknown";
-}
-
 const char* to_string(CompliantAction a) {
   switch (a) {
     case CompliantAction::PullPush:
@@ -97,6 +85,7 @@ void DisplayParams::validate() const {
       throw Error(std::string("DisplayParams: cycle names the mode '") + to_string(m) + "' twice");
   trigger.validate();
   click.validate();
+  cursor.validate();
   const auto positive = [](double x, const char* name) {
     if (!std::isfinite(x) || x <= 0.0)
       throw Error(std::string("DisplayParams: ") + name + " must be finite and > 0, got " +
@@ -122,7 +111,6 @@ void DisplayParams::validate() const {
 DisplayInterface::DisplayInterface(DisplayHooks hooks, DisplayParams params)
     : hooks_(std::move(hooks)), params_(std::move(params)), trigger_(params_.trigger) {
   params_.validate();
-  if (!hooks_.cursor) throw Error("DisplayInterface: the cursor hook is required");
   if (!hooks_.hand_w) throw Error("DisplayInterface: the hand_w hook is required");
   if (!hooks_.move_to) throw Error("DisplayInterface: the move_to hook is required");
   build();
@@ -154,7 +142,7 @@ std::vector<std::string> DisplayInterface::still_states(Mode m) const {
     case Mode::List:
       return {p + "idle", p + "browse", p + "cursor", p + "cursor_browse"};
     case Mode::Compliant:
-      return {p + "idle", p + "choose"};
+      return {p + "idle", p + "browse", p + "choose", p + "chosen"};
     default:
       return {p + "idle", p + "cursor"};
   }
@@ -202,11 +190,32 @@ void DisplayInterface::build_mode(Mode m, Mode next) {
     sm.on(idle, "click", p + "snap");
     sm.on(p + "snap", "selected", p + "choose");
     sm.on(p + "snap", "refused", idle);
-    sm.on(p + "choose", "step", p + "toggle");
-    sm.on(p + "toggle", "ok", p + "choose");
-    sm.on(p + "choose", "click", p + "snap");
-    sm.on(p + "choose", "confirm", p + "align");
-    sm.on(p + "choose", "cancel", idle);
+    // A single trigger: the objects in turn (then the mode label), a dwell selects the
+    // surface at the highlighted object's centroid pixel.
+    sm.choice(p + "next_item", [this] { return next_list_item(); });
+    sm.waiting(p + "browse", dwell);
+    sm.choice(p + "select", [this] { return select_surface_item(); });
+    sm.on(idle, "step", p + "next_item");
+    sm.on(p + "next_item", "ok", p + "browse");
+    sm.on(p + "browse", "step", p + "next_item");
+    sm.on(p + "browse", "timeout", p + "select");
+    sm.on(p + "browse", "confirm", p + "select");
+    sm.on(p + "browse", "cancel", idle);
+    sm.on(p + "browse", "click", p + "snap");
+    sm.on(p + "select", "selected", p + "choose");
+    sm.on(p + "select", "label", next_idle);
+    sm.on(p + "select", "refused", idle);
+    // The action: a step toggles it, and after a step a dwell (or confirm) takes it, as the
+    // 1D list commits an approach; confirm takes it at once.
+    sm.waiting(p + "chosen", dwell);
+    for (const std::string& s : {p + "choose", p + "chosen"}) {
+      sm.on(s, "step", p + "toggle");
+      sm.on(s, "click", p + "snap");
+      sm.on(s, "confirm", p + "align");
+      sm.on(s, "cancel", idle);
+    }
+    sm.on(p + "toggle", "ok", p + "chosen");
+    sm.on(p + "chosen", "timeout", p + "align");
     sm.on(p + "align", "converged", p + "adjust");
     sm.on(p + "align", "done", p + "adjust");
     for (const char* f : {"failed", "iteration_limit", "time_limit"}) {
@@ -232,19 +241,7 @@ void DisplayInterface::build_mode(Mode m, Mode next) {
   sm.on(p + "commit", "go", p + "move");
   sm.on(p + "commit", "refused", p + "cursor");
   if (m == Mode::List) {
-    sm.choice(p + "next_item", [this] {
-      // Items: the objects in order, then the mode label; after the label, the first again.
-      const std::vector<std::size_t> order = list_order();
-      std::size_t item = 0;
-      if (!highlight_label_ && highlight_object_) {
-        const auto it = std::find(order.begin(), order.end(), *highlight_object_);
-        if (it != order.end()) item = std::size_t(it - order.begin()) + 1;
-      }
-      highlight_label_ = item >= order.size();
-      highlight_object_ = highlight_label_ ? std::nullopt : std::optional<std::size_t>(order[item]);
-      if (order.empty()) set_status(DisplayStatus::NoObjects);
-      return std::string("ok");
-    });
+    sm.choice(p + "next_item", [this] { return next_list_item(); });
     sm.waiting(p + "browse", dwell);
     sm.choice(p + "select", [this] { return select_list_item(); });
     sm.choice(p + "next_approach", [this] {
@@ -340,6 +337,7 @@ void DisplayInterface::clear_selection() {
   highlight_object_.reset();
   highlight_label_ = false;
   target_.reset();
+  ring_.reset();
   cursor_.clear();
   reach_.clear();
   highlight_approach_.reset();
@@ -409,19 +407,53 @@ std::optional<std::size_t> DisplayInterface::selected_object() const {
 
 void DisplayInterface::make_cursor(SelectionTarget target) {
   target_ = std::move(target);
+  ring_.reset();
   cursor_.clear();
   reach_.clear();
   highlight_approach_.reset();
   committed_.reset();
-  try {
-    cursor_ = hooks_.cursor(*target_);
-    for (const ApproachPoint& a : cursor_)
-      reach_.push_back(hooks_.reachable ? hooks_.reachable(a) : Reachability::Unknown);
-  } catch (const std::exception& e) {
-    cursor_.clear();
-    reach_.clear();
-    set_status(DisplayStatus::Failed, std::string("the grasp cursor threw: ") + e.what());
+  if (!scene_) {
+    set_status(DisplayStatus::NoScene);
+    return;
   }
+  // An object's cursor is around its bounding box; a General Pick / Place point's around
+  // the point, with no size.
+  GraspTarget g;
+  if (target_->object_k) {
+    g = grasp_target(*target_->object_k, scene_->wMk);
+  } else {
+    g.centre_w = target_->point_w;
+    g.normal_w = target_->normal_w;
+  }
+  const GraspCursorResult r = make_grasp_cursor(g, scene_->wMk, params_.cursor);
+  if (!r.ok()) {
+    set_status(DisplayStatus::Failed, std::string("the grasp cursor: ") + to_string(r.status));
+    return;
+  }
+  ring_ = r.cursor;
+  for (const ApproachPose& pose : ring_->approaches) {
+    ApproachPoint a;
+    a.approach = pose.approach;
+    a.wMe = pose.wMe;
+    a.p_w = pose.wMe.getTranslationVector();
+    a.direction_w = vpTranslationVector(pose.wMe[0][2], pose.wMe[1][2], pose.wMe[2][2]);
+    Reach reach = Reach::Unchecked;
+    if (hooks_.reachable) {
+      try {
+        reach = hooks_.reachable(a) == Reach::Reachable ? Reach::Reachable : Reach::Unreachable;
+      } catch (const std::exception&) {
+        reach = Reach::Unreachable;
+      }
+    }
+    cursor_.push_back(a);
+    reach_.push_back(reach);
+  }
+}
+
+std::optional<std::size_t> DisplayInterface::approach_index(Approach a) const {
+  for (std::size_t i = 0; i < cursor_.size(); ++i)
+    if (cursor_[i].approach == a) return i;
+  return std::nullopt;
 }
 
 namespace {
@@ -542,7 +574,7 @@ std::string DisplayInterface::commit(std::optional<std::size_t> approach) {
     set_status(DisplayStatus::None, "no grasp point highlighted");
     return "refused";
   }
-  if (reach_.at(*approach) == Reachability::Unreachable) {
+  if (reach_.at(*approach) == Reach::Unreachable) {
     set_status(DisplayStatus::Unreachable, to_string(cursor_[*approach].approach));
     return "refused";
   }
@@ -579,6 +611,36 @@ std::string DisplayInterface::cursor_click(Mode) {
   if (!at) return "snap";  // a click away from the cursor selects again
   highlight_approach_ = at;
   return commit(at);
+}
+
+std::string DisplayInterface::next_list_item() {
+  // Items: the objects in order, then the mode label; after the label, the first again.
+  const std::vector<std::size_t> order = list_order();
+  std::size_t item = 0;
+  if (!highlight_label_ && highlight_object_) {
+    const auto it = std::find(order.begin(), order.end(), *highlight_object_);
+    if (it != order.end()) item = std::size_t(it - order.begin()) + 1;
+  }
+  highlight_label_ = item >= order.size();
+  highlight_object_ = highlight_label_ ? std::nullopt : std::optional<std::size_t>(order[item]);
+  if (order.empty()) set_status(DisplayStatus::NoObjects);
+  return "ok";
+}
+
+std::string DisplayInterface::select_surface_item() {
+  if (highlight_label_) return "label";
+  if (!highlight_object_ || !scene_ || *highlight_object_ >= scene_->objects.size()) {
+    set_status(DisplayStatus::NoObjects);
+    return "refused";
+  }
+  const std::optional<vpImagePoint> q = project_k(scene_->objects[*highlight_object_].centroid);
+  if (!q) {
+    set_status(DisplayStatus::OutsideImage);
+    return "refused";
+  }
+  // As a click on the object's centroid pixel: the surface seen there.
+  event_ = InputEvent::click(0.0, q->get_u(), q->get_v());
+  return snap_surface();
 }
 
 std::string DisplayInterface::select_list_item() {
@@ -729,6 +791,21 @@ ViewModel DisplayInterface::view() const {
       vm.overlays.push_back(c);
     }
   }
+  if (ring_) {
+    // The ring's spheres (thesis Fig. 5.7B), under the approaches' dots.
+    const std::vector<vpTranslationVector> ring = ring_->ring(ring_->ring_spheres);
+    for (std::size_t i = 0; i < ring.size(); ++i) {
+      const std::optional<vpImagePoint> q = project_w(ring[i]);
+      if (!q) continue;
+      Overlay o;
+      o.kind = OverlayKind::CursorRing;
+      o.colour = OverlayColour::Blue;
+      o.index = i;
+      o.at = *q;
+      o.radius_px = 3.0;
+      vm.overlays.push_back(o);
+    }
+  }
   const std::optional<std::size_t> shown = committed_ ? committed_ : highlight_approach_;
   for (std::size_t i = 0; i < cursor_.size(); ++i) {
     const std::optional<vpImagePoint> q = project_w(cursor_[i].p_w);
@@ -749,9 +826,9 @@ ViewModel DisplayInterface::view() const {
       r.index = i;
       r.at = *q;
       r.radius_px = 4.0;
-      r.colour = reach_[i] == Reachability::Reachable     ? OverlayColour::Green
-                 : reach_[i] == Reachability::Unreachable ? OverlayColour::Red
-                                                          : OverlayColour::Grey;
+      r.colour = reach_[i] == Reach::Reachable     ? OverlayColour::Green
+                 : reach_[i] == Reach::Unreachable ? OverlayColour::Red
+                                                   : OverlayColour::Grey;
       r.text = to_string(reach_[i]);
       vm.overlays.push_back(r);
     }
