@@ -38,12 +38,11 @@
 
 #include <vistask/core/error.hpp>
 #include <vistask/interfaces/display/event_script.hpp>
-#include <vistask/report/overlay.hpp>
 #include <vistask/report/report.hpp>
 
 #include "common/cli.hpp"
-#include "common/display_compliant_world.hpp"
 #include "common/display_compliant_session.hpp"
+#include "common/display_compliant_world.hpp"
 #include "common/report_folder.hpp"
 
 using namespace vistask;
@@ -73,9 +72,9 @@ int main(int argc, char** argv) {
   try {
     examples::CompliantWorld w;
     const std::vector<InputEvent> events = examples::compliant_session(w);
-    std::printf("%s: %zu events; drawer travel %.3f m, lid breakaway %.2f N m, loose past %.2f rad\n",
-                kProgram, events.size(), w.drawer().travel, w.lid().breakaway_torque,
-                w.lid().loose_angle);
+    std::printf(
+        "%s: %zu events; drawer travel %.3f m, lid breakaway %.2f N m, loose past %.2f rad\n",
+        kProgram, events.size(), w.drawer().travel, w.lid().breakaway_torque, w.lid().loose_angle);
     examples::CompliantRun run(w, events);
     run.frames = rep.has_value();
     run.play([](const std::string& line) { std::printf("%s\n", line.c_str()); });
@@ -83,14 +82,16 @@ int main(int argc, char** argv) {
     const double opening = w.drawer_opening();
     const bool drawer_ok = std::abs(opening - w.drawer().travel) < 5e-3;
     const bool lid_ok = w.lid_loose();
-    std::printf("ground truth: drawer open %.4f m of %.3f (%s); lid turned %.3f rad, loose past "
-                "%.2f rad (%s)\n",
-                opening, w.drawer().travel, drawer_ok ? "at its end stop" : "NOT at its end stop",
-                w.lid_angle(), w.lid().loose_angle, lid_ok ? "loose" : "NOT loose");
-    std::printf("robot time: drawer %.1f s (align %.1f + pull %.1f), lid %.1f s (align %.1f + "
-                "%d turns %.1f)\n",
-                run.drawer_align + run.drawer_run, run.drawer_align, run.drawer_run,
-                run.lid_align + run.lid_run, run.lid_align, run.turns, run.lid_run);
+    std::printf(
+        "ground truth: drawer open %.4f m of %.3f (%s); lid turned %.3f rad, loose past "
+        "%.2f rad (%s)\n",
+        opening, w.drawer().travel, drawer_ok ? "at its end stop" : "NOT at its end stop",
+        w.lid_angle(), w.lid().loose_angle, lid_ok ? "loose" : "NOT loose");
+    std::printf(
+        "robot time: drawer %.1f s (align %.1f + pull %.1f), lid %.1f s (align %.1f + "
+        "%d turns %.1f)\n",
+        run.drawer_align + run.drawer_run, run.drawer_align, run.drawer_run,
+        run.lid_align + run.lid_run, run.lid_align, run.turns, run.lid_run);
     const bool ok = drawer_ok && lid_ok && run.script_finished;
     std::printf("%s: %s\n", kProgram, ok ? "done" : "FAILED");
 
@@ -107,8 +108,9 @@ int main(int argc, char** argv) {
           format_value(run.drawer_align + run.drawer_run) + " s, lid " +
           format_value(run.lid_align + run.lid_run) + " s.");
       rep->heading("The interface as the user saw it");
-      rep->paragraph("The overlays of the view model drawn on the sensor's colour image (the "
-                     "report module's drawing; the vpDisplayX renderer is the window's).");
+      rep->paragraph(
+          "The overlays of the view model drawn on the sensor's colour image (the "
+          "report module's drawing; the vpDisplayX renderer is the window's).");
       for (const examples::CompliantRun::Frame& f : run.frame_images)
         rep->image(f.name, f.image, f.caption);
       rep->heading("Trace");
@@ -120,8 +122,9 @@ int main(int argc, char** argv) {
       const std::string why = examples::plot_trace(rep->dir(), "trace.csv", "trace");
       if (why.empty()) {
         rep->file("trace.png", "the plot of the trace (trace.gp)");
-        rep->paragraph("![The force along the pull axis, the torque about the lid's axis and "
-                       "the objects' joints against time](trace.png)");
+        rep->paragraph(
+            "![The force along the pull axis, the torque about the lid's axis and "
+            "the objects' joints against time](trace.png)");
       } else
         rep->paragraph("No plot: " + why + ".");
       if (!examples::finish_report(kProgram, *rep)) return examples::kExitFailure;

@@ -15,12 +15,11 @@
 #include <string>
 #include <vector>
 
-#include <visp3/core/vpColor.h>
 #include <visp3/core/vpImage.h>
 
 #include <vistask/core/error.hpp>
 #include <vistask/interfaces/display/event_script.hpp>
-#include <vistask/report/overlay.hpp>
+#include <vistask/interfaces/display/view_image.hpp>
 
 #include "common/display_compliant_world.hpp"
 
@@ -66,55 +65,6 @@ inline std::vector<display::InputEvent> compliant_session(const CompliantWorld& 
   for (int k = 0; k < t.turns; ++k)
     ev.push_back(InputEvent::confirm(t.leave + 2.0 + t.lid_align + k * t.turns_gap));
   return ev;
-}
-
-//! The view model's overlays drawn on an image with the report module's marks and text.
-inline void draw_view(vpImage<vpRGBa>& I, const display::ViewModel& vm) {
-  const auto colour = [](display::OverlayColour c) {
-    switch (c) {
-      case display::OverlayColour::Green:
-        return vpColor::green;
-      case display::OverlayColour::Red:
-        return vpColor::red;
-      case display::OverlayColour::Blue:
-        return vpColor::blue;
-      case display::OverlayColour::Purple:
-        return vpColor::purple;
-      case display::OverlayColour::Grey:
-        return vpColor::gray;
-      case display::OverlayColour::Yellow:
-        return vpColor::yellow;
-      default:
-        return vpColor::white;
-    }
-  };
-  double line = 4.0;
-  for (const display::Overlay& o : vm.overlays) {
-    if (o.view != display::kSceneView) continue;
-    const vpColor c = colour(o.colour);
-    switch (o.kind) {
-      case display::OverlayKind::ClickPoint:
-        report::draw_mark(I, report::Mark::Cross, o.at, c, 14, 2);
-        break;
-      case display::OverlayKind::ObjectRing:
-      case display::OverlayKind::GraspPoint:
-      case display::OverlayKind::Reachability:
-        report::draw_mark(I, report::Mark::Circle, o.at, c,
-                          unsigned(std::max(6.0, 2.0 * o.radius_px)), 2);
-        break;
-      case display::OverlayKind::ModeLabel:
-      case display::OverlayKind::CompliantAction:
-        if (!o.text.empty()) report::draw_text(I, o.text, o.at, c);
-        break;
-      default:
-        if (!o.text.empty()) {
-          report::draw_text(I, o.text, vpImagePoint(line, 4.0), c);
-          line += report::text_size(o.text).get_i() + 4.0;
-        }
-    }
-  }
-  report::draw_text(I, vm.state + (vm.status.empty() ? "" : "  (" + vm.status + ")"),
-                    vpImagePoint(I.getHeight() - 20.0, 4.0), vpColor::white);
 }
 
 //! One run of a session on a world.
@@ -224,8 +174,7 @@ class CompliantRun {
   void capture(double t) {
     w_.render();
     Frame f;
-    f.image = w_.colour();
-    draw_view(f.image, w_.ui->view());
+    f.image = display::render_view(w_.colour(), w_.ui->view());
     char name[64], caption[300];
     std::snprintf(name, sizeof name, "frames/%02zu.png", frame_images.size());
     std::snprintf(caption, sizeof caption, "t = %.2f s: %s (%s)", t, w_.ui->state().c_str(),

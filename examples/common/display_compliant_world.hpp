@@ -251,9 +251,6 @@ class CompliantWorld {
     params = loop_params();
     loop = std::make_unique<vs::ServoLoop>(robot, observe(), params);
     display::DisplayHooks h;
-    h.cursor = [](const display::SelectionTarget&) {
-      return std::vector<display::ApproachPoint>{};
-    };
     h.hand_w = [this] { return arm.fMt().getTranslationVector(); };
     // Only the Compliant mode is on the cycle here: the object modes' trajectory is unused.
     h.move_to = [](const display::Waypoint& w) {

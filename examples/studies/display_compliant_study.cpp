@@ -10,6 +10,8 @@
 //                     centre by N(0, 2 px) per axis (a touch pad's aim);
 //   the drawer        its Coulomb friction uniform in [2, 6] N (runners from smooth to
 //                     stiff; 20 N pulls it at any of them);
+//   the lid           its breakaway torque uniform in [0.8, 1.6] N m (the 2 N m turn breaks
+//                     any of them);
 //   the arm's start   each joint of the start pose offset uniformly within +-0.05 rad;
 //   the sensor noise  its seed.
 // Success: the drawer's joint within 5 mm of its end stop after the pull and of 0 after the
@@ -51,6 +53,7 @@ Trial one_trial(std::uint64_t seed, bool verbose) {
   examples::CompliantWorldParams wp;
   wp.seed = seed;
   wp.drawer_coulomb = rng.uniform(2.0, 6.0);
+  wp.lid_breakaway = rng.uniform(0.8, 1.6);
   for (unsigned i = 0; i < wp.q0.size(); ++i) wp.q0[i] += rng.uniform(-0.05, 0.05);
   examples::CompliantWorld w(wp);
   examples::SessionTimes t;
@@ -62,11 +65,15 @@ Trial one_trial(std::uint64_t seed, bool verbose) {
   Trial r;
   double opened_at = -1.0;
   if (verbose)
-    std::fprintf(stderr, "trial %llu: drawer friction %.2f N, clicks (%+.1f, %+.1f) and (%+.1f, %+.1f) px\n",
-                 static_cast<unsigned long long>(seed), wp.drawer_coulomb, t.handle_du, t.handle_dv,
-                 t.lid_du, t.lid_dv);
+    std::fprintf(stderr,
+                 "trial %llu: drawer friction %.2f N, lid breakaway %.2f N m, clicks (%+.1f, "
+                 "%+.1f) and (%+.1f, %+.1f) px\n",
+                 static_cast<unsigned long long>(seed), wp.drawer_coulomb, wp.lid_breakaway,
+                 t.handle_du, t.handle_dv, t.lid_du, t.lid_dv);
   run.play([&](const std::string& line) {
-    if (verbose) std::fprintf(stderr, "%s drawer %.4f m lid %.3f rad\n", line.c_str(), w.drawer_opening(), w.lid_angle());
+    if (verbose)
+      std::fprintf(stderr, "%s drawer %.4f m lid %.3f rad\n", line.c_str(), w.drawer_opening(),
+                   w.lid_angle());
     if (opened_at < 0.0 && run.drawer_exits.size() == 1 && run.drawer_exits[0] == "done")
       opened_at = w.drawer_opening();
   });
@@ -101,7 +108,8 @@ int main(int argc, char** argv) {
   std::string out_file;
   bool verbose = false;
   app.add_option("--trials", trials, "repetitions of each task")->check(CLI::Range(1, 1000));
-  app.add_option("--first-seed", first_seed, "seed of the first trial")->check(CLI::Range(1, 1 << 30));
+  app.add_option("--first-seed", first_seed, "seed of the first trial")
+      ->check(CLI::Range(1, 1 << 30));
   app.add_option("--out", out_file, "also write the table (markdown) here");
   app.add_flag("--verbose", verbose, "each trial's states on stderr");
   if (const auto code = examples::parse_command_line(app, argc, argv)) return *code;
@@ -137,8 +145,7 @@ int main(int argc, char** argv) {
           "grasp and the turns until it was loose). The people's times (one user, 7 "
           "repetitions, thesis §5.3.3.3) include their clicks, their deciding and their fine "
           "alignment by teleoperation.\n";
-    std::printf("%s: %d trials from seed %d\n\n%s", kProgram, trials, first_seed,
-                md.str().c_str());
+    std::printf("%s: %d trials from seed %d\n\n%s", kProgram, trials, first_seed, md.str().c_str());
     if (!out_file.empty()) {
       std::ofstream f(out_file);
       f << md.str();

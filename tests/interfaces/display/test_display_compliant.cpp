@@ -38,12 +38,14 @@ bool run_until(CompliantWorld& w, const std::string& state, double seconds) {
 std::string history(const CompliantWorld& w) {
   std::string s;
   for (const auto& t : w.ui->history())
-    s += t.from + " -" + t.trigger + "-> " + t.to + (t.reason.empty() ? "" : " (" + t.reason + ")") +
-         "\n";
+    s += t.from + " -" + t.trigger + "-> " + t.to +
+         (t.reason.empty() ? "" : " (" + t.reason + ")") + "\n";
   return s + "status: " + w.ui->status_text() + "\n";
 }
 
-double norm(const vpColVector& v) { return v.frobeniusNorm(); }
+double norm(const vpColVector& v) {
+  return v.frobeniusNorm();
+}
 
 // A click refused in compliant/idle: the status, the state kept, zero velocity commanded in
 // that cycle and the next second, the tool within 1 mm of where it was.
@@ -154,8 +156,8 @@ TEST(DisplayCompliantBadInput, AClickWithDepthButNoSurfaceNormalIsRefusedWithNoN
 TEST(DisplayCompliantCancel, CancelInActiveCommandsZeroVelocityInTheSameCycleOnTheDynamicArm) {
   for (const CompliantAction action : {CompliantAction::PullPush, CompliantAction::Rotate}) {
     CompliantWorld w;
-    const vpImagePoint p = w.pixel_f(action == CompliantAction::PullPush ? w.handle_front_f()
-                                                                          : w.lid_top_f());
+    const vpImagePoint p =
+        w.pixel_f(action == CompliantAction::PullPush ? w.handle_front_f() : w.lid_top_f());
     post(w, InputEvent::click(0, p.get_u(), p.get_v()));
     ASSERT_EQ(w.ui->state(), "compliant/choose") << history(w);
     if (action == CompliantAction::Rotate) {
@@ -183,7 +185,8 @@ TEST(DisplayCompliantCancel, CancelInActiveCommandsZeroVelocityInTheSameCycleOnT
     EXPECT_NE(r.status, vs::ServoStatus::Running) << to_string(action);
     EXPECT_EQ(norm(w.commanded()), 0.0) << to_string(action);
     // Zero velocity from then on; the grasp is kept, the object stops with the arm.
-    const double at_cancel = action == CompliantAction::PullPush ? w.drawer_opening() : w.lid_angle();
+    const double at_cancel =
+        action == CompliantAction::PullPush ? w.drawer_opening() : w.lid_angle();
     for (int k = 0; k < 25; ++k) {
       w.ui->step(*w.loop);
       EXPECT_EQ(norm(w.commanded()), 0.0) << to_string(action);
