@@ -17,8 +17,9 @@
 // only (M a + D v = w + F, D = 200 N s/m), and ends when the sensor holds it back by 80 %
 // of F (the end stop). Cancel lets the user choose again; a click on the lid's top, a
 // joystick push toggles the action to rotate, confirm aligns (lets go of the handle, lifts,
-// faces the lid from above, takes it at its top face's centroid), and three confirms each
-// turn the wrist for 3 s at τ = 2 N m about the lid's normal (free about it only).
+// faces the lid from above, takes it at its top face's centre), and a confirm for each turn
+// of the wrist, 3 s at τ = 2 N m about the lid's normal (free about it only), until the
+// user sees the lid loose.
 //
 // Ground truth, printed: the drawer's joint at its end stop (within 5 mm of `travel`), and
 // the lid loose: its joint turned past loose_angle (0.9 rad here), beyond its breakaway.

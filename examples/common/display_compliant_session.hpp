@@ -5,6 +5,7 @@
 //! trace of the pull's force, the turn's torque and the joints, and the robot time of each
 //! task (the align and compliant stages as simulated, not the user's waits).
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -35,17 +36,16 @@ struct SessionTimes {
   double push{0.0};
   //! The cancel that leaves the drawer; the lid's click, toggle and confirm follow it.
   double leave{11.0};
-  //! From the lid's confirm (its align) to the first turn, and between turns.
+  //! From the lid's confirm (its align) to the first turn. The turns after it are the
+  //! user's as they watch the lid (CompliantRun::turn_until_loose).
   double lid_align{8.0};
-  double turns_gap{4.0};
-  int turns{3};
   //! Offsets of the clicks from the handle's and the lid's centres [px] (study 3's noise).
   double handle_du{0.0}, handle_dv{0.0}, lid_du{0.0}, lid_dv{0.0};
 };
 
 //! The built-in session: click the handle, confirm (align), confirm (pull), [confirm
-//! (push)], cancel; click the lid, a joystick push (rotate), confirm (align), then `turns`
-//! confirms of one turn each. The clicks are where the user sees the handle's front face and
+//! (push)], cancel; click the lid, a joystick push (rotate), confirm (align), confirm (the
+//! first turn). The clicks are where the user sees the handle's front face and
 //! the lid's top in the sensor's image.
 inline std::vector<display::InputEvent> compliant_session(const CompliantWorld& w,
                                                           const SessionTimes& t = {}) {
@@ -62,8 +62,7 @@ inline std::vector<display::InputEvent> compliant_session(const CompliantWorld& 
   ev.push_back(InputEvent::joystick(t.leave + 1.0, 0.9));
   ev.push_back(InputEvent::joystick(t.leave + 1.5, 0.0));
   ev.push_back(InputEvent::confirm(t.leave + 2.0));
-  for (int k = 0; k < t.turns; ++k)
-    ev.push_back(InputEvent::confirm(t.leave + 2.0 + t.lid_align + k * t.turns_gap));
+  ev.push_back(InputEvent::confirm(t.leave + 2.0 + t.lid_align));
   return ev;
 }
 
@@ -84,6 +83,12 @@ class CompliantRun {
   CompliantRun(CompliantWorld& w, std::vector<display::InputEvent> events)
       : w_(w), script_(std::move(events)) {}
 
+  //! The user's turns after the script's first: while the lid is not loose (the user sees
+  //! it turn against its friction) another confirm `turn_pause` after each turn ends, at
+  //! most `max_turns` in all.
+  bool turn_until_loose{true};
+  int max_turns{6};
+  double turn_pause{1.0};
   //! Keep the frames the user saw at each state the session enters (costs a render each).
   bool frames{false};
   //! Robot time [s]: the align stages and the compliant stages, per object.
@@ -105,7 +110,8 @@ class CompliantRun {
     vs::ServoLoop& loop = *w_.loop;
     std::string last_state = ui.state(), last_status = ui.status_text();
     double entered = loop.time(), next_render = 0.5;
-    const double end = script_.end_time() + tail;
+    double end = script_.end_time() + tail;
+    double next_turn = -1.0;
     while (loop.time() < end) {
       script_.post_due(ui, loop.time());
       const vs::StateMachine::StepResult r = ui.step(loop);
@@ -117,6 +123,16 @@ class CompliantRun {
       }
       samples.push_back({loop.time(), ui.state(), w_.drawer_opening(), w_.lid_angle(),
                          w_.pull_force(), w_.lid_torque(), w_.q()});
+      if (turn_until_loose && ui.state() == "compliant/adjust" && is_lid(ui) && turns >= 1 &&
+          turns < max_turns && !w_.lid_loose()) {
+        if (next_turn < 0.0) next_turn = loop.time() + turn_pause;
+        if (loop.time() >= next_turn - 1e-9) {
+          ui.post(display::InputEvent::confirm(loop.time()));
+          next_turn = -1.0;
+        }
+      }
+      if (next_turn >= 0.0 || (ui.state() == "compliant/active" && is_lid(ui)))
+        end = std::max(end, loop.time() + tail);
       if (ui.state() == last_state) {
         if (ui.status_text() != last_status) {
           char text[300];

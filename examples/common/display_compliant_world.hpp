@@ -387,8 +387,10 @@ class CompliantWorld {
       vpColVector h{n[0], n[1], 0.0};
       if (h.frobeniusNorm() < 1e-6) h = vpColVector{1.0, 0.0, 0.0};
       plan->x_f = h.normalize();
-      // The click is on the bar's front face; its centre is half the bar's depth behind.
-      plan->grasp_f = t.point_w - vpTranslationVector(h[0], h[1], 0.0) * kHandleHalfDepth;
+      // The handle is what stands out of the face it is on: the grasp point is the front
+      // of the cloud near the click, half the bar's depth behind it.
+      const vpTranslationVector hn(h[0], h[1], 0.0);
+      plan->grasp_f = handle_front(t.point_w, hn) - hn * kHandleHalfDepth;
     }
     // The fingers are symmetric: of x and -x, the one nearer the gripper's x now (the
     // wrist's range is left for the turns).
@@ -466,6 +468,9 @@ class CompliantWorld {
  private:
   static constexpr double kHandleHalfDepth = 0.01;
   static constexpr int kNormalWindow = 6;
+  //! A click within this of the handle bar across its normal snaps to it [m]: 6 cm, the
+  //! bar's half-length; a click on the drawer's face further from it is not on the handle.
+  static constexpr double kHandleSnap = 0.06;
   //! The pre-grasp is this far above the grasp point [m]: the fingers' tips (2.5 cm below
   //! the tool point) then clear the open drawer's top on the way from its handle to the lid.
   static constexpr double kPreGraspHeight = 0.15;
@@ -569,6 +574,34 @@ class CompliantWorld {
   static constexpr double kDrawerDrop = -0.04;
   static constexpr double kLidSide = 0.18;
   static constexpr double kLidDrop = -0.06;
+
+  //! The handle near a click: of the cloud's points within kHandleSnap of p_w across the
+  //! horizontal unit h_w (and 15 cm along it), those that stand out furthest along h_w
+  //! (within 5 mm of the furthest), and of these the nearest to p_w across h_w. A click
+  //! beside the bar, on the face it stands on, lands on the bar.
+  vpTranslationVector handle_front(const vpTranslationVector& p_w,
+                                   const vpTranslationVector& h_w) const {
+    struct Near {
+      vpTranslationVector p;
+      double along, across;
+    };
+    std::vector<Near> near;
+    double best = -1e9;
+    for (const perception::CloudPoint& q : cloud_.points) {
+      if (!q.valid()) continue;
+      const vpTranslationVector q_w = wMk_ * vpTranslationVector(q.x, q.y, q.z);
+      const vpTranslationVector d = q_w - p_w;
+      const double along = d[0] * h_w[0] + d[1] * h_w[1] + d[2] * h_w[2];
+      const double across = (d - h_w * along).frobeniusNorm();
+      if (across > kHandleSnap || along > 0.15) continue;
+      near.push_back({q_w, along, across});
+      best = std::max(best, along);
+    }
+    std::optional<Near> pick;
+    for (const Near& n : near)
+      if (n.along > best - 0.005 && (!pick || n.across < pick->across)) pick = n;
+    return pick ? pick->p : p_w;
+  }
 
   //! The centre of the cloud's points within 7 cm of p_w on its plane (within 5 mm of it
   //! along n_w), the middle of their extent along x_w and y_w: the top face of a lid
