@@ -25,6 +25,11 @@ vistask_add_test(test_display_view_image
   SOURCES display/test_view_image.cpp
   LIBS vistask::interfaces vistask::report)
 
+# fixtures/ (chapter 6): the clicked path, the study's measures.
+vistask_add_test(test_fixtures
+  SOURCES fixtures/test_clicked_path.cpp fixtures/test_metrics.cpp
+  LIBS vistask::interfaces)
+
 # display/ Compliant mode (issue 14) on the dynamic WAM, in example 11's world.
 if(TARGET vistask_example_support)
   vistask_add_test(test_display_compliant
