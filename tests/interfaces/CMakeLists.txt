@@ -39,3 +39,10 @@ vistask_add_test(test_fixtures
 vistask_add_test(test_display_fine
   SOURCES display/test_display_fine.cpp
   LIBS vistask::interfaces vistask::robots)
+
+# display/ Compliant mode (issue 14) on the dynamic WAM, in example 11's world.
+if(TARGET vistask_example_support)
+  vistask_add_test(test_display_compliant
+    SOURCES display/test_display_compliant.cpp
+    LIBS vistask_example_support vistask::dynamics)
+endif()
