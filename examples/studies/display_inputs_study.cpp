@@ -583,21 +583,21 @@ int main(int argc, char** argv) {
         continue;
       }
       ++tables;
+      const auto say = [](unsigned sd, Task task, Condition c, const Outcome& o) {
+        const std::string why =
+            o.why.empty() ? "" : ": " + o.why + (o.detail.empty() ? "" : " (" + o.detail + ")");
+        std::fprintf(stderr,
+                     "seed %u %s %s: %s, %zu inputs, %zu switches, %.1f s robot, %.1f s task%s\n",
+                     sd, name(task), name(c), o.ok ? "ok" : "FAILED", o.inputs, o.switches,
+                     o.robot_s, o.task_s, why.c_str());
+      };
       for (Task task : tasks) {
         std::optional<Outcome> reference;
         for (Condition c : {Condition::Click, Condition::List}) {
           const Outcome o = run_interface(task, c, *trial, times, jp.finger_time_s);
           cells[task][c].add(o);
           if (o.ok && !reference) reference = o;
-          if (verbose)
-            std::fprintf(
-                stderr,
-                "seed %u %s %s: %s, %zu inputs, %zu switches, %.1f s robot, %.1f s task%s\n", seed,
-                name(task), name(c), o.ok ? "ok" : "FAILED", o.inputs, o.switches, o.robot_s,
-                o.task_s,
-                o.why.empty()
-                    ? ""
-                    : (": " + o.why + (o.detail.empty() ? "" : " (" + o.detail + ")")).c_str());
+          if (verbose) say(seed, task, c, o);
         }
         for (Condition c : {Condition::Joystick, Condition::JoystickOriented}) {
           if (c == Condition::JoystickOriented && task == Task::PickPlace) continue;
@@ -607,15 +607,7 @@ int main(int argc, char** argv) {
           else
             o.why = "no interface run to follow";
           cells[task][c].add(o);
-          if (verbose)
-            std::fprintf(
-                stderr,
-                "seed %u %s %s: %s, %zu inputs, %zu switches, %.1f s robot, %.1f s task%s\n", seed,
-                name(task), name(c), o.ok ? "ok" : "FAILED", o.inputs, o.switches, o.robot_s,
-                o.task_s,
-                o.why.empty()
-                    ? ""
-                    : (": " + o.why + (o.detail.empty() ? "" : " (" + o.detail + ")")).c_str());
+          if (verbose) say(seed, task, c, o);
         }
       }
       progress.advance("seed " + std::to_string(seed));

@@ -155,6 +155,22 @@ void DisplayInterface::build() {
   for (std::size_t i = 0; i < n; ++i) build_mode(params_.cycle[i], params_.cycle[(i + 1) % n]);
 }
 
+void DisplayInterface::browse_items(const std::string& p, std::optional<double> dwell,
+                                    std::function<std::string()> select) {
+  // The objects in turn, then the mode label: a step highlights the next, a dwell or
+  // confirm takes the highlighted one (m/select), cancel drops it.
+  vs::StateMachine& sm = machine_;
+  sm.choice(p + "next_item", [this] { return next_list_item(); });
+  sm.waiting(p + "browse", dwell);
+  sm.choice(p + "select", std::move(select));
+  sm.on(p + "idle", "step", p + "next_item");
+  sm.on(p + "next_item", "ok", p + "browse");
+  sm.on(p + "browse", "step", p + "next_item");
+  sm.on(p + "browse", "timeout", p + "select");
+  sm.on(p + "browse", "confirm", p + "select");
+  sm.on(p + "browse", "cancel", p + "idle");
+}
+
 void DisplayInterface::build_mode(Mode m, Mode next) {
   const std::string p = std::string(state_prefix(m)) + "/";
   const std::string idle = p + "idle";
@@ -194,15 +210,7 @@ void DisplayInterface::build_mode(Mode m, Mode next) {
     sm.on(p + "snap", "refused", idle);
     // A single trigger: the objects in turn (then the mode label), a dwell selects the
     // surface at the highlighted object's centroid pixel.
-    sm.choice(p + "next_item", [this] { return next_list_item(); });
-    sm.waiting(p + "browse", dwell);
-    sm.choice(p + "select", [this] { return select_surface_item(); });
-    sm.on(idle, "step", p + "next_item");
-    sm.on(p + "next_item", "ok", p + "browse");
-    sm.on(p + "browse", "step", p + "next_item");
-    sm.on(p + "browse", "timeout", p + "select");
-    sm.on(p + "browse", "confirm", p + "select");
-    sm.on(p + "browse", "cancel", idle);
+    browse_items(p, dwell, [this] { return select_surface_item(); });
     sm.on(p + "browse", "click", p + "snap");
     sm.on(p + "select", "selected", p + "choose");
     sm.on(p + "select", "label", next_idle);
@@ -243,21 +251,13 @@ void DisplayInterface::build_mode(Mode m, Mode next) {
   sm.on(p + "commit", "go", p + "move");
   sm.on(p + "commit", "refused", p + "cursor");
   if (m == Mode::List) {
-    sm.choice(p + "next_item", [this] { return next_list_item(); });
-    sm.waiting(p + "browse", dwell);
-    sm.choice(p + "select", [this] { return select_list_item(); });
+    browse_items(p, dwell, [this] { return select_list_item(); });
     sm.choice(p + "next_approach", [this] {
       if (!cursor_.empty())
         highlight_approach_ = highlight_approach_ ? (*highlight_approach_ + 1) % cursor_.size() : 0;
       return std::string("ok");
     });
     sm.waiting(p + "cursor_browse", dwell);
-    sm.on(idle, "step", p + "next_item");
-    sm.on(p + "next_item", "ok", p + "browse");
-    sm.on(p + "browse", "step", p + "next_item");
-    sm.on(p + "browse", "timeout", p + "select");
-    sm.on(p + "browse", "confirm", p + "select");
-    sm.on(p + "browse", "cancel", idle);
     sm.on(p + "select", "object", p + "cursor");
     sm.on(p + "select", "label", next_idle);
     sm.on(p + "select", "none", idle);

@@ -313,6 +313,8 @@ class DisplayInterface {
  private:
   void build();
   void build_mode(Mode m, Mode next);
+  void browse_items(const std::string& prefix, std::optional<double> dwell,
+                    std::function<std::string()> select);
   //! Takes one input; true when it posted a machine event.
   bool take(const InputEvent& e);
   void set_status(DisplayStatus s, std::string detail = {});
