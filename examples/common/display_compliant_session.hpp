@@ -97,7 +97,7 @@ class CompliantRun {
   //! The lid's robot time until it was loose: its align and its turns up to that step
   //! (negative while it is not).
   double lid_until_loose{-1.0};
-  //! How the drawer's pull and push ended ("done" at the end stop), per run.
+  //! How the drawer's pull and push ended ("blocked" at the end stop), per run.
   std::vector<std::string> drawer_exits;
   bool script_finished{false};
   std::vector<Frame> frame_images;

@@ -450,10 +450,10 @@ class CompliantWorld {
     const bool push = pulls_ % 2 == 1;
     vs::Stage s = display::pull_stage(push ? "push" : "pull", in_c(push ? -h : h), z_f,
                                       params.wrench, cp, kDt);
-    // The stage's end stop ("blocked") is the interface's "done"; the next run goes back.
+    // At the stage's end stop ("blocked", which the interface takes as done) the next run
+    // goes back.
     for (vs::Guard& g : s.guards)
       if (g.name == "blocked") {
-        g.name = "done";
         g.when = [this, when = g.when](const vs::StepSummary& st) {
           const bool b = when(st);
           if (b) ++pulls_;

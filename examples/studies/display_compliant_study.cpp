@@ -74,7 +74,7 @@ Trial one_trial(std::uint64_t seed, bool verbose) {
     if (verbose)
       std::fprintf(stderr, "%s drawer %.4f m lid %.3f rad\n", line.c_str(), w.drawer_opening(),
                    w.lid_angle());
-    if (opened_at < 0.0 && run.drawer_exits.size() == 1 && run.drawer_exits[0] == "done")
+    if (opened_at < 0.0 && run.drawer_exits.size() == 1 && run.drawer_exits[0] == "blocked")
       opened_at = w.drawer_opening();
   });
   r.opened = opened_at >= 0.0 && std::abs(opened_at - w.drawer().travel) < 5e-3;

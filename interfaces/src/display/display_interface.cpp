@@ -238,6 +238,8 @@ void DisplayInterface::build_mode(Mode m, Mode next) {
     sm.on(p + "adjust", "cancel", idle);
     sm.on(p + "active", "converged", p + "done");
     sm.on(p + "active", "done", p + "done");
+    // pull_stage's end stop (compliant_tasks.hpp): the drawer went as far as it goes.
+    sm.on(p + "active", "blocked", p + "done");
     sm.on(p + "active", "cancel", p + "adjust");
     sm.on(p + "done", "ok", p + "adjust");
     return;

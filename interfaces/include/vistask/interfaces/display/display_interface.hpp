@@ -42,7 +42,8 @@
 //!            commits an approach) -confirm-> compliant/align (moving,
 //!            DisplayHooks::compliant_align: facing the surface) -> compliant/adjust (the
 //!            user's fine alignment by teleoperation) -confirm-> compliant/active (moving,
-//!            DisplayHooks::compliant_run: the admittance mode) -> compliant/adjust again
+//!            DisplayHooks::compliant_run: the admittance mode; it ends on converged,
+//!            done, or pull_stage's "blocked") -> compliant/adjust again
 //!            (repeated until the lid is loose); cancel in active stops it there.
 //!
 //! Coarse-then-fine (thesis §5.4.2, with DisplayHooks::fine): in m/reached, a click in the
