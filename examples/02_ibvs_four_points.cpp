@@ -21,26 +21,21 @@
 
 #include <cmath>
 #include <cstdio>
-#include <map>
 #include <optional>
 #include <string>
 
 #include <visp3/core/vpMath.h>
-#include <visp3/core/vpMeterPixelConversion.h>
 #include <visp3/core/vpPoint.h>
-#include <visp3/robot/vpSimulatorCamera.h>
-#include <CLI/CLI.hpp>
-
 #include <CLI/CLI.hpp>
 
 #include <vistask/core/error.hpp>
 #include <vistask/report/overlay.hpp>
 #include <vistask/report/stage_log.hpp>
 #include <vistask/robots/cameras/image_renderer.hpp>
-#include <vistask/vs/interaction.hpp>
 #include <vistask/vs/servo_loop.hpp>
 
 #include "common/cli.hpp"
+#include "common/four_points.hpp"
 #include "common/report_folder.hpp"
 
 using namespace vistask;
@@ -76,69 +71,27 @@ vpImage<vpRGBa> render(const vpHomogeneousMatrix& wMc, const vpHomogeneousMatrix
 
 vs::StageResult servo(const std::optional<vs::AdaptiveGain>& adaptive, const std::string& name,
                       report::Report& rep) {
-  const vpHomogeneousMatrix cdMo(0, 0, 0.75, 0, 0, 0);
-  const vpHomogeneousMatrix cMo0(0.15, -0.1, 1., vpMath::rad(10), vpMath::rad(-10),
-                                 vpMath::rad(50));
-  std::vector<vpPoint> points = {vpPoint(-0.1, -0.1, 0), vpPoint(0.1, -0.1, 0),
-                                 vpPoint(0.1, 0.1, 0), vpPoint(-0.1, 0.1, 0)};
-  vpSimulatorCamera robot;
-  robot.setSamplingTime(0.040);
-  const vpHomogeneousMatrix wMo = robot.getPosition() * cMo0;
-
-  auto pixel = [](const vpPoint& p) {
-    vpImagePoint ip;
-    vpMeterPixelConversion::convertPoint(cam, p.get_x(), p.get_y(), ip);
-    return ip;
-  };
-  // One point-to-target term per corner: the corner's pixel in the desired view.
-  std::map<std::string, std::size_t> index;
-  tasks::Task task;
-  for (std::size_t i = 0; i < points.size(); ++i) {
-    points[i].track(cdMo);
-    const std::string p = "p" + std::to_string(i);
-    index[p] = i;
-    task = task && tasks::point_to_target(p, tasks::Target::fixed(pixel(points[i])));
-  }
-
-  // Observation: the corners where the camera now sees them, and their depths.
-  auto observe = [&](tasks::Views& views) {
-    const vpHomogeneousMatrix cMo = robot.getPosition().inverse() * wMo;
-    views = tasks::Views(1);
-    for (std::size_t i = 0; i < points.size(); ++i) {
-      points[i].track(cMo);
-      views[0].set("p" + std::to_string(i), pixel(points[i]));
-    }
-    return true;
-  };
-  auto depth = [&](std::size_t, const std::string& f) -> std::optional<double> {
-    return points[index.at(f)].get_Z();
-  };
-
-  vs::ServoParams params;
-  params.dt = 0.040;
-  params.mode = vs::CommandMode::CameraTwist;
-  params.law.lambda = 0.5;
+  examples::FourPoints scene(cam);
+  vs::ServoParams params = scene.ibvs_params();
   // vpServo's plain pseudo-inverse: no damping until the Jacobian is singular.
   params.law.singular_threshold = params.law.singular_floor;
   params.law.adaptive = adaptive;
-  params.source = vs::JacobianSource::Model;
-  params.model.features = vs::eye_in_hand_points({cam}, depth);
-  vs::ServoLoop loop(robot, observe, params);
+  vs::ServoLoop loop(scene.robot(), scene.observe(), params);
   const auto log = std::make_shared<report::StageLog>();
   loop.add_observer(log);
-  const vs::StageResult r = loop.run({"ibvs", task, cam.get_px() * std::sqrt(1e-4 / 8.0), 1000});
+  const vs::StageResult r =
+      loop.run({"ibvs", scene.task(), cam.get_px() * std::sqrt(1e-4 / 8.0), 1000});
 
   // Report: a section per gain, its files in a folder of the gain's name.
   const std::string dir = adaptive ? "adaptive" : "constant";
   rep.heading(name);
   rep.stages(*log);
   rep.error_plot(loop.trace(), *log, "IBVS, " + name, dir + "/error");
-  vpImage<vpRGBa> I = render(robot.getPosition(), wMo, points);
+  vpImage<vpRGBa> I = render(scene.robot().getPosition(), scene.wMo(), scene.points());
   report::FeatureOverlay overlay;
-  for (std::size_t i = 0; i < points.size(); ++i) {
-    points[i].track(cdMo);
-    overlay.tracked.push_back("p" + std::to_string(i));
-    overlay.desired.emplace_back("p" + std::to_string(i) + "*", pixel(points[i]));
+  for (std::size_t i = 0; i < scene.points().size(); ++i) {
+    overlay.tracked.push_back(examples::FourPoints::name(i));
+    overlay.desired.emplace_back(examples::FourPoints::name(i) + "*", scene.desired()[i]);
   }
   report::draw_feature_overlay(I, loop.trace(), 0, overlay, "camera, " + name);
   rep.image(dir + "/camera.png", I, name + ": the last view, the points' paths and their goals");

@@ -3,14 +3,12 @@
 // at the same iteration.
 
 #include <cmath>
-#include <map>
 #include <optional>
 #include <string>
 #include <vector>
 
 #include <gtest/gtest.h>
 #include <visp3/core/vpMath.h>
-#include <visp3/core/vpMeterPixelConversion.h>
 #include <visp3/core/vpPoint.h>
 #include <visp3/robot/vpSimulatorCamera.h>
 #include <visp3/visual_features/vpFeatureBuilder.h>
@@ -20,24 +18,20 @@
 #include <vistask/vs/interaction.hpp>
 #include <vistask/vs/servo_loop.hpp>
 
+#include "../../examples/common/four_points.hpp"
+
 using namespace vistask;
 
 namespace {
 
-const vpHomogeneousMatrix cdMo(0, 0, 0.75, 0, 0, 0);
-const vpHomogeneousMatrix cMo_start(0.15, -0.1, 1., vpMath::rad(10), vpMath::rad(-10),
-                                    vpMath::rad(50));
 const vpCameraParameters cam(800.0, 800.0, 320.0, 240.0);
-
-std::vector<vpPoint> square() {
-  return {vpPoint(-0.1, -0.1, 0), vpPoint(0.1, -0.1, 0), vpPoint(0.1, 0.1, 0),
-          vpPoint(-0.1, 0.1, 0)};
-}
 
 // ViSP's tutorial loop, stopping when the squared error sum falls below 1e-4; returns the
 // velocities it sent.
 std::vector<vpColVector> visp_reference(bool adaptive) {
-  std::vector<vpPoint> point = square();
+  const examples::FourPoints scene(cam);  // its poses and points only
+  const vpHomogeneousMatrix cdMo = scene.cdMo;
+  std::vector<vpPoint> point = scene.points();
   vpServo task;
   task.setServo(vpServo::EYEINHAND_CAMERA);
   task.setInteractionMatrixType(vpServo::CURRENT);
@@ -46,7 +40,7 @@ std::vector<vpColVector> visp_reference(bool adaptive) {
   else
     task.setLambda(0.5);
   vpFeaturePoint p[4], pd[4];
-  vpHomogeneousMatrix cMo = cMo_start;
+  vpHomogeneousMatrix cMo = scene.cMo_start;
   for (int i = 0; i < 4; i++) {
     point[i].track(cdMo);
     vpFeatureBuilder::create(pd[i], point[i]);
@@ -82,48 +76,15 @@ struct VistaskRun {
 };
 
 VistaskRun vistask_run(bool adaptive) {
-  std::vector<vpPoint> points = square();
-  vpSimulatorCamera robot;
-  robot.setSamplingTime(0.040);
-  const vpHomogeneousMatrix wMo = robot.getPosition() * cMo_start;
-  auto pixel = [](const vpPoint& p) {
-    vpImagePoint ip;
-    vpMeterPixelConversion::convertPoint(cam, p.get_x(), p.get_y(), ip);
-    return ip;
-  };
-  std::map<std::string, std::size_t> index;
-  tasks::Task task;
-  for (std::size_t i = 0; i < points.size(); ++i) {
-    points[i].track(cdMo);
-    const std::string name = "p" + std::to_string(i);
-    index[name] = i;
-    task = task && tasks::point_to_target(name, tasks::Target::fixed(pixel(points[i])));
-  }
-  auto observe = [&](tasks::Views& views) {
-    const vpHomogeneousMatrix cMo = robot.getPosition().inverse() * wMo;
-    views = tasks::Views(1);
-    for (std::size_t i = 0; i < points.size(); ++i) {
-      points[i].track(cMo);
-      views[0].set("p" + std::to_string(i), pixel(points[i]));
-    }
-    return true;
-  };
-  auto depth = [&](std::size_t, const std::string& f) -> std::optional<double> {
-    return points[index.at(f)].get_Z();
-  };
-  vs::ServoParams params;
-  params.dt = 0.040;
-  params.mode = vs::CommandMode::CameraTwist;
-  params.law.lambda = 0.5;
+  examples::FourPoints scene(cam);
+  vs::ServoParams params = scene.ibvs_params();
   // vpServo's plain pseudo-inverse: no damping until the Jacobian is singular.
   params.law.singular_threshold = params.law.singular_floor;
   if (adaptive) params.law.adaptive = vs::AdaptiveGain{4.0, 0.4, 30.0};
-  params.source = vs::JacobianSource::Model;
-  params.model.features = vs::eye_in_hand_points({cam}, depth);
-  vs::ServoLoop loop(robot, observe, params);
+  vs::ServoLoop loop(scene.robot(), scene.observe(), params);
   // sum (x - x*)^2 < 1e-4 in normalised coordinates is rms < f sqrt(1e-4 / 8) in pixels.
   VistaskRun run;
-  run.result = loop.run({"ibvs", task, cam.get_px() * std::sqrt(1e-4 / 8.0), 1000});
+  run.result = loop.run({"ibvs", scene.task(), cam.get_px() * std::sqrt(1e-4 / 8.0), 1000});
   for (const auto& row : loop.trace().rows())
     if (row.status == vs::ServoStatus::Running) run.sent.push_back(row.qdot);
   return run;
