@@ -38,6 +38,7 @@
 #include "common/cli.hpp"
 #include "common/dynamic_pointing.hpp"
 #include "common/pointing_report.hpp"
+#include "common/pointing_session.hpp"
 #include "common/pointing_world.hpp"
 
 using namespace vistask;
@@ -71,33 +72,16 @@ int main(int argc, char** argv) {
   }
 
   // The library's side: filter -> gestures -> dialogue, its selections through the cloud.
-  SkeletonFilter filter;
-  GestureParams gp;
-  gp.up_k = world.wMk_estimated.getRotationMatrix().inverse() * vpTranslationVector(0, 0, 1);
-  GestureRecognizer gestures(gp);
+  examples::PointingSession session(world);
   std::optional<examples::PointingReport> report;
-  std::string report_error;  // the first error of the report during the run
   try {
-    report.emplace(report_dir, "08_pointing_pick_and_place", world, gp.user);
+    report.emplace(report_dir, "08_pointing_pick_and_place", world, session.gesture_params().user);
   } catch (const Error& e) {
     std::fprintf(stderr, "08_pointing_pick_and_place: %s\n", e.what());
     return 1;
   }
-  PointingSelector selector;
-  Skeleton skeleton;
-  DialogueHooks hooks;
-  hooks.select = [&](const PointingRay& ray_k, SelectPurpose purpose) {
-    selector.update(world.cloud(), world.wMk_estimated, &skeleton);
-    const Selection s = selector.select(ray_k, purpose);
-    try {
-      if (report) report->on_selection(ray_k, purpose, s, skeleton);
-    } catch (const Error& e) {  // an image not written: the run stops after this cycle
-      if (report_error.empty()) report_error = e.what();
-    }
-    return s;
-  };
-  hooks.close_gripper = [&] { return world.close_gripper(); };
-  hooks.open_gripper = [&] { world.open_gripper(); };
+  session.attach(*report);
+  const DialogueHooks hooks = session.hooks();
   DialogueParams dp;
   dp.feedback = !no_feedback;
   PickAndPlaceDialogue dialogue(world.actions(), hooks, dp);
@@ -108,23 +92,11 @@ int main(int argc, char** argv) {
   for (int i = 0; i < moves; ++i)
     wishes.push_back({world.scene.object_ids[i], world.scene.container_ids[i % 2]});
   examples::PersonAgent person(world, wishes, {});
-  std::size_t printed = 0;
   while (!person.done() && world.loop.time() < 240.0) {
     person.act(dialogue);
-    skeleton = filter.filter(world.skeleton());
-    const std::vector<GestureEvent> events = gestures.update(skeleton);
-    dialogue.step(world.loop, events);
-    try {
-      if (report) report->on_cycle(dialogue, skeleton, events);
-    } catch (const Error& e) {
-      if (report_error.empty()) report_error = e.what();
-    }
-    if (!report_error.empty()) break;
-    for (; printed < dialogue.history().size(); ++printed) {
-      const auto& h = dialogue.history()[printed];
-      std::printf("%7.2f s  %-12s --%s--> %s%s\n", h.time, h.from.c_str(), h.trigger.c_str(),
-                  h.to.c_str(), h.reason.empty() ? "" : ("  (" + h.reason + ")").c_str());
-    }
+    const bool reporting = session.step(dialogue);
+    session.print_transitions(dialogue);
+    if (!reporting) break;
   }
   int ok = 0;
   for (const examples::WishResult& r : person.results()) {
@@ -147,7 +119,7 @@ int main(int argc, char** argv) {
     }
   }
   try {
-    if (!report_error.empty()) throw Error(report_error);
+    if (!session.report_error().empty()) throw Error(session.report_error());
     const std::string page = report->write(dialogue, result);
     std::printf("report: %s (%zu images)\n", page.c_str(), report->images());
   } catch (const Error& e) {

@@ -30,6 +30,7 @@
 
 #include "common/cli.hpp"
 #include "common/pointing_report.hpp"
+#include "common/pointing_session.hpp"
 #include "common/pointing_world.hpp"
 
 using namespace vistask;
@@ -84,40 +85,24 @@ int main(int argc, char** argv) {
   kitchen(world);
   const std::uint16_t tray = world.scene.container_ids[0], oven = world.scene.container_ids[1];
 
-  SkeletonFilter filter;
-  GestureParams gp;
-  gp.up_k = world.wMk_estimated.getRotationMatrix().inverse() * vpTranslationVector(0, 0, 1);
-  GestureRecognizer gestures(gp);
+  examples::PointingSession session(world);
   std::optional<examples::PointingReport> report;
-  std::string report_error;  // the first error of the report during the run
   try {
-    report.emplace(report_dir, "09_pizza", world, gp.user);
+    report.emplace(report_dir, "09_pizza", world, session.gesture_params().user);
   } catch (const Error& e) {
     std::fprintf(stderr, "09_pizza: %s\n", e.what());
     return 1;
   }
-  PointingSelector selector;
-  Skeleton skeleton = world.skeleton();
-  selector.update(world.cloud(), world.wMk_estimated, &skeleton);
-  const std::optional<Candidate> tray_c = located(selector, *world.solids.find(tray));
-  const std::optional<Candidate> oven_c = located(selector, *world.solids.find(oven));
+  session.attach(*report);
+  session.set_skeleton(world.skeleton());
+  session.selector().update(world.cloud(), world.wMk_estimated, &session.skeleton());
+  const std::optional<Candidate> tray_c = located(session.selector(), *world.solids.find(tray));
+  const std::optional<Candidate> oven_c = located(session.selector(), *world.solids.find(oven));
   if (!tray_c || !oven_c) {
     std::fprintf(stderr, "09_pizza: the selector found no %s\n", tray_c ? "oven" : "tray");
     return 1;
   }
-  DialogueHooks hooks;
-  hooks.select = [&](const PointingRay& ray_k, SelectPurpose purpose) {
-    selector.update(world.cloud(), world.wMk_estimated, &skeleton);
-    const Selection s = selector.select(ray_k, purpose);
-    try {
-      if (report) report->on_selection(ray_k, purpose, s, skeleton);
-    } catch (const Error& e) {  // an image not written: the run stops after this cycle
-      if (report_error.empty()) report_error = e.what();
-    }
-    return s;
-  };
-  hooks.close_gripper = [&] { return world.close_gripper(); };
-  hooks.open_gripper = [&] { world.open_gripper(); };
+  DialogueHooks hooks = session.hooks();
   hooks.fixed_drop = tray_c;
   hooks.finish = DialogueHooks::FinishMove{*tray_c, *oven_c};
   PickAndPlaceDialogue dialogue(world.actions(), hooks);
@@ -127,23 +112,11 @@ int main(int argc, char** argv) {
   for (int i = 0; i < ingredients; ++i) wishes.push_back({world.scene.object_ids[i], tray});
   examples::PersonAgent person(world, wishes, {});
   person.finish_when_done();
-  std::size_t printed = 0;
   while (!dialogue.finished() && world.loop.time() < 300.0) {
     person.act(dialogue);
-    skeleton = filter.filter(world.skeleton());
-    const std::vector<GestureEvent> events = gestures.update(skeleton);
-    dialogue.step(world.loop, events);
-    try {
-      if (report) report->on_cycle(dialogue, skeleton, events);
-    } catch (const Error& e) {
-      if (report_error.empty()) report_error = e.what();
-    }
-    if (!report_error.empty()) break;
-    for (; printed < dialogue.history().size(); ++printed) {
-      const auto& h = dialogue.history()[printed];
-      std::printf("%7.2f s  %-12s --%s--> %s%s\n", h.time, h.from.c_str(), h.trigger.c_str(),
-                  h.to.c_str(), h.reason.empty() ? "" : ("  (" + h.reason + ")").c_str());
-    }
+    const bool reporting = session.step(dialogue);
+    session.print_transitions(dialogue);
+    if (!reporting) break;
   }
   // Ground truth: the ingredients on the tray, the tray on the oven.
   const robots::SceneSolid& t = *world.solids.find(tray);
@@ -160,7 +133,7 @@ int main(int argc, char** argv) {
               on_tray, ingredients, in_oven ? "in" : "not in",
               dialogue.finished() ? "finished" : "not finished");
   try {
-    if (!report_error.empty()) throw Error(report_error);
+    if (!session.report_error().empty()) throw Error(session.report_error());
     char result[160];
     std::snprintf(result, sizeof result,
                   "%d of %d ingredients on the tray, the tray %s the oven, dialogue %s", on_tray,

@@ -43,6 +43,7 @@
 #include "common/cli.hpp"
 
 #include "../common/pointing_world.hpp"
+#include "common/pointing_session.hpp"
 
 using namespace vistask;
 using namespace vistask::interfaces::pointing;
@@ -496,17 +497,10 @@ DialogueOutcome one_dialogue(robots::Arrangement arrangement, bool feedback, std
   wp.calibration_error_m = calibration_error_m;
   wp.calibration_error_rad = calibration_error_rad;
   examples::PointingWorld world(wp);
-  SkeletonFilter filter;
-  GestureParams gp;
-  gp.up_k = world.wMk_estimated.getRotationMatrix().inverse() * vpTranslationVector(0, 0, 1);
-  GestureRecognizer gestures(gp);
-  PointingSelector selector;
-  Skeleton skeleton;
-  DialogueHooks hooks;
-  hooks.select = [&](const PointingRay& ray_k, SelectPurpose purpose) {
-    selector.update(world.cloud(), world.wMk_estimated, &skeleton);
-    const Selection sel = selector.select(ray_k, purpose);
-    if (verbose) {
+  examples::PointingSession session(world);
+  if (verbose)
+    session.on_selection = [&](SelectPurpose purpose, const Selection& sel) {
+      const PointingSelector& selector = session.selector();
       std::fprintf(stderr, "  select %s: %s, %zu objects %zu containers",
                    purpose == SelectPurpose::Object ? "object" : "container",
                    to_string(sel.status).c_str(), selector.objects().size(),
@@ -520,11 +514,8 @@ DialogueOutcome one_dialogue(robots::Arrangement arrangement, bool feedback, std
                      c.extents[1], c.extents[2]);
       }
       std::fprintf(stderr, "\n");
-    }
-    return sel;
-  };
-  hooks.close_gripper = [&] { return world.close_gripper(); };
-  hooks.open_gripper = [&] { world.open_gripper(); };
+    };
+  const DialogueHooks hooks = session.hooks();
   DialogueParams dp;
   dp.feedback = feedback;
   PickAndPlaceDialogue dialogue(world.actions(), hooks, dp);
@@ -536,8 +527,7 @@ DialogueOutcome one_dialogue(robots::Arrangement arrangement, bool feedback, std
   // The person's patience: four minutes of simulated time for one wish.
   while (!person.done() && world.loop.time() < 240.0) {
     person.act(dialogue);
-    skeleton = filter.filter(world.skeleton());
-    dialogue.step(world.loop, gestures.update(skeleton));
+    session.step(dialogue);
   }
   DialogueOutcome o;
   if (!person.results().empty()) {
