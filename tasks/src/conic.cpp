@@ -191,34 +191,21 @@ bool operator==(const ImageConic& a, const ImageConic& b) {
 // ---- PointOnConic --------------------------------------------------------------------------
 
 PointOnConic::PointOnConic(std::string p, ImageConic conic)
-    : p_(std::move(p)), shared_(true), conics_{std::move(conic)} {
+    : p_(std::move(p)), conics_(std::move(conic)) {
   if (p_.empty()) throw Error("point_on_conic: the feature name is empty");
 }
 
 PointOnConic::PointOnConic(std::string p, std::vector<std::optional<ImageConic>> conics)
-    : p_(std::move(p)), shared_(false), conics_(std::move(conics)) {
+    : p_(std::move(p)), conics_(std::move(conics), "point_on_conic(" + p_ + ")", "ellipse") {
   if (p_.empty()) throw Error("point_on_conic: the feature name is empty");
-  if (conics_.empty())
-    throw Error("point_on_conic(" + p_ + "): the list of per-camera ellipses is empty");
-  if (std::none_of(conics_.begin(), conics_.end(), [](const auto& x) { return x.has_value(); }))
-    throw Error("point_on_conic(" + p_ + "): none of the " + std::to_string(conics_.size()) +
-                " cameras has an ellipse");
 }
 
 const ImageConic* PointOnConic::conic(std::size_t camera) const {
-  if (shared_) return &*conics_[0];
-  if (camera >= conics_.size() || !conics_[camera]) return nullptr;
-  return &*conics_[camera];
+  return conics_.at(camera);
 }
 
 std::string PointOnConic::name() const {
-  if (shared_) return "point_on_conic(" + p_ + ", " + conics_[0]->describe() + ")";
-  std::string s = "point_on_conic(" + p_ + ", [";
-  for (std::size_t c = 0; c < conics_.size(); ++c) {
-    if (c) s += ", ";
-    s += conics_[c] ? conics_[c]->describe() : "-";
-  }
-  return s + "])";
+  return "point_on_conic(" + p_ + ", " + conics_.describe() + ")";
 }
 
 EvalResult PointOnConic::distance(const EvalContext& ctx, ConicDistance& out) const {
@@ -252,7 +239,7 @@ EvalResult PointOnConic::error_gradient(const EvalContext& ctx, const std::strin
 
 bool PointOnConic::same_as(const Primitive& other) const {
   const auto* o = dynamic_cast<const PointOnConic*>(&other);
-  return o != nullptr && o->p_ == p_ && o->shared_ == shared_ && o->conics_ == conics_;
+  return o != nullptr && o->p_ == p_ && o->conics_ == conics_;
 }
 
 Task point_on_conic(const std::string& p, const ImageConic& conic) {

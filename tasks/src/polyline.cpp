@@ -160,34 +160,21 @@ bool operator==(const ImagePolyline& a, const ImagePolyline& b) {
 // ---- PointToPolyline -----------------------------------------------------------------------
 
 PointToPolyline::PointToPolyline(std::string p, ImagePolyline path)
-    : p_(std::move(p)), shared_(true), paths_{std::move(path)} {
+    : p_(std::move(p)), paths_(std::move(path)) {
   if (p_.empty()) throw Error("point_to_polyline: the feature name is empty");
 }
 
 PointToPolyline::PointToPolyline(std::string p, std::vector<std::optional<ImagePolyline>> paths)
-    : p_(std::move(p)), shared_(false), paths_(std::move(paths)) {
+    : p_(std::move(p)), paths_(std::move(paths), "point_to_polyline(" + p_ + ")", "polyline") {
   if (p_.empty()) throw Error("point_to_polyline: the feature name is empty");
-  if (paths_.empty())
-    throw Error("point_to_polyline(" + p_ + "): the list of per-camera polylines is empty");
-  if (std::none_of(paths_.begin(), paths_.end(), [](const auto& x) { return x.has_value(); }))
-    throw Error("point_to_polyline(" + p_ + "): none of the " + std::to_string(paths_.size()) +
-                " cameras has a polyline");
 }
 
 const ImagePolyline* PointToPolyline::path(std::size_t camera) const {
-  if (shared_) return &*paths_[0];
-  if (camera >= paths_.size() || !paths_[camera]) return nullptr;
-  return &*paths_[camera];
+  return paths_.at(camera);
 }
 
 std::string PointToPolyline::name() const {
-  if (shared_) return "point_to_polyline(" + p_ + ", " + paths_[0]->describe() + ")";
-  std::string s = "point_to_polyline(" + p_ + ", [";
-  for (std::size_t c = 0; c < paths_.size(); ++c) {
-    if (c) s += ", ";
-    s += paths_[c] ? paths_[c]->describe() : "-";
-  }
-  return s + "])";
+  return "point_to_polyline(" + p_ + ", " + paths_.describe() + ")";
 }
 
 EvalResult PointToPolyline::project(const EvalContext& ctx, PolylineProjection& out) const {
@@ -220,7 +207,7 @@ EvalResult PointToPolyline::error_gradient(const EvalContext& ctx, const std::st
 
 bool PointToPolyline::same_as(const Primitive& other) const {
   const auto* o = dynamic_cast<const PointToPolyline*>(&other);
-  return o != nullptr && o->p_ == p_ && o->shared_ == shared_ && o->paths_ == paths_;
+  return o != nullptr && o->p_ == p_ && o->paths_ == paths_;
 }
 
 Task point_to_polyline(const std::string& p, const ImagePolyline& path) {

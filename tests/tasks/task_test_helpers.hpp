@@ -31,6 +31,13 @@ inline vpColVector vec(std::initializer_list<double> x) {
 //! No joint readout.
 inline const vpColVector kNoJoints;
 
+//! One camera seeing one feature.
+inline Views one_camera(const std::string& feature, const vpImagePoint& p) {
+  Views v(1);
+  v[0].set(feature, p);
+  return v;
+}
+
 //! The context of `camera` of `views` at time 0, without joints (or with q).
 inline EvalContext ctx(const Views& views, std::size_t camera = 0) {
   return {views, camera, 0.0, kNoJoints};

@@ -22,9 +22,7 @@ namespace vt = vistask::tasks::testing;
 namespace {
 
 Views one_camera(const vpImagePoint& p) {
-  Views v(1);
-  v[0].set("rim", p);
-  return v;
+  return vistask::tasks::test::one_camera("rim", p);
 }
 
 // The point of the ellipse at parameter phi.

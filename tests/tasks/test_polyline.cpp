@@ -23,9 +23,7 @@ namespace vt = vistask::tasks::testing;
 namespace {
 
 Views one_camera(const vpImagePoint& p) {
-  Views v(1);
-  v[0].set("tip", p);
-  return v;
+  return vistask::tasks::test::one_camera("tip", p);
 }
 
 // Heading +u, then +v: a right turn on the screen (v points down), whose outer side is the

@@ -24,6 +24,7 @@
 #include <visp3/core/vpImagePoint.h>
 #include <visp3/core/vpMatrix.h>
 
+#include <vistask/tasks/per_camera.hpp>
 #include <vistask/tasks/primitive.hpp>
 #include <vistask/tasks/task.hpp>
 
@@ -118,8 +119,7 @@ class PointOnConic final : public Primitive {
  private:
   EvalResult distance(const EvalContext& ctx, ConicDistance& out) const;
   std::string p_;
-  bool shared_{false};
-  std::vector<std::optional<ImageConic>> conics_;
+  PerCamera<ImageConic> conics_;
 };
 
 //! Point-on-conic on the same ellipse in every camera, as a one-term task.

@@ -28,6 +28,7 @@
 
 #include <visp3/core/vpImagePoint.h>
 
+#include <vistask/tasks/per_camera.hpp>
 #include <vistask/tasks/primitive.hpp>
 #include <vistask/tasks/task.hpp>
 
@@ -129,8 +130,7 @@ class PointToPolyline final : public Primitive {
 
  private:
   std::string p_;
-  bool shared_{false};
-  std::vector<std::optional<ImagePolyline>> paths_;
+  PerCamera<ImagePolyline> paths_;
 };
 
 //! Point-to-polyline on the same polyline in every camera, as a one-term task.
