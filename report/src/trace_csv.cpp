@@ -6,21 +6,12 @@
 #include <sstream>
 #include <utility>
 
+#include <vistask/core/csv.hpp>
 #include <vistask/core/error.hpp>
 
 namespace vistask::report {
 
 namespace {
-
-std::string cell(const std::string& s) {
-  if (s.find_first_of(",\"\n\r") == std::string::npos) return s;
-  std::string out = "\"";
-  for (char c : s) {
-    if (c == '"') out += '"';
-    out += c;
-  }
-  return out + "\"";
-}
 
 std::string camera_name(const std::vector<std::string>& cameras, std::size_t c) {
   return c < cameras.size() ? cameras[c] : "camera" + std::to_string(c);
@@ -104,7 +95,7 @@ std::vector<Column> write_trace_csv(const vs::Trace& trace, const StageLog& log,
   if (!out) throw Error("cannot write the trace '" + path + "'");
   out.precision(12);
   for (std::size_t k = 0; k < L.columns.size(); ++k)
-    out << (k ? "," : "") << cell(L.columns[k].label());
+    out << (k ? "," : "") << csv_cell(L.columns[k].label());
   out << '\n';
   std::vector<std::string> cells;
   for (std::size_t i = 0; i < trace.size(); ++i) {
@@ -152,8 +143,8 @@ std::vector<Column> write_trace_csv(const vs::Trace& trace, const StageLog& log,
   t << "index,label,quantity,term,camera,component,unit\n";
   for (std::size_t k = 0; k < L.columns.size(); ++k) {
     const Column& c = L.columns[k];
-    t << k << ',' << cell(c.label()) << ',' << c.quantity << ',' << cell(c.term) << ','
-      << cell(c.camera) << ',' << c.component << ',' << c.unit << '\n';
+    t << k << ',' << csv_cell(c.label()) << ',' << c.quantity << ',' << csv_cell(c.term) << ','
+      << csv_cell(c.camera) << ',' << c.component << ',' << c.unit << '\n';
   }
   t.flush();
   if (!t) throw Error("writing the column table '" + table + "' failed");

@@ -5,24 +5,10 @@
 #include <map>
 #include <utility>
 
+#include <vistask/core/csv.hpp>
 #include <vistask/core/error.hpp>
 
 namespace vistask::vs {
-
-namespace {
-
-// CSV-quotes a cell when it holds a separator, a quote or a line break.
-std::string cell(const std::string& s) {
-  if (s.find_first_of(",\"\n\r") == std::string::npos) return s;
-  std::string out = "\"";
-  for (char c : s) {
-    if (c == '"') out += '"';
-    out += c;
-  }
-  return out + "\"";
-}
-
-}  // namespace
 
 void Trace::write_csv(const std::string& path) const {
   std::size_t nq = 0, nqdot = 0, ne = 0;
@@ -46,7 +32,7 @@ void Trace::write_csv(const std::string& path) const {
   for (std::size_t i = 0; i < ne; ++i) out << ",e" << i;
   for (const auto& kv : features) {
     const std::string base = "cam" + std::to_string(kv.first.first) + "." + kv.first.second;
-    out << ',' << cell(base + ".u") << ',' << cell(base + ".v");
+    out << ',' << csv_cell(base + ".u") << ',' << csv_cell(base + ".v");
   }
   out << '\n';
 
