@@ -54,60 +54,6 @@ std::optional<vpImagePoint> project(const robots::RgbdFrame& frame,
   return vpImagePoint((*uv)[1], (*uv)[0]);
 }
 
-bool inside(const vpImage<vpRGBa>& I, const vpImagePoint& p, double margin = 0.0) {
-  return p.get_u() >= margin && p.get_v() >= margin && p.get_u() <= I.getWidth() - 1 - margin &&
-         p.get_v() <= I.getHeight() - 1 - margin;
-}
-
-// The part of segment a-b inside the image (Liang-Barsky), if any.
-bool clip(const vpImage<vpRGBa>& I, vpImagePoint& a, vpImagePoint& b) {
-  const double du = b.get_u() - a.get_u(), dv = b.get_v() - a.get_v();
-  double t0 = 0.0, t1 = 1.0;
-  const double p[4] = {-du, du, -dv, dv};
-  const double q[4] = {a.get_u(), I.getWidth() - 1.0 - a.get_u(), a.get_v(),
-                       I.getHeight() - 1.0 - a.get_v()};
-  for (int k = 0; k < 4; ++k) {
-    if (p[k] == 0.0) {
-      if (q[k] < 0.0) return false;
-      continue;
-    }
-    const double t = q[k] / p[k];
-    if (p[k] < 0.0)
-      t0 = std::max(t0, t);
-    else
-      t1 = std::min(t1, t);
-    if (t0 > t1) return false;
-  }
-  const vpImagePoint a0 = a;
-  a = vpImagePoint(a0.get_v() + t0 * dv, a0.get_u() + t0 * du);
-  b = vpImagePoint(a0.get_v() + t1 * dv, a0.get_u() + t1 * du);
-  return true;
-}
-
-void line(vpImage<vpRGBa>& I, vpImagePoint a, vpImagePoint b, const vpColor& c, unsigned width,
-          bool dotted = false) {
-  if (!clip(I, a, b)) return;
-  if (dotted)
-    vpImageDraw::drawDottedLine(I, a, b, c, width);
-  else
-    vpImageDraw::drawLine(I, a, b, c, width);
-}
-
-void ring(vpImage<vpRGBa>& I, const vpImagePoint& p, unsigned radius, const vpColor& c,
-          unsigned width) {
-  if (inside(I, p, radius + width)) vpImageDraw::drawCircle(I, p, radius, c, width);
-}
-
-void cross(vpImage<vpRGBa>& I, const vpImagePoint& p, unsigned size, const vpColor& c,
-           unsigned width) {
-  if (inside(I, p, size / 2.0 + width)) vpImageDraw::drawCross(I, p, size, c, width);
-}
-
-void dot(vpImage<vpRGBa>& I, const vpImagePoint& p, unsigned radius, const vpColor& c) {
-  for (unsigned r = 1; r <= radius; ++r) ring(I, p, r, c, 1);
-  if (inside(I, p)) I[static_cast<unsigned>(p.get_v())][static_cast<unsigned>(p.get_u())] = c;
-}
-
 void text(vpImage<vpRGBa>& I, const std::string& s, vpImagePoint at, const vpColor& c) {
   report::draw_text(I, s, at, c);
 }
@@ -231,9 +177,11 @@ void PointingReport::write_image(const std::string& name, const SceneOverlay& o)
       return sk.usable(j, user_.min_confidence) ? project(frame, sk[j].p_k) : std::nullopt;
     };
     for (const auto& [a, b] : kBones)
-      if (auto pa = at(a), pb = at(b); pa && pb) line(I, *pa, *pb, kSkeletonColour, 2);
+      if (auto pa = at(a), pb = at(b); pa && pb)
+        report::draw_segment(I, *pa, *pb, kSkeletonColour, 2);
     for (std::size_t j = 0; j < kSkeletonJoints; ++j)
-      if (auto p = at(static_cast<SkeletonJoint>(j))) dot(I, *p, 4, kSkeletonColour);
+      if (auto p = at(static_cast<SkeletonJoint>(j)))
+        report::draw_mark(I, report::Mark::Dot, *p, kSkeletonColour, 8);
   }
 
   // The ray: origin through the hand, on to the hit (or 3 m on, dotted, when it hit nothing).
@@ -242,15 +190,15 @@ void PointingReport::write_image(const std::string& name, const SceneOverlay& o)
   if (o.ray_k) {
     const auto origin = project(frame, o.ray_k->origin);
     const auto hand = project(frame, o.ray_k->hand);
-    if (origin && hand) line(I, *origin, *hand, kRayColour, 3);
+    if (origin && hand) report::draw_segment(I, *origin, *hand, kRayColour, 3);
     if (hand && hit) {
-      line(I, *hand, *hit, kRayColour, 2);
+      report::draw_segment(I, *hand, *hit, kRayColour, 2);
     } else if (hand) {
       if (const auto far = project(frame, o.ray_k->at(o.ray_k->length + 3.0)))
-        line(I, *hand, *far, kRayColour, 2, true);
+        report::draw_segment(I, *hand, *far, kRayColour, 2, true);
     }
   }
-  if (hit) cross(I, *hit, 16, kHitColour, 3);
+  if (hit) report::draw_mark(I, report::Mark::Cross, *hit, kHitColour, 16, 3);
 
   // The candidates: the snapped (or offered) one large, the others small with their rank.
   if (o.selection) {
@@ -261,15 +209,15 @@ void PointingReport::write_image(const std::string& name, const SceneOverlay& o)
       const bool snapped = o.snapped && *o.snapped == r;
       const vpColor& c = snapped ? kSnappedColour : kAlternativeColour;
       const unsigned radius = snapped ? 14 : 8;
-      ring(I, *p, radius, c, snapped ? 3 : 2);
+      report::draw_mark(I, report::Mark::Circle, *p, c, 2 * radius, snapped ? 3 : 2);
       text(I, std::to_string(r + 1), vpImagePoint(p->get_v() - 8, p->get_u() + radius + 4), c);
     }
   }
 
   // The robot's fingertip (ground truth, through the true sensor pose).
   if (const auto tip = project(frame, kMw * fingertip_w(world_))) {
-    cross(I, *tip, 14, kRobotColour, 2);
-    ring(I, *tip, 6, kRobotColour, 2);
+    report::draw_mark(I, report::Mark::Cross, *tip, kRobotColour, 14, 2);
+    report::draw_mark(I, report::Mark::Circle, *tip, kRobotColour, 12, 2);
     text(I, "robot", vpImagePoint(tip->get_v() - 28, tip->get_u() - 18), kRobotColour);
   }
 

@@ -76,9 +76,12 @@ const vpColor& line_colour() {
 }
 
 void draw_segment(vpImage<vpRGBa>& I, vpImagePoint a, vpImagePoint b, const vpColor& colour,
-                  unsigned thickness) {
+                  unsigned thickness, bool dotted) {
   if (!finite(a) || !finite(b) || !clip(I, a, b)) return;
-  vpImageDraw::drawLine(I, a, b, colour, thickness);
+  if (dotted)
+    vpImageDraw::drawDottedLine(I, a, b, colour, thickness);
+  else
+    vpImageDraw::drawLine(I, a, b, colour, thickness);
 }
 
 void draw_mark(vpImage<vpRGBa>& I, Mark mark, const vpImagePoint& p, const vpColor& colour,

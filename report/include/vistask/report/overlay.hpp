@@ -51,9 +51,9 @@ vpImagePoint text_size(const std::string& text);
 //! Writes text with its top-left corner at `at` (kept inside the image), on the panel colour.
 void draw_text(vpImage<vpRGBa>& I, const std::string& text, const vpImagePoint& at,
                const vpColor& colour);
-//! Draws a segment clipped to the image.
+//! Draws a segment clipped to the image, dotted if asked.
 void draw_segment(vpImage<vpRGBa>& I, vpImagePoint a, vpImagePoint b, const vpColor& colour,
-                  unsigned thickness = 1);
+                  unsigned thickness = 1, bool dotted = false);
 
 //! Where a legend goes.
 enum class Corner { TopLeft, TopRight, BottomLeft, BottomRight };
