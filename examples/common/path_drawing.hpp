@@ -100,7 +100,8 @@ struct PathDrawingParams {
   double click_step_m{0.005};
   //! The pen starts this far above the paper [m].
   double lift_m{0.005};
-  //! The paper's Coulomb friction: 0.1, a felt pen on coated paper (as the fixture tests).
+  //! The paper's Coulomb friction: 0.1, a felt pen on coated paper (as the fixture tests);
+  //! make_path_scene gives it to the scene's surface.
   double friction{0.1};
   //! The remote RGB-D sensor: this far from the path's middle [m], tilted this much from
   //! the paper's normal towards the arm's base [rad] (the operator watches its image, so a
@@ -170,14 +171,54 @@ inline vpColVector path_drawing_start_q() {
   return vpColVector(std::vector<double>{0.0, 0.5, 0.0, 1.8, 0.0, 0.8, M_PI / 2});
 }
 
-//! The scene: the paper, the sensor's image, the clicks and the clicked path, and the
+//! The surface drawn on, as draw_path puts it into the world: a plane (the paper) or a
+//! ball, with its outward normal at a point.
+struct DrawingSurface {
+  enum class Kind { Plane, Ball };
+  Kind kind{Kind::Plane};
+  //! The body's name in the world.
+  std::string name{"paper"};
+  //! A plane: the pose of its frame s in w (z_s its normal, out of the surface) and its
+  //! extent along x_s and y_s [m].
+  vpHomogeneousMatrix wMs;
+  double size_x_m{0.4}, size_y_m{0.4};
+  //! A ball: its centre in w and its radius [m].
+  vpTranslationVector centre_w{0.0, 0.0, 0.0};
+  double radius_m{0.0};
+  //! Coulomb friction.
+  double friction{0.1};
+
+  //! The outward unit normal at p_w, a point on or near the surface (the ball's radial
+  //! direction through it).
+  vpTranslationVector normal_at(const vpTranslationVector& p_w) const {
+    if (kind == Kind::Plane) {
+      const vpRotationMatrix R = wMs.getRotationMatrix();
+      return vpTranslationVector(R[0][2], R[1][2], R[2][2]);
+    }
+    const vpTranslationVector d = p_w - centre_w;
+    return d / d.frobeniusNorm();
+  }
+  //! Puts the surface into `world` as a fixed body.
+  void add_to(robots::DynamicWorld& world) const {
+    if (kind == Kind::Plane)
+      world.add_plane(name, wMs, size_x_m, size_y_m, friction);
+    else
+      world.add_ball(name, centre_w, radius_m, friction);
+  }
+};
+
+//! The scene: the surface, the sensor's image, the clicks and the clicked path, and the
 //! ground truth (the intended curve).
 struct PathScene {
   PathShape shape{PathShape::Line};
-  //! The path's start (under the pen), its axis and across it on the paper, the paper's
-  //! normal (up), in w.
+  //! What is drawn on: the paper (make_path_scene) or a ball (ball_drawing.hpp).
+  DrawingSurface surface;
+  //! The path's start (under the pen), its axis and across it on the surface (on a ball:
+  //! the tangent of the great circle the path runs along, at the start), the surface's
+  //! normal at the start (the paper's: up), in w.
   vpTranslationVector start_w, axis_w, across_w, normal_w{0.0, 0.0, 1.0};
   double plane_z{0.0};
+  //! The path's extent along its axis [m] (on a ball, the arc along the great circle).
   double length_m{0.0}, amplitude_m{0.0}, wavelength_m{0.0};
   //! The sensor k: its pose, intrinsics and its colour and depth images.
   vpHomogeneousMatrix wMk;
@@ -189,15 +230,33 @@ struct PathScene {
   interfaces::fixtures::ClickedPath path;
   //! The intended curve, 0.5 mm apart along the axis.
   std::vector<vpTranslationVector> truth;
+  //! The arm's start (and the master's), the pen over the path's start; empty:
+  //! path_drawing_start_q().
+  vpColVector start_q;
 
-  //! The intended curve's point x along the axis [m].
+  //! The intended curve's point x along the axis [m]. On a ball, x and the offset across
+  //! are arcs: along the great circle through start_w with tangent axis_w, and across it
+  //! along the meridian of across_w.
   vpTranslationVector curve(double x) const {
     const double y =
         shape == PathShape::Line ? 0.0 : amplitude_m * std::sin(2.0 * M_PI * x / wavelength_m);
+    if (surface.kind == DrawingSurface::Kind::Ball) {
+      const double R = surface.radius_m, a = x / R, b = y / R;
+      return surface.centre_w + (normal_w * (std::cos(b) * std::cos(a)) +
+                                 axis_w * (std::cos(b) * std::sin(a)) + across_w * std::sin(b)) *
+                                    R;
+    }
     return start_w + axis_w * x + across_w * y;
   }
-  //! A point's coordinates on the paper: along the axis and across it [m].
+  //! A point's coordinates on the paper: along the axis and across it [m] (on a ball, the
+  //! arcs of curve(): the inverse of its map, for a point on or near the ball).
   std::pair<double, double> on_paper(const vpTranslationVector& p) const {
+    if (surface.kind == DrawingSurface::Kind::Ball) {
+      const vpTranslationVector d = surface.normal_at(p);
+      const double R = surface.radius_m;
+      return {R * std::atan2(detail::dot(d, axis_w), detail::dot(d, normal_w)),
+              R * std::asin(std::clamp(detail::dot(d, across_w), -1.0, 1.0))};
+    }
     const vpTranslationVector d = p - start_w;
     return {detail::dot(d, axis_w), detail::dot(d, across_w)};
   }
@@ -230,6 +289,8 @@ inline PathScene make_path_scene(const vpHomogeneousMatrix& fMt, PathShape shape
   s.axis_w = axis / axis.frobeniusNorm();
   s.across_w = vpTranslationVector::cross(s.normal_w, s.axis_w);
   const vpTranslationVector middle = s.start_w + s.axis_w * (0.5 * p.length_m);
+  s.surface.wMs = vpHomogeneousMatrix(middle[0], middle[1], s.plane_z, 0, 0, 0);
+  s.surface.friction = p.friction;
   const vpTranslationVector eye =
       middle + (s.normal_w * std::cos(p.sensor_tilt_rad) - s.axis_w * std::sin(p.sensor_tilt_rad)) *
                    p.sensor_distance_m;
@@ -276,8 +337,9 @@ inline PathScene make_path_scene(const vpHomogeneousMatrix& fMt, PathShape shape
 struct DrawingSample {
   double t{0.0};              //!< [s]
   vpTranslationVector tip_w;  //!< the pen's tip [m]
-  double force_n{0.0};        //!< the paper's push on the pen along its normal [N]
+  double force_n{0.0};        //!< the surface's push on the pen along its normal [N]
   double side_m{0.0};         //!< the tip's distance to the intended curve [m]
+  double tilt_rad{0.0};       //!< the pen's axis z_t to the surface's −n̂ at the tip [rad]
   interfaces::fixtures::OperatorStatus status{interfaces::fixtures::OperatorStatus::Waiting};
 };
 
@@ -299,6 +361,8 @@ struct DrawingResult {
   //! SPARC of the tip's speed from the first touch to the end.
   double sparc{0.0};
   double force_mean_n{0.0}, force_sd_n{0.0};
+  //! The pen's axis to the surface's −n̂ at the tip, from the first touch to the end [rad].
+  double tilt_mean_rad{0.0}, tilt_max_rad{0.0};
   //! The pen's trace, and the samples at record_hz from the start.
   std::vector<vpTranslationVector> drawn_w;
   std::vector<DrawingSample> samples;
@@ -342,14 +406,13 @@ inline DrawingResult draw_path(DrawingConfig config, const PathScene& scene,
   r.shape = scene.shape;
 
   robots::DynamicWorld world, master_world;
-  robots::DynamicArm arm(world, robots::barrett_wam_dynamics(), path_drawing_start_q());
+  const vpColVector q0 = scene.start_q.size() > 0 ? scene.start_q : path_drawing_start_q();
+  robots::DynamicArm arm(world, robots::barrett_wam_dynamics(), q0);
   arm.attach_tool(robots::pen_tool());
-  const vpTranslationVector middle = scene.start_w + scene.axis_w * (0.5 * scene.length_m);
-  world.add_plane("paper", vpHomogeneousMatrix(middle[0], middle[1], scene.plane_z, 0, 0, 0), 0.4,
-                  0.4, p.friction);
+  scene.surface.add_to(world);
   std::optional<robots::DynamicArm> master;
   if (is_bilateral(config)) {
-    master.emplace(master_world, robots::barrett_wam_dynamics(), path_drawing_start_q());
+    master.emplace(master_world, robots::barrett_wam_dynamics(), q0);
   }
   const vpHomogeneousMatrix eMt = arm.tool().eMt;
   const fx::BilateralCoupling coupling;
@@ -378,7 +441,7 @@ inline DrawingResult draw_path(DrawingConfig config, const PathScene& scene,
   robots::PenTrace trace;
   vpTranslationVector drive_w(0.0, 0.0, 0.0);
   std::vector<vpTranslationVector> tips;
-  std::vector<double> force;
+  std::vector<double> force, tilt;
   double t_touch = -1.0, t_done = -1.0;
   const auto handle_jacobian = [&]() {
     return fx::handle_jacobian(master->fJe(), master->fMe(), eMt);
@@ -446,7 +509,8 @@ inline DrawingResult draw_path(DrawingConfig config, const PathScene& scene,
     trace.record(world);
     const vpTranslationVector f_contact =
         arm.fMe().getRotationMatrix() * detail::top3(arm.contact_wrench_e());
-    const double f_n = detail::dot(f_contact, scene.normal_w);
+    const vpTranslationVector n_w = scene.surface.normal_at(arm.fMt().getTranslationVector());
+    const double f_n = detail::dot(f_contact, n_w);
     if (t_touch < 0.0 && f_n > 0.5) t_touch = arm.time();
     if ((k + 1) % record_every == 0) {
       DrawingSample smp;
@@ -454,11 +518,15 @@ inline DrawingResult draw_path(DrawingConfig config, const PathScene& scene,
       smp.tip_w = arm.fMt().getTranslationVector();
       smp.force_n = f_n;
       smp.side_m = fx::distance_to_polyline(smp.tip_w, scene.truth);
+      const vpRotationMatrix R = arm.fMt().getRotationMatrix();
+      smp.tilt_rad = std::acos(
+          std::clamp(-(R[0][2] * n_w[0] + R[1][2] * n_w[1] + R[2][2] * n_w[2]), -1.0, 1.0));
       smp.status = c.status;
       r.samples.push_back(smp);
       if (t_touch >= 0.0) {
         tips.push_back(smp.tip_w);
         force.push_back(f_n);
+        tilt.push_back(smp.tilt_rad);
       }
     }
   }
@@ -481,6 +549,10 @@ inline DrawingResult draw_path(DrawingConfig config, const PathScene& scene,
     const double n = double(force.size() - skip);
     r.force_mean_n = s / n;
     r.force_sd_n = std::sqrt(std::max(0.0, s2 / n - r.force_mean_n * r.force_mean_n));
+  }
+  for (double a : tilt) {
+    r.tilt_mean_rad += a / double(tilt.size());
+    r.tilt_max_rad = std::max(r.tilt_max_rad, a);
   }
   if (tips.size() > 2) {
     const std::vector<double> v = fx::speed_profile(tips, p.record_hz);
