@@ -2,7 +2,7 @@
 // (thesis §6.2–§6.3, issue 15's "a 3D path on a ball").
 //
 // A ball of radius R = 10 cm stands fixed in front of the WAM (robots::DynamicWorld::
-// add_ball, Coulomb friction 0.1), its top 5 mm under the pen of example 13's start. The
+// add_ball, Coulomb friction 0.05), its top 5 mm under the pen of example 13's start. The
 // remote RGB-D sensor (robots::RgbdSensor, 640 x 480 px, f = 600 px) looks at the top from
 // 0.8 m, tilted 30° from the vertical towards the arm's base. The intended curves run over
 // the top along the great circle that leaves the base, in arcs on the sphere
@@ -17,9 +17,10 @@
 // R = [ŝ, t̂, −n̂] that turn with its normal. The pen starts 5 mm above the path's start,
 // along the ball's normal there (robots::solve_ik). The simulated operator watching the
 // sensor's image draws each path (examples/common/path_drawing.hpp's draw_path):
-//   uni-VF  the Cartesian fixture in torque mode, the gamepad giving the drive along t̂;
-//   bi-VF   the hand on the master WAM coupled joint to joint, with the fixture's wrench;
-//   uni, bi (--configs) without the fixture.
+//   uni-VF  the Cartesian fixture in torque mode, τ = Jᵀ F + g(q) − N D q̇, the gamepad
+//           giving the drive along t̂ (the default);
+//   bi-VF   (--configs) the hand on the master WAM coupled joint to joint, with the
+//           fixture's wrench; uni, bi (--configs) without the fixture.
 // Ground truth: the intended curve on the sphere. Printed per drawing: the drawn line's
 // (the pen's trace on the ball) 3D distance to the intended curve (mean ± sd, max), losses
 // of contact (fixtures::count_contact_losses: below 0.5 N for more than 0.1 s after the
@@ -30,15 +31,17 @@
 // against the incidence, and the clicks past the silhouette and on no depth refused with
 // a status naming the click.
 //
-// Usage: 14_writing_on_a_ball [--seed N] [--paths line,sinusoid] [--configs uni-VF,bi-VF]
-//                             [--radius M] [--error-bound M] [--depth-noise]
+// Usage: 14_writing_on_a_ball [--seed N] [--paths line,sinusoid] [--configs uni-VF]
+//                             [--radius M] [--arc DEG] [--error-bound M] [--depth-noise]
 //                             [--report DIR] [--no-report]
 // Exit status: 0 when every drawing is complete (the operator done within 15 s, the drawn
 // line within 1 cm of arc of the path's end), every drawing with the fixture has no loss of
-// contact and a mean error under --error-bound (1.5 mm: the clicks' own floor of about
-// 0.5 mm on the ball, a pixel being 1.3 to 3 mm of its surface, plus what the fixture adds
-// on example 13's paper), and the rim's clicks are refused as stated; 1 otherwise or when
-// the report folder cannot be written.
+// contact and a mean error under --error-bound, and the rim's clicks past the silhouette
+// and on no depth are refused; 1 otherwise or when the report folder cannot be written.
+// The bound, 1 mm, is the clicks' floor: clicked on whole pixels, a path is placed no
+// better than half a pixel, and a pixel covers 1.3 mm of the ball where it faces the
+// sensor and 3.6 mm at the path's far end (65° of incidence), 1.9 mm on average under the
+// path; the clicked line itself lies 0.67 mm from the intended one.
 
 #include <algorithm>
 #include <cstdio>

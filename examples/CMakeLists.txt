@@ -67,6 +67,11 @@ target_link_libraries(display_compliant_study PRIVATE vistask_example_support vi
 vistask_add_example(13_path_fixture)
 target_link_libraries(13_path_fixture PRIVATE vistask::dynamics)
 
+# 14: writing on a ball, a clicked 3D path drawn with the pen on the dynamic WAM (thesis
+# ch. 6); the wiring is common/path_drawing.hpp with common/ball_drawing.hpp's scene.
+vistask_add_example(14_writing_on_a_ball)
+target_link_libraries(14_writing_on_a_ball PRIVATE vistask::dynamics)
+
 # 15: cake cutting, path switching in the Cartesian fixture on the dynamic WAM (thesis §7.2.3).
 vistask_add_example(15_cake_cutting)
 target_link_libraries(15_cake_cutting PRIVATE vistask::dynamics)

@@ -261,8 +261,8 @@ inline PathFrameCheck check_path_frames(const PathScene& s) {
     out.pixel_mean_m += pixel / double(samples.size());
   }
   if (!samples.empty())
-    out.normal_turn_rad = std::acos(
-        std::clamp(detail::dot(samples.front().n_w, samples.back().n_w), -1.0, 1.0));
+    out.normal_turn_rad =
+        std::acos(std::clamp(detail::dot(samples.front().n_w, samples.back().n_w), -1.0, 1.0));
   return out;
 }
 
@@ -378,7 +378,8 @@ inline RimSummary summarise_rim(const RimProbe& rim, const PathScene& s) {
   }
   for (const RimSample& r : rim.samples) {
     out.incidence_max_rad = std::max(out.incidence_max_rad, r.incidence_rad);
-    double& worst = r.incidence_rad < M_PI / 3.0 ? out.normal_max_below_rad : out.normal_max_above_rad;
+    double& worst =
+        r.incidence_rad < M_PI / 3.0 ? out.normal_max_below_rad : out.normal_max_above_rad;
     worst = std::max(worst, r.normal_error_rad);
     out.radial_max_m = std::max(out.radial_max_m, r.radial_error_m);
   }

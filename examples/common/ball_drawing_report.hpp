@@ -48,12 +48,13 @@ inline void write_ball_drawing_report(report::Report& rep, const std::vector<Pat
       "A ball of radius " + fixed(1e3 * b.radius_m, 0) +
       " mm stands fixed in front of the WAM. The operator clicks each path on the remote "
       "RGB-D sensor's image of it (" +
-      std::to_string(b.image_width) + " x " + std::to_string(b.image_height) + " px, f = " +
-      fixed(b.focal_px, 0) + " px, " + fixed(b.sensor_distance_m, 2) + " m from the ball's top, "
+      std::to_string(b.image_width) + " x " + std::to_string(b.image_height) +
+      " px, f = " + fixed(b.focal_px, 0) + " px, " + fixed(b.sensor_distance_m, 2) +
+      " m from the ball's top, "
       "tilted " +
       fixed(degrees(b.sensor_tilt_rad), 0) + "° from the vertical towards the arm's base; " +
-      (b.depth_noise ? "Kinect-like depth noise" : "exact depth") +
-      "), every " + fixed(1e3 * b.click_step_m, 0) +
+      (b.depth_noise ? "Kinect-like depth noise" : "exact depth") + "), every " +
+      fixed(1e3 * b.click_step_m, 0) +
       " mm of arc where the intended curve projects; fixtures::clicked_path lifts the clicks "
       "through the depth, with the integral-image normals towards the sensor. The line is the "
       "great circle's arc over " +
@@ -78,14 +79,14 @@ inline void write_ball_drawing_report(report::Report& rep, const std::vector<Pat
     const PathFrameCheck& f = checks[i];
     const interfaces::fixtures::TrajectoryError e =
         interfaces::fixtures::trajectory_error(s.path.points_w(), s.truth);
-    rows.push_back({to_string(s.shape), std::to_string(s.clicks.size()),
-                    std::to_string(s.path.samples.size()), fixed(1e3 * s.path.length_m, 1),
-                    fixed(1e3 * e.mean_m, 2) + " (" + fixed(1e3 * e.max_m, 2) + ")",
-                    fixed(1e3 * f.radial_max_m, 3),
-                    fixed(degrees(f.normal_mean_rad), 2) + " (" +
-                        fixed(degrees(f.normal_max_rad), 2) + ")",
-                    fixed(degrees(f.normal_turn_rad), 1),
-                    fixed(1e3 * f.pixel_min_m, 2) + " to " + fixed(1e3 * f.pixel_max_m, 2)});
+    rows.push_back(
+        {to_string(s.shape), std::to_string(s.clicks.size()), std::to_string(s.path.samples.size()),
+         fixed(1e3 * s.path.length_m, 1),
+         fixed(1e3 * e.mean_m, 2) + " (" + fixed(1e3 * e.max_m, 2) + ")",
+         fixed(1e3 * f.radial_max_m, 3),
+         fixed(degrees(f.normal_mean_rad), 2) + " (" + fixed(degrees(f.normal_max_rad), 2) + ")",
+         fixed(degrees(f.normal_turn_rad), 1),
+         fixed(1e3 * f.pixel_min_m, 2) + " to " + fixed(1e3 * f.pixel_max_m, 2)});
   }
   rep.table({"path", "clicks", "samples", "length [mm]", "to the intended curve, mean (max) [mm]",
              "to the sphere, max [mm]", "normal to the sphere's, mean (max) [°]",
@@ -106,9 +107,10 @@ inline void write_ball_drawing_report(report::Report& rep, const std::vector<Pat
              "time [s]", "SPARC", "normal force [N]", "pen to −n̂, mean (max) [°]",
              "reached [mm of arc]", "done"},
             rows);
-  rep.paragraph("With the fixture each drawing must have no loss of contact and a mean error "
-                "under " +
-                fixed(1e3 * error_bound_m, 1) + " mm.");
+  rep.paragraph(
+      "With the fixture each drawing must have no loss of contact and a mean error "
+      "under " +
+      fixed(1e3 * error_bound_m, 1) + " mm.");
 
   {
     std::ofstream csv(rep.path("trace.csv"));
@@ -204,17 +206,18 @@ inline void write_ball_drawing_report(report::Report& rep, const std::vector<Pat
       ". The lifted normals stay within " + fixed(degrees(rs.normal_max_below_rad), 2) +
       "° of the sphere's below 60° of incidence and within " +
       fixed(degrees(rs.normal_max_above_rad), 2) + "° above it; the samples within " +
-      fixed(1e3 * rs.radial_max_m, 3) + " mm of the sphere. One more click on the rim's last "
+      fixed(1e3 * rs.radial_max_m, 3) +
+      " mm of the sphere. One more click on the rim's last "
       "pixel with depth: " +
-      (rim.at_rim.ok() ? "lifted, its last sample's normal " +
-                             fixed(degrees(rs.rim_normal_error_rad), 1) +
-                             "° from the sphere's at " + fixed(degrees(rs.rim_incidence_rad), 1) +
-                             "° of incidence"
-                       : rim.at_rim.reason) +
+      (rim.at_rim.ok()
+           ? "lifted, its last sample's normal " + fixed(degrees(rs.rim_normal_error_rad), 1) +
+                 "° from the sphere's at " + fixed(degrees(rs.rim_incidence_rad), 1) +
+                 "° of incidence"
+           : rim.at_rim.reason) +
       ". One more click past the silhouette, on the table behind: " +
       (rim.past_rim.ok() ? std::string("lifted") : rim.past_rim.reason) +
-      ". A click on no depth: " + (rim.no_depth.ok() ? std::string("lifted") : rim.no_depth.reason) +
-      ".");
+      ". A click on no depth: " +
+      (rim.no_depth.ok() ? std::string("lifted") : rim.no_depth.reason) + ".");
   {
     std::ofstream d(rep.path("rim.dat"));
     d << "# incidence [deg], the lifted normal's error to the sphere's [deg], distance to the "

@@ -236,6 +236,39 @@ add_test(NAME example_13_path_fixture_exits_1_out_of_bound
                  -DCODE=1 "-DSTDOUT=uni-VF +line [^\n]*OUT OF BOUND\n13_path_fixture: 1 drawings, NOT all[^\n]*FAILED\n$"
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_status.cmake)
 
+# 14 with no arguments: the clicked arc and sinusoid over the ball's top drawn with the pen
+# on the dynamic WAM in uni-VF, each completed without a loss of contact and within 1 mm of
+# the intended curve on average; the clicks towards the rim lifted, the one past the
+# silhouette and the one on no depth refused naming the click; the report (the clicked
+# image, the drawn lines, the forces and tilts, the rim, the trace) in the working
+# directory. Its command line is tested as 13's (kept out of test_programs_cli's list).
+set(ball_drawing "[^\n]* error +0\\.[0-9]+ ± [0-9.]+ mm \\(max +[0-9.]+\\), 0 losses of contact, [0-9.]+ s, SPARC +-[0-9.]+, force [0-9.]+ ± [0-9.]+ N, pen to -n [0-9.]+° \\(max [0-9.]+°\\), reached [0-9.]+ of 122\\.2 mm, ok\n")
+add_test(NAME example_14_writing_on_a_ball_no_arguments
+         COMMAND ${CMAKE_COMMAND} "-DCOMMAND=$<TARGET_FILE:14_writing_on_a_ball>" -DCODE=0
+                 "-DSTDOUT=the line clicked in 25 clicks[^\n]*samples within 0\\.0[0-9]+ mm of the sphere[^\n]*\n[^\n]*the sinusoid clicked in 25 clicks[^\n]*\n  uni-VF +line${ball_drawing}  uni-VF +sinusoid${ball_drawing}rim: clicks from the top [^\n]*: lifted;[^\n]*\nrim: one more click on the rim's last pixel: [^\n]*\nrim: one more click past the silhouette: [^\n]*clicks? [0-9]+[^\n]*\nrim: a click on no depth: no depth: click 0 at \\(2, 2\\)[^\n]*\n14_writing_on_a_ball: 2 drawings on the ball, all completed[^\n]*refused as stated, done\n"
+                 -DFILE=${CMAKE_CURRENT_BINARY_DIR}/report_14_writing_on_a_ball/report.md
+                 "-DFILE_MATCHES=^# 14_writing_on_a_ball[^\n]*\n\n\\*\\*Result:\\*\\* 2 drawings on the ball, all completed.*clicked_paths\\.png.*\\| uni-VF \\| sinusoid \\|.*trace\\.csv.*ball_drawn_line_line\\.png.*ball_force_line\\.png.*ball_drawn_line_sinusoid\\.png.*ball_force_sinusoid\\.png.*Towards the rim.*rim\\.png"
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_status.cmake)
+add_test(NAME example_14_writing_on_a_ball_help
+         COMMAND ${CMAKE_COMMAND} "-DCOMMAND=$<TARGET_FILE:14_writing_on_a_ball>;--help" -DCODE=0
+                 "-DSTDOUT=--seed UINT=1 .*--paths TEXT:{line,sinusoid}=\\[line,sinusoid\\].*--configs TEXT:{uni,uni-VF,bi,bi-VF}.*--radius.*--no-report"
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_status.cmake)
+add_test(NAME example_14_writing_on_a_ball_unknown_option
+         COMMAND ${CMAKE_COMMAND} "-DCOMMAND=$<TARGET_FILE:14_writing_on_a_ball>;--raduis;0.1" -DCODE=2
+                 "-DSTDERR=^14_writing_on_a_ball: .*--raduis"
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_status.cmake)
+add_test(NAME example_14_writing_on_a_ball_bad_radius
+         COMMAND ${CMAKE_COMMAND} "-DCOMMAND=$<TARGET_FILE:14_writing_on_a_ball>;--radius;0.5" -DCODE=2
+                 "-DSTDERR=^14_writing_on_a_ball: --radius: [^\n]*0\\.5"
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_status.cmake)
+# 14 exits 1 when a drawing is out of its bound (here 0.1 mm), and writes no report with
+# --no-report.
+add_test(NAME example_14_writing_on_a_ball_exits_1_out_of_bound
+         COMMAND ${CMAKE_COMMAND}
+                 "-DCOMMAND=$<TARGET_FILE:14_writing_on_a_ball>;--paths;line;--error-bound;0.0001;--no-report;--report;/dev/null/report_14"
+                 -DCODE=1 "-DSTDOUT=uni-VF +line [^\n]*OUT OF BOUND\n.*14_writing_on_a_ball: 1 drawings on the ball, NOT all[^\n]*FAILED\n$"
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_status.cmake)
+
 # 15: cake cutting, the Cartesian fixture switched from a clicked circle to a clicked
 # triangle on the dynamic WAM: both drawn within 1 mm / 2 mm mean error, no loss of
 # contact, the switch's force step within its bound.
