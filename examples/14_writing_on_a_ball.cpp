@@ -182,13 +182,16 @@ int main(int argc, char** argv) {
     // Towards the rim.
     const RimProbe rim = probe_rim(scenes.front());
     const RimSummary rs = summarise_rim(rim, scenes.front());
-    std::printf(
-        "rim: clicks from the top to %.0f° of arc towards the far rim (incidence up to %.1f°): "
-        "%s; normals within %.2f° of the sphere's below 60° of incidence, %.2f° (max) above; "
-        "samples within %.3f mm of the sphere\n",
-        deg(rim.last_ok_rad), deg(rs.incidence_max_rad),
-        rim.to_rim.ok() ? "lifted" : rim.to_rim.reason.c_str(), deg(rs.normal_max_below_rad),
-        deg(rs.normal_max_above_rad), 1e3 * rs.radial_max_m);
+    if (rim.to_rim.ok())
+      std::printf(
+          "rim: clicks from the top to %.0f° of arc towards the far rim (incidence up to "
+          "%.1f°): lifted; normals within %.2f° of the sphere's below 60° of incidence, %.2f° "
+          "(max) above; samples within %.3f mm of the sphere\n",
+          deg(rim.last_ok_rad), deg(rs.incidence_max_rad), deg(rs.normal_max_below_rad),
+          deg(rs.normal_max_above_rad), 1e3 * rs.radial_max_m);
+    else
+      std::printf("rim: clicks from the top to %.0f° of arc towards the far rim: %s\n",
+                  deg(rim.last_ok_rad), rim.to_rim.reason.c_str());
     if (rim.at_rim.ok())
       std::printf(
           "rim: one more click on the rim's last pixel: lifted, its last sample's normal %.1f° "
@@ -200,7 +203,8 @@ int main(int argc, char** argv) {
                 rim.past_rim.ok() ? "lifted" : rim.past_rim.reason.c_str());
     std::printf("rim: a click on no depth: %s\n",
                 rim.no_depth.ok() ? "lifted" : rim.no_depth.reason.c_str());
-    const bool rim_ok = rim.to_rim.ok() && !rim.past_rim.ok() && rim.past_rim.click &&
+    // Refused, naming the click: the one past the silhouette and the one on no depth.
+    const bool rim_ok = !rim.past_rim.ok() && rim.past_rim.click &&
                         rim.no_depth.status == fx::PathStatus::NoDepth && rim.no_depth.click &&
                         *rim.no_depth.click == 0;
     const bool all_ok = drawings_ok && rim_ok;

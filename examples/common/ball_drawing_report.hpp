@@ -200,15 +200,16 @@ inline void write_ball_drawing_report(report::Report& rep, const std::vector<Pat
   rep.paragraph(
       "Clicks every 5° of arc from the ball's top along the great circle beyond the path's "
       "end, towards the far rim, up to " +
-      fixed(degrees(rim.last_ok_rad), 0) + "° (the sensor's ray at " +
-      fixed(degrees(rs.incidence_max_rad), 1) + "° to the sphere's normal there): " +
-      (rim.to_rim.ok() ? std::string("lifted") : rim.to_rim.reason) +
-      ". The lifted normals stay within " + fixed(degrees(rs.normal_max_below_rad), 2) +
-      "° of the sphere's below 60° of incidence and within " +
-      fixed(degrees(rs.normal_max_above_rad), 2) + "° above it; the samples within " +
-      fixed(1e3 * rs.radial_max_m, 3) +
-      " mm of the sphere. One more click on the rim's last "
-      "pixel with depth: " +
+      fixed(degrees(rim.last_ok_rad), 0) + "°: " +
+      (rim.to_rim.ok()
+           ? "lifted (the sensor's ray at up to " + fixed(degrees(rs.incidence_max_rad), 1) +
+                 "° to the sphere's normal). The lifted normals stay within " +
+                 fixed(degrees(rs.normal_max_below_rad), 2) +
+                 "° of the sphere's below 60° of incidence and within " +
+                 fixed(degrees(rs.normal_max_above_rad), 2) + "° above it; the samples within " +
+                 fixed(1e3 * rs.radial_max_m, 3) + " mm of the sphere"
+           : rim.to_rim.reason) +
+      ". One more click on the rim's last pixel with depth: " +
       (rim.at_rim.ok()
            ? "lifted, its last sample's normal " + fixed(degrees(rs.rim_normal_error_rad), 1) +
                  "° from the sphere's at " + fixed(degrees(rs.rim_incidence_rad), 1) +
