@@ -243,6 +243,9 @@ add_test(NAME example_13_path_fixture_exits_1_out_of_bound
 # image, the drawn lines, the forces and tilts, the rim, the trace) in the working
 # directory. Its command line is tested as 13's (kept out of test_programs_cli's list).
 set(ball_drawing "[^\n]* error +0\\.[0-9]+ ± [0-9.]+ mm \\(max +[0-9.]+\\), 0 losses of contact, [0-9.]+ s, SPARC +-[0-9.]+, force [0-9.]+ ± [0-9.]+ N, pen to -n [0-9.]+° \\(max [0-9.]+°\\), reached [0-9.]+ of 122\\.2 mm, ok\n")
+# The ball's scene (examples/common/ball_drawing.hpp) and the scenes' surfaces.
+vistask_add_test(test_ball_drawing SOURCES test_ball_drawing.cpp
+                 LIBS vistask_example_support vistask::dynamics)
 add_test(NAME example_14_writing_on_a_ball_no_arguments
          COMMAND ${CMAKE_COMMAND} "-DCOMMAND=$<TARGET_FILE:14_writing_on_a_ball>" -DCODE=0
                  "-DSTDOUT=the line clicked in 25 clicks[^\n]*samples within 0\\.0[0-9]+ mm of the sphere[^\n]*\n[^\n]*the sinusoid clicked in 25 clicks[^\n]*\n  uni-VF +line${ball_drawing}  uni-VF +sinusoid${ball_drawing}rim: clicks from the top [^\n]*: lifted;[^\n]*\nrim: one more click on the rim's last pixel: [^\n]*\nrim: one more click past the silhouette: [^\n]*clicks? [0-9]+[^\n]*\nrim: a click on no depth: no depth: click 0 at \\(2, 2\\)[^\n]*\n14_writing_on_a_ball: 2 drawings on the ball, all completed[^\n]*refused as stated, done\n"
