@@ -70,3 +70,9 @@ vistask_add_test(test_image_fixture
 vistask_add_test(test_path_switching
   SOURCES fixtures/test_path_switching.cpp
   LIBS vistask::interfaces)
+
+# fixtures/ the study's population of operators (draw_operator): deterministic, within the
+# stated ranges, distinct people.
+vistask_add_test(test_operator_population
+  SOURCES fixtures/test_operator_population.cpp
+  LIBS vistask::interfaces)
