@@ -128,8 +128,20 @@ struct PathDrawingParams {
   double drive_filter_hz{10.0};
   //! The fixture (Table 6.1's gains, F₀ = 4 N).
   interfaces::fixtures::CartesianFixtureParams fixture;
+  //! A calibration error of the remote sensor (the study's): the fixture's path is lifted
+  //! through the sensor pose D wMk instead of the true wMk, so that it lands moved by the
+  //! rigid motion D of w (moved_path). Unset: the true pose. The operator still sees the
+  //! path where it was clicked, on the sensor's image, and the error is measured to the
+  //! intended curve.
+  std::optional<vpHomogeneousMatrix> calibration_error_w;
   //! A drawing not done by then is stopped [s of simulated time].
   double max_time_s{15.0};
+  //! After the operator's Done the drawing runs on this long [s], >= 0, their hands holding
+  //! still (the gamepad centred, the hand's intended position kept), so that the tip's speed
+  //! profile ends at rest: SPARC is defined from rest to rest, and a profile cut while the
+  //! pen moves is made less smooth by the cut. The force and the losses of contact are
+  //! measured up to Done. 0: the drawing ends at Done (example 13).
+  double settle_s{0.0};
   //! The samples kept for the plots, the trace and the measures [Hz].
   double record_hz{100.0};
 
@@ -149,6 +161,8 @@ struct PathDrawingParams {
     positive(focal_px, "focal_px");
     positive(remote_damping, "remote_damping");
     positive(max_time_s, "max_time_s");
+    if (!(std::isfinite(settle_s) && settle_s >= 0.0))
+      throw Error("PathDrawingParams.settle_s = " + format_value(settle_s) + ": must be >= 0");
     positive(record_hz, "record_hz");
     positive(drive_filter_hz, "drive_filter_hz");
     if (!(std::isfinite(friction) && friction >= 0.0))
@@ -272,6 +286,24 @@ inline PathScene make_path_scene(const vpHomogeneousMatrix& fMt, PathShape shape
   return s;
 }
 
+//! `path` lifted through a sensor pose wrong by D (D wMk for wMk): every sample moved by the
+//! rigid motion D of w, its frame turned with it. The lift itself happens in the sensor's
+//! frame, so this is the path clicked_path would give through D wMk.
+inline interfaces::fixtures::ClickedPath moved_path(const interfaces::fixtures::ClickedPath& path,
+                                                    const vpHomogeneousMatrix& D) {
+  interfaces::fixtures::ClickedPath out = path;
+  const vpRotationMatrix R = D.getRotationMatrix();
+  for (vpTranslationVector& c : out.clicks_w) c = D * c;
+  for (interfaces::fixtures::PathSample& s : out.samples) {
+    s.p_w = D * s.p_w;
+    s.n_w = R * s.n_w;
+    s.t_w = R * s.t_w;
+    s.s_w = R * s.s_w;
+    s.wRt = R * s.wRt;
+  }
+  return out;
+}
+
 //! One recorded sample of a drawing.
 struct DrawingSample {
   double t{0.0};              //!< [s]
@@ -369,7 +401,8 @@ inline DrawingResult draw_path(DrawingConfig config, const PathScene& scene,
   std::optional<fx::CartesianFixture> fixture;
   if (has_fixture(config)) {
     fx::CartesianFixtureParams fp = p.fixture;
-    fixture.emplace(scene.path, fp);
+    fixture.emplace(
+        p.calibration_error_w ? moved_path(scene.path, *p.calibration_error_w) : scene.path, fp);
   }
 
   const vpRotationMatrix R0 = arm.fMt().getRotationMatrix();
@@ -386,10 +419,12 @@ inline DrawingResult draw_path(DrawingConfig config, const PathScene& scene,
   for (int k = 0; k * dt < p.max_time_s; ++k) {
     const double t = k * dt;
     const vpHomogeneousMatrix fMt = arm.fMt();
-    const fx::OperatorCommand c = op.follow(t, fMt.getTranslationVector());
-    if (c.status == fx::OperatorStatus::Done) {
-      t_done = t;
-      break;
+    fx::OperatorCommand c = op.follow(t, fMt.getTranslationVector());
+    if (c.status == fx::OperatorStatus::Done || t_done >= 0.0) {
+      if (t_done < 0.0) t_done = t;
+      if (t - t_done >= p.settle_s) break;
+      c = fx::OperatorCommand{};  // the hands held still
+      c.status = fx::OperatorStatus::Done;
     }
     vpColVector tau;
     vpTranslationVector handle_velocity(0.0, 0.0, 0.0);
@@ -458,7 +493,7 @@ inline DrawingResult draw_path(DrawingConfig config, const PathScene& scene,
       r.samples.push_back(smp);
       if (t_touch >= 0.0) {
         tips.push_back(smp.tip_w);
-        force.push_back(f_n);
+        if (t_done < 0.0) force.push_back(f_n);
       }
     }
   }
