@@ -70,3 +70,9 @@ target_link_libraries(13_path_fixture PRIVATE vistask::dynamics)
 # 15: cake cutting, path switching in the Cartesian fixture on the dynamic WAM (thesis §7.2.3).
 vistask_add_example(15_cake_cutting)
 target_link_libraries(15_cake_cutting PRIVATE vistask::dynamics)
+
+# The path-fixture teleoperation study (thesis §6.3, Tables 6.2, 6.3): simulated operators
+# drawn per person, the four configurations, the image-space fixture and a calibration error.
+add_executable(fixture_study studies/fixture_study.cpp)
+target_link_libraries(fixture_study PRIVATE vistask_example_support vistask::dynamics
+                      CLI11::CLI11 vistask_warnings)
