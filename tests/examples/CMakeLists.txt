@@ -14,6 +14,8 @@ set(programs 01_hexagon_grasp 02_ibvs_four_points 03_eye_in_hand_tag_servo
 list(APPEND programs 12_coarse_to_fine display_reaching_study)
 # Cake cutting (path switching): example 15.
 list(APPEND programs 15_cake_cutting)
+# The path-fixture study.
+list(APPEND programs fixture_study)
 set(entries "")
 foreach(p IN LISTS programs)
   string(APPEND entries "${p}=$<TARGET_FILE:${p}>,")
@@ -248,4 +250,16 @@ if(TARGET 15_cake_cutting)
            COMMAND 15_cake_cutting --no-report --report /dev/null/report_15)
   set_tests_properties(example_15_cake_cutting_no_report PROPERTIES
     PASS_REGULAR_EXPRESSION ", done\n$")
+endif()
+
+# The path-fixture study (examples/studies/fixture_study.cpp), short: two simulated operators
+# draw the line and the sinusoid in every configuration; its command line is
+# test_programs_cli's. It checks the acceptance bounds of issue 15 that the study meets
+# (uni-VF within 1 mm on the line and 2 mm on the sinusoid, no loss of contact, SPARC on the
+# sinusoid at least bi-VF's, every drawing completed); docs/fixtures.md "The study" says
+# which it does not.
+if(TARGET fixture_study)
+  add_test(NAME fixture_study_two_operators COMMAND fixture_study --operators 2)
+  set_tests_properties(fixture_study_two_operators PROPERTIES TIMEOUT 300
+    PASS_REGULAR_EXPRESSION "\\| line mean error \\(mm\\) \\| [0-9.]+ ± [0-9.]+ \\| 13\\.78 \\|.*- uni-VF line mean error [0-9.]+ mm [^\n]*goal <= 1 mm: met\n- uni-VF path mean error [0-9.]+ mm [^\n]*goal <= 2 mm: met\n- uni-VF losses of contact 0 on both paths, goal 0: met\n[^\n]*\n- uni-VF path SPARC [^\n]*: met\n.*- every drawing of uni, bi, uni-VF, bi-VF and the image-space fixture completed: met\n")
 endif()

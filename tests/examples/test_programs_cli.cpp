@@ -93,5 +93,5 @@ INSTANTIATE_TEST_SUITE_P(Programs, ProgramCli, ::testing::ValuesIn(programs()),
                          });
 
 TEST(ProgramCli, EveryProgramIsListed) {
-  EXPECT_EQ(programs().size(), 15u);
+  EXPECT_EQ(programs().size(), 16u);
 }
