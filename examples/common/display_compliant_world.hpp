@@ -487,18 +487,7 @@ class CompliantWorld {
   }
 
   vs::ServoParams loop_params() const {
-    vs::ServoParams p;
-    p.dt = kDt;
-    p.mode = vs::CommandMode::Admittance;
-    p.source = vs::JacobianSource::Model;
-    p.model.frames = [](const std::string& frame, vpMatrix& J) {
-      if (frame != "c") return false;
-      J.eye(6);
-      return true;
-    };
-    p.stall_steps = 0;
-    p.exploration.step = 0.005;
-    p.wrench = arm.wrench_sensor(arm.tool().eMt);
+    vs::ServoParams p = vs::frame_admittance_params(arm.wrench_sensor(arm.tool().eMt), kDt);
     p.record_trace = false;
     return p;
   }

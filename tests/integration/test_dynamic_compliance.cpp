@@ -43,20 +43,7 @@ struct CompliantRig : robots::test::GripperRig {
 
   // The admittance loop; each compliant stage brings its own admittance.
   vs::ServoParams loop_params() const {
-    vs::ServoParams p;
-    p.mode = vs::CommandMode::Admittance;
-    p.source = vs::JacobianSource::Model;
-    p.model.frames = [](const std::string& frame, vpMatrix& J) {
-      if (frame != "c") return false;
-      J.eye(6);
-      return true;
-    };
-    p.stall_steps = 0;
-    // Never run (the model gives the Jacobian), but checked against the arm's twist limit,
-    // vpRobot's default 0.2 m/s.
-    p.exploration.step = 0.005;
-    p.wrench = arm.wrench_sensor(arm.tool().eMt);
-    return p;
+    return vs::frame_admittance_params(arm.wrench_sensor(arm.tool().eMt), vs::ServoParams{}.dt);
   }
 
   // The gripper's axis now, in f.

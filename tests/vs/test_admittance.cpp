@@ -105,3 +105,32 @@ TEST(Admittance, AnAxisTheStepWouldMakeUnstableIsRefusedAndTheBoundIsTheStepsOwn
   sp.admittance.damping[4] = 200.0;
   EXPECT_THROW(sp.validate(), vistask::Error);
 }
+
+TEST(FrameAdmittanceParams, TheCommandedFramesJacobianIsTheIdentityAndNoOtherFramesIsKnown) {
+  const FrameJacobian J_c = commanded_frame_jacobian("c");
+  vpMatrix J(2, 2, 7.0);
+  ASSERT_TRUE(J_c("c", J));
+  ASSERT_EQ(J.getRows(), 6u);
+  ASSERT_EQ(J.getCols(), 6u);
+  for (unsigned i = 0; i < 6; ++i)
+    for (unsigned j = 0; j < 6; ++j) EXPECT_EQ(J[i][j], i == j ? 1.0 : 0.0);
+  EXPECT_FALSE(J_c("e", J));
+}
+
+TEST(FrameAdmittanceParams, AreValidAtAnyStepAndKeepTheExplorationUnderTheTwistLimit) {
+  const WrenchSensor sensor = [](vpColVector& w) {
+    w.resize(6, true);
+    return true;
+  };
+  for (const double dt : {0.001, 0.01, 0.04}) {
+    const ServoParams p = frame_admittance_params(sensor, dt);
+    EXPECT_NO_THROW(p.validate()) << "dt " << dt;
+    EXPECT_EQ(p.mode, CommandMode::Admittance);
+    EXPECT_EQ(p.source, JacobianSource::Model);
+    EXPECT_EQ(p.stall_steps, 0u);
+    EXPECT_TRUE(p.wrench);
+    EXPECT_LE(p.exploration.step / dt, 0.2) << "vpRobot's default twist limit, dt " << dt;
+    vpMatrix J;
+    EXPECT_TRUE(p.model.frames("c", J));
+  }
+}

@@ -66,11 +66,7 @@ TEST(PbvsAgainstVpServo, PoseTermsThroughTheLoopCommandVpServosTwists) {
   params.law.lambda = kLambda;
   params.law.singular_threshold = params.law.singular_floor;  // vpServo's plain pseudo-inverse
   params.source = vs::JacobianSource::Model;
-  params.model.frames = [](const std::string& frame, vpMatrix& J) {
-    if (frame != "c") return false;
-    J.eye(6);  // the command is the camera's own twist
-    return true;
-  };
+  params.model.frames = vs::commanded_frame_jacobian("c");  // the camera's own twist
   vs::ServoLoop loop(
       robot,
       [&](tasks::Views& views) {

@@ -143,6 +143,14 @@ tasks::EvalResult task_jacobian(const tasks::Task& task, const tasks::Views& vie
   return task_jacobian(task, views, 0.0, no_joints, ModelJacobian{motion, {}}, dof, L);
 }
 
+FrameJacobian commanded_frame_jacobian(std::string frame) {
+  return [frame = std::move(frame)](const std::string& f, vpMatrix& J) {
+    if (f != frame) return false;
+    J.eye(6);
+    return true;
+  };
+}
+
 FeatureMotion eye_in_hand_points(std::vector<vpCameraParameters> cameras, FeatureDepth depth) {
   return
       [cameras = std::move(cameras), depth = std::move(depth)](

@@ -5,6 +5,7 @@
 #include <exception>
 #include <limits>
 #include <typeinfo>
+#include <utility>
 
 #include <visp3/robot/vpRobotSimulator.h>
 
@@ -72,6 +73,18 @@ void ServoParams::validate() const {
                   num(exploration.step_of(i)) + ") over dt needs " + num(v) + ", above qdot_max[" +
                   std::to_string(i) + "] = " + num(qdot_max[i]));
   }
+}
+
+ServoParams frame_admittance_params(WrenchSensor wrench, double dt, std::string frame) {
+  ServoParams p;
+  p.dt = dt;
+  p.mode = CommandMode::Admittance;
+  p.source = JacobianSource::Model;
+  p.model.frames = commanded_frame_jacobian(std::move(frame));
+  p.wrench = std::move(wrench);
+  p.stall_steps = 0;
+  p.exploration.step = 0.02 * dt;
+  return p;
 }
 
 const char* to_string(StageExit x) {

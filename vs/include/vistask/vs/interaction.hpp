@@ -47,6 +47,11 @@ struct ModelJacobian {
   bool empty() const { return !features && !frames; }
 };
 
+//! The twist Jacobian of the commanded frame itself: the identity for `frame` (the loop
+//! commands that frame's twist: a free camera's in CameraTwist mode, the tool's in
+//! Admittance), false for any other frame.
+FrameJacobian commanded_frame_jacobian(std::string frame);
+
 //! Which rows task_jacobian() fills.
 enum class RowsToFill {
   All,    //!< every row; a term without a model gives its status

@@ -115,6 +115,13 @@ struct ServoParams {
   void validate() const;
 };
 
+//! The loop for terms on the commanded frame `frame` of an arm in CommandMode::Admittance,
+//! every `dt` [s], with `wrench` its wrench sensor: the frame's twist Jacobian exact (the
+//! identity, commanded_frame_jacobian), so nothing is estimated and a stall never
+//! re-explores; the exploration step, unused, kept at 2 cm/s over dt to pass any arm's
+//! twist limit. The stages bring their admittance; set the rest as needed.
+ServoParams frame_admittance_params(WrenchSensor wrench, double dt, std::string frame = "c");
+
 //! How a stage ended.
 enum class StageExit {
   Converged,       //!< every unit within tolerance
