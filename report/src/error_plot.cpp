@@ -1,8 +1,13 @@
 #include <vistask/report/error_plot.hpp>
 
+#include <fcntl.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cerrno>
 #include <cmath>
 #include <cstdio>
-#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -26,11 +31,33 @@ std::string gp_quoted(const std::string& s) {
   return out + "'";
 }
 
-// A string in the shell's single quotes.
-std::string shell_quoted(const std::string& s) {
-  std::string out = "'";
-  for (char c : s) out += c == '\'' ? std::string("'\\''") : std::string(1, c);
-  return out + "'";
+// Runs `gnuplot script` in `dir`, its stderr to /dev/null: spawned directly, not through
+// two shells (`command -v`, then `cd && gnuplot`), which cost a fork and an exec each.
+// Empty on success, else why not.
+std::string run_gnuplot(const std::string& dir, const std::string& script) {
+  posix_spawn_file_actions_t actions;
+  if (posix_spawn_file_actions_init(&actions) != 0) return "gnuplot could not be started";
+  std::string why;
+  if (posix_spawn_file_actions_addchdir_np(&actions, dir.c_str()) != 0 ||
+      posix_spawn_file_actions_addopen(&actions, 2, "/dev/null", O_WRONLY, 0) != 0)
+    why = "gnuplot could not be started";
+  pid_t pid = 0;
+  if (why.empty()) {
+    std::string name = "gnuplot", arg = script;
+    char* argv[] = {name.data(), arg.data(), nullptr};
+    const int rc = posix_spawnp(&pid, "gnuplot", &actions, nullptr, argv, ::environ);
+    if (rc == ENOENT)
+      why = "gnuplot is not installed";
+    else if (rc != 0)
+      why = "gnuplot could not be started";
+  }
+  posix_spawn_file_actions_destroy(&actions);
+  if (!why.empty()) return why;
+  int status = 0;
+  while (waitpid(pid, &status, 0) < 0)
+    if (errno != EINTR) return "gnuplot failed on " + script;
+  if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) return "gnuplot failed on " + script;
+  return "";
 }
 
 std::string tolerance_text(double v, tasks::Unit u) {
@@ -140,18 +167,12 @@ ErrorPlot write_error_plot(const vs::Trace& trace, const StageLog& log, const st
     if (!g) throw Error("writing the plot script '" + path + "' failed");
   }
 
-  if (std::system("command -v gnuplot >/dev/null 2>&1") != 0) {
-    out.why_not = "gnuplot is not installed";
-    return out;
-  }
   std::error_code ec;
   std::filesystem::remove(folder / png, ec);
-  const std::string cmd =
-      "cd " + shell_quoted(dir) + " && gnuplot " + shell_quoted(out.script) + " 2>/dev/null";
-  if (std::system(cmd.c_str()) != 0 || !std::filesystem::exists(folder / png)) {
+  out.why_not = run_gnuplot(dir, out.script);
+  if (out.why_not.empty() && !std::filesystem::exists(folder / png))
     out.why_not = "gnuplot failed on " + out.script;
-    return out;
-  }
+  if (!out.why_not.empty()) return out;
   out.image = png;
   return out;
 }

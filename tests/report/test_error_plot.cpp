@@ -85,3 +85,23 @@ TEST(ErrorPlot, ScriptMarksStagesAndTolerancesAndRunsFromItsFolder) {
   EXPECT_EQ(std::system(cmd.c_str()), 0);
   EXPECT_TRUE(fs::exists(moved / "error.png"));
 }
+
+// gnuplot is spawned from PATH: with none on it, the data and the script are still written
+// and why_not says it is not installed (a missing gnuplot is not an error).
+TEST(ErrorPlot, WithoutGnuplotOnThePathWritesDataAndScriptAndSaysWhy) {
+  const auto run = report::testing::run_camera();
+  const fs::path dir = fs::temp_directory_path() / "vistask_test_report_plot_no_gnuplot";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  const char* old = std::getenv("PATH");
+  const std::string saved = old ? old : "";
+  ASSERT_EQ(setenv("PATH", dir.string().c_str(), 1), 0);  // a folder with no gnuplot in it
+  const report::ErrorPlot plot =
+      report::write_error_plot(run.trace, *run.log, dir.string(), "two stages");
+  ASSERT_EQ(setenv("PATH", saved.c_str(), 1), 0);
+  EXPECT_EQ(plot.why_not, "gnuplot is not installed");
+  EXPECT_EQ(plot.image, "");
+  EXPECT_FALSE(fs::exists(dir / "error.png"));
+  EXPECT_GT(fs::file_size(dir / "error.dat"), 0u);
+  EXPECT_GT(fs::file_size(dir / "error.gp"), 0u);
+}
