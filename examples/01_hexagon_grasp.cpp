@@ -14,14 +14,15 @@
 // (vistask/config/scene_file.hpp); examples/scenes/hexagon.yaml holds the built-in run on
 // the WAM, so a copy of it is the place to change the scene or the task. The report folder
 // (--report, checked before the run) holds report.md with the stages, the labelled trace,
-// the error plot and each camera's rendered view with the trajectories.
+// the error plot and each camera's rendered view with the trajectories; --no-report makes no
+// folder, writes nothing and runs no gnuplot.
 // --dynamics moves the same arm's joints through its dynamic model instead of integrating the
 // commanded velocities: link inertias and torque limits in DART, a 1 kHz joint loop under
 // the 25 Hz servo step (robots::DynamicJointDrive, docs/dynamics.md); the free-flying camera
 // has none. The report then gives the inner loop's figures.
 //
 // Usage: 01_hexagon_grasp [--arm wam|jaco|viper850|camera | --scene FILE] [--dynamics]
-//                         [--noise PX] [--seed N] [--report DIR]
+//                         [--noise PX] [--seed N] [--report DIR] [--no-report]
 // Exit status: 0 converged, 1 not converged or the report folder cannot be written, 2 on a
 // bad command line (--dynamics with --arm camera among them).
 
@@ -57,7 +58,7 @@ int main(int argc, char** argv) {
   std::string arm = "wam", report = "report_01_hexagon_grasp", scene_path;
   double noise_px = 0.1;
   unsigned seed = 1;
-  bool dynamics = false;
+  bool dynamics = false, no_report = false;
   auto* o_arm =
       app.add_option("--arm", arm, "wam, jaco, viper850, or camera (a free-flying gripper)")
           ->check(CLI::IsMember({"wam", "jaco", "viper850", "camera"}));
@@ -68,6 +69,7 @@ int main(int argc, char** argv) {
   app.add_option("--seed", seed, "seed of the pixel noise");
   app.add_flag("--dynamics", dynamics, examples::kDynamicsHelp);
   app.add_option("--report", report, "report folder");
+  app.add_flag("--no-report", no_report, "write no report (no folder, no gnuplot)");
   if (const auto rc = examples::parse_command_line(app, argc, argv)) return *rc;
   if (dynamics && arm == "camera") {
     examples::print_error_line("01_hexagon_grasp",
@@ -75,9 +77,12 @@ int main(int argc, char** argv) {
                                "--arm wam, jaco or viper850 (see --help)");
     return examples::kExitUsage;
   }
-  auto rep = examples::open_report("01_hexagon_grasp", report,
-                                   "01_hexagon_grasp on " + arm + (dynamics ? ", dynamic" : ""));
-  if (!rep) return 1;
+  std::optional<report::Report> rep;
+  if (!no_report) {
+    rep = examples::open_report("01_hexagon_grasp", report,
+                                "01_hexagon_grasp on " + arm + (dynamics ? ", dynamic" : ""));
+    if (!rep) return 1;
+  }
 
   const double dt = 0.04;
   // The scene and its stages: built in (approach to 2 px, then close the gap to 0.25 px RMS),
@@ -193,6 +198,7 @@ int main(int argc, char** argv) {
     }
   }
   if (drive) std::printf("  dynamic arm: %s\n", examples::describe_inner_loop(*drive).c_str());
+  if (!rep) return ok ? 0 : 1;
 
   // Report: the stages, the labelled trace, the plot, and each camera's rendered view.
   try {

@@ -58,6 +58,13 @@ add_test(NAME example_01_bad_option_value
          COMMAND ${CMAKE_COMMAND} "-DCOMMAND=$<TARGET_FILE:01_hexagon_grasp>;--noise;-1" -DCODE=2
                  "-DSTDERR=^01_hexagon_grasp: --noise: Value -1 not in range"
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_status.cmake)
+# 01 --no-report makes no folder (here one that could not be made) and still runs to its
+# result lines (issue 16: a whole process without the report and its gnuplot).
+add_test(NAME example_01_no_report
+         COMMAND 01_hexagon_grasp --no-report --report /dev/null/report_01)
+set_tests_properties(example_01_no_report PROPERTIES
+  PASS_REGULAR_EXPRESSION "stage grasp +Converged [^\n]*\n.*camera right rms [^\n]*\n$"
+  FAIL_REGULAR_EXPRESSION "report:|cannot")
 # 02 now reads a command line: it converges with both gains and exits 0.
 add_test(NAME example_02_converges
          COMMAND ${CMAKE_COMMAND} "-DCOMMAND=$<TARGET_FILE:02_ibvs_four_points>" -DCODE=0
