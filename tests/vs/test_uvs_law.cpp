@@ -189,8 +189,11 @@ TEST(UvsLaw, RankParameterTruncatesStructuralNullDirections) {
   EXPECT_EQ(UvsLaw(p).compute(J, e).status, UvsStatus::Singular);  // full rank expected
   const UvsResult r = UvsLaw(p).compute(J, e, 6);
   ASSERT_EQ(r.status, UvsStatus::Ok);
-  EXPECT_NEAR(r.sigma_min, 12.0, 1e-9);
-  EXPECT_NEAR(r.sigma_max, 900.0, 1e-9);
+  // Rayleigh-quotient estimates, σ_rank from above and σ_max from below.
+  EXPECT_NEAR(r.sigma_min, 12.0, 12.0 * 1e-3);
+  EXPECT_GE(r.sigma_min, 12.0 * (1.0 - 1e-9));
+  EXPECT_NEAR(r.sigma_max, 900.0, 900.0 * 1e-3);
+  EXPECT_LE(r.sigma_max, 900.0 * (1.0 + 1e-9));
   EXPECT_EQ(r.damping, 0.0);
   const vpColVector expected = -0.7 * (J.pseudoInverse(1e-9) * e);
   for (unsigned i = 0; i < 7; ++i)
@@ -307,12 +310,20 @@ TEST(UvsLaw, FastPathMatchesAnSvdReferenceOnWellAndIllConditionedSystems) {
       const vpColVector ref = svd_dls(J, e, 0.7, r.damping, rank, sigma);
       EXPECT_LT((r.qdot - ref).frobeniusNorm(), 1e-8 * ref.frobeniusNorm())
           << m << "x" << n << " rank " << rank << " cond " << cond << " seed " << seed;
-      // Full rank: Rayleigh-quotient estimates, σ_max from below and σ_min from above, a
-      // digit or so on clustered spectra. Rank-limited: the Gram eigenvalues, exact.
+      // Rayleigh-quotient estimates, σ_max from below and σ_min from above: full rank, a
+      // digit or so on clustered spectra; rank-limited by deflation (one left-out
+      // direction), whose iterations start from the Gram matrix's (and its inverse's)
+      // column of largest diagonal and end in a Rayleigh–Ritz step on the last two
+      // iterates, within 0.3 %; rank-limited otherwise, the Gram eigenvalues, exact.
       const double s_max = sigma.front(), s_min = sigma[kept - 1];
-      if (rank > 0) {
+      if (rank > 0 && rank + 1 < k) {
         EXPECT_NEAR(r.sigma_max, s_max, 1e-9 * s_max);
         EXPECT_NEAR(r.sigma_min, s_min, 1e-6 * s_max);
+      } else if (rank > 0) {
+        EXPECT_LE(r.sigma_max, s_max * (1.0 + 1e-9));
+        EXPECT_GE(r.sigma_max, (1.0 - 3e-3) * s_max);
+        EXPECT_GE(r.sigma_min, s_min * (1.0 - 1e-6));
+        EXPECT_LE(r.sigma_min, (1.0 + 3e-3) * s_min);
       } else {
         EXPECT_LE(r.sigma_max, s_max * (1.0 + 1e-9));
         EXPECT_GE(r.sigma_max, 0.75 * s_max);

@@ -121,6 +121,15 @@ struct Gram {
     }
     return true;
   }
+  // x ← L⁻ᵀ x.
+  void back_solve(double* x) {
+    const std::size_t k = size();
+    for (std::size_t i = k; i-- > 0;) {
+      double s = x[i];
+      for (std::size_t p = i + 1; p < k; ++p) s -= L(p, i) * x[p];
+      x[i] = s * L(i, i);
+    }
+  }
   // x ← (L Lᵀ)⁻¹ x.
   void solve(double* x) {
     const std::size_t k = size();
@@ -150,6 +159,41 @@ bool normalise(double* x, std::size_t k) {
   const double inv = 1.0 / n;
   for (std::size_t i = 0; i < k; ++i) x[i] *= inv;
   return true;
+}
+
+// The largest (or smallest) eigenvalue of G on span{a, b} (Rayleigh–Ritz), given Ga and
+// Gb: at least (at most) the Rayleigh quotient of a alone, and still at most λ_max (at
+// least λ_min) of G. `fallback` (a's Rayleigh quotient) when b adds nothing measurable to a.
+double ritz2(const double* a, const double* Ga, const double* b, const double* Gb, std::size_t k,
+             bool largest, double fallback) {
+  const double aa = dot(a, a, k), bb = dot(b, b, k);
+  if (!(aa > 0.0) || !(bb > 0.0) || !std::isfinite(aa) || !std::isfinite(bb)) return fallback;
+  const double ia = 1.0 / std::sqrt(aa);
+  const double c = dot(a, b, k) * ia;  // b = c q1 + w, q1 = a / |a|
+  double ww = 0.0, t11 = 0.0, t12 = 0.0, t22 = 0.0;
+  for (std::size_t i = 0; i < k; ++i) {
+    const double w = b[i] - c * ia * a[i];
+    ww += w * w;
+  }
+  // Too close to a: the rounding in w would outweigh what it adds.
+  if (!(ww > 1e-8 * bb)) return fallback;
+  const double iw = 1.0 / std::sqrt(ww);
+  for (std::size_t i = 0; i < k; ++i) {
+    const double q1 = ia * a[i], q2 = iw * (b[i] - c * q1);
+    const double g1 = ia * Ga[i], g2 = iw * (Gb[i] - c * g1);
+    t11 += q1 * g1;
+    t12 += 0.5 * (q1 * g2 + q2 * g1);
+    t22 += q2 * g2;
+  }
+  // The eigenvalues of [[t11, t12], [t12, t22]] without cancellation: with d = |t11 − t22| / 2
+  // and r = hypot(d, t12), they are lo − t12² / (r + d) and hi + t12² / (r + d), lo and hi
+  // the smaller and the larger of t11, t22.
+  const double lo = std::min(t11, t22), hi = std::max(t11, t22);
+  const double d = 0.5 * (hi - lo), r = std::hypot(d, t12);
+  const double shift = r + d > 0.0 ? t12 * t12 / (r + d) : 0.0;
+  const double value = largest ? hi + shift : lo - shift;
+  if (!std::isfinite(value)) return fallback;
+  return largest ? std::max(value, fallback) : std::min(value, fallback);
 }
 
 // A fixed, generic start vector (not orthogonal to any eigenvector in practice).
@@ -183,10 +227,24 @@ bool damping_schedule(const UvsParams& p, UvsResult& out, double& mu2) {
 // time only when damping is on). Tall (m >= n), G = ĴᵀĴ: q̇ = (G + μ²I)⁻¹ Ĵᵀ e. Wide,
 // G = ĴĴᵀ: q̇ = Ĵᵀ (G + μ²I)⁻¹ e. Both equal (ĴᵀĴ + μ²I)⁻¹ Ĵᵀ e, and Ĵ⁺ e when μ = 0 and Ĵ
 // has full rank. σ_max, σ_min are Rayleigh-quotient estimates (σ_max from below, σ_min
-// from above). `work` holds 4k² + 3k doubles.
+// from above). `work` holds 4k² + 5k doubles.
+//
+// `deflate` (tall, 3 <= n) is the rank-limited law for rank = n − 1, the 6-DOF task on a
+// 7-joint arm: the one left-out direction v, the eigenvector of G's smallest eigenvalue,
+// comes from inverse iteration on G + δI (δ = 1e-12 trace(G); it converges in one or two
+// steps when that eigenvalue is far below the others, as a structural null direction is),
+// and G' = G + trace(G) v vᵀ moves it to the top of the spectrum. G' then has the kept
+// eigenpairs of G as its lowest ones, so the full-rank machinery on G' gives σ_rank, and
+// q̇ = P (G' + μ²I)⁻¹ P Ĵᵀ e with P = I − v vᵀ is the truncated law
+// Σ_kept v_i v_iᵀ Ĵᵀ e / (l_i + μ²). It returns false, and the caller runs the
+// eigen-decomposition instead, unless the residual r = ‖Gv − ρv‖ (ρ = vᵀGv) vouches for v:
+// the second eigenvalue of G is at least β = 1 / ‖G'⁻¹‖_F (interlacing: a positive rank-one
+// update raises each eigenvalue at most to the next one), so sin∠(v, v_min) <= r / (β − ρ);
+// v is accepted when r is at the rounding level of G (64 ε trace) or that angle is below
+// 1e-10, and when β > singular_floor² trace, so that the Singular decision cannot differ.
 template <std::size_t K>
-void solve(const double* J, std::size_t m, std::size_t n, const double* e, const UvsParams& p,
-           double* work, UvsResult& out) {
+bool solve(const double* J, std::size_t m, std::size_t n, const double* e, const UvsParams& p,
+           bool deflate, double* work, UvsResult& out) {
   const bool tall = m >= n;
   const std::size_t k = K > 0 ? K : (tall ? n : m);
   if (K > 0 && tall) n = K;  // the same value, known at compile time
@@ -197,15 +255,19 @@ void solve(const double* J, std::size_t m, std::size_t n, const double* e, const
   double* x = tmp + k * k;
   double* y = x + k;
   double* z = y + k;
+  double* v = z + k;  // the left-out direction when deflating
   if (tall && K > 0) {
     // Accumulated in a local array, which the compiler knows J does not alias, so the
     // lower triangle stays in registers across the rows.
+    // The whole square, not the triangle: the rows of the update are full-length vector
+    // operations, and G(i, j), G(j, i) are the same sums of the same products (symmetric
+    // exactly).
     double acc[K > 0 ? K * K : 1] = {};
     for (std::size_t r = 0; r < m; ++r) {
       const double* row = J + r * n;
       for (std::size_t i = 0; i < K; ++i) {
         const double ji = row[i];
-        for (std::size_t j = 0; j <= i; ++j) acc[i * K + j] += ji * row[j];
+        for (std::size_t j = 0; j < K; ++j) acc[i * K + j] += ji * row[j];
       }
     }
     std::copy(acc, acc + K * K, gram.g);
@@ -223,7 +285,7 @@ void solve(const double* J, std::size_t m, std::size_t n, const double* e, const
       for (std::size_t j = 0; j <= i; ++j) gram.G(i, j) = dot(J + i * n, J + j * n, n);
   }
 
-  gram.symmetrise();
+  if (!(tall && K > 0)) gram.symmetrise();
 
   // Power iteration on G and inverse iteration through G⁻¹, both as matrix-vector products.
   // The iterates are not normalised (the Rayleigh quotient xᵀGx / xᵀx does not need it):
@@ -231,41 +293,124 @@ void solve(const double* J, std::size_t m, std::size_t n, const double* e, const
   double trace = 0.0;
   for (std::size_t i = 0; i < k; ++i) trace += gram.G(i, i);
   const double shrink = trace > 0.0 ? 1.0 / trace : 1.0;
-  start_vector(x, k);
+  // Deflating, the power iteration starts from G's column of largest diagonal (G e_j, j
+  // = argmax G_jj), which leans towards the top eigenvector; the full-rank path keeps its
+  // fixed start.
+  if (deflate) {
+    std::size_t j = 0;
+    for (std::size_t i = 1; i < k; ++i)
+      if (gram.G(i, i) > gram.G(j, j)) j = i;
+    for (std::size_t i = 0; i < k; ++i) x[i] = shrink * gram.G(i, j);
+  } else {
+    start_vector(x, k);
+  }
+  double* prev = tmp;  // the iterate before the last one (tmp is free until invert)
   for (int it = 0; it < kIterations; ++it) {
     gram.multiply(x, y);
+    std::copy(x, x + k, prev);
     for (std::size_t i = 0; i < k; ++i) x[i] = shrink * y[i];
   }
   gram.multiply(x, y);
   const double xx = dot(x, x, k);
-  const double lmax = xx > 0.0 && std::isfinite(xx) ? std::max(dot(x, y, k) / xx, 0.0) : 0.0;
+  double lmax = xx > 0.0 && std::isfinite(xx) ? std::max(dot(x, y, k) / xx, 0.0) : 0.0;
+  if (deflate) {
+    // Rayleigh–Ritz on the last two iterates (G prev = x / shrink): nearly free, and a
+    // digit or two better than the last iterate's quotient on a clustered top.
+    double* g_prev = prev + k;
+    for (std::size_t i = 0; i < k; ++i) g_prev[i] = x[i] / shrink;
+    lmax = std::max(ritz2(x, y, prev, g_prev, k, true, lmax), 0.0);
+  }
+
+  double rho = 0.0, residual = 0.0;
+  if (deflate) {
+    if (!(trace > 0.0) || !gram.factor(1e-12 * trace)) return false;
+    // The first step from L e_k: (L Lᵀ)⁻¹ L e_k = L⁻ᵀ e_k, one back substitution. Without
+    // pivoting, the Cholesky factor of a matrix with one small eigenvalue puts it in its
+    // last pivot (unless the null direction has no last component), so this is close.
+    for (std::size_t i = 0; i < k; ++i) v[i] = 0.0;
+    v[k - 1] = 1.0;
+    gram.back_solve(v);
+    if (!normalise(v, k)) return false;
+    for (int it = 0; it < 2; ++it) {
+      gram.solve(v);
+      if (!normalise(v, k)) return false;
+    }
+    gram.multiply(v, y);
+    rho = dot(v, y, k);
+    for (std::size_t i = 0; i < k; ++i) residual += (y[i] - rho * v[i]) * (y[i] - rho * v[i]);
+    residual = std::sqrt(residual);
+    for (std::size_t i = 0; i < k; ++i)
+      for (std::size_t j = 0; j < k; ++j) gram.G(i, j) += trace * v[i] * v[j];
+  }
 
   bool factored = gram.factor(0.0);
   bool inverted = false;
   double lmin = 0.0;
+  if (deflate && !factored) return false;
   if (factored) {
     gram.invert(inv, tmp);
     inverted = true;
+    if (deflate) {
+      const double f2 = dot(inv, inv, k * k);
+      const double beta = f2 > 0.0 && std::isfinite(f2) ? 1.0 / std::sqrt(f2) : 0.0;
+      constexpr double eps = std::numeric_limits<double>::epsilon();
+      const double floor2 = p.singular_floor * p.singular_floor;
+      if (!(beta - rho > 0.0) || !(beta > floor2 * trace) ||
+          !(residual <= std::max(64.0 * eps * trace, 1e-10 * (beta - rho))))
+        return false;
+    }
     const double grow = lmax > 0.0 ? lmax : 1.0;
-    start_vector(x, k);
+    if (deflate) {  // likewise from G'⁻¹'s column of largest diagonal
+      std::size_t j = 0;
+      for (std::size_t i = 1; i < k; ++i)
+        if (inv[i * k + i] > inv[j * k + j]) j = i;
+      for (std::size_t i = 0; i < k; ++i) x[i] = grow * inv[i * k + j];
+    } else {
+      start_vector(x, k);
+    }
+    // The two iterates before the last: G' x_j = grow x_{j-1}, so G' of the one before
+    // the last is grow times the one before it.
+    double* prev2 = tmp;
+    double* prev1 = tmp + k;
     for (int it = 0; it < kIterations; ++it) {
       gram.multiply(inv, x, y);
+      std::copy(prev1, prev1 + k, prev2);
+      std::copy(x, x + k, prev1);
       for (std::size_t i = 0; i < k; ++i) x[i] = grow * y[i];
     }
     gram.multiply(x, y);
     const double vv = dot(x, x, k), vgv = dot(x, y, k);
-    if (vv > 0.0 && std::isfinite(vv) && std::isfinite(vgv))
-      lmin = std::min(std::max(vgv / vv, 0.0), lmax);
+    if (vv > 0.0 && std::isfinite(vv) && std::isfinite(vgv)) {
+      lmin = std::max(vgv / vv, 0.0);
+      if (deflate) {
+        double* g_prev1 = tmp + 2 * k;
+        for (std::size_t i = 0; i < k; ++i) g_prev1[i] = grow * prev2[i];
+        lmin = std::max(ritz2(x, y, prev1, g_prev1, k, false, lmin), 0.0);
+      }
+      lmin = std::min(lmin, lmax);
+    }
   }
   out.sigma_max = std::sqrt(lmax);
   out.sigma_min = std::sqrt(lmin);
   double mu2 = 0.0;
-  if (!damping_schedule(p, out, mu2)) return zero(out, UvsStatus::Singular);
+  if (!damping_schedule(p, out, mu2)) {
+    zero(out, UvsStatus::Singular);
+    return true;
+  }
   if (mu2 > 0.0) {
     factored = gram.factor(mu2);
     inverted = false;  // the damped system is solved through its own factor
   }
-  if (!factored) return zero(out, UvsStatus::Singular);  // only with singular_floor = 0
+  if (!factored) {  // only with singular_floor = 0
+    zero(out, UvsStatus::Singular);
+    return true;
+  }
+  // x ← P x = x − (v·x) v, when deflating.
+  auto project = [&](double* x_) {
+    if (!deflate) return;
+    const double c = dot(v, x_, k);
+    for (std::size_t i = 0; i < k; ++i) x_[i] -= c * v[i];
+  };
   // z ← (G + μ²I)⁻¹ z: a product with G⁻¹ when undamped, else the damped factor's solve.
   auto solve_z = [&] {
     if (inverted) {
@@ -283,7 +428,9 @@ void solve(const double* J, std::size_t m, std::size_t n, const double* e, const
       const double* row = J + r2 * n;
       for (std::size_t i = 0; i < n; ++i) z[i] += row[i] * e[r2];
     }
+    project(z);
     solve_z();
+    project(z);
     for (std::size_t i = 0; i < n; ++i) qdot[i] = -out.gain * z[i];
   } else {
     std::copy(e, e + m, z);
@@ -294,7 +441,8 @@ void solve(const double* J, std::size_t m, std::size_t n, const double* e, const
       for (std::size_t i = 0; i < n; ++i) qdot[i] -= out.gain * row[i] * z[r2];
     }
   }
-  if (!detail::all_finite(qdot, static_cast<unsigned>(n))) return zero(out, UvsStatus::Singular);
+  if (!detail::all_finite(qdot, static_cast<unsigned>(n))) zero(out, UvsStatus::Singular);
+  return true;
 }
 
 // The rank-truncated law: with Gram eigenpairs (l_i, v_i) ascending, only the `rank`
@@ -348,43 +496,44 @@ void solve_truncated(const double* J, std::size_t m, std::size_t n, const double
 // The damped solve with the Gram size as a compile-time constant for the sizes of arms and
 // tasks (k <= 12, fixed storage, no heap), at run time (on the heap) above.
 template <std::size_t K>
-void solve_fixed(const double* J, std::size_t m, std::size_t n, const double* e, const UvsParams& p,
-                 UvsResult& out) {
-  double work[4 * K * K + 3 * K];
-  solve<K>(J, m, n, e, p, work, out);
+bool solve_fixed(const double* J, std::size_t m, std::size_t n, const double* e, const UvsParams& p,
+                 bool deflate, UvsResult& out) {
+  double work[4 * K * K + 5 * K];
+  return solve<K>(J, m, n, e, p, deflate, work, out);
 }
 
-void solve_sized(const double* J, std::size_t m, std::size_t n, const double* e, const UvsParams& p,
-                 UvsResult& out) {
+// False only when `deflate` could not vouch for its result (see solve).
+bool solve_sized(const double* J, std::size_t m, std::size_t n, const double* e, const UvsParams& p,
+                 bool deflate, UvsResult& out) {
   switch (std::min(m, n)) {
     case 1:
-      return solve_fixed<1>(J, m, n, e, p, out);
+      return solve_fixed<1>(J, m, n, e, p, deflate, out);
     case 2:
-      return solve_fixed<2>(J, m, n, e, p, out);
+      return solve_fixed<2>(J, m, n, e, p, deflate, out);
     case 3:
-      return solve_fixed<3>(J, m, n, e, p, out);
+      return solve_fixed<3>(J, m, n, e, p, deflate, out);
     case 4:
-      return solve_fixed<4>(J, m, n, e, p, out);
+      return solve_fixed<4>(J, m, n, e, p, deflate, out);
     case 5:
-      return solve_fixed<5>(J, m, n, e, p, out);
+      return solve_fixed<5>(J, m, n, e, p, deflate, out);
     case 6:
-      return solve_fixed<6>(J, m, n, e, p, out);
+      return solve_fixed<6>(J, m, n, e, p, deflate, out);
     case 7:
-      return solve_fixed<7>(J, m, n, e, p, out);
+      return solve_fixed<7>(J, m, n, e, p, deflate, out);
     case 8:
-      return solve_fixed<8>(J, m, n, e, p, out);
+      return solve_fixed<8>(J, m, n, e, p, deflate, out);
     case 9:
-      return solve_fixed<9>(J, m, n, e, p, out);
+      return solve_fixed<9>(J, m, n, e, p, deflate, out);
     case 10:
-      return solve_fixed<10>(J, m, n, e, p, out);
+      return solve_fixed<10>(J, m, n, e, p, deflate, out);
     case 11:
-      return solve_fixed<11>(J, m, n, e, p, out);
+      return solve_fixed<11>(J, m, n, e, p, deflate, out);
     case 12:
-      return solve_fixed<12>(J, m, n, e, p, out);
+      return solve_fixed<12>(J, m, n, e, p, deflate, out);
     default: {
       const std::size_t k = std::min(m, n);
-      std::vector<double> work(4 * k * k + 3 * k);
-      return solve<0>(J, m, n, e, p, work.data(), out);
+      std::vector<double> work(4 * k * k + 5 * k);
+      return solve<0>(J, m, n, e, p, deflate, work.data(), out);
     }
   }
 }
@@ -409,18 +558,24 @@ void UvsLaw::compute(const vpMatrix& J, const vpColVector& e, std::size_t rank,
   const std::size_t k = std::min(m, n);
   constexpr std::size_t kSmall = detail::kMaxSmall;
   if (rank > 0 && rank < k) {
-    // Fixed-size eigen-solvers for the Gram sizes of 6- and 7-joint arms (unrolled, several
-    // times faster than the same solver on run-time sizes).
-    if (k == 7)
-      solve_truncated<Eigen::Matrix<double, 7, 7>>(J.data, m, n, e.data, params_, rank, out);
-    else if (k == 6)
-      solve_truncated<Eigen::Matrix<double, 6, 6>>(J.data, m, n, e.data, params_, rank, out);
-    else if (k <= kSmall)
-      solve_truncated<detail::SmallMat>(J.data, m, n, e.data, params_, rank, out);
-    else
-      solve_truncated<Eigen::MatrixXd>(J.data, m, n, e.data, params_, rank, out);
+    // One left-out direction (a 6-DOF task on a 7-joint arm) by deflation, when the
+    // fixed-size kernels serve the size and the deflation vouches for its direction (see
+    // solve); else the eigen-decomposition, with fixed-size solvers for the Gram sizes of
+    // 6- and 7-joint arms (unrolled, several times faster than on run-time sizes).
+    const bool deflated = rank + 1 == k && m >= n && k >= 3 && k <= 12 &&
+                          solve_sized(J.data, m, n, e.data, params_, true, out);
+    if (!deflated) {
+      if (k == 7)
+        solve_truncated<Eigen::Matrix<double, 7, 7>>(J.data, m, n, e.data, params_, rank, out);
+      else if (k == 6)
+        solve_truncated<Eigen::Matrix<double, 6, 6>>(J.data, m, n, e.data, params_, rank, out);
+      else if (k <= kSmall)
+        solve_truncated<detail::SmallMat>(J.data, m, n, e.data, params_, rank, out);
+      else
+        solve_truncated<Eigen::MatrixXd>(J.data, m, n, e.data, params_, rank, out);
+    }
   } else {
-    solve_sized(J.data, m, n, e.data, params_, out);
+    solve_sized(J.data, m, n, e.data, params_, false, out);
   }
   if (!out.ok()) return;
   if (params_.adaptive) {
