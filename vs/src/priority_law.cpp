@@ -5,6 +5,7 @@
 #include <limits>
 
 #include "detail.hpp"
+#include "dls.hpp"
 
 namespace vistask::vs {
 
@@ -103,6 +104,98 @@ void compute_impl(const UvsParams& p, const detail::CMatMap& J, const detail::CV
   }
 }
 
+// The same law without an eigen-decomposition, for n <= 8 joints and the level shapes a
+// task of a few levels has: a level that keeps every direction it can (the posture below a
+// 6-DOF task, or any tall level last) is the UVS law's damped least squares on its
+// projected Jacobian A = J_k W; a level that leaves one direction out (a 6-DOF task on a
+// 7-joint arm) is its deflated form, whose left-out direction v gives the next basis W v.
+// The σ figures are the kernel's Rayleigh–Ritz estimates. False (nothing written to out)
+// when a level is of another shape, too large for the fixed buffers, or met its floor: the
+// eigen-decomposition (compute_impl) then computes the whole command.
+bool compute_fast(const UvsParams& p, const double* J, std::size_t n, const double* e,
+                  const double* de_dt, const std::vector<LevelRows>& levels, UvsResult& out,
+                  std::vector<LevelResult>* per_level) {
+  constexpr std::size_t kN = static_cast<std::size_t>(detail::kMaxSmall);
+  constexpr std::size_t kRows = 64;  // rows of a level in the fixed buffers
+  if (n > kN) return false;
+  double W[kN * kN], W_next[kN], qdot[kN], z[kN], v[kN], A[kRows * kN], r[kRows];
+  std::size_t d = n;  // W is n x d, row-major; W = I at the top
+  for (std::size_t i = 0; i < n; ++i) {
+    qdot[i] = 0.0;
+    for (std::size_t j = 0; j < n; ++j) W[i * n + j] = i == j ? 1.0 : 0.0;
+  }
+  LevelResult figures[8];
+  if (levels.size() > 8) return false;
+  for (std::size_t k = 0; k < levels.size(); ++k) {
+    if (d == 0) break;  // nothing left for the levels below
+    const LevelRows& L = levels[k];
+    const std::size_t m = L.rows, off = L.offset;
+    if (m > kRows) return false;
+    const bool last = k + 1 == levels.size();
+    std::size_t want = L.rank > 0 ? L.rank : std::min(m, n);
+    want = std::min(want, d);
+    const bool full = want == std::min(m, d) && (m >= d || last);
+    const bool one_out = want + 1 == d && m >= d && d >= 3;
+    if (!full && !one_out) return false;
+    // A = J_k W and r = −λ e_k − ∂e_k/∂t − J_k q̇, the level's rate less what the levels
+    // above already cause.
+    const double* Jk = J + off * n;
+    const double* Ak = Jk;
+    if (k > 0) {
+      for (std::size_t i = 0; i < m; ++i)
+        for (std::size_t j = 0; j < d; ++j) {
+          double s = 0.0;
+          for (std::size_t q = 0; q < n; ++q) s += Jk[i * n + q] * W[q * d + j];
+          A[i * d + j] = s;
+        }
+      Ak = A;
+    }
+    for (std::size_t i = 0; i < m; ++i) {
+      double s = -out.gain * e[off + i] - (de_dt ? de_dt[off + i] : 0.0);
+      for (std::size_t q = 0; q < n; ++q) s -= Jk[i * n + q] * qdot[q];
+      r[i] = s;
+    }
+    detail::DlsFigures f;
+    // z = (AᵀA + μ²I)⁻¹ Aᵀ r (the kernel's −gain with gain −1), in W's coordinates.
+    if (!detail::damped_least_squares(Ak, m, d, r, p, one_out, -1.0, z, f, v)) return false;
+    if (f.status != UvsStatus::Ok) return false;
+    for (std::size_t i = 0; i < n; ++i) {
+      double s = 0.0;
+      for (std::size_t j = 0; j < d; ++j) s += W[i * d + j] * z[j];
+      qdot[i] += s;
+    }
+    figures[k] = {f.sigma_min, f.sigma_max, f.damping, want};
+    if (k == 0) {
+      out.sigma_max = f.sigma_max;
+      out.sigma_min = f.sigma_min;
+      out.condition = f.condition;
+      out.damping = f.damping;
+    }
+    // The next levels keep the directions this one did not use: none, or W v.
+    if (one_out) {
+      for (std::size_t i = 0; i < n; ++i) {
+        double s = 0.0;
+        for (std::size_t j = 0; j < d; ++j) s += W[i * d + j] * v[j];
+        W_next[i] = s;
+      }
+      std::copy(W_next, W_next + n, W);
+      d = 1;
+    } else {
+      d = 0;
+    }
+  }
+  if (per_level) {
+    per_level->assign(levels.size(), LevelResult{});
+    for (std::size_t k = 0; k < levels.size(); ++k) (*per_level)[k] = figures[k];
+  }
+  std::copy(qdot, qdot + n, out.qdot.data);
+  if (!detail::all_finite(out.qdot.data, out.qdot.size())) {
+    out.status = UvsStatus::Singular;
+    out.qdot = 0.0;
+  }
+  return true;
+}
+
 }  // namespace
 
 void PriorityLaw::compute(const vpMatrix& J, const vpColVector& e, const vpColVector& de_dt,
@@ -149,11 +242,13 @@ void PriorityLaw::compute(const vpMatrix& J, const vpColVector& e, const vpColVe
   }
   const detail::CMatMap Jm = detail::map(J);
   const detail::CVecMap em = detail::map(e);
-  if (n <= static_cast<unsigned>(detail::kMaxSmall))
-    compute_impl<Mat, Vec>(params_, Jm, em, ff ? de_dt.data : nullptr, levels, out, per_level);
-  else
-    compute_impl<Eigen::MatrixXd, Eigen::VectorXd>(params_, Jm, em, ff ? de_dt.data : nullptr,
-                                                   levels, out, per_level);
+  const double* rate = ff ? de_dt.data : nullptr;
+  if (!compute_fast(params_, J.data, n, e.data, rate, levels, out, per_level)) {
+    if (n <= static_cast<unsigned>(detail::kMaxSmall))
+      compute_impl<Mat, Vec>(params_, Jm, em, rate, levels, out, per_level);
+    else
+      compute_impl<Eigen::MatrixXd, Eigen::VectorXd>(params_, Jm, em, rate, levels, out, per_level);
+  }
   if (out.ok()) out.saturated = saturate_speed(out.qdot, params_.max_speed);
 }
 

@@ -8,6 +8,7 @@
 #include <vistask/core/error.hpp>
 
 #include "detail.hpp"
+#include "dls.hpp"
 
 namespace vistask::vs {
 
@@ -208,7 +209,8 @@ void start_vector(double* x, std::size_t k) {
 // From out.sigma_min and out.sigma_max: the condition, then the damping μ² of the schedule
 // μ² = (1 − (r/ε)²)(μ_max σ_max)² for r = σ_min/σ_max < ε. False when Ĵ counts as
 // singular (σ_max = 0 or r below singular_floor).
-bool damping_schedule(const UvsParams& p, UvsResult& out, double& mu2) {
+template <class Out>
+bool damping_schedule(const UvsParams& p, Out& out, double& mu2) {
   out.condition =
       out.sigma_min > 0.0 ? out.sigma_max / out.sigma_min : std::numeric_limits<double>::infinity();
   if (!(out.sigma_max > 0.0) || out.sigma_min < p.singular_floor * out.sigma_max) return false;
@@ -244,8 +246,13 @@ bool damping_schedule(const UvsParams& p, UvsResult& out, double& mu2) {
 // 1e-10, and when β > singular_floor² trace, so that the Singular decision cannot differ.
 template <std::size_t K>
 bool solve(const double* J, std::size_t m, std::size_t n, const double* e, const UvsParams& p,
-           bool deflate, double* work, UvsResult& out) {
+           bool deflate, double* work, double gain, double* qdot, detail::DlsFigures& out,
+           double* left_out) {
   const bool tall = m >= n;
+  auto fail = [&](UvsStatus status) {
+    out.status = status;
+    for (std::size_t i = 0; i < n; ++i) qdot[i] = 0.0;
+  };
   const std::size_t k = K > 0 ? K : (tall ? n : m);
   if (K > 0 && tall) n = K;  // the same value, known at compile time
   if (K > 0 && !tall) m = K;
@@ -323,7 +330,8 @@ bool solve(const double* J, std::size_t m, std::size_t n, const double* e, const
 
   double rho = 0.0, residual = 0.0;
   if (deflate) {
-    if (!(trace > 0.0) || !gram.factor(1e-12 * trace)) return false;
+    const double delta = 1e-12 * trace;
+    if (!(trace > 0.0) || !gram.factor(delta)) return false;
     // The first step from L e_k: (L Lᵀ)⁻¹ L e_k = L⁻ᵀ e_k, one back substitution. Without
     // pivoting, the Cholesky factor of a matrix with one small eigenvalue puts it in its
     // last pivot (unless the null direction has no last component), so this is close.
@@ -331,14 +339,32 @@ bool solve(const double* J, std::size_t m, std::size_t n, const double* e, const
     v[k - 1] = 1.0;
     gram.back_solve(v);
     if (!normalise(v, k)) return false;
-    for (int it = 0; it < 2; ++it) {
+    // Then inverse iteration until the residual is at the rounding level of G, or small
+    // against the gap it implies: each step divides the residual by about
+    // (l_2 + δ) / (l_1 + δ), so the ratio c of successive residuals estimates the gap
+    // l_2 ≈ (ρ + δ) / c. A ratio above 0.3 means there is no clear gap (no structural null
+    // direction): the eigen-decomposition is the tool then.
+    constexpr double eps = std::numeric_limits<double>::epsilon();
+    double last = 0.0;
+    bool converged = false;
+    for (int it = 0; it < 8 && !converged; ++it) {
       gram.solve(v);
       if (!normalise(v, k)) return false;
+      gram.multiply(v, y);
+      rho = dot(v, y, k);
+      residual = 0.0;
+      for (std::size_t i = 0; i < k; ++i) residual += (y[i] - rho * v[i]) * (y[i] - rho * v[i]);
+      residual = std::sqrt(residual);
+      if (residual <= 64.0 * eps * trace) {
+        converged = true;
+      } else if (it > 0) {
+        const double c = residual / last;
+        if (!(c <= 0.3)) return false;
+        converged = residual <= 1e-11 * (std::max(rho, 0.0) + delta) / c;
+      }
+      last = residual;
     }
-    gram.multiply(v, y);
-    rho = dot(v, y, k);
-    for (std::size_t i = 0; i < k; ++i) residual += (y[i] - rho * v[i]) * (y[i] - rho * v[i]);
-    residual = std::sqrt(residual);
+    if (!converged) return false;
     for (std::size_t i = 0; i < k; ++i)
       for (std::size_t j = 0; j < k; ++j) gram.G(i, j) += trace * v[i] * v[j];
   }
@@ -394,7 +420,7 @@ bool solve(const double* J, std::size_t m, std::size_t n, const double* e, const
   out.sigma_min = std::sqrt(lmin);
   double mu2 = 0.0;
   if (!damping_schedule(p, out, mu2)) {
-    zero(out, UvsStatus::Singular);
+    fail(UvsStatus::Singular);
     return true;
   }
   if (mu2 > 0.0) {
@@ -402,7 +428,7 @@ bool solve(const double* J, std::size_t m, std::size_t n, const double* e, const
     inverted = false;  // the damped system is solved through its own factor
   }
   if (!factored) {  // only with singular_floor = 0
-    zero(out, UvsStatus::Singular);
+    fail(UvsStatus::Singular);
     return true;
   }
   // x ← P x = x − (v·x) v, when deflating.
@@ -421,7 +447,6 @@ bool solve(const double* J, std::size_t m, std::size_t n, const double* e, const
     }
   };
 
-  double* qdot = out.qdot.data;
   if (tall) {
     for (std::size_t i = 0; i < n; ++i) z[i] = 0.0;
     for (std::size_t r2 = 0; r2 < m; ++r2) {
@@ -431,17 +456,18 @@ bool solve(const double* J, std::size_t m, std::size_t n, const double* e, const
     project(z);
     solve_z();
     project(z);
-    for (std::size_t i = 0; i < n; ++i) qdot[i] = -out.gain * z[i];
+    for (std::size_t i = 0; i < n; ++i) qdot[i] = -gain * z[i];
   } else {
     std::copy(e, e + m, z);
     solve_z();
     for (std::size_t i = 0; i < n; ++i) qdot[i] = 0.0;
     for (std::size_t r2 = 0; r2 < m; ++r2) {
       const double* row = J + r2 * n;
-      for (std::size_t i = 0; i < n; ++i) qdot[i] -= out.gain * row[i] * z[r2];
+      for (std::size_t i = 0; i < n; ++i) qdot[i] -= gain * row[i] * z[r2];
     }
   }
-  if (!detail::all_finite(qdot, static_cast<unsigned>(n))) zero(out, UvsStatus::Singular);
+  if (!detail::all_finite(qdot, static_cast<unsigned>(n))) fail(UvsStatus::Singular);
+  if (deflate && left_out) std::copy(v, v + k, left_out);
   return true;
 }
 
@@ -497,45 +523,65 @@ void solve_truncated(const double* J, std::size_t m, std::size_t n, const double
 // tasks (k <= 12, fixed storage, no heap), at run time (on the heap) above.
 template <std::size_t K>
 bool solve_fixed(const double* J, std::size_t m, std::size_t n, const double* e, const UvsParams& p,
-                 bool deflate, UvsResult& out) {
+                 bool deflate, double gain, double* qdot, detail::DlsFigures& out,
+                 double* left_out) {
   double work[4 * K * K + 5 * K];
-  return solve<K>(J, m, n, e, p, deflate, work, out);
+  return solve<K>(J, m, n, e, p, deflate, work, gain, qdot, out, left_out);
 }
 
-// False only when `deflate` could not vouch for its result (see solve).
-bool solve_sized(const double* J, std::size_t m, std::size_t n, const double* e, const UvsParams& p,
-                 bool deflate, UvsResult& out) {
+}  // namespace
+
+bool detail::damped_least_squares(const double* J, std::size_t m, std::size_t n, const double* e,
+                                  const UvsParams& p, bool deflate, double gain, double* qdot,
+                                  DlsFigures& out, double* left_out) {
+  deflate = deflate && m >= n && n >= 3;
   switch (std::min(m, n)) {
     case 1:
-      return solve_fixed<1>(J, m, n, e, p, deflate, out);
+      return solve_fixed<1>(J, m, n, e, p, deflate, gain, qdot, out, left_out);
     case 2:
-      return solve_fixed<2>(J, m, n, e, p, deflate, out);
+      return solve_fixed<2>(J, m, n, e, p, deflate, gain, qdot, out, left_out);
     case 3:
-      return solve_fixed<3>(J, m, n, e, p, deflate, out);
+      return solve_fixed<3>(J, m, n, e, p, deflate, gain, qdot, out, left_out);
     case 4:
-      return solve_fixed<4>(J, m, n, e, p, deflate, out);
+      return solve_fixed<4>(J, m, n, e, p, deflate, gain, qdot, out, left_out);
     case 5:
-      return solve_fixed<5>(J, m, n, e, p, deflate, out);
+      return solve_fixed<5>(J, m, n, e, p, deflate, gain, qdot, out, left_out);
     case 6:
-      return solve_fixed<6>(J, m, n, e, p, deflate, out);
+      return solve_fixed<6>(J, m, n, e, p, deflate, gain, qdot, out, left_out);
     case 7:
-      return solve_fixed<7>(J, m, n, e, p, deflate, out);
+      return solve_fixed<7>(J, m, n, e, p, deflate, gain, qdot, out, left_out);
     case 8:
-      return solve_fixed<8>(J, m, n, e, p, deflate, out);
+      return solve_fixed<8>(J, m, n, e, p, deflate, gain, qdot, out, left_out);
     case 9:
-      return solve_fixed<9>(J, m, n, e, p, deflate, out);
+      return solve_fixed<9>(J, m, n, e, p, deflate, gain, qdot, out, left_out);
     case 10:
-      return solve_fixed<10>(J, m, n, e, p, deflate, out);
+      return solve_fixed<10>(J, m, n, e, p, deflate, gain, qdot, out, left_out);
     case 11:
-      return solve_fixed<11>(J, m, n, e, p, deflate, out);
+      return solve_fixed<11>(J, m, n, e, p, deflate, gain, qdot, out, left_out);
     case 12:
-      return solve_fixed<12>(J, m, n, e, p, deflate, out);
+      return solve_fixed<12>(J, m, n, e, p, deflate, gain, qdot, out, left_out);
     default: {
       const std::size_t k = std::min(m, n);
       std::vector<double> work(4 * k * k + 5 * k);
-      return solve<0>(J, m, n, e, p, deflate, work.data(), out);
+      return solve<0>(J, m, n, e, p, deflate, work.data(), gain, qdot, out, left_out);
     }
   }
+}
+
+namespace {
+
+// The kernel into a UvsResult (out.gain set, out.qdot sized).
+bool kernel(const double* J, std::size_t m, std::size_t n, const double* e, const UvsParams& p,
+            bool deflate, UvsResult& out) {
+  detail::DlsFigures f;
+  if (!detail::damped_least_squares(J, m, n, e, p, deflate, out.gain, out.qdot.data, f))
+    return false;
+  out.status = f.status;
+  out.sigma_min = f.sigma_min;
+  out.sigma_max = f.sigma_max;
+  out.condition = f.condition;
+  out.damping = f.damping;
+  return true;
 }
 
 }  // namespace
@@ -563,7 +609,7 @@ void UvsLaw::compute(const vpMatrix& J, const vpColVector& e, std::size_t rank,
     // solve); else the eigen-decomposition, with fixed-size solvers for the Gram sizes of
     // 6- and 7-joint arms (unrolled, several times faster than on run-time sizes).
     const bool deflated = rank + 1 == k && m >= n && k >= 3 && k <= 12 &&
-                          solve_sized(J.data, m, n, e.data, params_, true, out);
+                          kernel(J.data, m, n, e.data, params_, true, out);
     if (!deflated) {
       if (k == 7)
         solve_truncated<Eigen::Matrix<double, 7, 7>>(J.data, m, n, e.data, params_, rank, out);
@@ -575,7 +621,7 @@ void UvsLaw::compute(const vpMatrix& J, const vpColVector& e, std::size_t rank,
         solve_truncated<Eigen::MatrixXd>(J.data, m, n, e.data, params_, rank, out);
     }
   } else {
-    solve_sized(J.data, m, n, e.data, params_, false, out);
+    kernel(J.data, m, n, e.data, params_, false, out);
   }
   if (!out.ok()) return;
   if (params_.adaptive) {
