@@ -300,6 +300,50 @@ bool solve(const double* J, std::size_t m, std::size_t n, const double* e, const
   double trace = 0.0;
   for (std::size_t i = 0; i < k; ++i) trace += gram.G(i, i);
   const double shrink = trace > 0.0 ? 1.0 / trace : 1.0;
+  double rho = 0.0, residual = 0.0;
+  if (deflate) {
+    const double delta = 1e-12 * trace;
+    if (!(trace > 0.0) || !gram.factor(delta)) return false;
+    // The first step from L e_k: (L Lᵀ)⁻¹ L e_k = L⁻ᵀ e_k, one back substitution. Without
+    // pivoting, the Cholesky factor of a matrix with one small eigenvalue puts it in its
+    // last pivot (unless the null direction has no last component), so this is close.
+    for (std::size_t i = 0; i < k; ++i) v[i] = 0.0;
+    v[k - 1] = 1.0;
+    gram.back_solve(v);
+    if (!normalise(v, k)) return false;
+    // Then inverse iteration until the residual is at the rounding level of G, or small
+    // against the gap it implies: each step multiplies the residual by about
+    // c = (l_1 + δ) / (l_2 + δ), so the ratio of successive residuals estimates the gap
+    // l_2 ≈ (ρ + δ) / c. When the steps left cannot get there at that rate (a ratio near
+    // 1: no clear gap, no structural null direction), the eigen-decomposition is the tool.
+    constexpr double eps = std::numeric_limits<double>::epsilon();
+    constexpr int max_steps = 8;
+    double last = 0.0;
+    bool converged = false;
+    for (int it = 0; it < max_steps && !converged; ++it) {
+      gram.solve(v);
+      if (!normalise(v, k)) return false;
+      gram.multiply(v, y);
+      rho = dot(v, y, k);
+      residual = 0.0;
+      for (std::size_t i = 0; i < k; ++i) residual += (y[i] - rho * v[i]) * (y[i] - rho * v[i]);
+      residual = std::sqrt(residual);
+      if (residual <= 64.0 * eps * trace) {
+        converged = true;
+      } else if (it > 0) {
+        const double c = residual / last;
+        if (!(c < 0.5)) return false;
+        const double target = 1e-11 * (std::max(rho, 0.0) + delta) / c;
+        converged = residual <= target;
+        // Steps still needed at rate c, against those left.
+        if (!converged && std::log(target / residual) / std::log(c) > max_steps - 1 - it)
+          return false;
+      }
+      last = residual;
+    }
+    if (!converged) return false;
+  }
+
   // Deflating, the power iteration starts from G's column of largest diagonal (G e_j, j
   // = argmax G_jj), which leans towards the top eigenvector; the full-rank path keeps its
   // fixed start.
@@ -328,43 +372,8 @@ bool solve(const double* J, std::size_t m, std::size_t n, const double* e, const
     lmax = std::max(ritz2(x, y, prev, g_prev, k, true, lmax), 0.0);
   }
 
-  double rho = 0.0, residual = 0.0;
   if (deflate) {
-    const double delta = 1e-12 * trace;
-    if (!(trace > 0.0) || !gram.factor(delta)) return false;
-    // The first step from L e_k: (L Lᵀ)⁻¹ L e_k = L⁻ᵀ e_k, one back substitution. Without
-    // pivoting, the Cholesky factor of a matrix with one small eigenvalue puts it in its
-    // last pivot (unless the null direction has no last component), so this is close.
-    for (std::size_t i = 0; i < k; ++i) v[i] = 0.0;
-    v[k - 1] = 1.0;
-    gram.back_solve(v);
-    if (!normalise(v, k)) return false;
-    // Then inverse iteration until the residual is at the rounding level of G, or small
-    // against the gap it implies: each step divides the residual by about
-    // (l_2 + δ) / (l_1 + δ), so the ratio c of successive residuals estimates the gap
-    // l_2 ≈ (ρ + δ) / c. A ratio above 0.3 means there is no clear gap (no structural null
-    // direction): the eigen-decomposition is the tool then.
-    constexpr double eps = std::numeric_limits<double>::epsilon();
-    double last = 0.0;
-    bool converged = false;
-    for (int it = 0; it < 8 && !converged; ++it) {
-      gram.solve(v);
-      if (!normalise(v, k)) return false;
-      gram.multiply(v, y);
-      rho = dot(v, y, k);
-      residual = 0.0;
-      for (std::size_t i = 0; i < k; ++i) residual += (y[i] - rho * v[i]) * (y[i] - rho * v[i]);
-      residual = std::sqrt(residual);
-      if (residual <= 64.0 * eps * trace) {
-        converged = true;
-      } else if (it > 0) {
-        const double c = residual / last;
-        if (!(c <= 0.3)) return false;
-        converged = residual <= 1e-11 * (std::max(rho, 0.0) + delta) / c;
-      }
-      last = residual;
-    }
-    if (!converged) return false;
+    // G' = G + trace(G) v vᵀ.
     for (std::size_t i = 0; i < k; ++i)
       for (std::size_t j = 0; j < k; ++j) gram.G(i, j) += trace * v[i] * v[j];
   }
