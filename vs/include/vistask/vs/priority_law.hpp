@@ -10,8 +10,9 @@
 //! spans a subspace of range(N_{k−1}), N_k stays an exact orthogonal projector whatever the
 //! damping μ_k of each level, so a lower level never moves the rows of a higher one (to
 //! round-off), even where damping is on. Each level is solved in an orthonormal basis of
-//! what the levels above left free, so its eigen-decomposition is only as large as that
-//! null-space.
+//! what the levels above left free, so its problem is only as large as that null-space: by
+//! the UVS law's Cholesky path when the level keeps every direction it can, or leaves one
+//! out by deflation (see UvsLaw::compute), else by an eigen-decomposition.
 
 #include <cstddef>
 #include <vector>

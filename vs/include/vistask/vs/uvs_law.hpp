@@ -82,8 +82,9 @@ bool saturate_speed(vpColVector& qdot, double max_speed);
 
 //! The UVS law, thesis eq. 3.4. Stateless: one Cholesky factorisation of the smaller Gram
 //! matrix (ĴᵀĴ or ĴĴᵀ) per call (two when damping is on), in fixed storage (no heap) when
-//! min(rows, cols) <= 8. σ_min and σ_max are Rayleigh-quotient estimates from inverse and
-//! power iteration (a few digits; σ_max from below, σ_min from above).
+//! min(rows, cols) <= 12 (<= 8 for the eigen-decomposition of the rank-limited path below).
+//! σ_min and σ_max are Rayleigh-quotient estimates from inverse and power iteration (a few
+//! digits; σ_max from below, σ_min from above).
 class UvsLaw {
  public:
   //! Validates params (throws vistask::Error).
@@ -95,9 +96,12 @@ class UvsLaw {
   //! it constrains; 0 means min(rows, cols). A task that fixes a 6-DOF pose, run on a
   //! 7-joint arm, has rank 6: its Ĵ is rank-deficient by construction. With
   //! 0 < rank < min(rows, cols) the law works on the `rank` largest singular values (σ_min
-  //! above is then σ_rank) and leaves the other directions out of the command, through an
-  //! eigen-decomposition of the Gram matrix instead of the full-rank Cholesky path.
-  //! Never throws.
+  //! above is then σ_rank) and leaves the other directions out of the command. When one
+  //! direction is left out of a tall J (rank = cols − 1, up to 12 columns) and it is
+  //! clearly the smallest (a structural null direction), the law finds it by inverse
+  //! iteration, certified by its residual, and runs the Cholesky path on the Gram matrix
+  //! with that direction deflated (σ estimates as above, within a few tenths of a percent);
+  //! otherwise through an eigen-decomposition of the Gram matrix (σ exact). Never throws.
   void compute(const vpMatrix& J, const vpColVector& e, std::size_t rank, UvsResult& out) const;
   //! Convenience returning a fresh result.
   UvsResult compute(const vpMatrix& J, const vpColVector& e, std::size_t rank = 0) const;
