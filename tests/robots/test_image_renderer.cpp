@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdio>
 #include <functional>
+#include <random>
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -555,6 +556,54 @@ TEST(ImageRenderer, HomographyTagRasterMatchesTheImageSimulator) {
       "homography vs vpImageSimulator tag raster: worst mean |diff| %.3f grey levels "
       "over the tag box, worst corner %.2e px\n",
       worst_mad, worst_corner);
+}
+
+TEST(ImageRenderer, AdaptiveSupersamplingGivesTheSameFrameAsSamplingEveryPixel) {
+  // Seeded poses: near and far, fronto-parallel to grazing, partly out of the image and
+  // partly behind the camera, several tags overlapping, on a textured wall, with noise;
+  // each supersampling. The frames must be the same bytes.
+  std::mt19937 rng(23);
+  std::uniform_real_distribution<double> lateral(-0.25, 0.25), depth(0.12, 2.5), tilt(-80.0, 80.0),
+      spin(-M_PI, M_PI);
+  const Camera camera = camera_at_origin();
+  BackgroundPlane wall;
+  wall.wMp = vpHomogeneousMatrix(0.0, 0.0, 2.6, 0.0, 0.0, 0.0);
+  wall.width = 4.0;
+  wall.height = 4.0;
+  wall.texture = BackgroundTexture::Noise;
+  wall.cell_m = 0.02;
+  std::size_t differing = 0, frames = 0, drawn = 0;
+  for (const int n : {1, 2, 3, 5, 8}) {
+    RenderParams adaptive_params, full_params;
+    adaptive_params.supersampling = full_params.supersampling = n;
+    adaptive_params.noise_sigma = full_params.noise_sigma = 2.0;
+    full_params.adaptive_supersampling = false;
+    ASSERT_TRUE(adaptive_params.adaptive_supersampling);  // the default
+    ImageRenderer adaptive(adaptive_params), full(full_params);
+    for (int trial = 0; trial < 12; ++trial) {
+      std::vector<TagMarker> tags;
+      for (int t = 0; t < 3; ++t) {
+        TagMarker tag;
+        tag.id = trial * 3 + t;
+        tag.size_m = 0.04 + 0.04 * t;
+        const double z = trial == 0 && t == 0 ? 0.05 : depth(rng);  // one partly behind
+        tag.pose =
+            vpHomogeneousMatrix(lateral(rng) * z, lateral(rng) * z, z,
+                                M_PI + vpMath::rad(tilt(rng)), vpMath::rad(tilt(rng)), spin(rng));
+        tags.push_back(tag);
+      }
+      vpImage<unsigned char> Ia, If;
+      const RenderResult ra = adaptive.render(camera, kNoArm, {}, tags, wall, Ia);
+      const RenderResult rf = full.render(camera, kNoArm, {}, tags, wall, If);
+      EXPECT_EQ(ra.tags_drawn, rf.tags_drawn);
+      drawn += ra.tags_drawn;
+      ++frames;
+      for (unsigned k = 0; k < Ia.getSize(); ++k) differing += Ia.bitmap[k] != If.bitmap[k];
+    }
+  }
+  EXPECT_EQ(frames, 60u);
+  EXPECT_GT(drawn, 60u);  // most of the 180 tags are in view
+  EXPECT_EQ(differing, 0u);
 }
 
 TEST(ImageRenderer, TagBackFaceIsNotDrawnByEitherRaster) {

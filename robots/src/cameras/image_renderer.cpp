@@ -582,10 +582,66 @@ bool ImageRenderer::draw_tag_homography(const Camera& camera, const vpHomogeneou
   const SamplePattern pattern(N);
   const double Wd = W;
   const float inv_samples = 1.0f / static_cast<float>(N * N);
+  // The texel cell of each pixel corner (u, v) = (j - 1/2, i - 1/2), coded as one int:
+  // (cx + 1) + (W + 2) (cy + 1) with cx, cy clamped to [-1, W] (outside the tag on that
+  // side), or kBehind where the corner's ray misses the tag plane's front.
+  const bool adaptive = params_.adaptive_supersampling;
+  const int stride = W + 2;
+  constexpr int kBehind = -1;
+  const std::size_t ncorners = static_cast<std::size_t>(j1 - j0 + 1);
+  auto cell_row = [&](double v, std::vector<int>& out) {
+    out.resize(ncorners);
+    const double g0 = G[0][1] * v + G[0][2], g1 = G[1][1] * v + G[1][2], g2 = G[2][1] * v + G[2][2];
+    for (std::size_t k = 0; k < ncorners; ++k) {
+      const double u = j0 + static_cast<double>(k) - 0.5;
+      const double w = G[2][0] * u + g2;
+      if (!(w > 0.0)) {
+        out[k] = kBehind;
+        continue;
+      }
+      const double ca = (G[0][0] * u + g0) / w, cb = (G[1][0] * u + g1) / w;
+      const int cx = ca < 0.0 ? -1 : (ca >= Wd ? W : static_cast<int>(ca));
+      const int cy = cb < 0.0 ? -1 : (cb >= Wd ? W : static_cast<int>(cb));
+      out[k] = (cx + 1) + stride * (cy + 1);
+    }
+  };
+  // 0: no sample of the pixel is on the tag; 1: every sample reads texel `value`; 2: sample.
+  auto classify = [&](int a, int b, int c, int d, int& value) {
+    if (a == kBehind || b == kBehind || c == kBehind || d == kBehind) return 2;
+    const int xa = a % stride - 1, xb = b % stride - 1, xc = c % stride - 1, xd = d % stride - 1;
+    const int ya = a / stride - 1, yb = b / stride - 1, yc = c / stride - 1, yd = d / stride - 1;
+    const int x0 = std::min({xa, xb, xc, xd}), x1 = std::max({xa, xb, xc, xd});
+    const int y0 = std::min({ya, yb, yc, yd}), y1 = std::max({ya, yb, yc, yd});
+    if (x1 < 0 || x0 >= W || y1 < 0 || y0 >= W) return 0;
+    if (x0 < 0 || x1 >= W || y0 < 0 || y1 >= W) return 2;
+    value = tex[y0][x0];
+    for (int y = y0; y <= y1; ++y)
+      for (int x = x0; x <= x1; ++x)
+        if (tex[y][x] != value) return 2;
+    return 1;
+  };
+  if (adaptive) cell_row(i0 - 0.5, corner_cells_[0]);
   bool drawn = false;
   for (int i = i0; i < i1; ++i) {
     float* row = frame_.data() + static_cast<std::size_t>(i) * width_;
+    const std::vector<int>& top = corner_cells_[(i - i0) % 2];
+    std::vector<int>& bottom = corner_cells_[(i - i0 + 1) % 2];
+    if (adaptive) cell_row(i + 0.5, bottom);
     for (int j = j0; j < j1; ++j) {
+      if (adaptive) {
+        const std::size_t k = static_cast<std::size_t>(j - j0);
+        int value = 0;
+        const int kind = classify(top[k], top[k + 1], bottom[k], bottom[k + 1], value);
+        if (kind == 0) continue;
+        if (kind == 1) {
+          // The sampled path's expression with covered = N^2 and sum = N^2 value: the
+          // same float.
+          const float cover = (N * N) * inv_samples;
+          row[j] = (1.0f - cover) * row[j] + (N * N * value) * inv_samples;
+          drawn = true;
+          continue;
+        }
+      }
       int covered = 0;
       int sum = 0;
       for (int si = 0; si < N; ++si) {

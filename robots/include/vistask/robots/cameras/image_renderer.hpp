@@ -45,6 +45,12 @@ struct RenderParams {
   double z_min{0.01};
   //! Tag rasteriser.
   TagRaster tag_raster{TagRaster::Homography};
+  //! With TagRaster::Homography: supersample only the pixels whose footprint meets more
+  //! than one texel value or the tag's outline; a pixel inside one texel value takes it
+  //! directly. The frame is bit-identical to supersampling every pixel (the footprint's
+  //! image on the tag is the convex quadrilateral of its corners' images, inside the
+  //! cells its corners fall in); false samples every pixel, the reference.
+  bool adaptive_supersampling{true};
 
   //! Throws vistask::Error naming the bad value.
   void validate() const;
@@ -110,6 +116,7 @@ class ImageRenderer {
   std::vector<float> scratch_;  // blur pass
   std::vector<float> noise_texture_;
   std::vector<float> plane_a_, plane_b_, plane_t_;  // one row of background hits
+  std::vector<int> corner_cells_[2];                // texel cells of two rows of pixel corners
   std::map<std::pair<int, int>, vpImage<unsigned char>> textures_;
   vpImage<unsigned char> tag_samples_;  // supersampled tag region
   vpMatrix tag_depth_;                  // its depths (-1: not covered)
