@@ -85,6 +85,14 @@ std::string to_string(QuadRefinement r) {
 QuadRefinement refine_quad_corners(const vpImage<unsigned char>& I,
                                    std::array<vpImagePoint, 4>& corners,
                                    const QuadRefinementParams& params) {
+  QuadRefinementWorkspace workspace;
+  return refine_quad_corners(I, corners, params, workspace);
+}
+
+QuadRefinement refine_quad_corners(const vpImage<unsigned char>& I,
+                                   std::array<vpImagePoint, 4>& corners,
+                                   const QuadRefinementParams& params,
+                                   QuadRefinementWorkspace& ws) {
   std::array<P2, 4> c;
   for (int k = 0; k < 4; ++k) c[k] = {corners[k].get_u(), corners[k].get_v()};
   const P2 centre = 0.25 * (c[0] + c[1] + c[2] + c[3]);
@@ -105,7 +113,8 @@ QuadRefinement refine_quad_corners(const vpImage<unsigned char>& I,
   const double end = std::min(1.0, 0.5 * w);  // the level windows at each end [px]
 
   std::array<Line, 4> lines;
-  std::vector<double> ts, es, f(static_cast<std::size_t>(m));
+  std::vector<double>&ts = ws.ts, &es = ws.es, &f = ws.profile;
+  f.resize(static_cast<std::size_t>(m));
   for (int k = 0; k < 4; ++k) {
     const P2 a = c[k], b = c[(k + 1) % 4];
     const P2 ab = b - a;
@@ -160,12 +169,15 @@ QuadRefinement refine_quad_corners(const vpImage<unsigned char>& I,
       alpha = (Se - beta * St) / S;
       return true;
     };
-    std::vector<char> use(ts.size(), 1);
+    std::vector<char>& use = ws.use;
+    use.assign(ts.size(), 1);
     double alpha = 0, beta = 0;
     if (!fit(use, alpha, beta)) return QuadRefinement::TooFewProfiles;
-    std::vector<double> r(ts.size());
+    std::vector<double>& r = ws.residuals;
+    r.resize(ts.size());
     for (std::size_t i = 0; i < ts.size(); ++i) r[i] = std::abs(es[i] - alpha - beta * ts[i]);
-    std::vector<double> sorted = r;
+    std::vector<double>& sorted = ws.sorted;
+    sorted.assign(r.begin(), r.end());
     std::nth_element(sorted.begin(), sorted.begin() + sorted.size() / 2, sorted.end());
     const double limit = std::max(3.0 * 1.4826 * sorted[sorted.size() / 2], 0.05);
     for (std::size_t i = 0; i < ts.size(); ++i) use[i] = r[i] <= limit;

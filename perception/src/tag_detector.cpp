@@ -1,6 +1,8 @@
 #include <vistask/perception/tag_detector.hpp>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <limits>
 #include <string>
 
@@ -39,6 +41,7 @@ bool is_known(TagPoseMethod method) {
     case TagPoseMethod::LagrangeVirtualVs:
     case TagPoseMethod::BestResidualVirtualVs:
     case TagPoseMethod::HomographyOrthogonalIteration:
+    case TagPoseMethod::PlanarGaussNewton:
       return true;
   }
   return false;
@@ -107,6 +110,8 @@ vpDetectorAprilTag::vpPoseEstimationMethod to_visp(TagPoseMethod method) {
       return vpDetectorAprilTag::BEST_RESIDUAL_VIRTUAL_VS;
     case TagPoseMethod::HomographyOrthogonalIteration:
       return vpDetectorAprilTag::HOMOGRAPHY_ORTHOGONAL_ITERATION;
+    case TagPoseMethod::PlanarGaussNewton:
+      return vpDetectorAprilTag::HOMOGRAPHY_VIRTUAL_VS;
   }
   return vpDetectorAprilTag::HOMOGRAPHY_VIRTUAL_VS;
 }
@@ -139,6 +144,18 @@ void TagDetectorParams::validate() const {
   if (!(flip_ratio >= 1.0) || !std::isfinite(flip_ratio)) {
     throw Error("TagDetectorParams: flip_ratio = " + format_value(flip_ratio) +
                 " is not a number >= 1");
+  }
+  if (!(roi_margin >= 0.0) || !std::isfinite(roi_margin)) {
+    throw Error("TagDetectorParams: roi_margin = " + format_value(roi_margin) +
+                " is not a number >= 0");
+  }
+  if (!(roi_margin_px >= 0.0) || !std::isfinite(roi_margin_px)) {
+    throw Error("TagDetectorParams: roi_margin_px = " + format_value(roi_margin_px) +
+                " px is not a number >= 0");
+  }
+  if (full_frame_period < 0) {
+    throw Error("TagDetectorParams: full_frame_period = " + std::to_string(full_frame_period) +
+                " is negative");
   }
   refinement.validate();
 }
@@ -176,79 +193,207 @@ const char* to_string(DetectStatus status) {
 }
 
 TagResult TagDetector::detect(const vpImage<unsigned char>& I, const vpCameraParameters& cam) {
-  if (I.getSize() == 0 || I.bitmap == nullptr) return {DetectStatus::EmptyImage, {}};
-  // libapriltag crashes on images below 3 px of height as it sees them (after decimation)
-  // and asserts above 32767 px of width or height: what it cannot survive is checked here.
-  if (I.getWidth() > kMaxTagImageSidePx || I.getHeight() > kMaxTagImageSidePx)
-    return {DetectStatus::ImageTooLarge, {}};
-  if (std::floor(I.getWidth() / params_.decimation) < kMinTagImageSidePx ||
-      std::floor(I.getHeight() / params_.decimation) < kMinTagImageSidePx) {
-    return {DetectStatus::ImageTooSmall, {}};
-  }
-  if (!is_valid(cam)) return {DetectStatus::InvalidCamera, {}};
-
   TagResult result;
-  try {
-    if (!detector_.detect(I)) return {DetectStatus::NoTag, {}};
-    const std::vector<int> ids = detector_.getTagsId();
-    const std::vector<std::vector<vpImagePoint>> corners = detector_.getTagsCorners();
-    // libapriltag puts the centre of pixel (0, 0) at (0.5, 0.5) and vpDetectorAprilTag
-    // passes its corners on unchanged; vistask (and vpCameraParameters) put it at (0, 0).
-    // The corners are moved by -0.5 px, and the pose is computed with the principal point
-    // moved by +0.5 px, which is the same correction seen from the camera model.
-    const vpCameraParameters cam_apriltag(cam.get_px(), cam.get_py(), cam.get_u0() + 0.5,
-                                          cam.get_v0() + 0.5);
-    for (size_t k = 0; k < ids.size() && k < corners.size(); ++k) {
-      if (corners[k].size() != 4) continue;
-      vpHomogeneousMatrix cMt;
+  detect(I, cam, result);
+  return result;
+}
+
+namespace {
+
+// The id in a vpDetectorAprilTag message ("36h11 id: 7"), -1 when there is none; reads the
+// string in place (std::stoi on a substring would allocate).
+int id_of(const std::string& message) {
+  const std::size_t at = message.rfind("id: ");
+  if (at == std::string::npos) return -1;
+  char* end = nullptr;
+  const long id = std::strtol(message.c_str() + at + 4, &end, 10);
+  if (end == message.c_str() + at + 4 || id < 0 || id > std::numeric_limits<int>::max()) return -1;
+  return static_cast<int>(id);
+}
+
+void set_alternative(std::optional<PoseCandidate>& alternative, const PoseCandidate& other) {
+  if (alternative) {
+    alternative->cMt = other.cMt;  // same size: copies in place
+    alternative->residual = other.residual;
+  } else {
+    alternative = other;
+  }
+}
+
+}  // namespace
+
+const vpImage<unsigned char>& TagDetector::crop(const vpImage<unsigned char>& I, unsigned& i0,
+                                                unsigned& j0) {
+  // The region rounded out to a 16 px grid of sizes and an 8 px grid of origins: the
+  // sizes (and so the views' row tables) repeat from frame to frame, and the origin keeps
+  // libapriltag's 4 px threshold tiles on the same pixels at decimation 1 and 2.
+  const unsigned H = I.getHeight(), W = I.getWidth();
+  auto span = [](double lo, double hi, unsigned n, unsigned& start) {
+    const unsigned a = static_cast<unsigned>(std::clamp(std::floor(lo), 0.0, double(n))) / 8 * 8;
+    const unsigned b = static_cast<unsigned>(std::clamp(std::ceil(hi), 0.0, double(n)));
+    unsigned size = (std::max(b, a + 1) - a + 15) / 16 * 16;
+    size = std::min(size, n);
+    start = std::min(a, n - size);
+    return size;
+  };
+  const unsigned h = span(roi_i0_, roi_i1_, H, i0), w = span(roi_j0_, roi_j1_, W, j0);
+  if (crop_.size() < static_cast<std::size_t>(W) * H) crop_.resize(static_cast<std::size_t>(W) * H);
+  for (unsigned i = 0; i < h; ++i)
+    std::copy_n(I[i0 + i] + j0, w, crop_.data() + static_cast<std::size_t>(i) * w);
+  vpImage<unsigned char>& view = crop_views_[h];
+  view.init(crop_.data(), h, w, false);
+  return view;
+}
+
+std::size_t TagDetector::detect_in(const vpImage<unsigned char>& I, const vpImage<unsigned char>& J,
+                                   unsigned i0, unsigned j0, const vpCameraParameters& cam,
+                                   TagResult& result) {
+  std::size_t n = 0;
+  if (!detector_.detect(J)) return n;
+  const std::vector<std::vector<vpImagePoint>>& polygons = detector_.getPolygon();
+  const std::vector<std::string>& messages = detector_.getMessage();
+  const bool planar = params_.pose_method == TagPoseMethod::PlanarGaussNewton;
+  // libapriltag puts the centre of pixel (0, 0) at (0.5, 0.5) and vpDetectorAprilTag
+  // passes its corners on unchanged; vistask (and vpCameraParameters) put it at (0, 0).
+  // The corners are moved by -0.5 px (and by the crop's origin); ViSP's pose is computed
+  // with the principal point moved by +0.5 px (less the origin), which is the same
+  // correction seen from the camera model.
+  const double du = static_cast<double>(j0) - 0.5, dv = static_cast<double>(i0) - 0.5;
+  for (std::size_t k = 0; k < polygons.size() && k < messages.size(); ++k) {
+    if (polygons[k].size() != 4) continue;
+    if (n == result.tags.size()) result.tags.emplace_back();
+    TagDetection& tag = result.tags[n];
+    tag.id = id_of(messages[k]);
+    for (size_t c = 0; c < 4; ++c) {
+      tag.corners_px[c].set_ij(polygons[k][c].get_i() + dv, polygons[k][c].get_j() + du);
+    }
+    tag.refinement.reset();
+    if (params_.refine_corners) {
+      tag.refinement = refine_quad_corners(I, tag.corners_px, params_.refinement, workspace_);
+    }
+    const auto prev = previous_.find(tag.id);
+    const vpHomogeneousMatrix* previous = prev == previous_.end() ? nullptr : &prev->second;
+    int solutions = 0;
+    if (planar) {
+      solutions = planar_tag_poses(tag.corners_px, cam, params_.tag_size, first_, second_);
+      if (solutions == 0) continue;
+    } else {
       // ViSP leaves cMt2 untouched when it finds no second solution: a NaN translation
       // marks that case (right-multiplying by the frame flip keeps the translation).
-      vpHomogeneousMatrix cMt2;
-      cMt2[0][3] = std::numeric_limits<double>::quiet_NaN();
-      double residual = std::numeric_limits<double>::quiet_NaN();
-      double residual2 = std::numeric_limits<double>::quiet_NaN();
-      if (!detector_.getPose(k, params_.tag_size, cam_apriltag, cMt, &cMt2, &residual,
-                             &residual2)) {
+      second_.cMt.eye();
+      second_.cMt[0][3] = std::numeric_limits<double>::quiet_NaN();
+      first_.residual = second_.residual = std::numeric_limits<double>::quiet_NaN();
+      const vpCameraParameters cam_apriltag(cam.get_px(), cam.get_py(), cam.get_u0() - du,
+                                            cam.get_v0() - dv);
+      if (!detector_.getPose(k, params_.tag_size, cam_apriltag, first_.cMt, &second_.cMt,
+                             &first_.residual, &second_.residual)) {
         continue;
       }
-      TagDetection tag;
-      tag.id = ids[k];
-      for (size_t c = 0; c < 4; ++c)
-        tag.corners_px[c] = vpImagePoint(corners[k][c].get_i() - 0.5, corners[k][c].get_j() - 0.5);
-      if (params_.refine_corners) {
-        tag.refinement = refine_quad_corners(I, tag.corners_px, params_.refinement);
-        if (*tag.refinement == QuadRefinement::Refined) {
-          // (Not a comma expression: vpHomogeneousMatrix overloads operator, to fill itself.)
-          if (const auto p = tag_pose_from_corners(tag.corners_px, cam, params_.tag_size, cMt)) {
-            cMt = p->cMt;
-            residual = p->residual;
-          }
-          if (std::isfinite(cMt2[0][3])) {
-            if (const auto p = tag_pose_from_corners(tag.corners_px, cam, params_.tag_size, cMt2)) {
-              cMt2 = p->cMt;
-              residual2 = p->residual;
-            }
+      if (tag.refinement && *tag.refinement == QuadRefinement::Refined) {
+        // (Not a comma expression: vpHomogeneousMatrix overloads operator, to fill itself.)
+        if (const auto p =
+                tag_pose_from_corners(tag.corners_px, cam, params_.tag_size, first_.cMt)) {
+          first_ = *p;
+        }
+        if (std::isfinite(second_.cMt[0][3])) {
+          if (const auto p =
+                  tag_pose_from_corners(tag.corners_px, cam, params_.tag_size, second_.cMt)) {
+            second_ = *p;
           }
         }
       }
-      std::optional<PoseCandidate> second;
-      if (std::isfinite(cMt2[0][3])) second = PoseCandidate{cMt2, residual2};
-      const PoseChoice choice = choose_tag_pose(PoseCandidate{cMt, residual}, second,
-                                                previous_pose(tag.id), params_.flip_ratio);
-      tag.cMt = choice.cMt;
-      tag.residual = choice.residual;
-      tag.ambiguous = choice.ambiguous;
-      tag.alternative = choice.alternative;
-      result.tags.push_back(tag);
+      solutions = std::isfinite(second_.cMt[0][3]) ? 2 : 1;
+    }
+    bool take_second = false, ambiguous = false;
+    choose_tag_pose_in_place(first_, solutions == 2 ? &second_ : nullptr, previous,
+                             params_.flip_ratio, take_second, ambiguous);
+    const PoseCandidate& chosen = take_second ? second_ : first_;
+    const PoseCandidate& other = take_second ? first_ : second_;
+    tag.cMt = chosen.cMt;
+    tag.residual = chosen.residual;
+    tag.ambiguous = ambiguous;
+    if (solutions == 2 && rotation_angle(first_.cMt, second_.cMt) >= same_solution_angle)
+      set_alternative(tag.alternative, other);
+    else
+      tag.alternative.reset();
+    ++n;
+  }
+  return n;
+}
+
+DetectStatus TagDetector::detect(const vpImage<unsigned char>& I, const vpCameraParameters& cam,
+                                 TagResult& result) {
+  std::size_t n = 0;
+  auto finish = [&](DetectStatus status) {
+    result.tags.resize(n);
+    result.status = status;
+    return status;
+  };
+  if (I.getSize() == 0 || I.bitmap == nullptr) return finish(DetectStatus::EmptyImage);
+  // libapriltag crashes on images below 3 px of height as it sees them (after decimation)
+  // and asserts above 32767 px of width or height: what it cannot survive is checked here.
+  if (I.getWidth() > kMaxTagImageSidePx || I.getHeight() > kMaxTagImageSidePx)
+    return finish(DetectStatus::ImageTooLarge);
+  if (std::floor(I.getWidth() / params_.decimation) < kMinTagImageSidePx ||
+      std::floor(I.getHeight() / params_.decimation) < kMinTagImageSidePx) {
+    return finish(DetectStatus::ImageTooSmall);
+  }
+  if (!is_valid(cam)) return finish(DetectStatus::InvalidCamera);
+
+  const std::size_t tracked = have_roi_ ? tracked_count_ : 0;
+  try {
+    bool whole = true;
+    if (params_.roi_tracking && have_roi_ &&
+        (params_.full_frame_period == 0 || calls_since_full_ + 1 < params_.full_frame_period)) {
+      unsigned i0 = 0, j0 = 0;
+      const vpImage<unsigned char>& J = crop(I, i0, j0);
+      if (std::floor(J.getWidth() / params_.decimation) >= kMinTagImageSidePx &&
+          std::floor(J.getHeight() / params_.decimation) >= kMinTagImageSidePx) {
+        n = detect_in(I, J, i0, j0, cam, result);
+        whole = n < tracked || n == 0;
+      }
+    }
+    if (whole) {
+      n = detect_in(I, I, 0, 0, cam, result);
+      calls_since_full_ = 0;
+    } else {
+      ++calls_since_full_;
     }
   } catch (...) {
     // vpDetectorAprilTag throws only on misuse (getPose without detections), which the
     // checks above exclude, and std::bad_alloc; a per-cycle call reports instead of throwing.
-    return {DetectStatus::NoTag, {}};
+    n = 0;
+    have_roi_ = false;
+    return finish(DetectStatus::NoTag);
   }
-  for (const TagDetection& tag : result.tags) previous_[tag.id] = tag.cMt;
-  result.status = result.tags.empty() ? DetectStatus::NoTag : DetectStatus::Ok;
-  return result;
+  have_roi_ = n > 0;
+  tracked_count_ = n;
+  if (n > 0) {
+    double i_lo = INFINITY, i_hi = -INFINITY, j_lo = INFINITY, j_hi = -INFINITY, side = 0.0;
+    for (std::size_t k = 0; k < n; ++k) {
+      const TagDetection& tag = result.tags[k];
+      for (int c = 0; c < 4; ++c) {
+        i_lo = std::min(i_lo, tag.corners_px[c].get_i());
+        i_hi = std::max(i_hi, tag.corners_px[c].get_i());
+        j_lo = std::min(j_lo, tag.corners_px[c].get_j());
+        j_hi = std::max(j_hi, tag.corners_px[c].get_j());
+        side =
+            std::max(side, vpImagePoint::distance(tag.corners_px[c], tag.corners_px[(c + 1) % 4]));
+      }
+      auto it = previous_.find(tag.id);
+      if (it == previous_.end())
+        previous_.emplace(tag.id, tag.cMt);
+      else
+        it->second = tag.cMt;
+    }
+    const double m = params_.roi_margin * side + params_.roi_margin_px;
+    roi_i0_ = i_lo - m;
+    roi_i1_ = i_hi + m + 1;
+    roi_j0_ = j_lo - m;
+    roi_j1_ = j_hi + m + 1;
+    have_roi_ = std::isfinite(roi_i0_ + roi_i1_ + roi_j0_ + roi_j1_);
+  }
+  return finish(n > 0 ? DetectStatus::Ok : DetectStatus::NoTag);
 }
 
 std::optional<PoseCandidate> tag_pose_from_corners(const std::array<vpImagePoint, 4>& corners_px,
@@ -289,6 +434,7 @@ std::optional<vpHomogeneousMatrix> TagDetector::previous_pose(int id) const {
 
 void TagDetector::reset() {
   previous_.clear();
+  have_roi_ = false;
 }
 
 }  // namespace vistask::perception

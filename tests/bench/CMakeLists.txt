@@ -24,3 +24,7 @@ vistask_add_benchmark(bench_octree SOURCES bench_octree.cpp LIBS vistask::percep
 vistask_add_benchmark(bench_pointing SOURCES bench_pointing.cpp
   LIBS vistask::interfaces vistask::robots)
 vistask_add_benchmark(bench_dynamics SOURCES bench_dynamics.cpp LIBS vistask::dynamics)
+
+# bench_tag_detection reads ViSP's AprilTag.pgm (package visp-images-data).
+target_compile_definitions(bench_tag_detection PRIVATE
+  VISTASK_VISP_IMAGES_DIR="/usr/share/visp-images-data/ViSP-images")

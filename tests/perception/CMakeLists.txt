@@ -22,6 +22,14 @@ vistask_add_test(test_perception
 target_compile_definitions(test_perception PRIVATE
   VISTASK_VISP_IMAGES_DIR="${VISTASK_VISP_IMAGES_DIR}"
   VISTASK_TEST_DATA_DIR="${PROJECT_SOURCE_DIR}/tests/data")
+# Its own binary: test_tag_detector_allocations.cpp replaces the global operator new to
+# count the allocations of TagDetector::detect.
+vistask_add_test(test_tag_allocations
+  SOURCES
+    tag_render.cpp
+    test_tag_detector_allocations.cpp
+  LIBS vistask::perception vistask::robots visp_detection apriltag::apriltag apriltag::apriltag-utils)
+
 # The adapter from tracked dots to tasks::Views that example 05 uses (header-only).
 target_include_directories(test_perception PRIVATE ${PROJECT_SOURCE_DIR}/examples)
 

@@ -189,8 +189,11 @@ TEST(TagDetector, EmptyImageAndInvalidCameraAreStatuses) {
 // ---- images libapriltag cannot survive: statuses, never a crash ------------------------
 
 TEST(TagDetector, ImagesTooSmallOrTooLargeForLibapriltagAreStatuses) {
-  // Each of these crashed or aborted inside libapriltag before it was checked.
-  TagDetector detector(TagDetectorParams{});
+  // Each of these crashed or aborted inside libapriltag before it was checked (at
+  // decimation 1, where the bound is the image's own size).
+  TagDetectorParams params;
+  params.decimation = 1.0;
+  TagDetector detector(params);
   const std::vector<std::tuple<unsigned, unsigned, DetectStatus>> cases{
       {1, 1, DetectStatus::ImageTooSmall},
       {640, 2, DetectStatus::ImageTooSmall},
@@ -488,4 +491,82 @@ TEST(TagDetector, CloseTiltedTagIsNotAmbiguous) {
     EXPECT_GT(r.tags[0].alternative->residual, params.flip_ratio * r.tags[0].residual);
   }
   EXPECT_LT(rotation_angle(r.tags[0].cMt, cMt), vpMath::rad(1.0));
+}
+
+// ---- tracking: the region of interest from the previous frame ---------------------------
+
+TEST(TagDetector, TrackingFindsWhatTheWholeImageFindsAndFallsBack) {
+  // A 6 cm tag drifting across the image; one tracking detector and one that searches the
+  // whole image each time: the same tag, corners within 0.05 px (the same edges measured).
+  const double s = 0.06;
+  TagDetectorParams whole_params;
+  whole_params.tag_size = s;
+  whole_params.roi_tracking = false;
+  TagDetectorParams tracking_params = whole_params;
+  tracking_params.roi_tracking = true;
+  tracking_params.full_frame_period = 0;
+  TagDetector whole(whole_params), tracking(tracking_params);
+  TagResult a, b;
+  double worst = 0.0;
+  for (int k = 0; k < 20; ++k) {
+    const vpHomogeneousMatrix cMt(-0.08 + 0.008 * k, 0.03 - 0.002 * k, 0.5, M_PI + vpMath::rad(10),
+                                  vpMath::rad(5 + k), 0.05 * k);
+    const vpImage<unsigned char> I = render_tag36h11(4, s, cMt, kCam);
+    ASSERT_EQ(whole.detect(I, kCam, a), DetectStatus::Ok) << k;
+    ASSERT_EQ(tracking.detect(I, kCam, b), DetectStatus::Ok) << k;
+    ASSERT_EQ(a.tags.size(), 1u);
+    ASSERT_EQ(b.tags.size(), 1u);
+    EXPECT_EQ(b.tags[0].id, 4);
+    for (int c = 0; c < 4; ++c)
+      worst = std::max(worst, distance_px(a.tags[0].corners_px[c], b.tags[0].corners_px[c]));
+  }
+  EXPECT_LT(worst, 0.05);
+  // The tag jumps far outside the tracked region: found in the same call, by the fallback.
+  const vpImage<unsigned char> far_left =
+      render_tag36h11(4, s, vpHomogeneousMatrix(-0.15, -0.1, 0.5, M_PI, 0, 0), kCam);
+  ASSERT_EQ(tracking.detect(far_left, kCam, b), DetectStatus::Ok);
+  ASSERT_EQ(b.tags.size(), 1u);
+  EXPECT_LT(b.tags[0].corners_px[0].get_u(), 200.0);
+  // Nothing to track: no tag, and the next image is searched whole again.
+  ASSERT_EQ(tracking.detect(vpImage<unsigned char>(480, 640, 128), kCam, b), DetectStatus::NoTag);
+  EXPECT_TRUE(b.tags.empty());
+  ASSERT_EQ(tracking.detect(far_left, kCam, b), DetectStatus::Ok);
+}
+
+TEST(TagDetector, TrackingSeesANewTagAtTheWholeImagePass) {
+  // One tag tracked; a second appears far from it. With full_frame_period 3 it is found
+  // within 3 calls; the tracked region alone would never find it.
+  const double s = 0.06;
+  TagDetectorParams params;
+  params.tag_size = s;
+  params.full_frame_period = 3;
+  TagDetector detector(params);
+  const vpHomogeneousMatrix left(-0.12, 0.0, 0.5, M_PI, 0, 0), right(0.12, 0.0, 0.5, M_PI, 0, 0);
+  const vpImage<unsigned char> one = render_tag36h11(1, s, left, kCam);
+  TagResult r;
+  ASSERT_EQ(detector.detect(one, kCam, r), DetectStatus::Ok);
+  ASSERT_EQ(r.tags.size(), 1u);
+  // Both tags: the second drawn into the first image.
+  vpImage<unsigned char> two = one;
+  const vpImage<unsigned char> second = render_tag36h11(2, s, right, kCam);
+  for (unsigned i = 0; i < two.getHeight(); ++i)
+    for (unsigned j = 320; j < two.getWidth(); ++j) two[i][j] = second[i][j];
+  std::size_t most = 0;
+  for (int k = 0; k < 3; ++k) {
+    ASSERT_EQ(detector.detect(two, kCam, r), DetectStatus::Ok);
+    most = std::max(most, r.tags.size());
+  }
+  EXPECT_EQ(most, 2u);
+}
+
+TEST(TagDetectorParams, TrackingValuesAreValidated) {
+  TagDetectorParams p;
+  p.roi_margin = -0.1;
+  EXPECT_THAT(message_of(p), HasSubstr("roi_margin = -0.1"));
+  p = TagDetectorParams{};
+  p.roi_margin_px = std::nan("");
+  EXPECT_THAT(message_of(p), HasSubstr("roi_margin_px = nan"));
+  p = TagDetectorParams{};
+  p.full_frame_period = -1;
+  EXPECT_THAT(message_of(p), HasSubstr("full_frame_period = -1"));
 }

@@ -17,6 +17,7 @@
 
 #include <array>
 #include <string>
+#include <vector>
 
 #include <visp3/core/vpImage.h>
 #include <visp3/core/vpImagePoint.h>
@@ -53,10 +54,22 @@ enum class QuadRefinement {
 };
 std::string to_string(QuadRefinement r);
 
+//! Scratch buffers of refine_quad_corners(), kept between calls so that a refinement
+//! allocates nothing once they have grown to the largest edge seen.
+struct QuadRefinementWorkspace {
+  std::vector<double> ts, es, profile, residuals, sorted;
+  std::vector<char> use;
+};
+
 //! Refines `corners` (in order around the square, either direction) in place when it can;
 //! otherwise leaves them unchanged and says why. Never throws on data.
 QuadRefinement refine_quad_corners(const vpImage<unsigned char>& I,
                                    std::array<vpImagePoint, 4>& corners,
                                    const QuadRefinementParams& params = {});
+//! The same, with the caller's scratch buffers (no allocation in steady state).
+QuadRefinement refine_quad_corners(const vpImage<unsigned char>& I,
+                                   std::array<vpImagePoint, 4>& corners,
+                                   const QuadRefinementParams& params,
+                                   QuadRefinementWorkspace& workspace);
 
 }  // namespace vistask::perception

@@ -49,6 +49,11 @@ enum class TagPoseMethod {
   LagrangeVirtualVs,              //!< LAGRANGE_VIRTUAL_VS: Lagrange, refined by VVS
   BestResidualVirtualVs,          //!< BEST_RESIDUAL_VIRTUAL_VS: the best of the above, by VVS
   HomographyOrthogonalIteration,  //!< HOMOGRAPHY_ORTHOGONAL_ITERATION: homography, then OI
+  //! vistask's planar_tag_poses() (tag_pose_choice.hpp) on the final corners: the
+  //! homography's pose and its mirrored solution, each refined by Levenberg-Marquardt on
+  //! the corners' reprojection error (the minimum VIRTUAL_VS reaches), without ViSP's
+  //! getPose() and without allocating. The default.
+  PlanarGaussNewton,
 };
 
 //! Whether a family is available in the ViSP this was built against.
@@ -56,7 +61,8 @@ bool is_available(TagFamily family);
 
 //! The vpDetectorAprilTag value of a family.
 vpDetectorAprilTag::vpAprilTagFamily to_visp(TagFamily family);
-//! The vpDetectorAprilTag value of a pose method.
+//! The vpDetectorAprilTag value of a pose method (PlanarGaussNewton, which ViSP does not
+//! run: HOMOGRAPHY_VIRTUAL_VS, the ViSP method reaching the same minimum).
 vpDetectorAprilTag::vpPoseEstimationMethod to_visp(TagPoseMethod method);
 
 //! Configuration of a TagDetector.
@@ -66,13 +72,25 @@ struct TagDetectorParams {
   //! Side of the tag's black square [m] (without the white border).
   double tag_size{0.1};
   //! Pose estimation method.
-  TagPoseMethod pose_method{TagPoseMethod::HomographyVirtualVs};
+  TagPoseMethod pose_method{TagPoseMethod::PlanarGaussNewton};
   //! Quad decimation of the detector (1 to kMaxTagDecimation; 1 is full resolution,
   //! faster above). An image is detected only when it keeps at least kMinTagImageSidePx
-  //! in width and height once divided by it (TagDetector::detect).
-  double decimation{1.0};
+  //! in width and height once divided by it (TagDetector::detect). The default 2 finds
+  //! quads on the half-resolution image and fits their edges on the full one
+  //! (libapriltag's refine_edges); with refine_corners the corners are as accurate as at
+  //! 1, and the range it loses is in docs/performance.md ("Tag detection").
+  double decimation{2.0};
   //! Number of detector threads (1 to kMaxTagThreads).
   int threads{1};
+  //! Tracking: once tags were found, the next detect() looks only in the bounding box of
+  //! their corners grown by roi_margin times the largest tag side plus roi_margin_px on
+  //! each side, and falls back to the whole image (the same call) when it finds fewer
+  //! tags than the previous call did. A tag appearing outside that box is found at the
+  //! next whole-image pass: every full_frame_period-th call (0: only on fallback).
+  bool roi_tracking{true};
+  double roi_margin{0.25};
+  double roi_margin_px{16.0};
+  int full_frame_period{30};
   //! Two pose solutions are ambiguous when the larger residual is at most flip_ratio times
   //! the smaller one (>= 1).
   double flip_ratio{10.0};
@@ -84,7 +102,8 @@ struct TagDetectorParams {
 
   //! Throws vistask::Error naming the bad value (family not available, tag_size not
   //! positive, decimation not in 1..kMaxTagDecimation, threads not in 1..kMaxTagThreads,
-  //! flip_ratio below 1, non-finite values).
+  //! flip_ratio below 1, roi_margin or roi_margin_px negative, full_frame_period
+  //! negative, non-finite values).
   void validate() const;
 };
 
@@ -163,20 +182,45 @@ class TagDetector {
   //! are both at least kMinTagImageSidePx and width and height at most
   //! kMaxTagImageSidePx; otherwise the status says which bound it misses.
   TagResult detect(const vpImage<unsigned char>& I, const vpCameraParameters& cam);
+  //! The same into `result` (its status is also returned), reusing its storage: with
+  //! PlanarGaussNewton, once a sequence has been seen for a few frames (the same number of
+  //! tags, each region-of-interest height seen once) vistask allocates nothing here;
+  //! vpDetectorAprilTag still does (a polygon per tag) and libapriltag mallocs its
+  //! working images (docs/performance.md, "Tag detection").
+  DetectStatus detect(const vpImage<unsigned char>& I, const vpCameraParameters& cam,
+                      TagResult& result);
+  //! Forgets the tracked region: the next detect() searches the whole image.
+  void reset_tracking() { have_roi_ = false; }
 
   //! Sets the previous pose of tag `id` (for instance predicted from the robot's motion).
   void set_previous_pose(int id, const vpHomogeneousMatrix& cMt);
   //! The remembered pose of tag `id`, if it has been seen or set.
   std::optional<vpHomogeneousMatrix> previous_pose(int id) const;
-  //! Forgets all previous poses.
+  //! Forgets all previous poses and the tracked region.
   void reset();
   //! The parameters.
   const TagDetectorParams& params() const { return params_; }
 
  private:
+  // Runs the detector on J, whose pixel (0, 0) is pixel (i0, j0) of I, and appends the
+  // tags to result from index n; returns the new count.
+  std::size_t detect_in(const vpImage<unsigned char>& I, const vpImage<unsigned char>& J,
+                        unsigned i0, unsigned j0, const vpCameraParameters& cam, TagResult& result);
+  // The crop of I to the tracked region, in a view of crop_ (one per height seen).
+  const vpImage<unsigned char>& crop(const vpImage<unsigned char>& I, unsigned& i0, unsigned& j0);
+
   TagDetectorParams params_;
   vpDetectorAprilTag detector_;
   std::map<int, vpHomogeneousMatrix> previous_;
+  QuadRefinementWorkspace workspace_;
+  PoseCandidate first_, second_;  // planar_tag_poses() output
+  // Tracked region [i0, i1) x [j0, j1) of the last image with tags.
+  bool have_roi_{false};
+  double roi_i0_{0}, roi_i1_{0}, roi_j0_{0}, roi_j1_{0};
+  int calls_since_full_{0};
+  std::size_t tracked_count_{0};  // tags found by the last call
+  std::vector<unsigned char> crop_;
+  std::map<unsigned, vpImage<unsigned char>> crop_views_;
 };
 
 }  // namespace vistask::perception
