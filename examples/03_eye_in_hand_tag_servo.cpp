@@ -39,8 +39,10 @@
 
 #include <algorithm>
 #include <array>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <ctime>
 #include <limits>
 #include <map>
 #include <optional>
@@ -177,9 +179,9 @@ class CornerNoise {
 // Teach by showing: the camera at the desired pose, `frames` rendered views; the desired
 // corners are the mean of the detected ones, the desired tag pose is estimated from them.
 // Throws if the tag is not seen.
-void teach_goal(Scene& s, const Options& o, int frames) {
+void teach_goal(Scene& s, const Options& o, int frames, perception::TagDetector& detector) {
   robots::ImageRenderer renderer(render_params(o, 101));  // not the servo's noise
-  perception::TagDetector detector(detector_params(s));
+  detector.reset();
   CornerNoise corner_noise(o.corner_noise, 102);
   vpImage<unsigned char> I;
   const vpHomogeneousMatrix wMe = s.wMc_desired * s.camera.pose.inverse();
@@ -220,9 +222,19 @@ struct Outcome {
   std::string cause;  // why it stopped, when it did not converge
   std::size_t iterations{0};
   double rms_detected_px{0}, rms_true_px{0}, dt_mm{0}, dr_deg{0};
-  double simulated_s{0};   // the loop's clock at the end
-  std::string inner_loop;  // the dynamic arm's figures (--dynamics)
+  double simulated_s{0};            // the loop's clock at the end
+  double wall_s{0};                 // wall-clock time of the servo loop (render, detect, servo)
+  double cpu_s{0};                  // CPU time of the servo loop (this thread)
+  double render_s{0}, detect_s{0};  // of which rendering and detection (CPU time)
+  std::string inner_loop;           // the dynamic arm's figures (--dynamics)
 };
+
+// CPU time of this thread [s]: the servo loop's speed on a loaded machine.
+double cpu_seconds() {
+  timespec t{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
+}
 
 double pose_errors(const vpHomogeneousMatrix& a, const vpHomogeneousMatrix& b, double& dr_deg) {
   const vpHomogeneousMatrix d = a.inverse() * b;
@@ -233,7 +245,11 @@ double pose_errors(const vpHomogeneousMatrix& a, const vpHomogeneousMatrix& b, d
 Outcome run(const std::string& law, const Options& o, report::Report& rep) {
   auto kinematics = robots::viper850();
   Scene scene = make_scene(o);
-  if (o.goal == "taught") teach_goal(scene, o, 40);
+  // One detector for the teaching and the servo (building one decodes the family's
+  // codes into its lookup table, some 30 ms); reset() between them.
+  perception::TagDetector detector(detector_params(scene));
+  if (o.goal == "taught") teach_goal(scene, o, 40, detector);
+  detector.reset();
   const double dt = 0.04;
   robots::SimulatedArm arm(kinematics, vpHomogeneousMatrix(), dt);
   const vpColVector seed = 0.5 * (kinematics->q_min() + kinematics->q_max());
@@ -244,7 +260,6 @@ Outcome run(const std::string& law, const Options& o, report::Report& rep) {
       o.dynamics ? examples::drive_dynamically(arm, "viper850") : nullptr;
 
   robots::ImageRenderer renderer(render_params(o, 3));
-  perception::TagDetector detector(detector_params(scene));
   CornerNoise corner_noise(o.corner_noise, 4);
   vpImage<unsigned char> I;
   vpHomogeneousMatrix cMt;  // last detected pose (detector's tag frame)
@@ -252,9 +267,16 @@ Outcome run(const std::string& law, const Options& o, report::Report& rep) {
   const vpCameraParameters& cam = scene.camera.intrinsics;
 
   // Render, detect, and fill the views: corners c0..c3.
+  Outcome out;
+  perception::TagResult r;
+  const std::vector<robots::TagMarker> tags{scene.tag};
   auto observe = [&](tasks::Views& views) {
-    renderer.render(scene.camera, arm.wMe(), {}, {scene.tag}, scene.wall, I);
-    perception::TagResult r = detector.detect(I, cam);
+    const double t0 = cpu_seconds();
+    renderer.render(scene.camera, arm.wMe(), {}, tags, scene.wall, I);
+    const double t1 = cpu_seconds();
+    detector.detect(I, cam, r);
+    out.render_s += t1 - t0;
+    out.detect_s += cpu_seconds() - t1;
     perception::TagDetection* tag = find_tag(r, scene.tag.id);
     if (!tag) return false;
     corner_noise.apply(*tag, cam, scene.tag.size_m);
@@ -305,7 +327,6 @@ Outcome run(const std::string& law, const Options& o, report::Report& rep) {
     params.law.lambda = 2.0;
   }
 
-  Outcome out;
   vs::Stage stage(law, task, 0.05, 300);
   if (law == "pbvs") {
     // The pose error e = (c*t_c, θu(c*R_c)) of the detected cMt against the taught c*Mt,
@@ -332,11 +353,15 @@ Outcome run(const std::string& law, const Options& o, report::Report& rep) {
   loop.add_observer(log);
   report::Progress progress("03_eye_in_hand_tag_servo " + law, stage.max_iterations);
   loop.add_observer(std::make_shared<report::ProgressObserver>(progress));
-  const vs::StageResult r = loop.run(stage);
-  progress.finish(vs::to_string(r.status));
-  out.status = vs::to_string(r.status);
-  out.cause = r.cause.describe();
-  out.iterations = r.commands;
+  const auto start = std::chrono::steady_clock::now();
+  const double cpu_start = cpu_seconds();
+  const vs::StageResult result = loop.run(stage);
+  out.cpu_s = cpu_seconds() - cpu_start;
+  out.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  progress.finish(vs::to_string(result.status));
+  out.status = vs::to_string(result.status);
+  out.cause = result.cause.describe();
+  out.iterations = result.commands;
   out.simulated_s = loop.time();
   if (drive) out.inner_loop = examples::describe_inner_loop(*drive);
   const vs::Trace& trace = loop.trace();
@@ -443,6 +468,11 @@ int main(int argc, char** argv) {
         l.c_str(), r.status.c_str(), r.iterations, r.rms_detected_px, r.rms_true_px, r.dt_mm,
         r.dr_deg);
     if (!r.cause.empty()) std::printf("     stopped: %s\n", r.cause.c_str());
+    std::printf(
+        "     servo loop: %.2f s simulated in %.3f s CPU (%.1fx real time), %.3f s wall "
+        "(%.1fx); CPU: render %.3f s, detect %.3f s\n",
+        r.simulated_s, r.cpu_s, r.simulated_s / r.cpu_s, r.wall_s, r.simulated_s / r.wall_s,
+        r.render_s, r.detect_s);
     if (!r.inner_loop.empty()) std::printf("     dynamic arm: %s\n", r.inner_loop.c_str());
     ok = ok && r.status == "Converged";
     if (bar.size() == 3) ok = ok && r.rms_true_px < bar[0] && r.dt_mm < bar[1] && r.dr_deg < bar[2];
