@@ -82,6 +82,22 @@ void BM_RenderGreyNoise_Supersampling8(benchmark::State& state) {
   render_frames(state, p);
 }
 
+// The same two, every tag pixel supersampled (RenderParams::adaptive_supersampling off:
+// the reference of the adaptive raster, the same bytes).
+void BM_RenderGreyNoise_EveryPixelSampled(benchmark::State& state) {
+  RenderParams p;
+  p.noise_sigma = 3.0;
+  p.adaptive_supersampling = false;
+  render_frames(state, p);
+}
+void BM_RenderGreyNoise_Supersampling8_EveryPixelSampled(benchmark::State& state) {
+  RenderParams p;
+  p.noise_sigma = 3.0;
+  p.supersampling = 8;
+  p.adaptive_supersampling = false;
+  render_frames(state, p);
+}
+
 // The same frames with the tag drawn by vpImageSimulator (the reference raster).
 void BM_RenderGrey_ImageSimulator(benchmark::State& state) {
   RenderParams p;
@@ -110,6 +126,8 @@ BENCHMARK(BM_RenderGrey)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_RenderGreyNoise)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_RenderGreyNoiseBlur)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_RenderGreyNoise_Supersampling8)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_RenderGreyNoise_EveryPixelSampled)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_RenderGreyNoise_Supersampling8_EveryPixelSampled)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_RenderGrey_ImageSimulator)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_RenderGreyNoise_ImageSimulator)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_RenderGreyNoiseBlur_ImageSimulator)->Unit(benchmark::kMillisecond);
