@@ -169,7 +169,8 @@ TagDetectorParams validated(const TagDetectorParams& params) {
 
 TagDetector::TagDetector(const TagDetectorParams& params)
     : params_(validated(params)), detector_(to_visp(params.family), to_visp(params.pose_method)) {
-  detector_.setAprilTagQuadDecimate(static_cast<float>(params_.decimation));
+  current_decimation_ = static_cast<float>(params_.decimation);
+  detector_.setAprilTagQuadDecimate(current_decimation_);
   detector_.setAprilTagNbThreads(params_.threads);
   detector_.setAprilTagPoseEstimationMethod(to_visp(params_.pose_method));
 }
@@ -247,8 +248,12 @@ const vpImage<unsigned char>& TagDetector::crop(const vpImage<unsigned char>& I,
 
 std::size_t TagDetector::detect_in(const vpImage<unsigned char>& I, const vpImage<unsigned char>& J,
                                    unsigned i0, unsigned j0, const vpCameraParameters& cam,
-                                   TagResult& result) {
+                                   TagResult& result, double decimation) {
   std::size_t n = 0;
+  if (static_cast<float>(decimation) != current_decimation_) {
+    current_decimation_ = static_cast<float>(decimation);
+    detector_.setAprilTagQuadDecimate(current_decimation_);
+  }
   if (!detector_.detect(J)) return n;
   const std::vector<std::vector<vpImagePoint>>& polygons = detector_.getPolygon();
   const std::vector<std::string>& messages = detector_.getMessage();
@@ -347,14 +352,20 @@ DetectStatus TagDetector::detect(const vpImage<unsigned char>& I, const vpCamera
         (params_.full_frame_period == 0 || calls_since_full_ + 1 < params_.full_frame_period)) {
       unsigned i0 = 0, j0 = 0;
       const vpImage<unsigned char>& J = crop(I, i0, j0);
-      if (std::floor(J.getWidth() / params_.decimation) >= kMinTagImageSidePx &&
-          std::floor(J.getHeight() / params_.decimation) >= kMinTagImageSidePx) {
-        n = detect_in(I, J, i0, j0, cam, result);
+      const double d =
+          params_.full_resolution_retry && tracked_min_side_ < 16.0 * params_.decimation
+              ? 1.0
+              : params_.decimation;
+      if (std::floor(J.getWidth() / d) >= kMinTagImageSidePx &&
+          std::floor(J.getHeight() / d) >= kMinTagImageSidePx) {
+        n = detect_in(I, J, i0, j0, cam, result, d);
         whole = n < tracked || n == 0;
       }
     }
     if (whole) {
-      n = detect_in(I, I, 0, 0, cam, result);
+      n = detect_in(I, I, 0, 0, cam, result, params_.decimation);
+      if (n == 0 && params_.full_resolution_retry && params_.decimation > 1.0)
+        n = detect_in(I, I, 0, 0, cam, result, 1.0);
       calls_since_full_ = 0;
     } else {
       ++calls_since_full_;
@@ -368,6 +379,7 @@ DetectStatus TagDetector::detect(const vpImage<unsigned char>& I, const vpCamera
   }
   have_roi_ = n > 0;
   tracked_count_ = n;
+  tracked_min_side_ = INFINITY;
   if (n > 0) {
     double i_lo = INFINITY, i_hi = -INFINITY, j_lo = INFINITY, j_hi = -INFINITY, side = 0.0;
     for (std::size_t k = 0; k < n; ++k) {

@@ -167,6 +167,33 @@ void BM_Textured_vpDetectorAprilTag(benchmark::State& s, float decimation) {
   visp_frames(s, textured(), decimation);
 }
 
+// A frame without a tag (the textured wall alone): with the retry, two passes.
+void BM_NoTag_TagDetector(benchmark::State& state, perception::TagDetectorParams params) {
+  static const Frames f = [] {
+    Frames out = make_frames(true);
+    robots::RenderParams rp;
+    rp.noise_sigma = 1.0;
+    robots::ImageRenderer renderer(rp);
+    robots::BackgroundPlane p;
+    p.wMp = vpHomogeneousMatrix(0.0, 0.0, 0.7, 0.0, 0.0, 0.0);
+    p.width = p.height = 2.0;
+    p.texture = robots::BackgroundTexture::Noise;
+    p.cell_m = 0.004;
+    p.dark_grey = 40;
+    p.light_grey = 220;
+    renderer.render(out.camera, vpHomogeneousMatrix(), {}, {}, p, out.images[0]);
+    out.images.resize(1);
+    return out;
+  }();
+  params.tag_size = 0.06;
+  perception::TagDetector detector(params);
+  perception::TagResult r;
+  for (auto _ : state) {
+    detector.detect(f.images[0], f.camera.intrinsics, r);
+    benchmark::DoNotOptimize(r);
+  }
+}
+
 // ---- ViSP's sample photo ----------------------------------------------------------------
 
 const vpImage<unsigned char>* sample() {
@@ -263,7 +290,7 @@ void BM_Tracking_TagDetector(benchmark::State& state, bool textured_wall) {
 
 // ---- range: where a fronto-parallel tag is lost, per decimation --------------------------
 
-void BM_Range(benchmark::State& state, double decimation) {
+void BM_Range(benchmark::State& state, double decimation, bool retry) {
   robots::Camera camera;  // 640 x 480, 600 px
   robots::RenderParams rp;
   rp.noise_sigma = 1.0;
@@ -276,11 +303,13 @@ void BM_Range(benchmark::State& state, double decimation) {
       p.decimation = decimation;
       p.tag_size = size;
       p.roi_tracking = false;
+      p.full_resolution_retry = retry;
       perception::TagDetector detector(p);
       double last_seen = 0.0;
       perception::TagResult r;
-      // 1 cm steps outwards, slightly tilted; the last distance still detected.
-      for (double z = 0.3; z < 12.0; z += 0.01) {
+      // Steps of 1 % outwards from a 40 px square, slightly tilted; the last distance
+      // still detected.
+      for (double z = 600.0 * size / 40.0; z < 12.0; z *= 1.01) {
         robots::TagMarker tag;
         tag.id = 1;
         tag.size_m = size;
@@ -340,6 +369,15 @@ BENCHMARK_CAPTURE(BM_Textured_TagDetector, dec1_visp_vvs_refined,
 BENCHMARK_CAPTURE(BM_Textured_vpDetectorAprilTag, dec1, 1.0f)->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_Textured_vpDetectorAprilTag, dec2, 2.0f)->Unit(benchmark::kMillisecond);
 
+BENCHMARK_CAPTURE(BM_NoTag_TagDetector, defaults, kDefaults)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_NoTag_TagDetector, dec2_no_retry,
+                  [] {
+                    perception::TagDetectorParams p = kDefaults;
+                    p.full_resolution_retry = false;
+                    return p;
+                  }())
+    ->Unit(benchmark::kMillisecond);
+
 // ViSP's photo, 12 tags.
 BENCHMARK_CAPTURE(BM_Sample_TagDetector, defaults, kDefaults)->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_Sample_TagDetector, dec1_refined,
@@ -364,8 +402,11 @@ BENCHMARK_CAPTURE(BM_Tracking_TagDetector, rendered, false)->Unit(benchmark::kMi
 BENCHMARK_CAPTURE(BM_Tracking_TagDetector, textured, true)->Unit(benchmark::kMillisecond);
 
 // Range.
-BENCHMARK_CAPTURE(BM_Range, dec1, 1.0)->Iterations(1)->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(BM_Range, dec1_5, 1.5)->Iterations(1)->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(BM_Range, dec2, 2.0)->Iterations(1)->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(BM_Range, dec3, 3.0)->Iterations(1)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_Range, dec1, 1.0, false)->Iterations(1)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_Range, dec1_5, 1.5, false)->Iterations(1)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_Range, dec2, 2.0, false)->Iterations(1)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_Range, dec3, 3.0, false)->Iterations(1)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_Range, dec2_retry_default, 2.0, true)
+    ->Iterations(1)
+    ->Unit(benchmark::kMillisecond);
 BENCHMARK_MAIN();

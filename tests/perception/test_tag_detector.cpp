@@ -227,6 +227,7 @@ TEST(TagDetector, DecimationIsCheckedAgainstTheImageSize) {
   }
   TagDetectorParams p;
   p.decimation = 60.0;  // 480 / 60 = 8 rows: run, and (too coarse for the tag) no tag
+  p.full_resolution_retry = false;
   TagDetector coarse(p);
   EXPECT_EQ(coarse.detect(I, kCam).status, DetectStatus::NoTag);
   p.decimation = 2.0;
@@ -569,4 +570,27 @@ TEST(TagDetectorParams, TrackingValuesAreValidated) {
   p = TagDetectorParams{};
   p.full_frame_period = -1;
   EXPECT_THAT(message_of(p), HasSubstr("full_frame_period = -1"));
+}
+
+TEST(TagDetector, FullResolutionRetryKeepsTheRangeOfDecimationOne) {
+  // A 6 cm tag at 3.2 m (an 11 px black square): beyond decimation 2's reach
+  // (docs/performance.md, "Tag detection"), within decimation 1's.
+  const double s = 0.06;
+  const vpImage<unsigned char> I =
+      render_tag36h11(6, s, vpHomogeneousMatrix(0.05, 0.02, 3.2, M_PI + 0.1, 0.05, 0.3), kCam);
+  TagDetectorParams params;
+  params.tag_size = s;
+  ASSERT_EQ(params.decimation, 2.0);
+  ASSERT_TRUE(params.full_resolution_retry);
+  params.full_resolution_retry = false;
+  TagDetector coarse(params);
+  EXPECT_EQ(coarse.detect(I, kCam).status, DetectStatus::NoTag);
+  params.full_resolution_retry = true;
+  TagDetector retry(params);
+  TagResult r;
+  for (int k = 0; k < 3; ++k) {  // found, then tracked at decimation 1 in its region
+    ASSERT_EQ(retry.detect(I, kCam, r), DetectStatus::Ok) << k;
+    ASSERT_EQ(r.tags.size(), 1u);
+    EXPECT_EQ(r.tags[0].id, 6);
+  }
 }

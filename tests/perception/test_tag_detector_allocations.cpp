@@ -120,9 +120,10 @@ TEST(TagDetectorAllocations, SteadyStateAllocatesOnlyWhatViSPsDetectorAllocates)
       visp.detect(I);
       theirs += g_allocations.load() - before;
     }
-    std::printf("tracking %d: %ld allocations over %zu frames in TagDetector::detect, %ld in "
-                "vpDetectorAprilTag::detect alone\n",
-                tracking, ours, frames.size(), theirs);
+    std::printf(
+        "tracking %d: %ld allocations over %zu frames in TagDetector::detect, %ld in "
+        "vpDetectorAprilTag::detect alone\n",
+        tracking, ours, frames.size(), theirs);
     EXPECT_EQ(ours, theirs) << "tracking " << tracking;
   }
 }

@@ -80,6 +80,11 @@ struct TagDetectorParams {
   //! (libapriltag's refine_edges); with refine_corners the corners are as accurate as at
   //! 1, and the range it loses is in docs/performance.md ("Tag detection").
   double decimation{2.0};
+  //! When a whole-image pass at a decimation above 1 finds no tag, retry the image at
+  //! decimation 1 in the same call: the range of decimation 1 (a small far tag) at the
+  //! cost of two passes on images without a tag. With tracking, a region whose smallest
+  //! tag side is below 16 decimation px is searched at decimation 1 as well.
+  bool full_resolution_retry{true};
   //! Number of detector threads (1 to kMaxTagThreads).
   int threads{1};
   //! Tracking: once tags were found, the next detect() looks only in the bounding box of
@@ -203,9 +208,10 @@ class TagDetector {
 
  private:
   // Runs the detector on J, whose pixel (0, 0) is pixel (i0, j0) of I, and appends the
-  // tags to result from index n; returns the new count.
+  // tags to result from index 0 at `decimation`; returns their count.
   std::size_t detect_in(const vpImage<unsigned char>& I, const vpImage<unsigned char>& J,
-                        unsigned i0, unsigned j0, const vpCameraParameters& cam, TagResult& result);
+                        unsigned i0, unsigned j0, const vpCameraParameters& cam, TagResult& result,
+                        double decimation);
   // The crop of I to the tracked region, in a view of crop_ (one per height seen).
   const vpImage<unsigned char>& crop(const vpImage<unsigned char>& I, unsigned& i0, unsigned& j0);
 
@@ -219,6 +225,8 @@ class TagDetector {
   double roi_i0_{0}, roi_i1_{0}, roi_j0_{0}, roi_j1_{0};
   int calls_since_full_{0};
   std::size_t tracked_count_{0};  // tags found by the last call
+  double tracked_min_side_{0};    // smallest tag side [px] found by the last call
+  float current_decimation_{0};   // the decimation the detector is set to
   std::vector<unsigned char> crop_;
   std::map<unsigned, vpImage<unsigned char>> crop_views_;
 };
