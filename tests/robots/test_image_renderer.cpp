@@ -587,9 +587,9 @@ TEST(ImageRenderer, AdaptiveSupersamplingGivesTheSameFrameAsSamplingEveryPixel) 
         tag.id = trial * 3 + t;
         tag.size_m = 0.04 + 0.04 * t;
         const double z = trial == 0 && t == 0 ? 0.05 : depth(rng);  // one partly behind
-        tag.pose =
-            vpHomogeneousMatrix(lateral(rng) * z, lateral(rng) * z, z,
-                                M_PI + vpMath::rad(tilt(rng)), vpMath::rad(tilt(rng)), spin(rng));
+        // The renderer's tag frame: z into the tag, so the identity faces the camera.
+        tag.pose = vpHomogeneousMatrix(lateral(rng) * z, lateral(rng) * z, z,
+                                       vpMath::rad(tilt(rng)), vpMath::rad(tilt(rng)), spin(rng));
         tags.push_back(tag);
       }
       vpImage<unsigned char> Ia, If;
@@ -602,7 +602,7 @@ TEST(ImageRenderer, AdaptiveSupersamplingGivesTheSameFrameAsSamplingEveryPixel) 
     }
   }
   EXPECT_EQ(frames, 60u);
-  EXPECT_GT(drawn, 60u);  // most of the 180 tags are in view
+  EXPECT_GT(drawn, 120u);  // most of the 180 tags are in view
   EXPECT_EQ(differing, 0u);
 }
 
