@@ -451,7 +451,7 @@ int main(int argc, char** argv) {
                                        (o.dynamics ? ", dynamic arm" : ""));
   if (!rep) return 1;
   bool ok = true;
-  std::string summary;
+  std::string summary, speed;  // the servo loops' speed, printed after the laws
   for (const std::string l : {"ibvs", "uvs", "pbvs"}) {
     if (law != "all" && law != l) continue;
     Outcome r;
@@ -468,15 +468,18 @@ int main(int argc, char** argv) {
         l.c_str(), r.status.c_str(), r.iterations, r.rms_detected_px, r.rms_true_px, r.dt_mm,
         r.dr_deg);
     if (!r.cause.empty()) std::printf("     stopped: %s\n", r.cause.c_str());
-    std::printf(
-        "     servo loop: %.2f s simulated in %.3f s CPU (%.1fx real time), %.3f s wall "
-        "(%.1fx); CPU: render %.3f s, detect %.3f s\n",
-        r.simulated_s, r.cpu_s, r.simulated_s / r.cpu_s, r.wall_s, r.simulated_s / r.wall_s,
-        r.render_s, r.detect_s);
     if (!r.inner_loop.empty()) std::printf("     dynamic arm: %s\n", r.inner_loop.c_str());
+    char line[240];
+    std::snprintf(line, sizeof line,
+                  "speed %-4s %.2f s simulated in %.3f s CPU (%.1fx real time), %.3f s wall "
+                  "(%.1fx); CPU: render %.3f s, detect %.3f s\n",
+                  l.c_str(), r.simulated_s, r.cpu_s, r.simulated_s / r.cpu_s, r.wall_s,
+                  r.simulated_s / r.wall_s, r.render_s, r.detect_s);
+    speed += line;
     ok = ok && r.status == "Converged";
     if (bar.size() == 3) ok = ok && r.rms_true_px < bar[0] && r.dt_mm < bar[1] && r.dr_deg < bar[2];
   }
+  std::fputs(speed.c_str(), stdout);
   if (bar.size() == 3) summary += std::string("; check ") + (ok ? "passed" : "FAILED");
   rep->result(summary);
   if (!examples::finish_report("03_eye_in_hand_tag_servo", *rep)) return 1;
