@@ -5,14 +5,20 @@
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
+#include <cstdlib>
 #include <limits>
 #include <memory>
 #include <new>
 #include <sstream>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <octomap/OcTree.h>
+
+#ifdef __linux__
+#include <sys/mman.h>
+#endif
 
 #include <vistask/core/error.hpp>
 
@@ -121,20 +127,86 @@ inline bool to_key(double c, double factor, octomap::key_type& key) {
   return true;
 }
 
-//! Bump allocation in 1 MiB blocks, released all at once: reset() keeps the blocks for the
-//! next fill, so a tree rebuilt from empty allocates nothing once it has been this large.
+constexpr std::size_t kHugePage = std::size_t(1) << 21;
+
+//! Memory for large per-frame buffers: whole 2 MiB pages, aligned to them, with the kernel
+//! asked for transparent huge pages (Linux, madvise). A map made for one frame touches a few
+//! MB of fresh memory, and on this machine one 4 KiB page fault costs several microseconds:
+//! 2 MiB pages make that a few faults per frame instead of a thousand.
+void* huge_allocate(std::size_t bytes) {
+  bytes = (bytes + kHugePage - 1) & ~(kHugePage - 1);
+  void* p = std::aligned_alloc(kHugePage, bytes);
+  if (!p) throw std::bad_alloc();
+#ifdef MADV_HUGEPAGE
+  madvise(p, bytes, MADV_HUGEPAGE);  // advice only: small pages if refused
+#endif
+  return p;
+}
+
+struct HugeFree {
+  void operator()(std::byte* p) const { std::free(p); }
+};
+using HugeBlock = std::unique_ptr<std::byte[], HugeFree>;
+
+//! A std::allocator for the per-frame buffers: buffers of 1 MiB or more in huge pages, and
+//! elements default-initialised, so that resize() does not write memory the frame then
+//! overwrites.
+template <class T>
+struct FrameAllocator {
+  using value_type = T;
+  FrameAllocator() = default;
+  template <class U>
+  FrameAllocator(const FrameAllocator<U>&) noexcept {}
+  T* allocate(std::size_t n) {
+    const std::size_t bytes = n * sizeof(T);
+    if (bytes >= (std::size_t(1) << 20)) return static_cast<T*>(huge_allocate(bytes));
+    if (void* p = std::malloc(bytes == 0 ? 1 : bytes)) return static_cast<T*>(p);
+    throw std::bad_alloc();
+  }
+  void deallocate(T* p, std::size_t) noexcept { std::free(p); }
+  template <class U>
+  void construct(U* p) noexcept {
+    ::new (static_cast<void*>(p)) U;
+  }
+  template <class U, class... Args>
+  void construct(U* p, Args&&... args) {
+    ::new (static_cast<void*>(p)) U(std::forward<Args>(args)...);
+  }
+  template <class U>
+  bool operator==(const FrameAllocator<U>&) const noexcept {
+    return true;
+  }
+  template <class U>
+  bool operator!=(const FrameAllocator<U>&) const noexcept {
+    return false;
+  }
+};
+template <class T>
+using FrameVector = std::vector<T, FrameAllocator<T>>;
+
+//! Bump allocation in blocks of huge pages, released all at once: reset() keeps the blocks
+//! for the next fill, so a tree rebuilt from empty allocates nothing once it has been this
+//! large. reserve() on an empty pool sizes one block for a whole tree up front.
 class NodePool {
  public:
   void* allocate(std::size_t bytes) {
     bytes = (bytes + 15) & ~std::size_t(15);
-    if (blocks_.empty() || used_ + bytes > kBlock) {
+    if (blocks_.empty() || used_ + bytes > sizes_[current_]) {
       if (!blocks_.empty()) ++current_;
-      if (current_ == blocks_.size()) blocks_.emplace_back(new std::byte[kBlock]);  // not zeroed
+      if (current_ == blocks_.size()) add_block(std::max(bytes, kHugePage));  // not zeroed
       used_ = 0;
     }
     void* p = blocks_[current_].get() + used_;
     used_ += bytes;
     return p;
+  }
+  //! With nothing allocated since reset(): makes the first block hold `bytes`.
+  void reserve(std::size_t bytes) {
+    if (current_ != 0 || used_ != 0) return;
+    if (!blocks_.empty() && sizes_[0] >= bytes) return;
+    blocks_.clear();
+    sizes_.clear();
+    add_block(bytes);
   }
   void reset() {
     current_ = 0;
@@ -142,8 +214,13 @@ class NodePool {
   }
 
  private:
-  static constexpr std::size_t kBlock = std::size_t(1) << 20;
-  std::vector<std::unique_ptr<std::byte[]>> blocks_;
+  void add_block(std::size_t bytes) {
+    bytes = (bytes + kHugePage - 1) & ~(kHugePage - 1);
+    blocks_.emplace_back(static_cast<std::byte*>(huge_allocate(bytes)));
+    sizes_.push_back(bytes);
+  }
+  std::vector<HugeBlock> blocks_;
+  std::vector<std::size_t> sizes_;
   std::size_t current_{0}, used_{0};
 };
 
@@ -188,6 +265,10 @@ class MapTree : public octomap::OccupancyOcTreeBase<PoolNode> {
     }
     return root;
   }
+  //! On an empty tree: the pool holds `bytes` in one block.
+  void reserve_pool(std::size_t bytes) {
+    if (!root) pool_.reserve(bytes);
+  }
   //! A new child of a pooled node.
   PoolNode* pooled_child(PoolNode* node, unsigned pos) {
     ++tree_size;
@@ -219,6 +300,20 @@ class MapTree : public octomap::OccupancyOcTreeBase<PoolNode> {
 //! was never pruned (every node without children is a leaf at the finest depth).
 void set_leaves(MapTree& tree, const std::uint64_t* begin, const std::uint64_t* end, float value) {
   if (begin == end) return;
+  if (tree.size() == 0) {
+    // Into an empty tree every node on the way is new: count them (a code adds the nodes
+    // below its deepest common ancestor with the previous one) and size the pool once.
+    std::size_t nodes = 1 + tree_depth;
+    for (const std::uint64_t* it = begin + 1; it != end; ++it) {
+      const std::uint64_t diff = *it ^ it[-1];
+      if (diff != 0) nodes += std::size_t(1 + (63 - __builtin_clzll(diff)) / 3);
+    }
+    const std::size_t leaves = std::size_t(end - begin);
+    const std::size_t node_bytes = (sizeof(PoolNode) + 15) & ~std::size_t(15);
+    const std::size_t array_bytes =
+        (8 * sizeof(octomap::AbstractOcTreeNode*) + 15) & ~std::size_t(15);
+    tree.reserve_pool(nodes * node_bytes + (nodes - std::min(nodes, leaves)) * array_bytes);
+  }
   PoolNode* path[tree_depth + 1];
   path[0] = tree.pooled_root();
   std::uint64_t previous = 0;
@@ -359,7 +454,11 @@ struct OctreeMap::Impl {
   //! Bounds of the inserted points [m]: rays are clipped to it before traversal.
   Box bounds;
   //! Per-frame buffers, kept between frames.
-  std::vector<std::uint64_t> keys, sort_buffer, row;
+  FrameVector<std::uint64_t> keys, sort_buffer, row;
+  //! The keys met last, by a hash of the key: a cell's points come in a few rows of
+  //! pixels, so most repeats are caught here before sorting.
+  static constexpr int kRecentBits = 12;
+  FrameVector<std::uint64_t> recent;
   std::vector<std::uint32_t> counts;
   octomap::Pointcloud scan;
 
@@ -368,13 +467,95 @@ struct OctreeMap::Impl {
   //! Grows `bounds`. Returns the number of points taken.
   std::size_t collect(const OrganisedCloud& cloud, const vpHomogeneousMatrix& wMk,
                       OctreeInsertion mode);
+  //! collect() for OccupiedKeys with one point per cell, row by row: the keys of a row in
+  //! one branch-free loop, then those not met in `recent`.
+  std::size_t collect_keys(const OrganisedCloud& cloud, const vpHomogeneousMatrix& wMk);
   //! Sorts `keys` (LSD radix sort of the 48-bit Morton codes, 16 bits a pass) and drops
   //! repeats.
   void sort_unique_keys();
 };
 
+std::size_t OctreeMap::Impl::collect_keys(const OrganisedCloud& cloud,
+                                          const vpHomogeneousMatrix& wMk) {
+  double R[3][3], t[3];
+  const double factor = 1.0 / tree.getResolution();
+  for (int i = 0; i < 3; ++i) {
+    for (int j = 0; j < 3; ++j) R[i][j] = wMk[i][j];
+    t[i] = wMk[i][3];
+  }
+  const std::uint64_t none = ~std::uint64_t(0);
+  const std::size_t n = cloud.points.size();
+  const std::size_t width = std::max<std::size_t>(1, std::min<std::size_t>(cloud.width, n));
+  row.resize(width);
+  recent.assign(std::size_t(1) << kRecentBits, none);
+  keys.resize(n);  // at most one key a point; not written until used
+  std::uint64_t* out = keys.data();
+  std::size_t inserted = 0;
+  unsigned kmin[3] = {~0u, ~0u, ~0u}, kmax[3] = {0u, 0u, 0u};
+  const double lo = -double(tree_max_val), hi = double(tree_max_val);
+  for (std::size_t start = 0; start < n; start += width) {
+    const std::size_t w = std::min(width, n - start);
+    const CloudPoint* pts = cloud.points.data() + start;
+    std::uint64_t* cur = row.data();
+    // floor(c / resolution) + 32768 per axis, as to_key(); NaN and out-of-range coordinates
+    // fail the range test (a point without depth has NaN z, so NaN coordinates).
+    for (std::size_t u = 0; u < w; ++u) {
+      const double px = pts[u].x, py = pts[u].y, pz = pts[u].z;
+      // The same arithmetic as the general path (and as OcTree::coordToKey on p_w).
+      const double vx = (R[0][0] * px + R[0][1] * py + R[0][2] * pz + t[0]) * factor;
+      const double vy = (R[1][0] * px + R[1][1] * py + R[1][2] * pz + t[1]) * factor;
+      const double vz = (R[2][0] * px + R[2][1] * py + R[2][2] * pz + t[2]) * factor;
+      const bool ok = vx >= lo && vx < hi && vy >= lo && vy < hi && vz >= lo && vz < hi;
+      const double cx = ok ? vx : 0.0, cy = ok ? vy : 0.0, cz = ok ? vz : 0.0;
+      std::int64_t ix = std::int64_t(cx), iy = std::int64_t(cy), iz = std::int64_t(cz);
+      ix -= cx < double(ix);
+      iy -= cy < double(iy);
+      iz -= cz < double(iz);
+      const std::uint64_t k = std::uint64_t(ix + tree_max_val) |
+                              (std::uint64_t(iy + tree_max_val) << 16) |
+                              (std::uint64_t(iz + tree_max_val) << 32);
+      cur[u] = ok ? k : none;
+    }
+    std::uint64_t left = none;
+    for (std::size_t u = 0; u < w; ++u) {
+      const std::uint64_t k = cur[u];
+      if (k == none) {
+        left = none;
+        continue;
+      }
+      ++inserted;
+      if (k == left) continue;
+      left = k;
+      std::uint64_t& slot = recent[(k * 0x9e3779b97f4a7c15ull) >> (64 - kRecentBits)];
+      if (slot != k) {
+        slot = k;
+        *out++ = morton(k);
+        const unsigned k0 = unsigned(k & 0xffff), k1 = unsigned((k >> 16) & 0xffff),
+                       k2 = unsigned(k >> 32);
+        kmin[0] = std::min(kmin[0], k0), kmax[0] = std::max(kmax[0], k0);
+        kmin[1] = std::min(kmin[1], k1), kmax[1] = std::max(kmax[1], k1);
+        kmin[2] = std::min(kmin[2], k2), kmax[2] = std::max(kmax[2], k2);
+      }
+    }
+  }
+  keys.resize(std::size_t(out - keys.data()));
+  if (inserted > 0) {
+    const double res = tree.getResolution();
+    const octomap::OcTreeKey klo{octomap::key_type(kmin[0]), octomap::key_type(kmin[1]),
+                                 octomap::key_type(kmin[2])};
+    const octomap::OcTreeKey khi{octomap::key_type(kmax[0]), octomap::key_type(kmax[1]),
+                                 octomap::key_type(kmax[2])};
+    const octomap::point3d a = tree.keyToCoord(klo), b = tree.keyToCoord(khi);
+    bounds.add(a.x() - 0.5 * res, a.y() - 0.5 * res, a.z() - 0.5 * res);
+    bounds.add(b.x() + 0.5 * res, b.y() + 0.5 * res, b.z() + 0.5 * res);
+  }
+  sort_unique_keys();
+  return inserted;
+}
+
 std::size_t OctreeMap::Impl::collect(const OrganisedCloud& cloud, const vpHomogeneousMatrix& wMk,
                                      OctreeInsertion mode) {
+  if (mode == OctreeInsertion::OccupiedKeys && min_points == 1) return collect_keys(cloud, wMk);
   double R[3][3], t[3];
   for (int i = 0; i < 3; ++i) {
     for (int j = 0; j < 3; ++j) R[i][j] = wMk[i][j];
@@ -462,19 +643,37 @@ std::size_t OctreeMap::Impl::collect(const OrganisedCloud& cloud, const vpHomoge
 }
 
 void OctreeMap::Impl::sort_unique_keys() {
+  // The codes of one frame share their high bits: only the bits below the highest one in
+  // which any two differ are sorted, 11 bits a pass (2048 counters, in L1), the counts of
+  // every pass taken in one read.
+  const std::uint64_t key_mask = (std::uint64_t(1) << 48) - 1;
+  std::uint64_t varying = 0;
+  if (!keys.empty()) {
+    const std::uint64_t first = keys[0] & key_mask;
+    for (std::uint64_t k : keys) varying |= (k & key_mask) ^ first;
+  }
+  const int bits = varying == 0 ? 0 : 64 - __builtin_clzll(varying);
+  constexpr int kDigit = 11;
+  constexpr std::uint32_t kBuckets = 1u << kDigit;
+  const int passes = (bits + kDigit - 1) / kDigit;
   sort_buffer.resize(keys.size());
-  counts.resize(1u << 16);
-  for (int pass = 0; pass < 3; ++pass) {
-    const int shift = 16 * pass;
-    std::fill(counts.begin(), counts.end(), 0u);
-    for (std::uint64_t k : keys) ++counts[(k >> shift) & 0xffff];
+  counts.assign(std::size_t(passes) * kBuckets, 0u);
+  // Digits of the key's 48 bits only (a point count may ride above them).
+  for (std::uint64_t k : keys)
+    for (int pass = 0; pass < passes; ++pass)
+      ++counts[std::size_t(pass) * kBuckets +
+               (((k & key_mask) >> (kDigit * pass)) & (kBuckets - 1))];
+  for (int pass = 0; pass < passes; ++pass) {
+    std::uint32_t* c = counts.data() + std::size_t(pass) * kBuckets;
     std::uint32_t sum = 0;
-    for (std::uint32_t& c : counts) {
-      const std::uint32_t n = c;
-      c = sum;
-      sum += n;
+    for (std::uint32_t b = 0; b < kBuckets; ++b) {
+      const std::uint32_t m = c[b];
+      c[b] = sum;
+      sum += m;
     }
-    for (std::uint64_t k : keys) sort_buffer[counts[(k >> shift) & 0xffff]++] = k;
+    const int shift = kDigit * pass;
+    std::uint64_t* dst = sort_buffer.data();
+    for (std::uint64_t k : keys) dst[c[((k & key_mask) >> shift) & (kBuckets - 1)]++] = k;
     keys.swap(sort_buffer);
   }
   if (min_points == 1) {
@@ -483,7 +682,6 @@ void OctreeMap::Impl::sort_unique_keys() {
   }
   // Sum the counts of each key (sorted on its 48 bits, the counts ride along) and keep the
   // keys with enough points.
-  const std::uint64_t key_mask = (std::uint64_t(1) << 48) - 1;
   std::size_t out = 0;
   for (std::size_t i = 0; i < keys.size();) {
     const std::uint64_t k = keys[i] & key_mask;

@@ -5,7 +5,9 @@
 //! updateNode; the full free-space ray insertion), then one pointing ray from 1.5 m at an
 //! object's top point, cast voxel by voxel and snapped to the four objects, against the
 //! thesis's sphere search (eq 4.2); and a whole frame of pointing: objects, map, ray, snap.
-//! Goals: build <= 10 ms, ray + snap <= 20 us. Run:
+//! The builds again on a 1280x960 sensor of the same field of view.
+//! Goals: build <= 5 ms with the map kept, <= 10 ms into a new map, >= 5x OctoMap's
+//! per-point build at 640x480 and at 1280x960; ray + snap <= 20 us. Run:
 //!   ./bench_octree --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
 //! Figures: docs/performance.md.
 
@@ -28,9 +30,16 @@ using namespace vistask::perception;
 
 //! A frame of the simulated Kinect (robots::RgbdSensor, noise on) from `wMk`; the n-th
 //! frame of the sensor has the n-th noise draw.
-vistask::test::AnalyticFrame kinect_frame(const vpHomogeneousMatrix& wMk, int n) {
+//! `scale` 2 is a 1280x960 sensor of the same field of view (f = 1050 px).
+vistask::test::AnalyticFrame kinect_frame(const vpHomogeneousMatrix& wMk, int n,
+                                          unsigned scale = 1) {
   const vistask::test::Tabletop t = vistask::test::fixed_tabletop();
-  vistask::robots::RgbdSensor sensor;
+  vistask::robots::RgbdSensorParams sp;
+  sp.width = 640 * scale;
+  sp.height = 480 * scale;
+  sp.intrinsics.initPersProjWithoutDistortion(525.0 * scale, 525.0 * scale, 0.5 * (sp.width - 1.0),
+                                              0.5 * (sp.height - 1.0));
+  vistask::robots::RgbdSensor sensor(sp);
   vistask::robots::RgbdFrame frame;
   for (int k = 0; k <= n; ++k) sensor.render(t.scene, wMk, frame);
   vistask::test::AnalyticFrame f;
@@ -52,6 +61,18 @@ const vistask::test::AnalyticFrame& next_frame() {
   return f;
 }
 
+//! The first two frames at 1280x960.
+const vistask::test::AnalyticFrame& frame_1280() {
+  static const vistask::test::AnalyticFrame f =
+      kinect_frame(vistask::test::fixed_tabletop().wMk, 0, 2);
+  return f;
+}
+const vistask::test::AnalyticFrame& next_frame_1280() {
+  static const vistask::test::AnalyticFrame f =
+      kinect_frame(vistask::test::fixed_tabletop().wMk, 1, 2);
+  return f;
+}
+
 //! A frame from another pose, 25 cm to the side.
 const vistask::test::AnalyticFrame& moved_frame() {
   static const vistask::test::AnalyticFrame f =
@@ -63,8 +84,8 @@ const vistask::test::AnalyticFrame& moved_frame() {
 //! between frames or, with `new_map`, into a new map each time (its memory allocated and
 //! freed with it).
 void build(benchmark::State& state, OctreeInsertion insertion,
-           const vistask::test::AnalyticFrame& second, bool new_map, int min_points = 1) {
-  const auto& first = frame();
+           const vistask::test::AnalyticFrame& second, bool new_map, int min_points = 1,
+           const vistask::test::AnalyticFrame& first = frame()) {
   OctreeMapParams params;
   params.insertion = insertion;
   params.min_points_per_cell = min_points;
@@ -120,6 +141,22 @@ void BM_OctreeBuildFreeSpaceRays(benchmark::State& state) {
   build(state, OctreeInsertion::FreeSpaceRays, next_frame(), false);
 }
 BENCHMARK(BM_OctreeBuildFreeSpaceRays)->Unit(benchmark::kMillisecond)->Iterations(2);
+
+//! The same three at 1280x960 (4 times the points, about as many cells).
+void BM_OctreeBuildOccupied1280(benchmark::State& state) {
+  build(state, OctreeInsertion::OccupiedKeys, next_frame_1280(), false, 1, frame_1280());
+}
+BENCHMARK(BM_OctreeBuildOccupied1280)->Unit(benchmark::kMillisecond);
+
+void BM_OctreeBuildOccupiedNewMap1280(benchmark::State& state) {
+  build(state, OctreeInsertion::OccupiedKeys, next_frame_1280(), true, 1, frame_1280());
+}
+BENCHMARK(BM_OctreeBuildOccupiedNewMap1280)->Unit(benchmark::kMillisecond);
+
+void BM_OctreeBuildOccupiedPerPoint1280(benchmark::State& state) {
+  build(state, OctreeInsertion::OccupiedPerPoint, next_frame_1280(), false, 1, frame_1280());
+}
+BENCHMARK(BM_OctreeBuildOccupiedPerPoint1280)->Unit(benchmark::kMillisecond);
 
 //! The map, the objects and a pointing ray at the second box's top point.
 struct Pointing {

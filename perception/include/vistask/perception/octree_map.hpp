@@ -30,9 +30,11 @@ enum class OctreeInsertion {
   //! Occupied cells only, the default and the fastest (tests/bench/bench_octree.cpp): the
   //! keys of the points, deduplicated and sorted in the tree's depth-first (Morton) order,
   //! set to the occupancy clamping maximum. The nodes come from a pool of the map's own,
-  //! not one heap allocation each: emptying the map keeps the pool, so a build from empty
-  //! allocates nothing once the map has been that large. Inner nodes carry no occupancy
-  //! (the tree is never pruned; every query reads leaves).
+  //! not one heap allocation each: a build into an empty map counts the nodes first and
+  //! sizes the pool in one block (in 2 MiB pages where the system gives them), and emptying
+  //! the map keeps the pool, so a kept map allocates nothing per frame once it has been
+  //! that large. Inner nodes carry no occupancy (the tree is never pruned; every query
+  //! reads leaves).
   OccupiedKeys,
   //! Occupied cells only, as OctoMap's own per-point update: OcTree::updateNode(point,
   //! true) for every point into an emptied tree, kept as the reference for OccupiedKeys.
