@@ -7,13 +7,10 @@
 #include <string>
 
 #include <Eigen/Eigenvalues>
-#include <opencv2/imgproc.hpp>
 
-#include <visp3/core/vpRotationMatrix.h>
 #include <visp3/core/vpTranslationVector.h>
 
 #include <vistask/core/error.hpp>
-#include <vistask/core/rotation.hpp>
 
 namespace vistask::perception {
 
@@ -175,69 +172,128 @@ TablePlane table_plane(const Plane& plane, std::size_t inliers,
   return t;
 }
 
-TabletopObject describe_object(const OrganisedCloud& cloud, std::vector<std::uint32_t> pixels,
-                               const Plane& plane) {
-  TabletopObject obj;
+void min_area_rect(const std::vector<std::array<float, 2>>& points,
+                   std::vector<std::array<double, 2>>& sorted,
+                   std::vector<std::array<double, 2>>& hull, double centre[2], double axis[2],
+                   double& length, double& breadth) {
+  centre[0] = centre[1] = 0.0;
+  axis[0] = 1.0, axis[1] = 0.0;
+  length = breadth = 0.0;
+  sorted.clear();
+  for (const std::array<float, 2>& p : points) sorted.push_back({p[0], p[1]});
+  if (sorted.empty()) return;
+  // Andrew's monotone chain: the convex hull, counter-clockwise, collinear points dropped.
+  std::sort(sorted.begin(), sorted.end());
+  sorted.erase(std::unique(sorted.begin(), sorted.end()), sorted.end());
+  if (sorted.size() == 1) {
+    centre[0] = sorted[0][0], centre[1] = sorted[0][1];
+    return;
+  }
+  auto turn = [](const std::array<double, 2>& o, const std::array<double, 2>& a,
+                 const std::array<double, 2>& b) {
+    return (a[0] - o[0]) * (b[1] - o[1]) - (a[1] - o[1]) * (b[0] - o[0]);
+  };
+  hull.resize(2 * sorted.size());
+  std::size_t k = 0;
+  for (std::size_t i = 0; i < sorted.size(); ++i) {
+    while (k >= 2 && turn(hull[k - 2], hull[k - 1], sorted[i]) <= 0.0) --k;
+    hull[k++] = sorted[i];
+  }
+  for (std::size_t i = sorted.size() - 1, t = k + 1; i-- > 0;) {
+    while (k >= t && turn(hull[k - 2], hull[k - 1], sorted[i]) <= 0.0) --k;
+    hull[k++] = sorted[i];
+  }
+  hull.resize(k - 1);  // the last point is the first
+  // The smallest rectangle has a side on a hull edge: try each.
+  double best = std::numeric_limits<double>::infinity();
+  const std::size_t m = hull.size();
+  for (std::size_t i = 0; i < m; ++i) {
+    const std::array<double, 2>&a = hull[i], &b = hull[(i + 1) % m];
+    double dx = b[0] - a[0], dy = b[1] - a[1];
+    const double len = std::hypot(dx, dy);
+    if (!(len > 0.0)) continue;
+    dx /= len, dy /= len;
+    double umin = std::numeric_limits<double>::infinity(), umax = -umin, vmin = umin, vmax = -umin;
+    for (const std::array<double, 2>& p : hull) {
+      const double u = dx * p[0] + dy * p[1], v = -dy * p[0] + dx * p[1];
+      umin = std::min(umin, u), umax = std::max(umax, u);
+      vmin = std::min(vmin, v), vmax = std::max(vmax, v);
+    }
+    const double area = (umax - umin) * (vmax - vmin);
+    if (!(area < best)) continue;
+    best = area;
+    const double su = umax - umin, sv = vmax - vmin, cu = 0.5 * (umin + umax),
+                 cv = 0.5 * (vmin + vmax);
+    centre[0] = cu * dx - cv * dy, centre[1] = cu * dy + cv * dx;
+    if (su >= sv) {
+      axis[0] = dx, axis[1] = dy, length = su, breadth = sv;
+    } else {
+      axis[0] = -dy, axis[1] = dx, length = sv, breadth = su;
+    }
+  }
+}
+
+void describe_object(const OrganisedCloud& cloud, const Plane& plane, DescribeScratch& scratch,
+                     TabletopObject& obj) {
+  const std::vector<std::uint32_t>& pixels = obj.pixels;
   const Eigen::Vector3d& n = plane.n;
   Eigen::Vector3d e1, e2;
   plane_basis(n, e1, e2);
 
+  // One pass: the centroid, the range along e1 and the highest point above the plane.
   Eigen::Vector3d c = Eigen::Vector3d::Zero();
-  for (std::uint32_t i : pixels) {
-    const CloudPoint& p = cloud.points[i];
-    c += Eigen::Vector3d(p.x, p.y, p.z);
-  }
-  c /= static_cast<double>(std::max<std::size_t>(1, pixels.size()));
-
-  // In-plane coordinates relative to the centroid, and the highest point above the plane.
-  double amin = std::numeric_limits<double>::infinity(), amax = -amin, hmax = 0.0;
+  double a_lo = std::numeric_limits<double>::infinity(), a_hi = -a_lo, hmax = 0.0;
   for (std::uint32_t i : pixels) {
     const CloudPoint& p = cloud.points[i];
     const Eigen::Vector3d q(p.x, p.y, p.z);
-    const double a = e1.dot(q - c);
-    amin = std::min(amin, a);
-    amax = std::max(amax, a);
+    c += q;
+    const double a = e1.dot(q);
+    a_lo = std::min(a_lo, a);
+    a_hi = std::max(a_hi, a);
     hmax = std::max(hmax, n.dot(q) + plane.d);
   }
+  c /= static_cast<double>(std::max<std::size_t>(1, pixels.size()));
+  // In-plane coordinates relative to the centroid.
+  const double amin = a_lo - e1.dot(c), amax = a_hi - e1.dot(c);
   // The smallest rectangle only depends on the points' convex hull: keep, per 1 mm wide
   // slice along e1 (at most 4096 slices), the lowest and highest point along e2. The hull
-  // of those differs from the full one by less than a slice width, and cv::minAreaRect
-  // then sorts a few hundred points instead of every pixel of the object.
-  std::vector<cv::Point2f> extremes;
+  // of those differs from the full one by less than a slice width, and the rectangle is
+  // then found on a few hundred points instead of every pixel of the object. The same pass
+  // takes the middle of the top: the points within kTopBand of the highest one.
+  constexpr double kTopBand = 0.015;
+  Eigen::Vector3d tc = Eigen::Vector3d::Zero();
+  std::size_t top_count = 0;
+  std::vector<std::array<float, 2>>& extremes = scratch.extremes;
+  extremes.clear();
   if (!pixels.empty()) {
     const double width = std::max(1e-3, (amax - amin) / 4095.0);
     const std::size_t slices = static_cast<std::size_t>((amax - amin) / width) + 1;
-    std::vector<cv::Point2f> lo(slices, cv::Point2f(0.f, std::numeric_limits<float>::max()));
-    std::vector<cv::Point2f> hi(slices, cv::Point2f(0.f, -std::numeric_limits<float>::max()));
+    std::vector<std::array<float, 2>>&lo = scratch.lo, &hi = scratch.hi;
+    lo.assign(slices, {0.f, std::numeric_limits<float>::max()});
+    hi.assign(slices, {0.f, -std::numeric_limits<float>::max()});
     for (std::uint32_t i : pixels) {
       const CloudPoint& p = cloud.points[i];
-      const Eigen::Vector3d q = Eigen::Vector3d(p.x, p.y, p.z) - c;
+      const Eigen::Vector3d q0(p.x, p.y, p.z);
+      const Eigen::Vector3d q = q0 - c;
       const float a = static_cast<float>(e1.dot(q)), b = static_cast<float>(e2.dot(q));
       const std::size_t k = std::min(slices - 1, static_cast<std::size_t>((a - amin) / width));
-      if (b < lo[k].y) lo[k] = cv::Point2f(a, b);
-      if (b > hi[k].y) hi[k] = cv::Point2f(a, b);
+      if (b < lo[k][1]) lo[k] = {a, b};
+      if (b > hi[k][1]) hi[k] = {a, b};
+      if (n.dot(q0) + plane.d >= hmax - kTopBand) {
+        tc += q0;
+        ++top_count;
+      }
     }
     for (std::size_t k = 0; k < slices; ++k) {
-      if (lo[k].y > hi[k].y) continue;  // empty slice
+      if (lo[k][1] > hi[k][1]) continue;  // empty slice
       extremes.push_back(lo[k]);
       if (hi[k] != lo[k]) extremes.push_back(hi[k]);
     }
   }
-  double length = 0.0, breadth = 0.0;
-  Eigen::Vector2d axis(1.0, 0.0), centre(0.0, 0.0);
-  if (extremes.size() >= 2) {
-    const cv::RotatedRect rect = cv::minAreaRect(extremes);
-    cv::Point2f corner[4];
-    rect.points(corner);
-    const Eigen::Vector2d s0(corner[1].x - corner[0].x, corner[1].y - corner[0].y);
-    const Eigen::Vector2d s1(corner[2].x - corner[1].x, corner[2].y - corner[1].y);
-    const bool first_longer = s0.norm() >= s1.norm();
-    length = std::max(s0.norm(), s1.norm());
-    breadth = std::min(s0.norm(), s1.norm());
-    const Eigen::Vector2d& along = first_longer ? s0 : s1;
-    if (along.norm() > 0.0) axis = along.normalized();
-    centre = Eigen::Vector2d(rect.center.x, rect.center.y);
-  }
+  double length = 0.0, breadth = 0.0, centre[2] = {0.0, 0.0}, axis_xy[2] = {1.0, 0.0};
+  if (extremes.size() >= 2)
+    min_area_rect(extremes, scratch.points, scratch.hull, centre, axis_xy, length, breadth);
+  Eigen::Vector2d axis(axis_xy[0], axis_xy[1]);
   // x_b's sign is free: take it towards +e1 (or +e2 if x_b is along e2), for both paths.
   if (axis.x() < -1e-9 || (std::abs(axis.x()) <= 1e-9 && axis.y() < 0.0)) axis = -axis;
   const Eigen::Vector3d xb = (axis.x() * e1 + axis.y() * e2).normalized();
@@ -246,31 +302,33 @@ TabletopObject describe_object(const OrganisedCloud& cloud, std::vector<std::uin
 
   const double hc = n.dot(c) + plane.d;  // the centroid's height above the plane
   const Eigen::Vector3d foot = c - hc * n;
-  const Eigen::Vector3d box_centre = foot + centre.x() * e1 + centre.y() * e2 + 0.5 * hmax * n;
+  const Eigen::Vector3d box_centre = foot + centre[0] * e1 + centre[1] * e2 + 0.5 * hmax * n;
   const Eigen::Vector3d top = foot + hmax * n;
-  // The middle of the top: the points within kTopBand of the highest one.
-  constexpr double kTopBand = 0.015;
-  Eigen::Vector3d tc = Eigen::Vector3d::Zero();
-  std::size_t top_count = 0;
-  for (std::uint32_t i : pixels) {
-    const CloudPoint& p = cloud.points[i];
-    const Eigen::Vector3d q(p.x, p.y, p.z);
-    if (n.dot(q) + plane.d >= hmax - kTopBand) {
-      tc += q;
-      ++top_count;
-    }
-  }
   tc = top_count > 0 ? Eigen::Vector3d(tc / static_cast<double>(top_count)) : top;
 
-  const vpRotationMatrix kRb = rotation_from_axes(vpTranslationVector(xb.x(), xb.y(), xb.z()),
-                                                  vpTranslationVector(yb.x(), yb.y(), yb.z()),
-                                                  vpTranslationVector(zb.x(), zb.y(), zb.z()));
-  obj.kMb.buildFrom(vpTranslationVector(box_centre.x(), box_centre.y(), box_centre.z()), kRb);
+  // Written in place: ViSP's vectors and matrices allocate when made.
+  for (unsigned r = 0; r < 3; ++r) {
+    obj.kMb[r][0] = xb[r];
+    obj.kMb[r][1] = yb[r];
+    obj.kMb[r][2] = zb[r];
+    obj.kMb[r][3] = box_centre[r];
+    obj.kMb[3][r] = 0.0;
+  }
+  obj.kMb[3][3] = 1.0;
   obj.centroid.set(c.x(), c.y(), c.z());
   obj.extents.set(length, breadth, hmax);
   obj.top_point.set(top.x(), top.y(), top.z());
   obj.top_centroid.set(tc.x(), tc.y(), tc.z());
+}
+
+TabletopObject describe_object(const OrganisedCloud& cloud, std::vector<std::uint32_t> pixels,
+                               const Plane& plane) {
+  TabletopObject obj;
   obj.pixels = std::move(pixels);
+  std::vector<std::array<float, 2>> lo, hi, extremes;
+  std::vector<std::array<double, 2>> points, hull;
+  DescribeScratch scratch{lo, hi, extremes, points, hull};
+  describe_object(cloud, plane, scratch, obj);
   return obj;
 }
 

@@ -71,6 +71,25 @@ TablePlane table_plane(const Plane& plane, std::size_t inliers,
 TabletopObject describe_object(const OrganisedCloud& cloud, std::vector<std::uint32_t> pixels,
                                const Plane& plane);
 
+//! The memory describe_object works in, kept by the caller between calls.
+struct DescribeScratch {
+  std::vector<std::array<float, 2>>&lo, &hi, &extremes;
+  std::vector<std::array<double, 2>>&points, &hull;
+};
+
+//! describe_object for obj.pixels (set by the caller), into obj: allocates nothing once
+//! `scratch` and obj have held objects this large.
+void describe_object(const OrganisedCloud& cloud, const Plane& plane, DescribeScratch& scratch,
+                     TabletopObject& obj);
+
+//! The smallest-area rectangle enclosing `points` (any order; `hull` is scratch): its
+//! centre, its longer side's direction (unit) and its side lengths, longer first. Fewer
+//! than 2 distinct points: centre the point (or 0), axis (1, 0), sides 0.
+void min_area_rect(const std::vector<std::array<float, 2>>& points,
+                   std::vector<std::array<double, 2>>& sorted,
+                   std::vector<std::array<double, 2>>& hull, double centre[2], double axis[2],
+                   double& length, double& breadth);
+
 //! Sorts by decreasing pixel count (ties: by first pixel), and sets the status.
 void finish(TabletopResult& result);
 

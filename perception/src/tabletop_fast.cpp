@@ -12,7 +12,6 @@
 #include <limits>
 
 #include <Eigen/Eigenvalues>
-#include <opencv2/imgproc.hpp>
 
 #include <vistask/core/random.hpp>
 
@@ -74,6 +73,104 @@ bool inside_convex(const std::vector<Point2>& h, float x, float y) {
   return cross(h[lo], h[lo + 1], x, y) >= 0.0f;
 }
 
+//! Fills `s` for the convex polygon h (counter-clockwise, plane coordinates a, b): per
+//! slab of a, the range of b inside the polygon over the whole slab, shrunk by a margin.
+void build_slabs(const std::vector<Point2>& h, detail::HullSlabs& s) {
+  float amin = h[0][0], amax = h[0][0];
+  for (const Point2& p : h) amin = std::min(amin, p[0]), amax = std::max(amax, p[0]);
+  constexpr int kSlabs = 256;
+  constexpr float kMargin = 1e-4f;  // [m], far above float rounding at these ranges
+  s.a0 = amin;
+  s.n = amax > amin ? kSlabs : 0;
+  s.inv = s.n > 0 ? static_cast<float>(kSlabs) / (amax - amin) : 0.0f;
+  s.lo.resize(static_cast<std::size_t>(s.n));
+  s.hi.resize(static_cast<std::size_t>(s.n));
+  // The polygon's range of b at a (a convex lower bound, a concave upper one).
+  auto range = [&](double a, double& lo, double& hi) {
+    lo = std::numeric_limits<double>::infinity(), hi = -lo;
+    for (std::size_t k = 0; k < h.size(); ++k) {
+      const Point2 &p = h[k], &q = h[(k + 1) % h.size()];
+      const double pa = p[0], qa = q[0];
+      if (a < std::min(pa, qa) || a > std::max(pa, qa)) continue;
+      if (pa == qa) {
+        lo = std::min({lo, static_cast<double>(p[1]), static_cast<double>(q[1])});
+        hi = std::max({hi, static_cast<double>(p[1]), static_cast<double>(q[1])});
+        continue;
+      }
+      const double b = p[1] + (a - pa) * (static_cast<double>(q[1]) - p[1]) / (qa - pa);
+      lo = std::min(lo, b), hi = std::max(hi, b);
+    }
+  };
+  double lo0 = 0.0, hi0 = 0.0;
+  range(amin, lo0, hi0);
+  for (int k = 0; k < s.n; ++k) {
+    double lo1 = 0.0, hi1 = 0.0;
+    const double a1 =
+        k + 1 == s.n ? amax : amin + (k + 1) * (static_cast<double>(amax) - amin) / s.n;
+    range(a1, lo1, hi1);
+    // A convex lower bound is highest at an end of the slab, a concave upper one lowest.
+    s.lo[k] = static_cast<float>(std::max(lo0, lo1)) + kMargin;
+    s.hi[k] = static_cast<float>(std::min(hi0, hi1)) - kMargin;
+    lo0 = lo1, hi0 = hi1;
+  }
+}
+
+//! inside_convex(h, a, b), answered from the slabs for the points well inside.
+bool inside_hull(const detail::HullSlabs& s, const std::vector<Point2>& h, float a, float b) {
+  const float t = (a - s.a0) * s.inv;
+  if (t >= 1.0f && t < static_cast<float>(s.n - 1)) {  // not the end slabs: no rounding
+    const std::size_t k = static_cast<std::size_t>(t);
+    if (b >= s.lo[k] && b <= s.hi[k]) return true;
+  }
+  return inside_convex(h, a, b);
+}
+
+//! The convex hull of `points`, counter-clockwise, collinear points dropped (Andrew's
+//! monotone chain, in double); `points` is reordered.
+void convex_hull(std::vector<Point2>& points, std::vector<Point2>& hull) {
+  std::sort(points.begin(), points.end());
+  points.erase(std::unique(points.begin(), points.end()), points.end());
+  hull.clear();
+  if (points.size() < 3) {
+    hull.assign(points.begin(), points.end());
+    return;
+  }
+  auto turn = [](const Point2& o, const Point2& a, const Point2& b) {
+    return (static_cast<double>(a[0]) - o[0]) * (static_cast<double>(b[1]) - o[1]) -
+           (static_cast<double>(a[1]) - o[1]) * (static_cast<double>(b[0]) - o[0]);
+  };
+  hull.resize(2 * points.size());
+  std::size_t k = 0;
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    while (k >= 2 && turn(hull[k - 2], hull[k - 1], points[i]) <= 0.0) --k;
+    hull[k++] = points[i];
+  }
+  for (std::size_t i = points.size() - 1, t = k + 1; i-- > 0;) {
+    while (k >= t && turn(hull[k - 2], hull[k - 1], points[i]) <= 0.0) --k;
+    hull[k++] = points[i];
+  }
+  hull.resize(k - 1);
+}
+
+//! Gives v n elements, swapping vectors with `kept` (kept[k] holds a vector of k elements,
+//! or none): the elements of ViSP types allocate when made, so a frame makes none once
+//! every size it needs has been seen.
+template <class T>
+void take_sized(std::vector<T>& v, std::size_t n, std::vector<std::vector<T>>& kept) {
+  if (v.size() == n) return;
+  const std::size_t need = std::max(v.size(), n) + 1;
+  if (kept.size() < need) kept.resize(need);
+  std::vector<T>& home = kept[v.size()];
+  if (home.empty())
+    std::swap(v, home);
+  else
+    v.clear();
+  if (kept[n].size() == n)
+    std::swap(v, kept[n]);
+  else
+    v.resize(n);
+}
+
 //! Least-squares plane of the points within threshold of `plane`, oriented like up; false
 //! with fewer than 3 points.
 bool refit(const OrganisedCloud& cloud, const std::vector<std::uint32_t>& pixels,
@@ -112,20 +209,34 @@ TabletopSegmenter::TabletopSegmenter(const TabletopParams& params) : params_(par
   params_.validate();
 }
 
-TabletopResult TabletopSegmenter::segment(const OrganisedCloud& input) {
+TabletopResult TabletopSegmenter::segment(const OrganisedCloud& cloud) {
   TabletopResult result;
+  segment(cloud, result);
+  return result;
+}
+
+void TabletopSegmenter::segment(const OrganisedCloud& input, TabletopResult& result) {
   result.status = TabletopStatus::EmptyCloud;
+  result.dropped_points = 0;
+  result.voxel_size = 0.0;
+  result.voxel_enlarged = false;
+  result.plane.normal.set(0.0, 0.0, 0.0);
+  result.plane.d = 0.0;
+  result.plane.inliers = 0;
+  take_sized(result.plane.hull, 0, kept_hulls_);
+  take_sized(result.objects, 0, kept_objects_);
   const unsigned W = input.width, H = input.height;
   const std::size_t N = static_cast<std::size_t>(W) * H;
-  if (!input.organised() || input.points.size() != N) return result;
+  if (!input.organised() || input.points.size() != N) return;
   if (N > static_cast<std::size_t>(std::numeric_limits<std::int32_t>::max())) {
     result.dropped_points = N;  // beyond the pixel indices
-    return result;
+    return;
   }
-  // Points beyond kMaxTabletopCoordinate (or with a non-finite x or y) are left out.
-  result.dropped_points = detail::count_out_of_range(input);
-  if (result.dropped_points > 0) detail::drop_out_of_range(input, in_range_);
-  const OrganisedCloud& cloud = result.dropped_points > 0 ? in_range_ : input;
+  // Points beyond kMaxTabletopCoordinate (or with a non-finite x or y) are left out: the
+  // plane search samples only points in range, the height pass counts the others and gives
+  // them no height, and from there on the cloud without them is read (in_range_) if there
+  // are any. An early return counts them on its own.
+  const OrganisedCloud* cloud_ptr = &input;
   const Eigen::Vector3d up = detail::unit_up(params_);
   const Eigen::Vector3f upf = up.cast<float>();
   const float cos_max = static_cast<float>(std::cos(params_.max_normal_angle_deg * M_PI / 180.0));
@@ -137,17 +248,22 @@ TabletopResult TabletopSegmenter::segment(const OrganisedCloud& input) {
   const unsigned gw = (W + step - 1) / step, gh = (H + step - 1) / step;
   grid_.assign(static_cast<std::size_t>(gw) * gh, -1);
   active_.clear();
+  active_cell_.clear();
   for (unsigned gv = 0; gv < gh; ++gv)
     for (unsigned gu = 0; gu < gw; ++gu) {
       const std::uint32_t i = gv * step * W + gu * step;
-      if (!cloud.points[i].valid()) continue;
+      if (!detail::in_range(input.points[i])) continue;
       grid_[gv * gw + gu] = static_cast<std::int32_t>(i);
       active_.push_back(i);
+      active_cell_.push_back(gv * gw + gu);
     }
-  if (active_.empty() && std::none_of(cloud.points.begin(), cloud.points.end(),
-                                      [](const CloudPoint& p) { return p.valid(); }))
-    return result;
+  if (active_.empty() && std::none_of(input.points.begin(), input.points.end(),
+                                      [](const CloudPoint& p) { return detail::in_range(p); })) {
+    result.dropped_points = detail::count_out_of_range(input);
+    return;
+  }
   result.status = TabletopStatus::NoPlane;
+  const OrganisedCloud& cloud = input;
 
   // The table: the highest accepted plane (see TabletopParams::max_plane_searches).
   FastRng rng(params_.seed);
@@ -213,11 +329,8 @@ TabletopResult TabletopSegmenter::segment(const OrganisedCloud& input) {
     if (ok) {
       // The largest connected patch of inlier samples (4-neighbours on the sample grid).
       grid_label_.assign(grid_.size(), kNotCandidate);
-      for (std::uint32_t i : active_)
-        if (std::abs(height(i)) <= thr) {
-          const unsigned u = i % W, v = i / W;
-          grid_label_[(v / step) * gw + u / step] = kUnlabelled;
-        }
+      for (std::size_t k = 0; k < active_.size(); ++k)
+        if (std::abs(height(active_[k])) <= thr) grid_label_[active_cell_[k]] = kUnlabelled;
       grid_queue_.resize(grid_.size());
       std::size_t best_start = 0, best_size = 0;
       std::size_t used = 0;  // the queue keeps every patch, one after the other
@@ -258,60 +371,95 @@ TabletopResult TabletopSegmenter::segment(const OrganisedCloud& input) {
       ok = detail::accepted(count, detail::in_plane_width(patch_, candidate), params_);
     }
     next_active_.clear();
+    next_active_cell_.clear();
+    auto keep = [&](std::size_t k) {
+      next_active_.push_back(active_[k]);
+      next_active_cell_.push_back(active_cell_[k]);
+    };
     if (ok) {
       found = true;
       plane = candidate;
       plane_inliers = count;
       const float above = static_cast<float>(params_.plane_separation);
-      for (std::uint32_t i : active_)  // a table may stand on this plane: search above it
-        if (height(i) > above) next_active_.push_back(i);
+      for (std::size_t k = 0; k < active_.size(); ++k)  // a table may stand on this plane
+        if (height(active_[k]) > above) keep(k);
     } else if (found) {
       break;  // what stands on the table is not a table
     } else {
-      for (std::uint32_t i : active_)  // not a table: search the other points
-        if (std::abs(height(i)) > thr) next_active_.push_back(i);
+      for (std::size_t k = 0; k < active_.size(); ++k)  // not a table: search the others
+        if (std::abs(height(active_[k])) > thr) keep(k);
     }
     active_.swap(next_active_);
+    active_cell_.swap(next_active_cell_);
   }
-  if (!found) return result;
+  if (!found) {
+    result.dropped_points = detail::count_out_of_range(input);
+    return;
+  }
 
-  // Per-pixel height; the first and last inlier of each row and column.
+  // Per-pixel height and class (kNotCandidate, kLow, or kUnlabelled: a candidate by its
+  // height, listed by row in candidates_); the first and last inlier of each row and
+  // column. Points out of range get no height and are counted.
   Eigen::Vector3d e1d, e2d;
   detail::plane_basis(plane.n, e1d, e2d);
   const Eigen::Vector3f n = plane.n.cast<float>(), e1 = e1d.cast<float>(), e2 = e2d.cast<float>();
   const float d = static_cast<float>(plane.d);
   const float nan = std::numeric_limits<float>::quiet_NaN();
-  distance_.resize(N);
+  const float hmin = static_cast<float>(params_.min_height);
+  const float hmax = static_cast<float>(params_.max_height);
+  const float hbase = static_cast<float>(params_.base_height);
+  const float lim = static_cast<float>(kMaxTabletopCoordinate);
   component_.resize(N);
+  candidates_.resize(N);
+  row_start_.resize(static_cast<std::size_t>(H) + 1);
   plane_inliers = 0;
   row_first_.assign(H, -1);
   row_last_.assign(H, -1);
   col_first_.assign(W, -1);
   col_last_.assign(W, -1);
+  std::size_t dropped = 0, n_listed = 0;
   for (unsigned v = 0; v < H; ++v) {
-    const CloudPoint* row = &cloud.points[static_cast<std::size_t>(v) * W];
-    float* dist = &distance_[static_cast<std::size_t>(v) * W];
+    row_start_[v] = static_cast<std::uint32_t>(n_listed);
+    const std::size_t base = static_cast<std::size_t>(v) * W;
+    const CloudPoint* row = &cloud.points[base];
+    std::int32_t* label = &component_[base];
+    std::int32_t first = -1, last = -1;
     for (unsigned u = 0; u < W; ++u) {
       const CloudPoint& p = row[u];
-      if (!p.valid()) {
-        dist[u] = nan;
-        continue;
+      const bool valid = p.valid();
+      const bool in = std::abs(p.x) <= lim && std::abs(p.y) <= lim && std::abs(p.z) <= lim;
+      dropped += valid && !in ? 1 : 0;
+      const float h = in ? n.x() * p.x + n.y() * p.y + n.z() * p.z + d : nan;
+      std::int32_t cls = kNotCandidate;
+      if (h >= hbase && h < hmin) cls = kLow;
+      if (h >= hmin && h <= hmax) {
+        cls = kUnlabelled;
+        candidates_[n_listed++] = static_cast<std::uint32_t>(base + u);
       }
-      const float h = n.x() * p.x + n.y() * p.y + n.z() * p.z + d;
-      dist[u] = h;
+      label[u] = cls;
       if (std::abs(h) <= thr) {
         ++plane_inliers;
         const std::int32_t ui = static_cast<std::int32_t>(u), vi = static_cast<std::int32_t>(v);
-        if (row_first_[v] < 0) row_first_[v] = ui;
-        row_last_[v] = ui;
+        if (first < 0) first = ui;
+        last = ui;
         if (col_first_[u] < 0) col_first_[u] = vi;
         col_last_[u] = vi;
       }
     }
+    row_first_[v] = first;
+    row_last_[v] = last;
   }
+  row_start_[H] = static_cast<std::uint32_t>(n_listed);
+  result.dropped_points = dropped;
+  if (dropped > 0) {
+    detail::drop_out_of_range(input, in_range_);
+    cloud_ptr = &in_range_;
+  }
+  const OrganisedCloud& kept = *cloud_ptr;
+
   hull_candidates_.clear();
   auto add = [&](std::size_t i) {
-    const CloudPoint& p = cloud.points[i];
+    const CloudPoint& p = kept.points[i];
     const Eigen::Vector3f q(p.x, p.y, p.z);
     hull_candidates_.push_back(Point2{e1.dot(q), e2.dot(q)});
   };
@@ -325,91 +473,163 @@ TabletopResult TabletopSegmenter::segment(const OrganisedCloud& input) {
       add(static_cast<std::size_t>(col_first_[u]) * W + u);
       if (col_last_[u] != col_first_[u]) add(static_cast<std::size_t>(col_last_[u]) * W + u);
     }
-  if (hull_candidates_.size() < 3) return result;
-  const cv::Mat candidates(static_cast<int>(hull_candidates_.size()), 1, CV_32FC2,
-                           hull_candidates_.data());
-  cv::convexHull(candidates, hull_index_, false, false);
-  hull_.clear();
-  for (int k : hull_index_) hull_.push_back(hull_candidates_[static_cast<std::size_t>(k)]);
-  if (hull_.size() < 3) return result;
-  double area2 = 0.0;  // twice the signed area: make the hull counter-clockwise
+  if (hull_candidates_.size() < 3) return;
+  convex_hull(hull_candidates_, hull_);
+  if (hull_.size() < 3) return;
+  take_sized(result.plane.hull, hull_.size(), kept_hulls_);
   for (std::size_t k = 0; k < hull_.size(); ++k) {
-    const Point2 &a = hull_[k], &b = hull_[(k + 1) % hull_.size()];
-    area2 += static_cast<double>(a[0]) * b[1] - static_cast<double>(b[0]) * a[1];
-  }
-  if (area2 < 0.0) std::reverse(hull_.begin(), hull_.end());
-  std::vector<vpTranslationVector> hull_k;
-  hull_k.reserve(hull_.size());
-  for (const Point2& h : hull_) {
+    const Point2& h = hull_[k];
     const Eigen::Vector3d q =
         static_cast<double>(h[0]) * e1d + static_cast<double>(h[1]) * e2d - plane.d * plane.n;
-    hull_k.emplace_back(q.x(), q.y(), q.z());
+    result.plane.hull[k].set(q.x(), q.y(), q.z());
   }
-  result.plane = detail::table_plane(plane, plane_inliers, std::move(hull_k));
+  result.plane.normal.set(plane.n.x(), plane.n.y(), plane.n.z());
+  result.plane.d = plane.d;
+  result.plane.inliers = plane_inliers;
   result.status = TabletopStatus::NoObjects;
+  build_slabs(hull_, slabs_);
 
-  // Candidates: in the prism above the hull.
-  const float hmin = static_cast<float>(params_.min_height);
-  const float hmax = static_cast<float>(params_.max_height);
-  const float hbase = static_cast<float>(params_.base_height);
-  std::size_t n_candidates = 0;
-  for (std::size_t i = 0; i < N; ++i) {
-    const float h = distance_[i];
-    component_[i] = kNotCandidate;
-    if (h >= hbase && h < hmin) component_[i] = kLow;
-    if (!(h >= hmin && h <= hmax)) continue;
-    const CloudPoint& p = cloud.points[i];
-    const Eigen::Vector3f q(p.x, p.y, p.z);
-    if (!inside_convex(hull_, e1.dot(q), e2.dot(q)) &&
-        !detail::foot_unseen(cloud, q, h, n, 2.0f * thr))
-      continue;
-    component_[i] = kUnlabelled;
-    ++n_candidates;
-  }
-  if (n_candidates == 0) return result;
-
-  // Connected components on the grid.
+  // Candidates: in the prism above the hull, or where the table at their foot is not seen.
+  // Then connected components of the candidates on the grid, 8-neighbours joined when
+  // within the tolerance, in one raster pass with union-find: each candidate is joined
+  // to its left, upper-left, upper and upper-right neighbours.
   const float tol2 = static_cast<float>(params_.cluster_tolerance * params_.cluster_tolerance);
-  queue_.resize(N);
-  component_size_.clear();
-  for (std::size_t seed = 0; seed < N; ++seed) {
-    if (component_[seed] != kUnlabelled) continue;
-    const std::int32_t label = static_cast<std::int32_t>(component_size_.size());
-    std::size_t head = 0, tail = 0;
-    queue_[tail++] = static_cast<std::uint32_t>(seed);
-    component_[seed] = label;
-    tail = grow(cloud, component_, queue_, head, tail, kUnlabelled, tol2);
-    component_size_.push_back(static_cast<std::uint32_t>(tail));
-  }
-
-  // Components within the size limits become objects; pixels collected in index order.
-  std::vector<std::int32_t>& slot = slot_;
-  slot.assign(component_size_.size(), -1);
-  std::vector<std::vector<std::uint32_t>> members;
-  for (std::size_t k = 0; k < component_size_.size(); ++k)
-    if (component_size_[k] >= static_cast<std::uint32_t>(params_.min_cluster_points) &&
-        component_size_[k] <= static_cast<std::uint32_t>(params_.max_cluster_points)) {
-      slot[k] = static_cast<std::int32_t>(members.size());
-      members.emplace_back();
-      members.back().reserve(component_size_[k]);
+  parent_.clear();
+  auto find = [&](std::int32_t x) {
+    while (parent_[x] != x) {
+      parent_[x] = parent_[parent_[x]];
+      x = parent_[x];
     }
-  if (members.empty()) return result;
-  // The objects take in the low points next to them (8-neighbours within the tolerance).
+    return x;
+  };
+  auto near = [&](const CloudPoint& p, std::uint32_t j) {
+    const CloudPoint& q = kept.points[j];
+    const float dx = q.x - p.x, dy = q.y - p.y, dz = q.z - p.z;
+    return dx * dx + dy * dy + dz * dz <= tol2;
+  };
+  for (unsigned v = 0; v < H; ++v) {
+    const std::uint32_t base = v * W;
+    for (std::uint32_t k = row_start_[v]; k < row_start_[v + 1]; ++k) {
+      const std::uint32_t i = candidates_[k];
+      const CloudPoint& p = kept.points[i];
+      const Eigen::Vector3f q(p.x, p.y, p.z);
+      if (!inside_hull(slabs_, hull_, e1.dot(q), e2.dot(q)) &&
+          !detail::foot_unseen(kept, q, n.dot(q) + d, n, 2.0f * thr)) {
+        component_[i] = kNotCandidate;
+        continue;
+      }
+      const unsigned u = i - base;
+      std::int32_t label = -1;
+      auto join = [&](std::uint32_t j) {
+        const std::int32_t other = component_[j];
+        if (other < 0 || !near(p, j)) return;
+        if (label < 0) {
+          label = other;
+          return;
+        }
+        const std::int32_t ra = find(label), rb = find(other);
+        if (ra != rb) parent_[std::max(ra, rb)] = std::min(ra, rb);
+      };
+      if (u > 0) join(i - 1);
+      if (v > 0) {
+        if (u > 0) join(i - W - 1);
+        join(i - W);
+        if (u + 1 < W) join(i - W + 1);
+      }
+      if (label < 0) {
+        label = static_cast<std::int32_t>(parent_.size());
+        parent_.push_back(label);
+      }
+      component_[i] = label;
+    }
+  }
+  if (parent_.empty()) return;
+
+  // Component sizes, by root; components within the size limits become objects.
+  const std::size_t n_labels = parent_.size();
+  component_size_.assign(n_labels, 0);
+  for (std::size_t x = 0; x < n_labels; ++x)
+    parent_[x] = parent_[x] == static_cast<std::int32_t>(x) ? parent_[x] : find(parent_[x]);
+  for (unsigned v = 0; v < H; ++v)
+    for (std::uint32_t k = row_start_[v]; k < row_start_[v + 1]; ++k) {
+      const std::uint32_t i = candidates_[k];
+      if (component_[i] < 0) continue;
+      component_[i] = parent_[component_[i]];
+      ++component_size_[component_[i]];
+    }
+  slot_.assign(n_labels, -1);
+  std::size_t n_objects = 0;
+  object_size_.clear();
+  for (std::size_t x = 0; x < n_labels; ++x)
+    if (component_size_[x] >= static_cast<std::uint32_t>(params_.min_cluster_points) &&
+        component_size_[x] <= static_cast<std::uint32_t>(params_.max_cluster_points)) {
+      slot_[x] = static_cast<std::int32_t>(n_objects++);
+      object_size_.push_back(component_size_[x]);
+    }
+  if (n_objects == 0) return;
+  object_first_.assign(n_objects, std::numeric_limits<std::uint32_t>::max());
+
+  // The objects take in the low points next to them (8-neighbours within the tolerance),
+  // growing from their pixels in index order; only pixels with a low neighbour can.
+  queue_.resize(N);
   std::size_t tail = 0;
-  for (std::size_t i = 0; i < N; ++i) {
-    const std::int32_t c = component_[i];
-    if (c >= 0 && slot[c] >= 0) queue_[tail++] = static_cast<std::uint32_t>(i);
+  for (unsigned v = 0; v < H; ++v)
+    for (std::uint32_t k = row_start_[v]; k < row_start_[v + 1]; ++k) {
+      const std::uint32_t i = candidates_[k];
+      const std::int32_t c = component_[i];
+      if (c < 0 || slot_[c] < 0) continue;
+      const std::int32_t o = slot_[c];
+      object_first_[o] = std::min(object_first_[o], i);
+      const unsigned u = i - v * W;
+      const unsigned u0 = u > 0 ? u - 1 : 0, u1 = u + 1 < W ? u + 1 : u;
+      const unsigned v0 = v > 0 ? v - 1 : 0, v1 = v + 1 < H ? v + 1 : v;
+      bool low = false;
+      for (unsigned vv = v0; vv <= v1 && !low; ++vv)
+        for (unsigned uu = u0; uu <= u1; ++uu) low = low || component_[vv * W + uu] == kLow;
+      if (low) queue_[tail++] = i;
+    }
+  const std::size_t grown = grow(kept, component_, queue_, 0, tail, kLow, tol2);
+  // Each object's size and first pixel, with the low pixels it took in.
+  for (std::size_t k = tail; k < grown; ++k) {
+    const std::uint32_t i = queue_[k];
+    const std::int32_t o = slot_[component_[i]];
+    ++object_size_[o];
+    object_first_[o] = std::min(object_first_[o], i);
   }
-  grow(cloud, component_, queue_, 0, tail, kLow, tol2);
-  for (std::size_t i = 0; i < N; ++i) {
-    const std::int32_t c = component_[i];
-    if (c >= 0 && slot[c] >= 0) members[slot[c]].push_back(static_cast<std::uint32_t>(i));
+  // The result's order: decreasing pixel count, ties by first pixel.
+  order_.resize(n_objects);
+  for (std::size_t k = 0; k < n_objects; ++k) order_[k] = static_cast<std::int32_t>(k);
+  std::sort(order_.begin(), order_.end(), [&](std::int32_t a, std::int32_t b) {
+    if (object_size_[a] != object_size_[b]) return object_size_[a] > object_size_[b];
+    return object_first_[a] < object_first_[b];
+  });
+  rank_.resize(n_objects);
+  for (std::size_t k = 0; k < n_objects; ++k) rank_[order_[k]] = static_cast<std::int32_t>(k);
+  take_sized(result.objects, n_objects, kept_objects_);
+  for (std::size_t k = 0; k < n_objects; ++k) {
+    std::vector<std::uint32_t>& pixels = result.objects[rank_[k]].pixels;
+    const std::size_t m = object_size_[k];
+    if (pixels.capacity() < m) pixels.reserve(m + m / 4);
+    pixels.clear();
   }
-  result.objects.reserve(members.size());
-  for (std::vector<std::uint32_t>& m : members)
-    result.objects.push_back(detail::describe_object(cloud, std::move(m), plane));
-  detail::finish(result);
-  return result;
+  // Each object's pixels in index order: its candidates (listed in index order) merged with
+  // the low pixels it took in (sorted), without a pass over the whole frame.
+  std::sort(queue_.begin() + static_cast<std::ptrdiff_t>(tail),
+            queue_.begin() + static_cast<std::ptrdiff_t>(grown));
+  std::size_t next_low = tail;
+  auto append = [&](std::uint32_t i) {
+    const std::int32_t c = component_[i];
+    if (c >= 0 && slot_[c] >= 0) result.objects[rank_[slot_[c]]].pixels.push_back(i);
+  };
+  for (std::size_t k = 0; k < n_listed; ++k) {
+    const std::uint32_t i = candidates_[k];
+    for (; next_low < grown && queue_[next_low] < i; ++next_low) append(queue_[next_low]);
+    append(i);
+  }
+  for (; next_low < grown; ++next_low) append(queue_[next_low]);
+  detail::DescribeScratch scratch{slice_lo_, slice_hi_, extremes_, rect_points_, rect_hull_};
+  for (TabletopObject& o : result.objects) detail::describe_object(kept, plane, scratch, o);
+  result.status = TabletopStatus::Ok;
 }
 
 }  // namespace vistask::perception

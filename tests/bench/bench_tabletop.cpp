@@ -96,14 +96,16 @@ BENCHMARK(BM_TabletopPclReference)->Unit(benchmark::kMillisecond)->Iterations(16
 void BM_TabletopFast(benchmark::State& state) {
   const std::vector<Frame>& f = frames();
   // One segmenter per frame's up_k, built outside the loop: a per-cycle user keeps one.
+  // Its result is kept too (segment(cloud, result)), so that a frame allocates nothing.
   std::vector<perception::TabletopSegmenter> segmenters;
   for (const Frame& x : f) segmenters.emplace_back(x.params);
+  std::vector<perception::TabletopResult> results(f.size());
   std::size_t k = 0, objects = 0;
   for (auto _ : state) {
     const std::size_t i = k++ % f.size();
-    const perception::TabletopResult r = segmenters[i].segment(f[i].cloud);
-    objects += r.objects.size();
-    benchmark::DoNotOptimize(r);
+    segmenters[i].segment(f[i].cloud, results[i]);
+    objects += results[i].objects.size();
+    benchmark::DoNotOptimize(results[i]);
   }
   report(state, objects);
 }

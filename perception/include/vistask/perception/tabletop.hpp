@@ -156,6 +156,16 @@ struct TabletopResult {
 //! vistask::Error on invalid params.
 TabletopResult segment_tabletop_pcl(const OrganisedCloud& cloud, const TabletopParams& params);
 
+namespace detail {
+//! Per slab of a convex polygon (counter-clockwise, plane coordinates a, b), the range of b
+//! inside it over the whole slab (TabletopSegmenter's inside test; tabletop_fast.cpp).
+struct HullSlabs {
+  float a0{0.0f}, inv{0.0f};
+  int n{0};
+  std::vector<float> lo, hi;
+};
+}  // namespace detail
+
 //! The fast path for organised clouds; keeps its buffers between frames.
 class TabletopSegmenter {
  public:
@@ -163,14 +173,16 @@ class TabletopSegmenter {
   //! Requires an organised cloud (height > 1, width x height points); another gives
   //! EmptyCloud. Never throws on data.
   TabletopResult segment(const OrganisedCloud& cloud);
+  //! The same into `result`, reusing its memory and the segmenter's: with the segmenter
+  //! and one result kept between frames, a frame allocates nothing once frames with as
+  //! many objects, hull vertices and object pixels have been seen.
+  void segment(const OrganisedCloud& cloud, TabletopResult& result);
   const TabletopParams& params() const { return params_; }
 
  private:
   TabletopParams params_;
   //! The input without the points it leaves out, when it has any.
   OrganisedCloud in_range_;
-  //! Per pixel: signed height above the plane [m], NaN where missing.
-  std::vector<float> distance_;
   //! Per pixel: component label, or kNotCandidate / kUnlabelled.
   std::vector<std::int32_t> component_;
   std::vector<std::uint32_t> queue_;
@@ -179,6 +191,8 @@ class TabletopSegmenter {
   //! searched, and the largest patch's points.
   std::vector<std::int32_t> grid_, grid_label_;
   std::vector<std::uint32_t> active_, next_active_, grid_queue_;
+  //! The grid cell of each active sample.
+  std::vector<std::uint32_t> active_cell_, next_active_cell_;
   std::vector<std::array<float, 3>> patch_;
   //! Per row and per column, the first and last plane inlier (table hull candidates).
   std::vector<std::int32_t> row_first_, row_last_, col_first_, col_last_;
@@ -186,7 +200,21 @@ class TabletopSegmenter {
   std::vector<std::int32_t> slot_;
   //! Table hull in plane coordinates (x, y along the plane basis), and its candidates.
   std::vector<std::array<float, 2>> hull_candidates_, hull_;
-  std::vector<int> hull_index_;
+  //! The candidate pixels by their height, by row (row_start_), and the union-find
+  //! forest of their components.
+  std::vector<std::uint32_t> candidates_, row_start_;
+  std::vector<std::int32_t> parent_;
+  //! Per object: pixel count and first pixel; the result's order and each object's rank.
+  std::vector<std::uint32_t> object_size_, object_first_;
+  std::vector<std::int32_t> order_, rank_;
+  //! Object description: per-slice extremes, their hull, the smallest rectangle's input.
+  std::vector<std::array<float, 2>> slice_lo_, slice_hi_, extremes_;
+  std::vector<std::array<double, 2>> rect_points_, rect_hull_;
+  //! Per slab of the table's hull, the range inside it (a fast inside test).
+  detail::HullSlabs slabs_;
+  //! Result vectors by size (see segment(cloud, result)).
+  std::vector<std::vector<vpTranslationVector>> kept_hulls_;
+  std::vector<std::vector<TabletopObject>> kept_objects_;
 };
 
 }  // namespace vistask::perception
