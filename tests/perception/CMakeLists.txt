@@ -117,3 +117,9 @@ vistask_add_test(test_surface
     test_octree_map.cpp
     test_snapping.cpp
   LIBS vistask::perception vistask::robots)
+
+# Its own binary: test_frame_allocations.cpp replaces malloc and its kin to count the
+# allocations of a frame of the tabletop segmenter and the octree map.
+vistask_add_test(test_frame_allocations
+  SOURCES test_frame_allocations.cpp
+  LIBS vistask::perception vistask::robots)
