@@ -4,9 +4,9 @@
 // cylinders and spheres) is rendered by the simulated Kinect (robots::RgbdSensor, depth
 // noise and missing data on), turned into an organised cloud in the sensor frame k, and
 // segmented by the fast path (perception::TabletopSegmenter) and, with --reference, by
-// PCL's textbook pipeline as well. Each ground-truth object (its label region where the
-// sensor gives depth) is matched
-// to the detected object that overlaps it most (intersection over union); the program
+// the accuracy-tuned reference on PCL (perception::segment_tabletop_pcl) as well. Each
+// ground-truth object (its label region where the sensor gives depth) is matched to the
+// detected object that overlaps it most (intersection over union); the program
 // prints, per object, the overlap, the centroid error against the centroid of the
 // object's visible points and the box size, then the spurious detections, and writes the
 // colour image with the detected objects outlined and numbered, with a legend, in a report
@@ -196,7 +196,7 @@ int main(int argc, char** argv) {
   bool reference = false;
   std::string out, report_dir = "report_06_tabletop_objects";
   app.add_option("--seed", seed, "seed of the random tabletop and of the depth noise");
-  app.add_flag("--reference", reference, "also run PCL's textbook pipeline");
+  app.add_flag("--reference", reference, "also run the accuracy-tuned reference on PCL");
   app.add_option("--report", report_dir, "report folder");
   app.add_option("--out", out, "a copy of the report's image with the detected objects outlined");
   if (const auto rc = examples::parse_command_line(app, argc, argv)) return *rc;
@@ -279,7 +279,7 @@ int main(int argc, char** argv) {
                   "A seeded random tabletop (seed %u) seen by the simulated Kinect, segmented by "
                   "the fast path%s. Each ground-truth object is matched to the detection that "
                   "overlaps it most (IoU); dc is the centroid error against its visible points.",
-                  seed, reference ? " and by PCL's textbook pipeline" : "");
+                  seed, reference ? " and by the accuracy-tuned PCL reference" : "");
     rep->paragraph(text);
     const std::vector<std::string> header{"id",  "shape",   "size [cm]", "pixels",
                                           "IoU", "dc [mm]", "detection"};

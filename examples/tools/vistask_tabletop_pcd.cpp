@@ -8,8 +8,8 @@
 // Frames: everything is in the cloud's frame k (the sensor frame for a recorded cloud).
 // --up is the expected table normal in k, pointing away from the table (default 0,-1,0: a
 // sensor with y down, looking horizontally). The fast path needs an organised cloud;
-// --reference runs PCL's textbook pipeline instead (also used, with a note, for an
-// unorganised file). Lengths in metres.
+// --reference runs the accuracy-tuned reference on PCL (segment_tabletop_pcl) instead
+// (also used, with a note, for an unorganised file). Lengths in metres.
 //
 // Exit code 0 when the segmentation ran (whatever it found: the status is printed), 1 on a
 // bad file (read_pcd's checks and limits: docs/limits.md), 2 on a bad command line or
@@ -70,7 +70,8 @@ int run(int argc, char** argv) {
   app.add_option("--min-points", params.min_cluster_points, "smallest object [points]")
       ->capture_default_str();
   bool reference = false;
-  app.add_flag("--reference", reference, "run PCL's pipeline instead of the fast path");
+  app.add_flag("--reference", reference,
+               "run the accuracy-tuned PCL reference instead of the fast path");
   try {
     app.parse(argc, argv);
   } catch (const CLI::Success& e) {  // --help
