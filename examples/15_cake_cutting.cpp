@@ -41,6 +41,7 @@
 #include <visp3/core/vpImageDraw.h>
 
 #include <vistask/core/error.hpp>
+#include <vistask/report/error_plot.hpp>
 #include <vistask/report/report.hpp>
 
 #include "common/cake_cutting.hpp"
@@ -94,10 +95,7 @@ std::string write_trace_and_plots(const std::string& dir, const examples::CakeRu
      << "'contact force (wrist sensor)', '' every ::1 using 1:8 with lines title "
      << "'commanded |F|', '' every ::1 using 1:($11*2) with lines title 'switching (x2)'\n";
   gp.close();
-  if (std::system("command -v gnuplot >/dev/null 2>&1") != 0) return "gnuplot is not installed";
-  if (std::system(("cd '" + dir + "' && gnuplot plots.gp 2>/dev/null").c_str()) != 0)
-    return "gnuplot failed on plots.gp";
-  return "";
+  return report::run_gnuplot(dir, "plots.gp");
 }
 
 }  // namespace

@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include <vistask/report/error_plot.hpp>
 #include <vistask/report/report.hpp>
 
 #include "common/ball_drawing.hpp"
@@ -26,7 +27,7 @@ inline double degrees(double rad) {
 }
 //! Runs a gnuplot script and links its image in the report, or says why not.
 inline void plot_into(report::Report& rep, const std::string& stem, const std::string& what) {
-  const std::string why = run_gnuplot(rep.dir(), stem + ".gp", stem + ".png");
+  const std::string why = report::run_gnuplot(rep.dir(), stem + ".gp", stem + ".png");
   if (why.empty())
     rep.paragraph("![" + what + "](" + stem + ".png)");
   else

@@ -21,6 +21,7 @@
 #include <vistask/core/error.hpp>
 #include <vistask/interfaces/display/event_script.hpp>
 #include <vistask/interfaces/display/view_image.hpp>
+#include <vistask/report/error_plot.hpp>
 
 #include "common/display_compliant_world.hpp"
 
@@ -220,11 +221,7 @@ inline std::string plot_trace(const std::string& dir, const std::string& csv,
     << "plot '" << csv << "' using 1:3 with lines title 'drawer [m]', '' using 1:4 with lines "
     << "title 'lid [rad]', '' using 1:13 with lines title 'q7 [rad]'\nunset multiplot\n";
   s.close();
-  if (std::system("command -v gnuplot >/dev/null 2>&1") != 0) return "gnuplot is not installed";
-  const std::string cmd = "cd '" + dir + "' && gnuplot '" + gp + "' 2>/dev/null";
-  if (std::system(cmd.c_str()) != 0 || !std::filesystem::exists(dir + "/" + stem + ".png"))
-    return "gnuplot failed on " + gp;
-  return {};
+  return report::run_gnuplot(dir, gp, stem + ".png");
 }
 
 }  // namespace vistask::examples

@@ -17,6 +17,7 @@
 
 #include <visp3/core/vpColor.h>
 
+#include <vistask/report/error_plot.hpp>
 #include <vistask/report/overlay.hpp>
 #include <vistask/report/report.hpp>
 
@@ -30,16 +31,6 @@ inline std::string fixed(double v, int digits) {
   char b[64];
   std::snprintf(b, sizeof b, "%.*f", digits, v);
   return b;
-}
-
-//! Runs gnuplot on dir/script; empty on success, else why not.
-inline std::string run_gnuplot(const std::string& dir, const std::string& script,
-                               const std::string& image) {
-  if (std::system("command -v gnuplot >/dev/null 2>&1") != 0) return "gnuplot is not installed";
-  const std::string cmd = "cd '" + dir + "' && gnuplot '" + script + "' 2>/dev/null";
-  if (std::system(cmd.c_str()) != 0 || !std::filesystem::exists(dir + "/" + image))
-    return "gnuplot failed on " + script;
-  return {};
 }
 
 }  // namespace detail
@@ -207,7 +198,7 @@ inline void write_path_drawing_report(report::Report& rep, const std::vector<Pat
       g << "\n";
     }
     for (const std::string& stem : {line_stem, force_stem}) {
-      const std::string why = detail::run_gnuplot(rep.dir(), stem + ".gp", stem + ".png");
+      const std::string why = report::run_gnuplot(rep.dir(), stem + ".gp", stem + ".png");
       if (why.empty()) {
         // report::Report::image writes a vpImage; the plot is already a file: link it.
         rep.paragraph("![" + stem + "](" + stem + ".png)");

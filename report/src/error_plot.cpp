@@ -31,10 +31,18 @@ std::string gp_quoted(const std::string& s) {
   return out + "'";
 }
 
-// Runs `gnuplot script` in `dir`, its stderr to /dev/null: spawned directly, not through
-// two shells (`command -v`, then `cd && gnuplot`), which cost a fork and an exec each.
-// Empty on success, else why not.
-std::string run_gnuplot(const std::string& dir, const std::string& script) {
+std::string tolerance_text(double v, tasks::Unit u) {
+  char b[64];
+  std::snprintf(b, sizeof b, "%g %s", v, tasks::to_string(u).c_str());
+  return b;
+}
+
+}  // namespace
+
+// Spawned directly, not through two shells (`command -v`, then `cd && gnuplot`), which cost a
+// fork and an exec each.
+std::string run_gnuplot(const std::string& dir, const std::string& script,
+                        const std::string& image) {
   posix_spawn_file_actions_t actions;
   if (posix_spawn_file_actions_init(&actions) != 0) return "gnuplot could not be started";
   std::string why;
@@ -57,16 +65,10 @@ std::string run_gnuplot(const std::string& dir, const std::string& script) {
   while (waitpid(pid, &status, 0) < 0)
     if (errno != EINTR) return "gnuplot failed on " + script;
   if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) return "gnuplot failed on " + script;
+  if (!image.empty() && !std::filesystem::exists(dir + "/" + image))
+    return "gnuplot failed on " + script;
   return "";
 }
-
-std::string tolerance_text(double v, tasks::Unit u) {
-  char b[64];
-  std::snprintf(b, sizeof b, "%g %s", v, tasks::to_string(u).c_str());
-  return b;
-}
-
-}  // namespace
 
 ErrorPlot write_error_plot(const vs::Trace& trace, const StageLog& log, const std::string& dir,
                            const std::string& title, const std::string& stem) {

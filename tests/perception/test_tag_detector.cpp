@@ -155,6 +155,99 @@ TEST(TagDetector, RealImageMatchesTheGroundTruth) {
               vpMath::deg(worst_rad));
 }
 
+// ViSP's rendered benchmark (AprilTag/benchmark/640x480): five 36h11 tags, ids 0-2 of 25 cm
+// and 3-4 of 12.5 cm with their white border (black squares of 20 and 10 cm), 1.6 to 3 m
+// from a 700 px camera, their true poses in cMo_<id>.txt. The library's default detector
+// (decimation 2, its planar pose, refined corners) against the configuration it replaced
+// (decimation 1, ViSP's HOMOGRAPHY_VIRTUAL_VS on the refined corners) and against
+// vpDetectorAprilTag's defaults (no refinement), on the same image.
+TEST(TagDetector, ViSPsBenchmarkRenderIsNoWorseThanBeforeTheFasterDefaults) {
+  const std::string dir = kAprilTagDir + "/benchmark/640x480";
+  const std::string image = dir + "/tag36_11_640x480.png";
+  if (!exists(image)) GTEST_SKIP() << "no ViSP dataset at " << dir;
+  vpImage<unsigned char> I;
+  vpImageIo::read(I, image);
+  const vpCameraParameters cam(700.0, 700.0, 320.0, 240.0);
+  const double size = 0.2;
+  std::map<int, vpHomogeneousMatrix> truth;
+  for (int id = 0; id < 5; ++id) {
+    std::ifstream f(dir + "/cMo_" + std::to_string(id) + ".txt");
+    ASSERT_TRUE(f.good()) << "cMo_" << id;
+    truth[id].load(f);
+  }
+  // Every detector is given 20 cm: the poses of the small tags come out at twice their
+  // distance, with their rotation unchanged.
+  const auto scaled = [](int id, const vpHomogeneousMatrix& cMo) {
+    vpHomogeneousMatrix M = cMo;
+    if (id >= 3)
+      for (unsigned i = 0; i < 3; ++i) M[i][3] *= 0.5;
+    return M;
+  };
+  struct Errors {
+    std::map<int, std::pair<double, double>> by_id;  // [m], [rad]
+    double mean_m{0.0}, mean_rad{0.0};
+    void add(int id, const vpHomogeneousMatrix& cMt, const vpHomogeneousMatrix& truth) {
+      by_id[id] = {translation_error(cMt, truth), rotation_angle(cMt, truth)};
+      mean_m = mean_rad = 0.0;
+      for (const auto& kv : by_id) {
+        mean_m += kv.second.first / double(by_id.size());
+        mean_rad += kv.second.second / double(by_id.size());
+      }
+    }
+  };
+  const auto run = [&](const TagDetectorParams& params) {
+    TagDetector detector(params);
+    const TagResult r = detector.detect(I, cam);
+    Errors e;
+    for (const TagDetection& tag : r.tags)
+      if (truth.count(tag.id)) e.add(tag.id, scaled(tag.id, tag.cMt), truth[tag.id]);
+    return e;
+  };
+  TagDetectorParams defaults;
+  defaults.tag_size = size;
+  TagDetectorParams before = defaults;
+  before.decimation = 1.0;
+  before.pose_method = TagPoseMethod::HomographyVirtualVs;
+  before.roi_tracking = false;
+  const Errors ours = run(defaults), replaced = run(before);
+
+  vpDetectorAprilTag visp(vpDetectorAprilTag::TAG_36h11);
+  std::vector<vpHomogeneousMatrix> visp_poses;
+  ASSERT_TRUE(visp.detect(I, size, cam, visp_poses));
+  Errors raw;
+  for (std::size_t i = 0; i < visp_poses.size(); ++i) {
+    const std::string msg = visp.getMessage(i);  // "36h11 id: N"
+    const int id = std::stoi(msg.substr(msg.rfind(' ') + 1));
+    if (truth.count(id)) raw.add(id, scaled(id, visp_poses[i]), truth[id]);
+  }
+
+  ASSERT_EQ(ours.by_id.size(), 5u);
+  ASSERT_EQ(replaced.by_id.size(), 5u);
+  ASSERT_EQ(raw.by_id.size(), 5u);
+  // ViSP's own bounds for this image (its testAprilTag), per tag.
+  const double bound_m[5] = {0.025, 0.09, 0.05, 0.13, 0.09};
+  const double bound_rad[5] = {0.04, 0.075, 0.07, 0.18, 0.13};
+  for (const auto& [id, e] : ours.by_id) {
+    const auto& b = replaced.by_id.at(id);
+    const auto& v = raw.by_id.at(id);
+    std::printf(
+        "benchmark tag %d: %.2f mm %.3f deg (before: %.2f mm %.3f deg; "
+        "vpDetectorAprilTag: %.2f mm %.3f deg)\n",
+        id, 1e3 * e.first, vpMath::deg(e.second), 1e3 * b.first, vpMath::deg(b.second),
+        1e3 * v.first, vpMath::deg(v.second));
+    EXPECT_LT(e.first, bound_m[id]) << "tag " << id;
+    EXPECT_LT(e.second, bound_rad[id]) << "tag " << id;
+  }
+  std::printf(
+      "benchmark means: %.2f mm %.3f deg (before %.2f mm %.3f deg; "
+      "vpDetectorAprilTag %.2f mm %.3f deg)\n",
+      1e3 * ours.mean_m, vpMath::deg(ours.mean_rad), 1e3 * replaced.mean_m,
+      vpMath::deg(replaced.mean_rad), 1e3 * raw.mean_m, vpMath::deg(raw.mean_rad));
+  // No worse than before, over the five tags, within 5 %.
+  EXPECT_LE(ours.mean_m, 1.05 * replaced.mean_m);
+  EXPECT_LE(ours.mean_rad, 1.05 * replaced.mean_rad);
+}
+
 // ---- no tag, empty image, bad camera ----------------------------------------------------
 
 TEST(TagDetector, NoTagInUniformOrNoiseImages) {

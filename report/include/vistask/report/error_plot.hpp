@@ -29,4 +29,10 @@ struct ErrorPlot {
 ErrorPlot write_error_plot(const vs::Trace& trace, const StageLog& log, const std::string& dir,
                            const std::string& title, const std::string& stem = "error");
 
+//! Runs `gnuplot script` in the folder `dir`, its stderr to /dev/null, spawned directly (no
+//! shell); when `image` is given it must exist in `dir` afterwards. Empty on success, else why
+//! not: "gnuplot is not installed", "gnuplot failed on SCRIPT", "gnuplot could not be started".
+std::string run_gnuplot(const std::string& dir, const std::string& script,
+                        const std::string& image = "");
+
 }  // namespace vistask::report
