@@ -91,21 +91,10 @@ int main(int argc, char** argv) {
     if (!rep) return kExitFailure;
   }
   try {
-    std::vector<PathShape> shapes;
-    for (const std::string& n : path_names)
-      shapes.push_back(n == "line" ? PathShape::Line : PathShape::Sinusoid);
-    std::vector<DrawingConfig> configs;
-    for (const std::string& n : config_names)
-      for (DrawingConfig c : all_configs())
-        if (n == to_string(c)) configs.push_back(c);
+    const std::vector<PathShape> shapes = shapes_named(path_names);
+    const std::vector<DrawingConfig> configs = configs_named(config_names);
 
-    vpHomogeneousMatrix fMt0;
-    {
-      robots::DynamicWorld world;
-      robots::DynamicArm arm(world, robots::barrett_wam_dynamics(), path_drawing_start_q());
-      arm.attach_tool(robots::pen_tool());
-      fMt0 = arm.fMt();
-    }
+    const vpHomogeneousMatrix fMt0 = path_drawing_start_tip();
     std::vector<PathScene> scenes;
     for (PathShape s : shapes) {
       scenes.push_back(make_path_scene(fMt0, s, p));

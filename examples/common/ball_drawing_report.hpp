@@ -113,23 +113,8 @@ inline void write_ball_drawing_report(report::Report& rep, const std::vector<Pat
       "under " +
       fixed(1e3 * error_bound_m, 1) + " mm.");
 
-  {
-    std::ofstream csv(rep.path("trace.csv"));
-    csv << "config,path,time [s],x [m],y [m],z [m],along [m of arc],across [m of arc],"
-           "normal force [N],error [m],pen to -n [rad],operator\n";
-    for (const DrawingResult& r : results) {
-      const PathScene* sc = nullptr;
-      for (const PathScene& s : scenes)
-        if (s.shape == r.shape) sc = &s;
-      for (const DrawingSample& s : r.samples) {
-        const auto ac = sc->on_paper(s.tip_w);
-        csv << to_string(r.config) << ',' << to_string(r.shape) << ',' << s.t << ',' << s.tip_w[0]
-            << ',' << s.tip_w[1] << ',' << s.tip_w[2] << ',' << ac.first << ',' << ac.second << ','
-            << s.force_n << ',' << s.side_m << ',' << s.tilt_rad << ','
-            << interfaces::fixtures::to_string(s.status) << '\n';
-      }
-    }
-  }
+  detail::write_drawing_trace(rep.path("trace.csv"), results, scenes, "along [m of arc]",
+                              "across [m of arc]");
   rep.file("trace.csv",
            "every drawing's samples at " + fixed(p.record_hz, 0) +
                " Hz: configuration, path, time, the pen's tip in w, its arcs along and across "

@@ -185,6 +185,31 @@ inline vpColVector path_drawing_start_q() {
   return vpColVector(std::vector<double>{0.0, 0.5, 0.0, 1.8, 0.0, 0.8, M_PI / 2});
 }
 
+//! The pen's tip fMt at path_drawing_start_q(), from the dynamic WAM's kinematics.
+inline vpHomogeneousMatrix path_drawing_start_tip() {
+  robots::DynamicWorld world;
+  robots::DynamicArm arm(world, robots::barrett_wam_dynamics(), path_drawing_start_q());
+  arm.attach_tool(robots::pen_tool());
+  return arm.fMt();
+}
+
+//! The shapes and configurations named on a command line ("line", "sinusoid"; "uni", "uni-VF",
+//! "bi", "bi-VF"), in their order; unknown names are left out (CLI11 checks them).
+inline std::vector<PathShape> shapes_named(const std::vector<std::string>& names) {
+  std::vector<PathShape> out;
+  for (const std::string& n : names)
+    for (PathShape s : {PathShape::Line, PathShape::Sinusoid})
+      if (n == to_string(s)) out.push_back(s);
+  return out;
+}
+inline std::vector<DrawingConfig> configs_named(const std::vector<std::string>& names) {
+  std::vector<DrawingConfig> out;
+  for (const std::string& n : names)
+    for (DrawingConfig c : all_configs())
+      if (n == to_string(c)) out.push_back(c);
+  return out;
+}
+
 //! The surface drawn on, as draw_path puts it into the world: a plane (the paper) or a
 //! ball, with its outward normal at a point.
 struct DrawingSurface {

@@ -33,6 +33,30 @@ inline std::string fixed(double v, int digits) {
   return b;
 }
 
+//! Every sample of every drawing as CSV into `file`: configuration, path, time, the tip in w,
+//! its coordinates on the surface (scene.on_paper, named `along` and `across`), the normal
+//! force, the distance to the intended curve, the pen's axis to −n̂, the operator's state.
+inline void write_drawing_trace(const std::string& file, const std::vector<DrawingResult>& results,
+                                const std::vector<PathScene>& scenes, const std::string& along,
+                                const std::string& across) {
+  std::ofstream csv(file);
+  csv << "config,path,time [s],x [m],y [m],z [m]," << along << ',' << across
+      << ",normal force [N],error [m],pen to -n [rad],operator\n";
+  for (const DrawingResult& r : results) {
+    const PathScene* sc = nullptr;
+    for (const PathScene& s : scenes)
+      if (s.shape == r.shape) sc = &s;
+    if (sc == nullptr) continue;
+    for (const DrawingSample& s : r.samples) {
+      const auto ac = sc->on_paper(s.tip_w);
+      csv << to_string(r.config) << ',' << to_string(r.shape) << ',' << s.t << ',' << s.tip_w[0]
+          << ',' << s.tip_w[1] << ',' << s.tip_w[2] << ',' << ac.first << ',' << ac.second << ','
+          << s.force_n << ',' << s.side_m << ',' << s.tilt_rad << ','
+          << interfaces::fixtures::to_string(s.status) << '\n';
+    }
+  }
+}
+
 }  // namespace detail
 
 //! The sensor's image of the first scene with every scene's clicks (crosses) and lifted
@@ -126,28 +150,12 @@ inline void write_path_drawing_report(report::Report& rep, const std::vector<Pat
       detail::fixed(1e3 * error_bound_m, 1) + " mm.");
 
   // The trace: every sample of every drawing.
-  {
-    std::ofstream csv(rep.path("trace.csv"));
-    csv << "config,path,time [s],x [m],y [m],z [m],along [m],across [m],normal force [N],"
-           "error [m],operator\n";
-    for (const DrawingResult& r : results) {
-      const PathScene* sc = nullptr;
-      for (const PathScene& s : scenes)
-        if (s.shape == r.shape) sc = &s;
-      for (const DrawingSample& s : r.samples) {
-        const auto ac = sc->on_paper(s.tip_w);
-        csv << to_string(r.config) << ',' << to_string(r.shape) << ',' << s.t << ',' << s.tip_w[0]
-            << ',' << s.tip_w[1] << ',' << s.tip_w[2] << ',' << ac.first << ',' << ac.second << ','
-            << s.force_n << ',' << s.side_m << ',' << interfaces::fixtures::to_string(s.status)
-            << '\n';
-      }
-    }
-  }
+  detail::write_drawing_trace(rep.path("trace.csv"), results, scenes, "along [m]", "across [m]");
   rep.file("trace.csv",
            "every drawing's samples at " + detail::fixed(p.record_hz, 0) +
                " Hz: configuration, path, time, the pen's tip in w, along and across the "
                "path's axis on the paper, the normal force, the tip's distance to the "
-               "intended curve, the operator's state");
+               "intended curve, the pen's axis to the surface's −n̂, the operator's state");
 
   for (const PathScene& sc : scenes) {
     const std::string path = to_string(sc.shape);

@@ -333,13 +333,7 @@ int main(int argc, char** argv) {
   try {
     PathDrawingParams p;
     p.settle_s = kSettle;
-    vpHomogeneousMatrix fMt0;
-    {
-      robots::DynamicWorld world;
-      robots::DynamicArm arm(world, robots::barrett_wam_dynamics(), path_drawing_start_q());
-      arm.attach_tool(robots::pen_tool());
-      fMt0 = arm.fMt();
-    }
+    const vpHomogeneousMatrix fMt0 = path_drawing_start_tip();
     const std::vector<PathShape> shapes{PathShape::Line, PathShape::Sinusoid};
     std::map<PathShape, PathScene> scenes;
     for (PathShape s : shapes) scenes.emplace(s, make_path_scene(fMt0, s, p));

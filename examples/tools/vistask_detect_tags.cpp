@@ -5,7 +5,7 @@
 //
 //   vistask_detect_tags IMAGE --tag-size M [--tag-size-id ID=M ...]
 //                       (--fx F --fy F --cx U --cy V | --camera-xml FILE --camera-name NAME)
-//                       [--family 36h11] [--decimation N] [--pose-method homography-vvs]
+//                       [--family 36h11] [--decimation N] [--pose-method planar]
 //                       [--no-refine] [--matrix]
 //   vistask_detect_tags IMAGE --sample-camera
 //
@@ -110,6 +110,7 @@ int run(int argc, char** argv) {
                                                   {"standard41h12", TagFamily::TagStandard41h12},
                                                   {"standard52h13", TagFamily::TagStandard52h13}};
   const std::map<std::string, TagPoseMethod> methods{
+      {"planar", TagPoseMethod::PlanarGaussNewton},
       {"homography", TagPoseMethod::Homography},
       {"homography-vvs", TagPoseMethod::HomographyVirtualVs},
       {"dementhon-vvs", TagPoseMethod::DementhonVirtualVs},
@@ -136,7 +137,7 @@ int run(int argc, char** argv) {
   app.add_option("--threads", params.threads, "detector threads (1 to 256)")->capture_default_str();
   app.add_option("--pose-method", params.pose_method, "pose estimation method")
       ->transform(CLI::CheckedTransformer(methods, CLI::ignore_case))
-      ->default_str("homography-vvs");
+      ->default_str("planar");
 
   double fx = 0, fy = 0, cx = 0, cy = 0;
   auto* o_fx = app.add_option("--fx", fx, "focal length along u [px] (with --fy --cx --cy)");

@@ -1,10 +1,8 @@
 // TagDetector::detect in steady state: what it allocates, counted through the global
 // operator new (this binary replaces it), beside what vpDetectorAprilTag::detect alone
 // allocates on the same frames. libapriltag's own mallocs (C) are not counted here.
-#include <atomic>
 #include <cstdio>
 #include <cstdlib>
-#include <new>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -16,54 +14,7 @@
 
 #include "tag_render.hpp"
 
-namespace {
-std::atomic<long> g_allocations{0};
-}  // namespace
-
-// GCC flags free() in a replaced operator delete as mismatched with new (a false positive).
-#if defined(__GNUC__) && !defined(__clang__)
-#pragma GCC diagnostic push
-#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
-#endif
-void* operator new(std::size_t size) {
-  ++g_allocations;
-  if (void* p = std::malloc(size == 0 ? 1 : size)) return p;
-  throw std::bad_alloc();
-}
-void* operator new[](std::size_t size) {
-  ++g_allocations;
-  if (void* p = std::malloc(size == 0 ? 1 : size)) return p;
-  throw std::bad_alloc();
-}
-void* operator new(std::size_t size, const std::nothrow_t&) noexcept {
-  ++g_allocations;
-  return std::malloc(size == 0 ? 1 : size);
-}
-void* operator new[](std::size_t size, const std::nothrow_t&) noexcept {
-  ++g_allocations;
-  return std::malloc(size == 0 ? 1 : size);
-}
-void operator delete(void* p, const std::nothrow_t&) noexcept {
-  std::free(p);
-}
-void operator delete[](void* p, const std::nothrow_t&) noexcept {
-  std::free(p);
-}
-void operator delete(void* p) noexcept {
-  std::free(p);
-}
-void operator delete[](void* p) noexcept {
-  std::free(p);
-}
-void operator delete(void* p, std::size_t) noexcept {
-  std::free(p);
-}
-void operator delete[](void* p, std::size_t) noexcept {
-  std::free(p);
-}
-#if defined(__GNUC__) && !defined(__clang__)
-#pragma GCC diagnostic pop
-#endif
+#include "../support/count_allocations.hpp"
 
 using namespace vistask::perception;
 
@@ -102,9 +53,9 @@ TEST(TagDetectorAllocations, SteadyStateAllocatesOnlyWhatViSPsDetectorAllocates)
     long ours = 0;
     std::size_t tags = 0;
     for (const auto& I : frames) {
-      const long before = g_allocations.load();
+      const long before = vistask::test::heap_allocations();
       detector.detect(I, kCam, result);
-      ours += g_allocations.load() - before;
+      ours += vistask::test::heap_allocations() - before;
       tags += result.tags.size();
     }
     EXPECT_EQ(tags, 2 * frames.size());
@@ -116,9 +67,9 @@ TEST(TagDetectorAllocations, SteadyStateAllocatesOnlyWhatViSPsDetectorAllocates)
     for (const auto& I : frames) visp.detect(I);
     long theirs = 0;
     for (const auto& I : frames) {
-      const long before = g_allocations.load();
+      const long before = vistask::test::heap_allocations();
       visp.detect(I);
-      theirs += g_allocations.load() - before;
+      theirs += vistask::test::heap_allocations() - before;
     }
     std::printf(
         "tracking %d: %ld allocations over %zu frames in TagDetector::detect, %ld in "

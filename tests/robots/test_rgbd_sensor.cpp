@@ -1,11 +1,9 @@
 #include <vistask/robots/rgbd/rgbd_sensor.hpp>
 
 #include <algorithm>
-#include <atomic>
 #include <cmath>
 #include <cstdlib>
 #include <limits>
-#include <new>
 #include <string>
 #include <vector>
 
@@ -16,58 +14,9 @@
 #include <vistask/robots/rgbd/rgbd_frame.hpp>
 #include <vistask/robots/scenes/tabletop_scene.hpp>
 
+#include "../support/count_allocations.hpp"
+
 using namespace vistask::robots;
-
-// Counts heap allocations, to check that the per-cycle render reuses its buffers. All the
-// unaligned forms are replaced together, so that every new has its matching delete.
-namespace {
-std::atomic<long> g_allocations{0};
-}  // namespace
-
-// GCC flags free() in a replaced operator delete as mismatched with new (a false positive).
-#if defined(__GNUC__) && !defined(__clang__)
-#pragma GCC diagnostic push
-#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
-#endif
-void* operator new(std::size_t size) {
-  ++g_allocations;
-  if (void* p = std::malloc(size == 0 ? 1 : size)) return p;
-  throw std::bad_alloc();
-}
-void* operator new[](std::size_t size) {
-  ++g_allocations;
-  if (void* p = std::malloc(size == 0 ? 1 : size)) return p;
-  throw std::bad_alloc();
-}
-void* operator new(std::size_t size, const std::nothrow_t&) noexcept {
-  ++g_allocations;
-  return std::malloc(size == 0 ? 1 : size);
-}
-void* operator new[](std::size_t size, const std::nothrow_t&) noexcept {
-  ++g_allocations;
-  return std::malloc(size == 0 ? 1 : size);
-}
-void operator delete(void* p, const std::nothrow_t&) noexcept {
-  std::free(p);
-}
-void operator delete[](void* p, const std::nothrow_t&) noexcept {
-  std::free(p);
-}
-void operator delete(void* p) noexcept {
-  std::free(p);
-}
-void operator delete[](void* p) noexcept {
-  std::free(p);
-}
-void operator delete(void* p, std::size_t) noexcept {
-  std::free(p);
-}
-void operator delete[](void* p, std::size_t) noexcept {
-  std::free(p);
-}
-#if defined(__GNUC__) && !defined(__clang__)
-#pragma GCC diagnostic pop
-#endif
 
 namespace {
 
@@ -810,10 +759,10 @@ TEST(RgbdSensor, RenderingIntoAFrameDoesNotAllocate) {
     RgbdSensor sensor(params);
     RgbdFrame frame;
     sensor.render(t.scene, t.wMk, frame);  // sizes the frame
-    const long before = g_allocations.load();
+    const long before = vistask::test::heap_allocations();
     sensor.render(t.scene, t.wMk, frame);
     sensor.render(t.scene, t.wMk * vpHomogeneousMatrix(0.01, 0, 0, 0, 0.02, 0), frame);
-    const long after = g_allocations.load();
+    const long after = vistask::test::heap_allocations();
     EXPECT_EQ(after - before, 0) << "noise " << noise;
   }
 }

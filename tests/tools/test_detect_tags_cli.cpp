@@ -143,7 +143,7 @@ TEST(DetectTagsTool, MalformedPgmHeaders) {
 
 TEST(DetectTagsTool, ImagesTooSmallForTheDetector) {
   const std::string one = scratch_file("one.pgm", pgm_header(1, 1) + "x");
-  expect_bad_input({one}, {"(1x1) is too small for detection at decimation 1"});
+  expect_bad_input({one}, {"(1x1) is too small for detection at decimation 2"});
   const std::string thin = scratch_file("thin.pgm", pgm_header(640, 2) + std::string(1280, 'x'));
   expect_bad_input({thin}, {"(640x2) is too small"});
   const std::string vga = scratch_file("vga.pgm", pgm_header(640, 480) + std::string(307200, 'x'));

@@ -7,71 +7,21 @@
 #include <vistask/vs/uvs_law.hpp>
 
 #include <algorithm>
-#include <atomic>
 #include <cmath>
 #include <cstdlib>
 #include <limits>
-#include <new>
 #include <random>
 #include <tuple>
 #include <vector>
 
 #include <gtest/gtest.h>
 
+#include "../support/count_allocations.hpp"
 #include "random_matrices.hpp"
 
 using namespace vistask::vs;
 using vistask::vs::test::random_matrix;
 using vistask::vs::test::random_vector;
-
-namespace {
-std::atomic<long> g_allocations{0};
-}  // namespace
-
-// GCC flags free() in a replaced operator delete as mismatched with new (a false positive).
-#if defined(__GNUC__) && !defined(__clang__)
-#pragma GCC diagnostic push
-#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
-#endif
-void* operator new(std::size_t size) {
-  ++g_allocations;
-  if (void* p = std::malloc(size == 0 ? 1 : size)) return p;
-  throw std::bad_alloc();
-}
-void* operator new[](std::size_t size) {
-  ++g_allocations;
-  if (void* p = std::malloc(size == 0 ? 1 : size)) return p;
-  throw std::bad_alloc();
-}
-void* operator new(std::size_t size, const std::nothrow_t&) noexcept {
-  ++g_allocations;
-  return std::malloc(size == 0 ? 1 : size);
-}
-void* operator new[](std::size_t size, const std::nothrow_t&) noexcept {
-  ++g_allocations;
-  return std::malloc(size == 0 ? 1 : size);
-}
-void operator delete(void* p, const std::nothrow_t&) noexcept {
-  std::free(p);
-}
-void operator delete[](void* p, const std::nothrow_t&) noexcept {
-  std::free(p);
-}
-void operator delete(void* p) noexcept {
-  std::free(p);
-}
-void operator delete[](void* p) noexcept {
-  std::free(p);
-}
-void operator delete(void* p, std::size_t) noexcept {
-  std::free(p);
-}
-void operator delete[](void* p, std::size_t) noexcept {
-  std::free(p);
-}
-#if defined(__GNUC__) && !defined(__clang__)
-#pragma GCC diagnostic pop
-#endif
 
 namespace {
 
@@ -292,14 +242,14 @@ TEST(LawReference, TheStepsAllocateNothingInSteadyState) {
   const UvsLaw law;
   UvsResult out;
   law.compute(full, e, 0, out);  // sizes out.qdot
-  const long before = g_allocations.load();
+  const long before = vistask::test::heap_allocations();
   for (int i = 0; i < 10; ++i) {
     law.compute(full, e, 0, out);
     law.compute(ill, e, 0, out);
     law.compute(six, e, 6, out);
     law.compute(no_gap, e, 6, out);
   }
-  EXPECT_EQ(g_allocations.load() - before, 0);
+  EXPECT_EQ(vistask::test::heap_allocations() - before, 0);
 
   vpMatrix J(23, 7, 0.0);
   for (unsigned i = 0; i < 16; ++i)
@@ -310,10 +260,10 @@ TEST(LawReference, TheStepsAllocateNothingInSteadyState) {
   const PriorityLaw priority;
   std::vector<LevelResult> per;
   priority.compute(J, e2, none, levels, out, &per);  // sizes per
-  const long start = g_allocations.load();
+  const long start = vistask::test::heap_allocations();
   for (int i = 0; i < 10; ++i) {
     priority.compute(J, e2, none, levels, out, &per);
     priority.compute(J, e2, none, levels, out);
   }
-  EXPECT_EQ(g_allocations.load() - start, 0);
+  EXPECT_EQ(vistask::test::heap_allocations() - start, 0);
 }
