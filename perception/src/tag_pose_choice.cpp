@@ -223,16 +223,16 @@ int planar_tag_poses(const std::array<vpImagePoint, 4>& corners_px, const vpCame
   };
   // t by least squares on x_i ((R X_i)_z + t_z) = (R X_i)_x + t_x (and y).
   auto translation = [&](const Mat3& R) {
-    Mat3 A = Mat3::Zero();
-    Vec3 b = Vec3::Zero();
+    Mat3 N = Mat3::Zero();
+    Vec3 rhs = Vec3::Zero();
     for (int i = 0; i < 4; ++i) {
       const Vec3 RX = R * c.X[i];
       const double x = c.x[i].x(), y = c.x[i].y();
       const Vec3 ax(1.0, 0.0, -x), ay(0.0, 1.0, -y);
-      A += ax * ax.transpose() + ay * ay.transpose();
-      b += ax * (x * RX.z() - RX.x()) + ay * (y * RX.z() - RX.y());
+      N += ax * ax.transpose() + ay * ay.transpose();
+      rhs += ax * (x * RX.z() - RX.x()) + ay * (y * RX.z() - RX.y());
     }
-    return Vec3(A.ldlt().solve(b));
+    return Vec3(N.ldlt().solve(rhs));
   };
   Mat3 R = rotation(1.0), R2 = rotation(-1.0);
   Vec3 t = translation(R), t2 = translation(R2);

@@ -167,7 +167,9 @@ TEST(PlanarTagPoses, ExactCornersGiveThePoseBack) {
     // The pose is a rigid transformation to the precision of doubles.
     const vpRotationMatrix R = first.cMt.getRotationMatrix();
     EXPECT_LT((vpMatrix(R * R.t()) - vpMatrix(vpRotationMatrix())).frobeniusNorm(), 1e-12) << trial;
-    if (n == 2) EXPECT_GT(rotation_angle(first.cMt, second.cMt), 1e-3) << trial;
+    if (n == 2) {
+      EXPECT_GT(rotation_angle(first.cMt, second.cMt), 1e-3) << trial;
+    }
   }
 }
 
