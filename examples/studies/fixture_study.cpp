@@ -87,49 +87,37 @@ enum class Column { Uni, Bi, UniVF, UniVFThesis, BiVF, Image, UniVFCalib, ImageC
 const std::vector<Column> kColumns{Column::Uni,         Column::Bi,        Column::UniVF,
                                    Column::UniVFThesis, Column::BiVF,      Column::Image,
                                    Column::UniVFCalib,  Column::ImageCalib};
-const char* name(Column c) {
+// Each column's name in the tables and its key on the command line (--only).
+struct ColumnNames {
+  const char* name;
+  const char* key;
+};
+ColumnNames names(Column c) {
   switch (c) {
     case Column::Uni:
-      return "uni";
+      return {"uni", "uni"};
     case Column::Bi:
-      return "bi";
+      return {"bi", "bi"};
     case Column::UniVF:
-      return "uni-VF";
+      return {"uni-VF", "uni-VF"};
     case Column::UniVFThesis:
-      return "uni-VF, thesis law";
+      return {"uni-VF, thesis law", "uni-VF-thesis"};
     case Column::BiVF:
-      return "bi-VF";
+      return {"bi-VF", "bi-VF"};
     case Column::Image:
-      return "image-space fixture";
+      return {"image-space fixture", "image"};
     case Column::UniVFCalib:
-      return "uni-VF, calibration error";
+      return {"uni-VF, calibration error", "uni-VF-calibration"};
     case Column::ImageCalib:
-      return "image-space, calibration error";
+      return {"image-space, calibration error", "image-calibration"};
   }
-  return "?";
+  return {"?", "?"};
 }
-
-// The configuration's key on the command line (--only).
+const char* name(Column c) {
+  return names(c).name;
+}
 const char* key(Column c) {
-  switch (c) {
-    case Column::Uni:
-      return "uni";
-    case Column::Bi:
-      return "bi";
-    case Column::UniVF:
-      return "uni-VF";
-    case Column::UniVFThesis:
-      return "uni-VF-thesis";
-    case Column::BiVF:
-      return "bi-VF";
-    case Column::Image:
-      return "image";
-    case Column::UniVFCalib:
-      return "uni-VF-calibration";
-    case Column::ImageCalib:
-      return "image-calibration";
-  }
-  return "?";
+  return names(c).key;
 }
 
 // One drawing's measures.
