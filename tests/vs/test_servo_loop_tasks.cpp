@@ -6,11 +6,13 @@
 
 #include <cmath>
 #include <limits>
+#include <memory>
 #include <stdexcept>
 
 #include <gtest/gtest.h>
 
 #include <vistask/core/error.hpp>
+#include <vistask/vs/interaction.hpp>
 
 #include "camera_scene.hpp"
 #include "test_robot.hpp"
@@ -389,4 +391,82 @@ TEST(StageLogic, PerStageSettingsOverrideTheLoopsGainAndSource) {
   const vs::StageResult r = loop.run(stage);
   EXPECT_EQ(r.status, ServoStatus::RobotError);
   EXPECT_NE(r.reason.find("asks for the model"), std::string::npos) << r.reason;
+}
+
+namespace {
+
+// A Cartesian row pair of zero error whose Jacobian against the camera's twist is [I₂ 0]:
+// a velocity request (the fixtures' operator command), so exploration sees it never move.
+class StillRows final : public tasks::Primitive {
+ public:
+  std::string name() const override { return "still_rows"; }
+  tasks::Space space() const override { return tasks::Space::Cartesian; }
+  tasks::Unit unit() const override { return tasks::Unit::Metre; }
+  std::size_t rows() const override { return 2; }
+  std::string component_name(std::size_t k) const override { return k == 0 ? "x" : "y"; }
+  tasks::Decidability decidability() const override { return tasks::Decidability::Projective; }
+  std::size_t constrained_dof(std::size_t) const override { return 2; }
+  tasks::EvalResult evaluate(const tasks::EvalContext&, double* e) const override {
+    e[0] = e[1] = 0.0;
+    return {};
+  }
+  tasks::EvalResult twist_jacobian(const tasks::EvalContext&, double* J) const override {
+    for (unsigned k = 0; k < 12; ++k) J[k] = 0.0;
+    J[0] = J[6 + 1] = 1.0;
+    return {};
+  }
+  std::string twist_frame() const override { return "c"; }
+  bool same_as(const Primitive& other) const override {
+    return dynamic_cast<const StillRows*>(&other) != nullptr;
+  }
+};
+
+}  // namespace
+
+TEST(ServoLoopEstimator, BroydenKeepsLearningBesideRowsTheModelFills) {
+  // Two corners of the square (4 image rows, rank 4 of the camera's 6) over a lower level
+  // of Cartesian rows the model fills ([I₂ 0]). Broyden estimates the image rows only: the
+  // model's rows are zero in its estimate and its condition is that of the image rows.
+  // Counting the model's rank there measured σ₁ / σ₆ = σ₁ / 0 and refused every update that
+  // did not happen to improve it, so Ĵ stayed as the exploration left it.
+  CameraFixture f{vpHomogeneousMatrix(0.03, -0.02, 0.04, 0, 0, vpMath::rad(4))};
+  vs::ServoParams p = f.params();
+  p.model.frames = vs::commanded_frame_jacobian("c");
+  p.broyden.min_step = 1e-4;
+  vs::ServoLoop loop(f.robot, f.observe(), p);
+  const std::vector<vpPoint> corners = vs::test::square();
+  tasks::Task image;
+  for (int i : {0, 2})
+    image = image && tasks::point_to_target(
+                         "p" + std::to_string(i),
+                         tasks::Target::fixed(vs::test::project(corners[std::size_t(i)], f.cdMo)));
+  const tasks::Task task = image >> tasks::Task(std::make_shared<const StillRows>());
+  const vs::Stage stage("reach", task, 0.2, 200);
+  int updated = 0, refused = 0;
+  struct Updates final : vs::Observer {
+    const vs::ServoLoop* loop{nullptr};
+    int *updated{nullptr}, *refused{nullptr};
+    void on_step(const vs::StepSummary&) override {
+      const vs::UpdateStatus u = loop->last_update();
+      if (u == vs::UpdateStatus::Updated) ++*updated;
+      if (u == vs::UpdateStatus::RejectedIllConditioned) ++*refused;
+    }
+  };
+  auto counter = std::make_shared<Updates>();
+  counter->loop = &loop;
+  counter->updated = &updated;
+  counter->refused = &refused;
+  loop.add_observer(counter);
+  const vs::StageResult r = loop.run(stage);
+  EXPECT_EQ(r.status, ServoStatus::Converged) << r.reason;
+  EXPECT_GT(updated, 5);
+  EXPECT_EQ(refused, 0);
+  // The model's rows of the estimate are zero; the image rows are not.
+  const vpMatrix& J = loop.jacobian();
+  ASSERT_EQ(J.getRows(), 6u);
+  for (unsigned j = 0; j < J.getCols(); ++j) {
+    EXPECT_EQ(J[4][j], 0.0);
+    EXPECT_EQ(J[5][j], 0.0);
+  }
+  EXPECT_GT(J.getRow(0).frobeniusNorm(), 100.0);  // px per m or rad
 }

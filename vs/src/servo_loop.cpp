@@ -310,11 +310,50 @@ const vpMatrix& ServoLoop::jacobian() const {
 
 namespace {
 
-// The rank of a whole stacked task (every level) on `dof` degrees of freedom.
-std::size_t stacked_rank(const tasks::Task& task, std::size_t cameras, std::size_t dof) {
+// True for the rows whose Jacobian the loop takes from the model (task_jacobian's
+// RowsToFill::Known) when an estimator gives the rest: joint rows, and Cartesian rows when
+// the model knows the frames' twists.
+bool model_fills(const tasks::Primitive& p, const ModelJacobian& model) {
+  return p.space() == tasks::Space::Joint ||
+         (p.space() == tasks::Space::Cartesian && static_cast<bool>(model.frames));
+}
+
+// The rank of the rows an estimator estimates, over every level, on `dof` degrees of
+// freedom: the task's rank without the terms the model fills. Those rows are zero in the
+// estimate (zero_model_rows), so its condition is that of the estimated rows alone:
+// counting the model's rows there would measure sigma_1 / 0 and refuse every update that
+// does not happen to improve it, and mix their units (m, rad) with the pixels.
+std::size_t estimated_rank(const tasks::Task& task, std::size_t cameras, std::size_t dof,
+                           const ModelJacobian& model) {
   std::size_t r = 0;
-  for (std::size_t l = 0; l < task.level_count(); ++l) r += task.rank(l, cameras, dof);
+  for (std::size_t l = 0; l < task.level_count(); ++l) {
+    tasks::Task estimated;
+    for (const tasks::Term& term : task.level(l)) {
+      if (model_fills(*term.primitive, model)) continue;
+      const tasks::Task t = tasks::Task(term.primitive, term.weight).only(term.dofs);
+      estimated = estimated.empty() ? t : (estimated && t);
+    }
+    if (!estimated.empty()) r += estimated.rank(0, cameras, dof);
+  }
   return std::min(r, dof);
+}
+
+// Sets to zero the rows of `task` the model fills, in a matrix of its rows (a Jacobian,
+// or an error change as one column): the estimator then leaves them at zero (Broyden's
+// residual there is 0 - 0 dq) and the loop fills them from the model each step.
+void zero_model_rows(const tasks::Task& task, std::size_t cameras, const ModelJacobian& model,
+                     vpArray2D<double>& M) {
+  const std::vector<tasks::RowInfo> rows = task.row_info(cameras);
+  for (std::size_t i = 0; i < rows.size() && i < M.getRows(); ++i)
+    if (model_fills(*task.level(rows[i].level).at(rows[i].term).primitive, model))
+      for (unsigned j = 0; j < M.getCols(); ++j) M[static_cast<unsigned>(i)][j] = 0.0;
+}
+
+bool has_model_rows(const tasks::Task& task, const ModelJacobian& model) {
+  for (std::size_t l = 0; l < task.level_count(); ++l)
+    for (const tasks::Term& term : task.level(l))
+      if (model_fills(*term.primitive, model)) return true;
+  return false;
 }
 
 }  // namespace
@@ -328,7 +367,9 @@ ExplorationStatus ServoLoop::initialise(const tasks::Task& task) {
   state_.exploration_reason = r.reason;
   state_.exploration_cause = r.cause;
   if (r.status == ExplorationStatus::Ok) {
-    est->reset(r.J, stacked_rank(task, r.cameras, r.J.getCols()));  // explore checks it finite
+    vpMatrix J = r.J;  // explore checks it finite
+    zero_model_rows(task, r.cameras, params_.model, J);
+    est->reset(J, estimated_rank(task, r.cameras, J.getCols(), params_.model));
     (est == &broyden_ ? broyden_layout_ : windowed_layout_) = row_layout(task, r.cameras);
   }
   return r.status;
@@ -475,6 +516,8 @@ ServoStatus ServoLoop::estimate(const tasks::Task& task, JacobianEstimator& est,
     detail::map(de) = detail::map(st.e) - detail::map(st.e_prev);
     if (params_.dynamic_update && st.target_motion.size() == st.e.size())
       detail::map(de) -= detail::map(st.target_motion);
+    if (has_model_rows(task, params_.model))
+      zero_model_rows(task, st.views.camera_count(), params_.model, de);
     st.update = est.update(dq, de);
   }
   // After a step too small to update from, the secant keeps its start: the next update
