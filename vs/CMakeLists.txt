@@ -5,6 +5,7 @@ vistask_add_module(vs
     src/broyden.cpp
     src/command.cpp
     src/exploration.cpp
+    src/feature_broyden.cpp
     src/interaction.cpp
     src/jacobian_estimator.cpp
     src/plant.cpp

@@ -294,7 +294,7 @@ inline ImageDrawing draw_with_image_fixture(
   fx::ImageFixture& fixture = *b.fixture;
   vs::ServoLoop loop(pw.robot, pw.observe(),
                      fixture.servo_params(pw.arm.wrench_sensor(pw.arm.tool().eMt)));
-  const vs::ExplorationStatus explored = loop.initialise(fixture.task());
+  const vs::ExplorationStatus explored = fixture.prepare(loop);
   if (explored != vs::ExplorationStatus::Ok) {
     d.reason = "the exploration failed";
     d.built = false;
