@@ -200,7 +200,8 @@ inline PathScene make_ball_scene(const vpHomogeneousMatrix& fMt0, PathShape shap
                   " m along it is behind the sensor");
     s.clicks.emplace_back(std::round(ip.get_i()), std::round(ip.get_j()));
   }
-  s.path = fx::clicked_path(s.clicks, view.cloud, view.normals, s.wMk);
+  s.path =
+      fx::check_reach(fx::clicked_path(s.clicks, view.cloud, view.normals, s.wMk), wam_pen_reach());
   if (!s.path.ok())
     throw Error("make_ball_scene: the clicked " + std::string(to_string(shape)) +
                 " was not lifted: " + s.path.reason);

@@ -20,6 +20,7 @@
 #include <cmath>
 #include <cstdint>
 #include <limits>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -41,6 +42,8 @@
 #include <vistask/interfaces/fixtures/operator_model.hpp>
 #include <vistask/perception/cloud.hpp>
 #include <vistask/perception/normals.hpp>
+#include <vistask/robots/arms/arm_models.hpp>
+#include <vistask/robots/arms/kinematics.hpp>
 #include <vistask/robots/dynamics/dynamic_arm.hpp>
 #include <vistask/robots/dynamics/dynamic_world.hpp>
 #include <vistask/robots/dynamics/joint_control.hpp>
@@ -191,6 +194,57 @@ inline vpHomogeneousMatrix path_drawing_start_tip() {
   robots::DynamicArm arm(world, robots::barrett_wam_dynamics(), path_drawing_start_q());
   arm.attach_tool(robots::pen_tool());
   return arm.fMt();
+}
+
+//! The WAM with the pen can take the tool pose wMt (w the WAM's base frame), up to its roll
+//! about the pen's axis, which the fixture leaves free (orientation gains diag(7, 7, 0),
+//! Table 6.1), and with the axis within `max_tilt_rad` of z_t, which its orientation spring
+//! yields (example 14 drew the ball's far end with the pen up to 4.6° off the normal, the
+//! wrist on its limit). Its inverse kinematics on the DH model (robots::solve_ik, within
+//! the joint limits): the axis z_t, then tilted by half and all of max_tilt_rad in eight
+//! directions; for each, the roll of the last pose taken, the pose's own and rolls 30°
+//! apart; each from the last solution (so that a path checked in drawing order is taken by
+//! continuous joints) and then from q_seed (the damped Gauss-Newton steps can stall from a
+//! seed near the joint limits). For fixtures::check_reach.
+inline interfaces::fixtures::ToolPoseReachable wam_pen_reach(
+    vpColVector q_seed = path_drawing_start_q(), double max_tilt_rad = 10.0 * M_PI / 180.0) {
+  struct State {
+    robots::DhKinematics arm = robots::barrett_wam();
+    vpColVector seed, q;
+    double roll{0.0};
+  };
+  auto st = std::make_shared<State>();
+  st->seed = q_seed;
+  st->q = std::move(q_seed);
+  const vpHomogeneousMatrix tMe = robots::pen_tool().eMt.inverse();
+  std::vector<vpHomogeneousMatrix> tilts{vpHomogeneousMatrix()};
+  for (double tilt : {0.5 * max_tilt_rad, max_tilt_rad})
+    for (int k = 0; k < 8; ++k) {
+      const double a = k * M_PI / 4.0;
+      tilts.emplace_back(0.0, 0.0, 0.0, tilt * std::cos(a), tilt * std::sin(a), 0.0);
+    }
+  // From a seed on the path (the last pose's solution) the steps converge in a few tens
+  // of iterations; a candidate that has not converged by then is left for the next.
+  constexpr unsigned kIterations = 60;
+  return [st, tMe, tilts](const vpHomogeneousMatrix& wMt) {
+    std::vector<double> rolls{st->roll, 0.0};
+    for (int k = 1; k <= 6; ++k) {
+      rolls.push_back(k * M_PI / 6.0);
+      if (k < 6) rolls.push_back(-k * M_PI / 6.0);
+    }
+    for (const vpHomogeneousMatrix& tilt : tilts)
+      for (const vpColVector* seed : {&st->q, &st->seed})
+        for (double roll : rolls) {
+          const vpHomogeneousMatrix turn(0.0, 0.0, 0.0, 0.0, 0.0, roll);
+          const std::optional<vpColVector> q =
+              robots::solve_ik(st->arm, wMt * tilt * turn * tMe, *seed, kIterations);
+          if (!q) continue;
+          st->q = *q;
+          st->roll = roll;
+          return true;
+        }
+    return false;
+  };
 }
 
 //! The shapes and configurations named on a command line ("line", "sinusoid"; "uni", "uni-VF",
@@ -364,7 +418,8 @@ inline PathScene make_path_scene(const vpHomogeneousMatrix& fMt, PathShape shape
                   " m along it is behind the sensor");
     s.clicks.emplace_back(std::round(ip.get_i()), std::round(ip.get_j()));
   }
-  s.path = interfaces::fixtures::clicked_path(s.clicks, cloud, normals, s.wMk);
+  s.path = interfaces::fixtures::check_reach(
+      interfaces::fixtures::clicked_path(s.clicks, cloud, normals, s.wMk), wam_pen_reach());
   if (!s.path.ok())
     throw Error("make_path_scene: the clicked " + std::string(to_string(shape)) +
                 " was not lifted: " + s.path.reason);

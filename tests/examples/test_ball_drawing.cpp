@@ -5,6 +5,8 @@
 // touches the ball and nothing else.
 
 #include <cmath>
+#include <cstdio>
+#include <string>
 
 #include <gtest/gtest.h>
 
@@ -123,4 +125,34 @@ TEST(BallDrawing, BadParametersAreNamed) {
 }
 
 }  // namespace
+
+TEST(BallDrawing, APathLeavingTheWamsReachIsRefusedNamingTheFirstPointOutOfIt) {
+  // Example 13's sinusoid made 0.6 m long, away from the base: the WAM's inverse
+  // kinematics (wam_pen_reach, from the pen's start) takes its first poses and not its far
+  // end. The sensor is moved back to see it all (2 m, a 300 px focal length).
+  PathDrawingParams p;
+  p.length_m = 0.6;
+  p.sensor_distance_m = 2.0;
+  p.focal_px = 300.0;
+  try {
+    make_path_scene(pen_start(), PathShape::Sinusoid, p);
+    ADD_FAILURE() << "a path out of reach was taken";
+  } catch (const Error& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("out of the arm's reach: sample "), std::string::npos) << what;
+    EXPECT_NE(what.find("m along the path at ("), std::string::npos) << what;
+    std::printf("%s\n", what.c_str());
+  }
+  // Example 13's path checked directly: each pose an IK solution of the WAM's, and a pose
+  // a metre further not.
+  p.length_m = 0.06;
+  const PathScene near = make_path_scene(pen_start(), PathShape::Line, p);
+  ASSERT_TRUE(near.path.ok()) << near.path.reason;
+  const auto reach = wam_pen_reach();
+  for (const auto& sample : near.path.samples)
+    EXPECT_TRUE(reach(vpHomogeneousMatrix(sample.p_w, sample.wRt)));
+  EXPECT_FALSE(reach(vpHomogeneousMatrix(near.path.samples.back().p_w + near.axis_w * 1.0,
+                                         near.path.samples.back().wRt)));
+}
+
 }  // namespace vistask::examples
