@@ -13,6 +13,7 @@
 #include <visp3/robot/vpSimulatorCamera.h>
 
 #include <vistask/tasks/task.hpp>
+#include <vistask/vs/servo_loop.hpp>
 
 namespace vistask::vs::test {
 
@@ -49,5 +50,30 @@ inline tasks::Task square_task(const vpHomogeneousMatrix& cdMo) {
                                           tasks::Target::fixed(project(points[i], cdMo)));
   return task;
 }
+
+//! ViSP's free camera 4 cm (and `offset`'s turn) off the desired view cdMo of the square,
+//! commanded by twists, with the servo tests' exploration step and Broyden alpha.
+struct CameraFixture {
+  vpHomogeneousMatrix cdMo = vpHomogeneousMatrix(0.0, 0.0, 0.75, 0.0, 0.0, 0.0);
+  vpSimulatorCamera robot;
+  CameraFixture(const vpHomogeneousMatrix& offset = vpHomogeneousMatrix(0.03, -0.02, 0.04, 0, 0,
+                                                                        0)) {
+    robot.setSamplingTime(0.04);
+    robot.setPosition((offset * cdMo).inverse());  // wMc, object at the world origin
+  }
+  vs::Observe observe() {
+    return [this](tasks::Views& views) {
+      observe_square(robot, views);
+      return true;
+    };
+  }
+  vs::ServoParams params() const {
+    vs::ServoParams p;
+    p.mode = vs::CommandMode::CameraTwist;
+    p.exploration.step = 0.005;
+    p.broyden.alpha = 0.5;
+    return p;
+  }
+};
 
 }  // namespace vistask::vs::test

@@ -23,27 +23,11 @@ namespace {
 
 const std::vector<std::string> kCorners{"p0", "p1", "p2", "p3"};
 
-// ViSP's free camera 5 cm and 4° off the view of the square from 0.75 m.
-struct Scene {
-  vpHomogeneousMatrix cdMo = vpHomogeneousMatrix(0.0, 0.0, 0.75, 0.0, 0.0, 0.0);
-  vpSimulatorCamera robot;
-  Scene() {
-    robot.setSamplingTime(0.04);
-    const vpHomogeneousMatrix offset(0.03, -0.02, 0.04, 0.0, 0.0, vpMath::rad(4.0));
-    robot.setPosition((offset * cdMo).inverse());
-  }
-  vs::Observe observe() {
-    return [this](tasks::Views& views) {
-      vs::test::observe_square(robot, views);
-      return true;
-    };
-  }
-  vs::ServoParams params() const {
-    vs::ServoParams p;
-    p.mode = vs::CommandMode::CameraTwist;
-    p.exploration.step = 0.005;
-    return p;
-  }
+// ViSP's free camera off the view of the square from 0.75 m, also turned 4° about its axis.
+struct Scene : vs::test::CameraFixture {
+  Scene()
+      : vs::test::CameraFixture(
+            vpHomogeneousMatrix(0.03, -0.02, 0.04, 0.0, 0.0, vpMath::rad(4.0))) {}
   // The features' motion from ViSP's interaction matrix of a point at the current pose.
   vs::FeatureMotion analytic() {
     return vs::eye_in_hand_points({vs::test::kCam}, [this](std::size_t, const std::string& f) {

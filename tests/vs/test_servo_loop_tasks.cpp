@@ -20,34 +20,11 @@
 using namespace vistask;
 using vistask::vs::ServoStatus;
 using vistask::vs::test::ArmFixture;
+using vistask::vs::test::CameraFixture;
 using vistask::vs::test::IntegratingArm;
 using vistask::vs::test::vec;
 
 namespace {
-
-// A free camera 4 cm and a few degrees off the desired view of the square.
-struct CameraFixture {
-  vpHomogeneousMatrix cdMo = vpHomogeneousMatrix(0.0, 0.0, 0.75, 0.0, 0.0, 0.0);
-  vpSimulatorCamera robot;
-  CameraFixture(const vpHomogeneousMatrix& offset = vpHomogeneousMatrix(0.03, -0.02, 0.04, 0, 0,
-                                                                        0)) {
-    robot.setSamplingTime(0.04);
-    robot.setPosition((offset * cdMo).inverse());  // wMc, object at the world origin
-  }
-  vs::Observe observe() {
-    return [this](tasks::Views& views) {
-      vs::test::observe_square(robot, views);
-      return true;
-    };
-  }
-  vs::ServoParams params() const {
-    vs::ServoParams p;
-    p.mode = vs::CommandMode::CameraTwist;
-    p.exploration.step = 0.005;
-    p.broyden.alpha = 0.5;
-    return p;
-  }
-};
 
 // Counts what an observer is shown.
 struct Counter final : vs::Observer {
