@@ -299,10 +299,11 @@ endif()
 # draw the line and the sinusoid in every configuration; its command line is
 # test_programs_cli's. It checks the acceptance bounds of issue 15 that the study meets
 # (uni-VF within 1 mm on the line and 2 mm on the sinusoid, no loss of contact, SPARC on the
-# sinusoid at least bi-VF's, every drawing completed); docs/fixtures.md "The study" says
-# which it does not.
+# sinusoid at least bi-VF's, the image-space fixture's error under the rig's calibration
+# error within 1.5x of its error without on both paths, every drawing completed);
+# docs/fixtures.md "The study" says which it does not.
 if(TARGET fixture_study)
   add_test(NAME fixture_study_two_operators COMMAND fixture_study --operators 2)
   set_tests_properties(fixture_study_two_operators PROPERTIES TIMEOUT 300
-    PASS_REGULAR_EXPRESSION "\\| line mean error \\(mm\\) \\| [0-9.]+ ± [0-9.]+ \\| 13\\.78 \\|.*- uni-VF line mean error [0-9.]+ mm [^\n]*goal <= 1 mm: met\n- uni-VF path mean error [0-9.]+ mm [^\n]*goal <= 2 mm: met\n- uni-VF losses of contact 0 on both paths, goal 0: met\n[^\n]*\n- uni-VF path SPARC [^\n]*: met\n.*- every drawing of uni, bi, uni-VF, bi-VF and the image-space fixture completed: met\n")
+    PASS_REGULAR_EXPRESSION "\\| line mean error \\(mm\\) \\| [0-9.]+ ± [0-9.]+ \\| 13\\.78 \\|.*- uni-VF line mean error [0-9.]+ mm [^\n]*goal <= 1 mm: met\n- uni-VF path mean error [0-9.]+ mm [^\n]*goal <= 2 mm: met\n- uni-VF losses of contact 0 on both paths, goal 0: met\n[^\n]*\n- uni-VF path SPARC [^\n]*: met\n- image-space fixture line error [^\n]*goal within 1\\.5x: met\n- image-space fixture path error [^\n]*goal within 1\\.5x: met\n- every drawing of uni, bi, uni-VF, bi-VF and the image-space fixture completed: met\n")
 endif()
