@@ -226,23 +226,28 @@ inline interfaces::fixtures::ToolPoseReachable wam_pen_reach(
   // From a seed on the path (the last pose's solution) the steps converge in a few tens
   // of iterations; a candidate that has not converged by then is left for the next.
   constexpr unsigned kIterations = 60;
-  return [st, tMe, tilts](const vpHomogeneousMatrix& wMt) {
-    std::vector<double> rolls{st->roll, 0.0};
-    for (int k = 1; k <= 6; ++k) {
-      rolls.push_back(k * M_PI / 6.0);
-      if (k < 6) rolls.push_back(-k * M_PI / 6.0);
-    }
+  std::vector<double> turns{0.0};  // the pose's own roll, then 30° apart
+  for (int k = 1; k <= 6; ++k) {
+    turns.push_back(k * M_PI / 6.0);
+    if (k < 6) turns.push_back(-k * M_PI / 6.0);
+  }
+  return [st, tMe, tilts, turns](const vpHomogeneousMatrix& wMt) {
+    const auto take = [&](const vpHomogeneousMatrix& tilt, const vpColVector& seed, double roll) {
+      const vpHomogeneousMatrix turn(0.0, 0.0, 0.0, 0.0, 0.0, roll);
+      const std::optional<vpColVector> q =
+          robots::solve_ik(st->arm, wMt * tilt * turn * tMe, seed, kIterations);
+      if (!q) return false;
+      st->q = *q;
+      st->roll = roll;
+      return true;
+    };
     for (const vpHomogeneousMatrix& tilt : tilts)
-      for (const vpColVector* seed : {&st->q, &st->seed})
-        for (double roll : rolls) {
-          const vpHomogeneousMatrix turn(0.0, 0.0, 0.0, 0.0, 0.0, roll);
-          const std::optional<vpColVector> q =
-              robots::solve_ik(st->arm, wMt * tilt * turn * tMe, *seed, kIterations);
-          if (!q) continue;
-          st->q = *q;
-          st->roll = roll;
-          return true;
-        }
+      for (const vpColVector* seed : {&st->q, &st->seed}) {
+        const vpColVector from = *seed;  // take() moves st->q
+        if (take(tilt, from, st->roll)) return true;
+        for (double roll : turns)
+          if (take(tilt, from, roll)) return true;
+      }
     return false;
   };
 }

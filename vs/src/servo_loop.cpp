@@ -340,20 +340,22 @@ std::size_t estimated_rank(const tasks::Task& task, std::size_t cameras, std::si
 
 // Sets to zero the rows of `task` the model fills, in a matrix of its rows (a Jacobian,
 // or an error change as one column): the estimator then leaves them at zero (Broyden's
-// residual there is 0 - 0 dq) and the loop fills them from the model each step.
+// residual there is 0 - 0 dq) and the loop fills them from the model each step. The rows
+// are walked term by term in evaluate()'s order (an image term's rows once per camera),
+// without a list: it runs every step.
 void zero_model_rows(const tasks::Task& task, std::size_t cameras, const ModelJacobian& model,
                      vpArray2D<double>& M) {
-  const std::vector<tasks::RowInfo> rows = task.row_info(cameras);
-  for (std::size_t i = 0; i < rows.size() && i < M.getRows(); ++i)
-    if (model_fills(*task.level(rows[i].level).at(rows[i].term).primitive, model))
-      for (unsigned j = 0; j < M.getCols(); ++j) M[static_cast<unsigned>(i)][j] = 0.0;
-}
-
-bool has_model_rows(const tasks::Task& task, const ModelJacobian& model) {
+  unsigned row = 0;
   for (std::size_t l = 0; l < task.level_count(); ++l)
-    for (const tasks::Term& term : task.level(l))
-      if (model_fills(*term.primitive, model)) return true;
-  return false;
+    for (const tasks::Term& term : task.level(l)) {
+      const tasks::Primitive& p = *term.primitive;
+      const unsigned n = static_cast<unsigned>(
+          p.rows() * (p.space() == tasks::Space::Image ? cameras : std::size_t{1}));
+      if (model_fills(p, model))
+        for (unsigned i = row; i < row + n && i < M.getRows(); ++i)
+          for (unsigned j = 0; j < M.getCols(); ++j) M[i][j] = 0.0;
+      row += n;
+    }
 }
 
 }  // namespace
@@ -516,8 +518,7 @@ ServoStatus ServoLoop::estimate(const tasks::Task& task, JacobianEstimator& est,
     detail::map(de) = detail::map(st.e) - detail::map(st.e_prev);
     if (params_.dynamic_update && st.target_motion.size() == st.e.size())
       detail::map(de) -= detail::map(st.target_motion);
-    if (has_model_rows(task, params_.model))
-      zero_model_rows(task, st.views.camera_count(), params_.model, de);
+    zero_model_rows(task, st.views.camera_count(), params_.model, de);
     st.update = est.update(dq, de);
   }
   // After a step too small to update from, the secant keeps its start: the next update
