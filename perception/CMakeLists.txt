@@ -28,3 +28,9 @@ vistask_add_module(perception
 target_include_directories(vistask_perception SYSTEM PRIVATE ${PCL_INCLUDE_DIRS} ${OCTOMAP_INCLUDE_DIRS})
 target_compile_definitions(vistask_perception PRIVATE ${PCL_DEFINITIONS})
 target_link_libraries(vistask_perception PRIVATE Eigen3::Eigen)
+# The tabletop fast path's per-pixel passes are written branch-free for the vectoriser,
+# which does not turn comparisons into masks while they may raise floating-point
+# exceptions. vistask never traps on them; the results are the same (not -ffast-math).
+if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
+  set_source_files_properties(src/tabletop_fast.cpp PROPERTIES COMPILE_OPTIONS -fno-trapping-math)
+endif()

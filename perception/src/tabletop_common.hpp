@@ -22,11 +22,51 @@ struct Plane {
   double d{0.0};
 };
 
+//! The fast path's per-pixel classes in its label image (component labels are >= 0).
+constexpr std::int32_t kNotCandidate = -2;
+constexpr std::int32_t kUnlabelled = -1;  //!< a candidate, not yet given a component
+constexpr std::int32_t kLow = -3;         //!< between base_height and min_height
+
+//! The constants of the fast path's height pass: the plane (n, d), the coordinate limit
+//! (kMaxTabletopCoordinate), the classes' heights, the inlier threshold, and the row v.
+struct HeightPass {
+  float n[3], d, lim, hbase, hmin, hmax, thr;
+  std::int32_t v;
+};
+
+//! A row's points with depth out of range, its plane inliers, and its first and last
+//! inlier (w and -1 without any).
+struct RowCounts {
+  std::int32_t out, inliers, first, last;
+};
+
+//! Which build of height_row runs: the best the processor has, or the x86-64 (or other
+//! architecture's) baseline.
+enum class RowIsa { Best, Baseline };
+
+// The height pass is bound by its many masks and selects: on x86-64 it is built twice, for
+// the baseline and for AVX2 (three-operand, eight lanes), and run as the processor allows.
+#if defined(__GNUC__) && defined(__x86_64__)
+#define VISTASK_HEIGHT_ROW_AVX2 1
+#else
+#define VISTASK_HEIGHT_ROW_AVX2 0
+#endif
+
+//! One row of the fast path's height pass over w points: each pixel's class in `label`
+//! (kUnlabelled for a candidate, kLow or kNotCandidate) and its candidate flag (1 or 0),
+//! and each column's first and last inlier row updated with row k.v. Branch-free, with
+//! selects as bit masks, so that it vectorises. Both builds give the same results.
+RowCounts height_row(const CloudPoint* row, std::int32_t w, const HeightPass& k,
+                     std::int32_t* label, std::uint8_t* is_candidate, std::int32_t* col_first,
+                     std::int32_t* col_last, RowIsa isa = RowIsa::Best);
+//! Whether height_row's AVX2 build runs here.
+bool height_row_has_avx2();
+
 //! Whether a point with depth can be segmented: every coordinate finite and within
 //! kMaxTabletopCoordinate.
 inline bool in_range(const CloudPoint& p) {
   const float m = static_cast<float>(kMaxTabletopCoordinate);
-  return std::abs(p.x) <= m && std::abs(p.y) <= m && std::abs(p.z) <= m;  // false for NaN
+  return (std::abs(p.x) <= m) & (std::abs(p.y) <= m) & (std::abs(p.z) <= m);  // NaN: false
 }
 
 //! The number of points with depth (CloudPoint::valid) that are not in_range.

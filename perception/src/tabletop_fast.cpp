@@ -9,6 +9,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <limits>
 
 #include <Eigen/Eigenvalues>
@@ -19,11 +20,92 @@
 
 namespace vistask::perception {
 
+namespace detail {
+
 namespace {
 
-constexpr std::int32_t kNotCandidate = -2;
-constexpr std::int32_t kUnlabelled = -1;
-constexpr std::int32_t kLow = -3;  //!< between base_height and min_height
+// The body of height_row, inlined into each build of it.
+#if defined(__GNUC__)
+__attribute__((always_inline))
+#endif
+inline RowCounts
+height_row_body(const CloudPoint* __restrict row, std::int32_t w, const HeightPass& k,
+                std::int32_t* __restrict label, std::uint8_t* __restrict is_candidate,
+                std::int32_t* __restrict col_first, std::int32_t* __restrict col_last) {
+  const float finite = std::numeric_limits<float>::max();
+  const float nx = k.n[0], ny = k.n[1], nz = k.n[2], d = k.d, lim = k.lim;
+  const float hbase = k.hbase, hmin = k.hmin, hmax = k.hmax, thr = k.thr;
+  const std::int32_t vi = k.v;
+  std::int32_t out = 0, inliers = 0, first = w, last = -1;
+  for (std::int32_t u = 0; u < w; ++u) {
+    const CloudPoint& p = row[u];
+    const float ax = std::abs(p.x), ay = std::abs(p.y), az = std::abs(p.z);
+    const bool in = (ax <= lim) & (ay <= lim) & (az <= lim);  // false for NaN
+    out += (az <= finite) & !in;                              // with depth, out of range
+    const float h = nx * p.x + ny * p.y + nz * p.z + d;
+    const bool low = in & (h >= hbase) & (h < hmin);
+    const bool candidate = in & (h >= hmin) & (h <= hmax);
+    const bool inlier = in & (std::abs(h) <= thr);
+    label[u] = candidate ? kUnlabelled : low ? kLow : kNotCandidate;
+    is_candidate[u] = candidate;
+    const std::int32_t m = -static_cast<std::int32_t>(inlier);  // all ones for an inlier
+    inliers -= m;
+    first = std::min(first, (u & m) | (w & ~m));
+    last = std::max(last, u | ~m);
+    const std::int32_t cf = col_first[u], cl = col_last[u];
+    col_first[u] = cf ^ ((cf ^ vi) & m & -static_cast<std::int32_t>(cf < 0));
+    col_last[u] = cl ^ ((cl ^ vi) & m);
+  }
+  return {out, inliers, first, last};
+}
+
+RowCounts height_row_baseline(const CloudPoint* row, std::int32_t w, const HeightPass& k,
+                              std::int32_t* label, std::uint8_t* is_candidate,
+                              std::int32_t* col_first, std::int32_t* col_last) {
+  return height_row_body(row, w, k, label, is_candidate, col_first, col_last);
+}
+
+#if VISTASK_HEIGHT_ROW_AVX2
+__attribute__((target("avx2"))) RowCounts height_row_avx2(const CloudPoint* row, std::int32_t w,
+                                                          const HeightPass& k, std::int32_t* label,
+                                                          std::uint8_t* is_candidate,
+                                                          std::int32_t* col_first,
+                                                          std::int32_t* col_last) {
+  return height_row_body(row, w, k, label, is_candidate, col_first, col_last);
+}
+
+const bool kHasAvx2 = __builtin_cpu_supports("avx2");
+#endif
+
+}  // namespace
+
+RowCounts height_row(const CloudPoint* row, std::int32_t w, const HeightPass& k,
+                     std::int32_t* label, std::uint8_t* is_candidate, std::int32_t* col_first,
+                     std::int32_t* col_last, RowIsa isa) {
+#if VISTASK_HEIGHT_ROW_AVX2
+  if (isa == RowIsa::Best && kHasAvx2)
+    return height_row_avx2(row, w, k, label, is_candidate, col_first, col_last);
+#else
+  (void)isa;
+#endif
+  return height_row_baseline(row, w, k, label, is_candidate, col_first, col_last);
+}
+
+bool height_row_has_avx2() {
+#if VISTASK_HEIGHT_ROW_AVX2
+  return kHasAvx2;
+#else
+  return false;
+#endif
+}
+
+}  // namespace detail
+
+namespace {
+
+using detail::kLow;
+using detail::kNotCandidate;
+using detail::kUnlabelled;
 
 // Breadth-first growth on the grid from queue[head, tail): every 8-neighbour of a queued
 // pixel whose label is `from` and whose point is within sqrt(tol2) of it takes that
@@ -53,6 +135,7 @@ std::size_t grow(const OrganisedCloud& cloud, std::vector<std::int32_t>& compone
 }
 
 using Point2 = std::array<float, 2>;
+using Point3 = std::array<float, 3>;
 
 float cross(const Point2& o, const Point2& a, float x, float y) {
   return (a[0] - o[0]) * (y - o[1]) - (a[1] - o[1]) * (x - o[0]);
@@ -173,25 +256,30 @@ void take_sized(std::vector<T>& v, std::size_t n, std::vector<std::vector<T>>& k
 
 //! Least-squares plane of the points within threshold of `plane`, oriented like up; false
 //! with fewer than 3 points.
-bool refit(const OrganisedCloud& cloud, const std::vector<std::uint32_t>& pixels,
-           std::size_t stride, const detail::Plane& plane, double threshold,
-           const Eigen::Vector3d& up, detail::Plane& out) {
+bool refit(const std::vector<Point3>& points, std::size_t stride, const detail::Plane& plane,
+           double threshold, const Eigen::Vector3d& up, detail::Plane& out) {
   const Eigen::Vector3f n = plane.n.cast<float>();
   const float d = static_cast<float>(plane.d), thr = static_cast<float>(threshold);
-  // Moments relative to a point of the plane, in double.
+  // Moments relative to a point of the plane, in double; without a branch (an outlier adds
+  // zeros), which these mixed samples would mispredict.
   const Eigen::Vector3d origin = -plane.d * plane.n;
-  Eigen::Vector3d s = Eigen::Vector3d::Zero();
-  Eigen::Matrix3d ss = Eigen::Matrix3d::Zero();
+  const double ox = origin.x(), oy = origin.y(), oz = origin.z();
+  double sx = 0, sy = 0, sz = 0, sxx = 0, sxy = 0, sxz = 0, syy = 0, syz = 0, szz = 0;
   std::size_t count = 0;
-  for (std::size_t k = 0; k < pixels.size(); k += stride) {
-    const CloudPoint& p = cloud.points[pixels[k]];
-    const Eigen::Vector3f q(p.x, p.y, p.z);
-    if (std::abs(n.dot(q) + d) > thr) continue;
-    const Eigen::Vector3d r = q.cast<double>() - origin;
-    s += r;
-    ss += r * r.transpose();
-    ++count;
+  for (std::size_t k = 0; k < points.size(); k += stride) {
+    const Point3& q = points[k];
+    const bool inlier = std::abs(n.x() * q[0] + n.y() * q[1] + n.z() * q[2] + d) <= thr;
+    const double w = inlier ? 1.0 : 0.0;
+    const double x = q[0] - ox, y = q[1] - oy, z = q[2] - oz;
+    const double wx = w * x, wy = w * y, wz = w * z;
+    sx += wx, sy += wy, sz += wz;
+    sxx += wx * x, sxy += wx * y, sxz += wx * z;
+    syy += wy * y, syz += wy * z, szz += wz * z;
+    count += inlier;
   }
+  const Eigen::Vector3d s(sx, sy, sz);
+  Eigen::Matrix3d ss;
+  ss << sxx, sxy, sxz, sxy, syy, syz, sxz, syz, szz;
   if (count < 3) return false;
   const Eigen::Vector3d mean = s / static_cast<double>(count);
   const Eigen::Matrix3d cov = ss / static_cast<double>(count) - mean * mean.transpose();
@@ -246,17 +334,30 @@ void TabletopSegmenter::segment(const OrganisedCloud& input, TabletopResult& res
   const unsigned step =
       static_cast<unsigned>(std::clamp(std::sqrt(static_cast<double>(N) / 19200.0), 1.0, 4.0));
   const unsigned gw = (W + step - 1) / step, gh = (H + step - 1) / step;
-  grid_.assign(static_cast<std::size_t>(gw) * gh, -1);
-  active_.clear();
-  active_cell_.clear();
-  for (unsigned gv = 0; gv < gh; ++gv)
+  const std::size_t n_cells = static_cast<std::size_t>(gw) * gh;
+  // The samples are copied out of the frame (to be read again from a compact array), with
+  // no branch, so that many of these first reads of the frame are in flight at once.
+  cell_point_.resize(n_cells);
+  active_.resize(n_cells);
+  active_cell_.resize(n_cells);
+  std::size_t n_in = 0;
+  for (unsigned gv = 0; gv < gh; ++gv) {
+    const std::uint32_t row = gv * step * W, cell0 = gv * gw;
     for (unsigned gu = 0; gu < gw; ++gu) {
-      const std::uint32_t i = gv * step * W + gu * step;
-      if (!detail::in_range(input.points[i])) continue;
-      grid_[gv * gw + gu] = static_cast<std::int32_t>(i);
-      active_.push_back(i);
-      active_cell_.push_back(gv * gw + gu);
+      const std::uint32_t i = row + gu * step;
+#if defined(__GNUC__)
+      if (gv + 2 < gh) __builtin_prefetch(&input.points[i + 2 * step * W]);
+#endif
+      const CloudPoint& p = input.points[i];
+      const bool in = detail::in_range(p);
+      cell_point_[cell0 + gu] = {p.x, p.y, p.z};
+      active_[n_in] = {p.x, p.y, p.z};
+      active_cell_[n_in] = cell0 + gu;
+      n_in += in;
     }
+  }
+  active_.resize(n_in);
+  active_cell_.resize(n_in);
   if (active_.empty() && std::none_of(input.points.begin(), input.points.end(),
                                       [](const CloudPoint& p) { return detail::in_range(p); })) {
     result.dropped_points = detail::count_out_of_range(input);
@@ -283,9 +384,8 @@ void TabletopSegmenter::segment(const OrganisedCloud& input, TabletopResult& res
       const std::uint32_t i0 = rng.below(n_active), i1 = rng.below(n_active),
                           i2 = rng.below(n_active);
       if (i0 == i1 || i1 == i2 || i0 == i2) continue;
-      const CloudPoint &a = cloud.points[active_[i0]], &b = cloud.points[active_[i1]],
-                       &c = cloud.points[active_[i2]];
-      const Eigen::Vector3f p0(a.x, a.y, a.z), p1(b.x, b.y, b.z), p2(c.x, c.y, c.z);
+      const Point3 &a = active_[i0], &b = active_[i1], &c = active_[i2];
+      const Eigen::Vector3f p0(a[0], a[1], a[2]), p1(b[0], b[1], b[2]), p2(c[0], c[1], c[2]);
       Eigen::Vector3f n = (p1 - p0).cross(p2 - p0);
       const float norm = n.norm();
       if (!(norm > 1e-9f)) continue;
@@ -295,8 +395,8 @@ void TabletopSegmenter::segment(const OrganisedCloud& input, TabletopResult& res
       const float d = -n.dot(p0);
       std::size_t score = 0;
       for (std::size_t k = 0; k < active_.size(); k += stride) {
-        const CloudPoint& p = cloud.points[active_[k]];
-        score += std::abs(n.x() * p.x + n.y() * p.y + n.z() * p.z + d) <= thr ? 1 : 0;
+        const Point3& p = active_[k];
+        score += std::abs(n.x() * p[0] + n.y() * p[1] + n.z() * p[2] + d) <= thr ? 1 : 0;
       }
       if (score > best_score) {
         best_score = score;
@@ -315,26 +415,25 @@ void TabletopSegmenter::segment(const OrganisedCloud& input, TabletopResult& res
     detail::Plane candidate = best;
     bool ok = true;
     for (int k = 0; k < 2 && ok; ++k)
-      ok = refit(cloud, active_, std::max<std::size_t>(1, active_.size() / 8000), candidate,
+      ok = refit(active_, std::max<std::size_t>(1, active_.size() / 8000), candidate,
                  params_.plane_threshold, up, candidate);
     if (!ok) candidate = best;
     ok = ok && candidate.n.dot(up) >= static_cast<double>(cos_max);
     const Eigen::Vector3f cn = candidate.n.cast<float>();
     const float cd = static_cast<float>(candidate.d);
-    auto height = [&](std::uint32_t i) {
-      const CloudPoint& p = cloud.points[i];
-      return cn.x() * p.x + cn.y() * p.y + cn.z() * p.z + cd;
+    auto height = [&](const Point3& p) {
+      return cn.x() * p[0] + cn.y() * p[1] + cn.z() * p[2] + cd;
     };
     std::size_t count = 0;
     if (ok) {
       // The largest connected patch of inlier samples (4-neighbours on the sample grid).
-      grid_label_.assign(grid_.size(), kNotCandidate);
+      grid_label_.assign(n_cells, kNotCandidate);
       for (std::size_t k = 0; k < active_.size(); ++k)
         if (std::abs(height(active_[k])) <= thr) grid_label_[active_cell_[k]] = kUnlabelled;
-      grid_queue_.resize(grid_.size());
+      grid_queue_.resize(n_cells);
       std::size_t best_start = 0, best_size = 0;
       std::size_t used = 0;  // the queue keeps every patch, one after the other
-      for (std::size_t cell = 0; cell < grid_.size(); ++cell) {
+      for (std::size_t cell = 0; cell < n_cells; ++cell) {
         if (grid_label_[cell] != kUnlabelled) continue;
         const std::size_t start = used;
         grid_queue_[used++] = static_cast<std::uint32_t>(cell);
@@ -342,13 +441,13 @@ void TabletopSegmenter::segment(const OrganisedCloud& input, TabletopResult& res
         for (std::size_t head = start; head < used; ++head) {
           const std::uint32_t c0 = grid_queue_[head];
           const unsigned gu = c0 % gw, gv = c0 / gw;
-          const CloudPoint& p = cloud.points[grid_[c0]];
+          const Point3& p = cell_point_[c0];
           const std::uint32_t nb[4] = {gu > 0 ? c0 - 1 : c0, gu + 1 < gw ? c0 + 1 : c0,
                                        gv > 0 ? c0 - gw : c0, gv + 1 < gh ? c0 + gw : c0};
           for (std::uint32_t c1 : nb) {
             if (grid_label_[c1] != kUnlabelled) continue;
-            const CloudPoint& q = cloud.points[grid_[c1]];
-            const float dx = q.x - p.x, dy = q.y - p.y, dz = q.z - p.z;
+            const Point3& q = cell_point_[c1];
+            const float dx = q[0] - p[0], dy = q[1] - p[1], dz = q[2] - p[2];
             if (dx * dx + dy * dy + dz * dz > link2) continue;
             grid_label_[c1] = 0;
             grid_queue_[used++] = c1;
@@ -360,10 +459,8 @@ void TabletopSegmenter::segment(const OrganisedCloud& input, TabletopResult& res
         }
       }
       patch_.clear();
-      for (std::size_t k = best_start; k < best_start + best_size; ++k) {
-        const CloudPoint& p = cloud.points[grid_[grid_queue_[k]]];
-        patch_.push_back({p.x, p.y, p.z});
-      }
+      for (std::size_t k = best_start; k < best_start + best_size; ++k)
+        patch_.push_back(cell_point_[grid_queue_[k]]);
       // Full-resolution inliers, estimated from the sample grid (counted exactly below).
       std::size_t sampled = 0;
       for (std::int32_t label : grid_label_) sampled += label == 0 ? 1 : 0;
@@ -404,50 +501,47 @@ void TabletopSegmenter::segment(const OrganisedCloud& input, TabletopResult& res
   detail::plane_basis(plane.n, e1d, e2d);
   const Eigen::Vector3f n = plane.n.cast<float>(), e1 = e1d.cast<float>(), e2 = e2d.cast<float>();
   const float d = static_cast<float>(plane.d);
-  const float nan = std::numeric_limits<float>::quiet_NaN();
   const float hmin = static_cast<float>(params_.min_height);
   const float hmax = static_cast<float>(params_.max_height);
   const float hbase = static_cast<float>(params_.base_height);
   const float lim = static_cast<float>(kMaxTabletopCoordinate);
   component_.resize(N);
-  candidates_.resize(N);
+  candidates_.resize(N + 1);
   row_start_.resize(static_cast<std::size_t>(H) + 1);
   plane_inliers = 0;
   row_first_.assign(H, -1);
   row_last_.assign(H, -1);
   col_first_.assign(W, -1);
   col_last_.assign(W, -1);
+  row_candidate_.assign((W + 7) / 8 * 8, 0);
+  std::uint8_t* is_candidate = row_candidate_.data();
   std::size_t dropped = 0, n_listed = 0;
+  // Each row's height pass (height_row), then its candidates listed.
+  std::int32_t *col_first = col_first_.data(), *col_last = col_last_.data();
+  const std::int32_t w = static_cast<std::int32_t>(W);
+  detail::HeightPass pass{{n.x(), n.y(), n.z()}, d, lim, hbase, hmin, hmax, thr, 0};
   for (unsigned v = 0; v < H; ++v) {
+    pass.v = static_cast<std::int32_t>(v);
     row_start_[v] = static_cast<std::uint32_t>(n_listed);
     const std::size_t base = static_cast<std::size_t>(v) * W;
     const CloudPoint* row = &cloud.points[base];
     std::int32_t* label = &component_[base];
-    std::int32_t first = -1, last = -1;
-    for (unsigned u = 0; u < W; ++u) {
-      const CloudPoint& p = row[u];
-      const bool valid = p.valid();
-      const bool in = std::abs(p.x) <= lim && std::abs(p.y) <= lim && std::abs(p.z) <= lim;
-      dropped += valid && !in ? 1 : 0;
-      const float h = in ? n.x() * p.x + n.y() * p.y + n.z() * p.z + d : nan;
-      std::int32_t cls = kNotCandidate;
-      if (h >= hbase && h < hmin) cls = kLow;
-      if (h >= hmin && h <= hmax) {
-        cls = kUnlabelled;
-        candidates_[n_listed++] = static_cast<std::uint32_t>(base + u);
-      }
-      label[u] = cls;
-      if (std::abs(h) <= thr) {
-        ++plane_inliers;
-        const std::int32_t ui = static_cast<std::int32_t>(u), vi = static_cast<std::int32_t>(v);
-        if (first < 0) first = ui;
-        last = ui;
-        if (col_first_[u] < 0) col_first_[u] = vi;
-        col_last_[u] = vi;
+    const detail::RowCounts c =
+        detail::height_row(row, w, pass, label, is_candidate, col_first, col_last);
+    dropped += static_cast<std::size_t>(c.out);
+    plane_inliers += static_cast<std::size_t>(c.inliers);
+    if (c.inliers > 0) row_first_[v] = c.first, row_last_[v] = c.last;
+    // The candidates, eight flags at a time: most words have none. The flags past W are
+    // 0, and candidates_ has room for one past the last.
+    for (unsigned u0 = 0; u0 < W; u0 += 8) {
+      std::uint64_t word = 0;
+      std::memcpy(&word, is_candidate + u0, sizeof word);
+      if (word == 0) continue;
+      for (unsigned u = u0; u < u0 + 8; ++u) {
+        candidates_[n_listed] = static_cast<std::uint32_t>(base + u);
+        n_listed += is_candidate[u];
       }
     }
-    row_first_[v] = first;
-    row_last_[v] = last;
   }
   row_start_[H] = static_cast<std::uint32_t>(n_listed);
   result.dropped_points = dropped;
@@ -520,9 +614,11 @@ void TabletopSegmenter::segment(const OrganisedCloud& input, TabletopResult& res
       }
       const unsigned u = i - base;
       std::int32_t label = -1;
+      // Inside an object the neighbours mostly carry the label taken already: those need
+      // neither the distance nor the forest.
       auto join = [&](std::uint32_t j) {
         const std::int32_t other = component_[j];
-        if (other < 0 || !near(p, j)) return;
+        if (other < 0 || other == label || !near(p, j)) return;
         if (label < 0) {
           label = other;
           return;

@@ -10,7 +10,9 @@
 //!                            with a table-width test on each, then every full-resolution
 //!                            pixel given its cluster by a kd-tree nearest-neighbour search);
 //!   BM_TabletopFast          the organised-cloud fast path (TabletopSegmenter);
-//!   BM_ToPclCloud            the conversion to a PCL cloud both PCL paths start with.
+//!   BM_ToPclCloud            the conversion to a PCL cloud both PCL paths start with;
+//!   BM_ReadFrame             the floor of any full-resolution pass: reading every point
+//!                            of the frame once (the sum of z).
 //! Each iteration segments one frame, cycling through the 8, so the time is per frame [ms].
 //! Goal: fast <= 8 ms per frame and >= 5x faster than the reference, on one core (PCL's
 //! FLANN searches go through OpenMP):
@@ -121,6 +123,18 @@ void BM_ToPclCloud(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_ToPclCloud)->Unit(benchmark::kMillisecond);
+
+void BM_ReadFrame(benchmark::State& state) {
+  const std::vector<Frame>& f = frames();
+  std::size_t k = 0;
+  for (auto _ : state) {
+    float sum = 0.0f;
+    for (const perception::CloudPoint& p : f[k++ % f.size()].cloud.points)
+      sum += p.valid() ? p.z : 0.0f;
+    benchmark::DoNotOptimize(sum);
+  }
+}
+BENCHMARK(BM_ReadFrame)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 

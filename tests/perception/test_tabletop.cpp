@@ -23,6 +23,7 @@
 #include <vistask/robots/rgbd/rgbd_sensor.hpp>
 #include <vistask/robots/scenes/tabletop_scene.hpp>
 
+#include "tabletop_common.hpp"  // perception's private height pass
 #include "test_helpers.hpp"
 
 using vistask::look_at;
@@ -804,6 +805,126 @@ TEST(TabletopAcceptance, FastPathOn200Scenes) {
   }
   t.print("fast path");
   expect_meets_the_bar(t);
+}
+
+// The fast path's height pass, row by row, against its meaning written plainly (the
+// branches the pass leaves out), in both of its builds: AVX2, where the processor has it,
+// and the baseline. Rows of four sensor scenes, with points out of range and without
+// depth put in, and heights on the class boundaries.
+TEST(TabletopHeightPass, BothBuildsGiveEachPixelItsClassAndEachRowItsInliers) {
+  using detail::HeightPass;
+  using detail::RowCounts;
+  using detail::RowIsa;
+  std::printf("height pass: the AVX2 build %s here\n",
+              detail::height_row_has_avx2() ? "runs" : "does not run");
+  const float inf = std::numeric_limits<float>::infinity(),
+              nan = std::numeric_limits<float>::quiet_NaN();
+  std::size_t candidates = 0, lows = 0, inliers = 0, outs = 0;
+  for (std::uint64_t seed = 1; seed <= 4; ++seed) {
+    const SensorScene s = sensor_scene(seed);
+    TabletopSegmenter fast(s.params);
+    const TabletopResult r = fast.segment(s.cloud);
+    ASSERT_EQ(r.status, TabletopStatus::Ok) << "seed " << seed;
+    const unsigned W = s.cloud.width;
+    const std::int32_t w = static_cast<std::int32_t>(W);
+    HeightPass k{{static_cast<float>(r.plane.normal[0]), static_cast<float>(r.plane.normal[1]),
+                  static_cast<float>(r.plane.normal[2])},
+                 static_cast<float>(r.plane.d),
+                 static_cast<float>(kMaxTabletopCoordinate),
+                 static_cast<float>(s.params.base_height),
+                 static_cast<float>(s.params.min_height),
+                 static_cast<float>(s.params.max_height),
+                 static_cast<float>(s.params.plane_threshold),
+                 0};
+    std::vector<std::int32_t> cols[2][2], labels[2];
+    std::vector<std::uint8_t> flags[2];
+    for (int b = 0; b < 2; ++b) {
+      cols[b][0].assign(W, -1), cols[b][1].assign(W, -1);
+      labels[b].resize(W), flags[b].resize(W);
+    }
+    std::vector<std::int32_t> want_first(W, -1), want_last(W, -1);
+    for (unsigned v = 0; v < s.cloud.height; v += 7) {
+      std::vector<CloudPoint> row(s.cloud.points.begin() + v * W,
+                                  s.cloud.points.begin() + (v + 1) * W);
+      for (unsigned u = v % 5; u < W; u += 53) {  // hostile points, and heights on the bounds
+        switch ((u + v) % 7) {
+          case 0:
+            row[u].x = 2.9e38f;
+            break;
+          case 1:
+            row[u].y = inf;
+            break;
+          case 2:
+            row[u].z = nan, row[u].x = nan, row[u].y = nan;
+            break;
+          case 3:
+            row[u].x = nan;
+            break;
+          case 4:
+            row[u].z = -2e4f;
+            break;
+          default: {  // moved along the normal onto a bound
+            const float bounds[4] = {k.hbase, k.hmin, k.hmax, k.thr};
+            const float nx = k.n[0] * row[u].x + k.n[1] * row[u].y + k.n[2] * row[u].z + k.d;
+            const float want = bounds[(u / 53) % 4];
+            row[u].x += (want - nx) * k.n[0], row[u].y += (want - nx) * k.n[1];
+            row[u].z += (want - nx) * k.n[2];
+          }
+        }
+      }
+      k.v = static_cast<std::int32_t>(v);
+      RowCounts got[2];
+      for (int b = 0; b < 2; ++b)
+        got[b] = detail::height_row(row.data(), w, k, labels[b].data(), flags[b].data(),
+                                    cols[b][0].data(), cols[b][1].data(),
+                                    b == 0 ? RowIsa::Best : RowIsa::Baseline);
+      RowCounts want{0, 0, w, -1};
+      for (unsigned u = 0; u < W; ++u) {
+        const CloudPoint& p = row[u];
+        const float lim = k.lim;
+        const bool in = std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z) &&
+                        std::abs(p.x) <= lim && std::abs(p.y) <= lim && std::abs(p.z) <= lim;
+        if (p.valid() && !in) ++want.out;
+        std::int32_t cls = detail::kNotCandidate;
+        bool inlier = false;
+        if (in) {
+          const float h = k.n[0] * p.x + k.n[1] * p.y + k.n[2] * p.z + k.d;
+          if (h >= k.hbase && h < k.hmin) cls = detail::kLow;
+          if (h >= k.hmin && h <= k.hmax) cls = detail::kUnlabelled;
+          inlier = std::abs(h) <= k.thr;
+        }
+        if (inlier) {
+          ++want.inliers;
+          want.first = std::min(want.first, static_cast<std::int32_t>(u));
+          want.last = static_cast<std::int32_t>(u);
+          if (want_first[u] < 0) want_first[u] = k.v;
+          want_last[u] = k.v;
+        }
+        candidates += cls == detail::kUnlabelled;
+        lows += cls == detail::kLow;
+        for (int b = 0; b < 2; ++b) {
+          ASSERT_EQ(labels[b][u], cls)
+              << "seed " << seed << " pixel (" << u << ", " << v << ") build " << b;
+          ASSERT_EQ(flags[b][u], cls == detail::kUnlabelled ? 1 : 0) << "build " << b;
+          ASSERT_EQ(cols[b][0][u], want_first[u]) << "column " << u << " build " << b;
+          ASSERT_EQ(cols[b][1][u], want_last[u]) << "column " << u << " build " << b;
+        }
+      }
+      inliers += static_cast<std::size_t>(want.inliers);
+      outs += static_cast<std::size_t>(want.out);
+      for (int b = 0; b < 2; ++b) {
+        EXPECT_EQ(got[b].out, want.out) << "row " << v << " build " << b;
+        EXPECT_EQ(got[b].inliers, want.inliers) << "row " << v << " build " << b;
+        EXPECT_EQ(got[b].first, want.first) << "row " << v << " build " << b;
+        EXPECT_EQ(got[b].last, want.last) << "row " << v << " build " << b;
+      }
+    }
+  }
+  // Every class was seen, and points out of range.
+  EXPECT_GT(candidates, 1000u);
+  EXPECT_GT(lows, 100u);
+  EXPECT_GT(inliers, 10000u);
+  EXPECT_GT(outs, 100u);
 }
 
 // The reference meets the same bar, and on every scene the two paths agree on the object

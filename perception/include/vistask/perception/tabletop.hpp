@@ -186,11 +186,13 @@ class TabletopSegmenter {
   //! Per pixel: component label, or kNotCandidate / kUnlabelled.
   std::vector<std::int32_t> component_;
   std::vector<std::uint32_t> queue_;
-  //! The plane search's sample grid (every step-th pixel of every step-th row): the pixel
-  //! of each cell or -1, a label per cell for the inlier patches, the samples still
-  //! searched, and the largest patch's points.
-  std::vector<std::int32_t> grid_, grid_label_;
-  std::vector<std::uint32_t> active_, next_active_, grid_queue_;
+  //! The plane search's sample grid (every step-th pixel of every step-th row): the point
+  //! of each cell, a label per cell for the inlier patches, the samples still searched
+  //! (their points), and the largest patch's points.
+  std::vector<std::array<float, 3>> cell_point_;
+  std::vector<std::int32_t> grid_label_;
+  std::vector<std::array<float, 3>> active_, next_active_;
+  std::vector<std::uint32_t> grid_queue_;
   //! The grid cell of each active sample.
   std::vector<std::uint32_t> active_cell_, next_active_cell_;
   std::vector<std::array<float, 3>> patch_;
@@ -203,6 +205,10 @@ class TabletopSegmenter {
   //! The candidate pixels by their height, by row (row_start_), and the union-find
   //! forest of their components.
   std::vector<std::uint32_t> candidates_, row_start_;
+  //! One row's heights above the plane during the height pass (NaN where not in range).
+  std::vector<float> row_height_;
+  //! One row's candidate flags (1 or 0), padded with 0 to whole 8-byte words.
+  std::vector<std::uint8_t> row_candidate_;
   std::vector<std::int32_t> parent_;
   //! Per object: pixel count and first pixel; the result's order and each object's rank.
   std::vector<std::uint32_t> object_size_, object_first_;
