@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <limits>
 #include <sstream>
 #include <string>
@@ -233,6 +234,20 @@ void min_area_rect(const std::vector<std::array<float, 2>>& points,
   }
 }
 
+namespace {
+
+//! slot = p when c, without a branch (an integer select).
+void take_if(bool c, const std::array<float, 2>& p, std::array<float, 2>& slot) {
+  static_assert(sizeof p == sizeof(std::uint64_t));
+  std::uint64_t q = 0, s = 0;
+  std::memcpy(&q, p.data(), sizeof q);
+  std::memcpy(&s, slot.data(), sizeof s);
+  s = c ? q : s;
+  std::memcpy(slot.data(), &s, sizeof s);
+}
+
+}  // namespace
+
 void describe_object(const OrganisedCloud& cloud, const Plane& plane, DescribeScratch& scratch,
                      TabletopObject& obj) {
   const std::vector<std::uint32_t>& pixels = obj.pixels;
@@ -277,8 +292,11 @@ void describe_object(const OrganisedCloud& cloud, const Plane& plane, DescribeSc
       const Eigen::Vector3d q = q0 - c;
       const float a = static_cast<float>(e1.dot(q)), b = static_cast<float>(e2.dot(q));
       const std::size_t k = std::min(slices - 1, static_cast<std::size_t>((a - amin) / width));
-      if (b < lo[k][1]) lo[k] = {a, b};
-      if (b > hi[k][1]) hi[k] = {a, b};
+      // A select on the pair as one 64-bit word, not a branch: whether a pixel is its
+      // slice's lowest or highest yet changes from pixel to pixel.
+      const std::array<float, 2> ab{a, b};
+      take_if(b < lo[k][1], ab, lo[k]);
+      take_if(b > hi[k][1], ab, hi[k]);
       if (n.dot(q0) + plane.d >= hmax - kTopBand) {
         tc += q0;
         ++top_count;

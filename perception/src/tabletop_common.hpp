@@ -53,11 +53,12 @@ enum class RowIsa { Best, Baseline };
 #endif
 
 //! One row of the fast path's height pass over w points: each pixel's class in `label`
-//! (kUnlabelled for a candidate, kLow or kNotCandidate) and its candidate flag (1 or 0),
-//! and each column's first and last inlier row updated with row k.v. Branch-free, with
+//! (kUnlabelled for a candidate, kLow or kNotCandidate) and in `flags` (1 for a candidate,
+//! 2 for a low pixel, else 0), and each column's first and last inlier row updated with
+//! row k.v. Branch-free, with
 //! selects as bit masks, so that it vectorises. Both builds give the same results.
 RowCounts height_row(const CloudPoint* row, std::int32_t w, const HeightPass& k,
-                     std::int32_t* label, std::uint8_t* is_candidate, std::int32_t* col_first,
+                     std::int32_t* label, std::uint8_t* flags, std::int32_t* col_first,
                      std::int32_t* col_last, RowIsa isa = RowIsa::Best);
 //! Whether height_row's AVX2 build runs here.
 bool height_row_has_avx2();

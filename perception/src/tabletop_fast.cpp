@@ -30,7 +30,7 @@ __attribute__((always_inline))
 #endif
 inline RowCounts
 height_row_body(const CloudPoint* __restrict row, std::int32_t w, const HeightPass& k,
-                std::int32_t* __restrict label, std::uint8_t* __restrict is_candidate,
+                std::int32_t* __restrict label, std::uint8_t* __restrict flags,
                 std::int32_t* __restrict col_first, std::int32_t* __restrict col_last) {
   const float finite = std::numeric_limits<float>::max();
   const float nx = k.n[0], ny = k.n[1], nz = k.n[2], d = k.d, lim = k.lim;
@@ -47,7 +47,7 @@ height_row_body(const CloudPoint* __restrict row, std::int32_t w, const HeightPa
     const bool candidate = in & (h >= hmin) & (h <= hmax);
     const bool inlier = in & (std::abs(h) <= thr);
     label[u] = candidate ? kUnlabelled : low ? kLow : kNotCandidate;
-    is_candidate[u] = candidate;
+    flags[u] = static_cast<std::uint8_t>(candidate | (low << 1));
     const std::int32_t m = -static_cast<std::int32_t>(inlier);  // all ones for an inlier
     inliers -= m;
     first = std::min(first, (u & m) | (w & ~m));
@@ -60,18 +60,18 @@ height_row_body(const CloudPoint* __restrict row, std::int32_t w, const HeightPa
 }
 
 RowCounts height_row_baseline(const CloudPoint* row, std::int32_t w, const HeightPass& k,
-                              std::int32_t* label, std::uint8_t* is_candidate,
-                              std::int32_t* col_first, std::int32_t* col_last) {
-  return height_row_body(row, w, k, label, is_candidate, col_first, col_last);
+                              std::int32_t* label, std::uint8_t* flags, std::int32_t* col_first,
+                              std::int32_t* col_last) {
+  return height_row_body(row, w, k, label, flags, col_first, col_last);
 }
 
 #if VISTASK_HEIGHT_ROW_AVX2
 __attribute__((target("avx2"))) RowCounts height_row_avx2(const CloudPoint* row, std::int32_t w,
                                                           const HeightPass& k, std::int32_t* label,
-                                                          std::uint8_t* is_candidate,
+                                                          std::uint8_t* flags,
                                                           std::int32_t* col_first,
                                                           std::int32_t* col_last) {
-  return height_row_body(row, w, k, label, is_candidate, col_first, col_last);
+  return height_row_body(row, w, k, label, flags, col_first, col_last);
 }
 
 const bool kHasAvx2 = __builtin_cpu_supports("avx2");
@@ -80,15 +80,15 @@ const bool kHasAvx2 = __builtin_cpu_supports("avx2");
 }  // namespace
 
 RowCounts height_row(const CloudPoint* row, std::int32_t w, const HeightPass& k,
-                     std::int32_t* label, std::uint8_t* is_candidate, std::int32_t* col_first,
+                     std::int32_t* label, std::uint8_t* flags, std::int32_t* col_first,
                      std::int32_t* col_last, RowIsa isa) {
 #if VISTASK_HEIGHT_ROW_AVX2
   if (isa == RowIsa::Best && kHasAvx2)
-    return height_row_avx2(row, w, k, label, is_candidate, col_first, col_last);
+    return height_row_avx2(row, w, k, label, flags, col_first, col_last);
 #else
   (void)isa;
 #endif
-  return height_row_baseline(row, w, k, label, is_candidate, col_first, col_last);
+  return height_row_baseline(row, w, k, label, flags, col_first, col_last);
 }
 
 bool height_row_has_avx2() {
@@ -513,8 +513,10 @@ void TabletopSegmenter::segment(const OrganisedCloud& input, TabletopResult& res
   row_last_.assign(H, -1);
   col_first_.assign(W, -1);
   col_last_.assign(W, -1);
-  row_candidate_.assign((W + 7) / 8 * 8, 0);
-  std::uint8_t* is_candidate = row_candidate_.data();
+  row_flags_.assign((W + 7) / 8 * 8, 0);
+  lows_.resize(N + 1);
+  std::size_t n_low = 0;
+  std::uint8_t* flags = row_flags_.data();
   std::size_t dropped = 0, n_listed = 0;
   // Each row's height pass (height_row), then its candidates listed.
   std::int32_t *col_first = col_first_.data(), *col_last = col_last_.data();
@@ -526,20 +528,22 @@ void TabletopSegmenter::segment(const OrganisedCloud& input, TabletopResult& res
     const std::size_t base = static_cast<std::size_t>(v) * W;
     const CloudPoint* row = &cloud.points[base];
     std::int32_t* label = &component_[base];
-    const detail::RowCounts c =
-        detail::height_row(row, w, pass, label, is_candidate, col_first, col_last);
+    const detail::RowCounts c = detail::height_row(row, w, pass, label, flags, col_first, col_last);
     dropped += static_cast<std::size_t>(c.out);
     plane_inliers += static_cast<std::size_t>(c.inliers);
     if (c.inliers > 0) row_first_[v] = c.first, row_last_[v] = c.last;
-    // The candidates, eight flags at a time: most words have none. The flags past W are
-    // 0, and candidates_ has room for one past the last.
+    // The candidates and the low pixels, eight flags at a time: most words have none.
+    // The flags past W are 0, and both lists have room for one past the last.
     for (unsigned u0 = 0; u0 < W; u0 += 8) {
       std::uint64_t word = 0;
-      std::memcpy(&word, is_candidate + u0, sizeof word);
+      std::memcpy(&word, flags + u0, sizeof word);
       if (word == 0) continue;
       for (unsigned u = u0; u < u0 + 8; ++u) {
-        candidates_[n_listed] = static_cast<std::uint32_t>(base + u);
-        n_listed += is_candidate[u];
+        const std::uint32_t i = static_cast<std::uint32_t>(base + u);
+        candidates_[n_listed] = i;
+        lows_[n_low] = i;
+        n_listed += flags[u] & 1u;
+        n_low += flags[u] >> 1;
       }
     }
   }
@@ -644,46 +648,50 @@ void TabletopSegmenter::segment(const OrganisedCloud& input, TabletopResult& res
   // Component sizes, by root; components within the size limits become objects.
   const std::size_t n_labels = parent_.size();
   component_size_.assign(n_labels, 0);
+  component_first_.resize(n_labels);
   for (std::size_t x = 0; x < n_labels; ++x)
     parent_[x] = parent_[x] == static_cast<std::int32_t>(x) ? parent_[x] : find(parent_[x]);
-  for (unsigned v = 0; v < H; ++v)
-    for (std::uint32_t k = row_start_[v]; k < row_start_[v + 1]; ++k) {
-      const std::uint32_t i = candidates_[k];
-      if (component_[i] < 0) continue;
-      component_[i] = parent_[component_[i]];
-      ++component_size_[component_[i]];
-    }
+  for (std::size_t k = 0; k < n_listed; ++k) {  // in index order: the first is the lowest
+    const std::uint32_t i = candidates_[k];
+    if (component_[i] < 0) continue;
+    const std::int32_t root = parent_[component_[i]];
+    component_[i] = root;
+    if (component_size_[root]++ == 0) component_first_[root] = i;
+  }
   slot_.assign(n_labels, -1);
   std::size_t n_objects = 0;
   object_size_.clear();
+  object_first_.clear();
   for (std::size_t x = 0; x < n_labels; ++x)
     if (component_size_[x] >= static_cast<std::uint32_t>(params_.min_cluster_points) &&
         component_size_[x] <= static_cast<std::uint32_t>(params_.max_cluster_points)) {
       slot_[x] = static_cast<std::int32_t>(n_objects++);
       object_size_.push_back(component_size_[x]);
+      object_first_.push_back(component_first_[x]);
     }
   if (n_objects == 0) return;
-  object_first_.assign(n_objects, std::numeric_limits<std::uint32_t>::max());
 
   // The objects take in the low points next to them (8-neighbours within the tolerance),
   // growing from their pixels in index order; only pixels with a low neighbour can.
   queue_.resize(N);
   std::size_t tail = 0;
-  for (unsigned v = 0; v < H; ++v)
-    for (std::uint32_t k = row_start_[v]; k < row_start_[v + 1]; ++k) {
-      const std::uint32_t i = candidates_[k];
-      const std::int32_t c = component_[i];
-      if (c < 0 || slot_[c] < 0) continue;
-      const std::int32_t o = slot_[c];
-      object_first_[o] = std::min(object_first_[o], i);
-      const unsigned u = i - v * W;
-      const unsigned u0 = u > 0 ? u - 1 : 0, u1 = u + 1 < W ? u + 1 : u;
-      const unsigned v0 = v > 0 ? v - 1 : 0, v1 = v + 1 < H ? v + 1 : v;
-      bool low = false;
-      for (unsigned vv = v0; vv <= v1 && !low; ++vv)
-        for (unsigned uu = u0; uu <= u1; ++uu) low = low || component_[vv * W + uu] == kLow;
-      if (low) queue_[tail++] = i;
-    }
+  // The seeds: the objects' pixels beside a low pixel, found from the few low pixels.
+  for (std::size_t k = 0; k < n_low; ++k) {
+    const std::uint32_t i = lows_[k];
+    const unsigned u = i % W, v = i / W;
+    const unsigned u0 = u > 0 ? u - 1 : 0, u1 = u + 1 < W ? u + 1 : u;
+    const unsigned v0 = v > 0 ? v - 1 : 0, v1 = v + 1 < H ? v + 1 : v;
+    for (unsigned vv = v0; vv <= v1; ++vv)
+      for (unsigned uu = u0; uu <= u1; ++uu) {
+        const std::uint32_t j = vv * W + uu;
+        const std::int32_t c = component_[j];
+        if (c >= 0 && slot_[c] >= 0) queue_[tail++] = j;
+      }
+  }
+  std::sort(queue_.begin(), queue_.begin() + static_cast<std::ptrdiff_t>(tail));
+  tail = static_cast<std::size_t>(
+      std::unique(queue_.begin(), queue_.begin() + static_cast<std::ptrdiff_t>(tail)) -
+      queue_.begin());
   const std::size_t grown = grow(kept, component_, queue_, 0, tail, kLow, tol2);
   // Each object's size and first pixel, with the low pixels it took in.
   for (std::size_t k = tail; k < grown; ++k) {

@@ -807,7 +807,7 @@ TEST(TabletopAcceptance, FastPathOn200Scenes) {
   expect_meets_the_bar(t);
 }
 
-// The fast path's height pass, row by row, against its meaning written plainly (the
+// The fast path's height pass, row by row, against its meaning written plainly (with the
 // branches the pass leaves out), in both of its builds: AVX2, where the processor has it,
 // and the baseline. Rows of four sensor scenes, with points out of range and without
 // depth put in, and heights on the class boundaries.
@@ -905,7 +905,8 @@ TEST(TabletopHeightPass, BothBuildsGiveEachPixelItsClassAndEachRowItsInliers) {
         for (int b = 0; b < 2; ++b) {
           ASSERT_EQ(labels[b][u], cls)
               << "seed " << seed << " pixel (" << u << ", " << v << ") build " << b;
-          ASSERT_EQ(flags[b][u], cls == detail::kUnlabelled ? 1 : 0) << "build " << b;
+          const int flag = cls == detail::kUnlabelled ? 1 : cls == detail::kLow ? 2 : 0;
+          ASSERT_EQ(flags[b][u], flag) << "build " << b;
           ASSERT_EQ(cols[b][0][u], want_first[u]) << "column " << u << " build " << b;
           ASSERT_EQ(cols[b][1][u], want_last[u]) << "column " << u << " build " << b;
         }

@@ -198,17 +198,19 @@ class TabletopSegmenter {
   std::vector<std::array<float, 3>> patch_;
   //! Per row and per column, the first and last plane inlier (table hull candidates).
   std::vector<std::int32_t> row_first_, row_last_, col_first_, col_last_;
-  std::vector<std::uint32_t> component_size_;
+  //! Per component label: its pixel count and first pixel.
+  std::vector<std::uint32_t> component_size_, component_first_;
   std::vector<std::int32_t> slot_;
   //! Table hull in plane coordinates (x, y along the plane basis), and its candidates.
   std::vector<std::array<float, 2>> hull_candidates_, hull_;
   //! The candidate pixels by their height, by row (row_start_), and the union-find
   //! forest of their components.
   std::vector<std::uint32_t> candidates_, row_start_;
-  //! One row's heights above the plane during the height pass (NaN where not in range).
-  std::vector<float> row_height_;
-  //! One row's candidate flags (1 or 0), padded with 0 to whole 8-byte words.
-  std::vector<std::uint8_t> row_candidate_;
+  //! One row's flags (1 a candidate, 2 a low pixel, else 0), padded with 0 to whole
+  //! 8-byte words.
+  std::vector<std::uint8_t> row_flags_;
+  //! The low pixels (kLow), in index order.
+  std::vector<std::uint32_t> lows_;
   std::vector<std::int32_t> parent_;
   //! Per object: pixel count and first pixel; the result's order and each object's rank.
   std::vector<std::uint32_t> object_size_, object_first_;
