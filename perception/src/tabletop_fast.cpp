@@ -256,8 +256,9 @@ void take_sized(std::vector<T>& v, std::size_t n, std::vector<std::vector<T>>& k
 
 //! Least-squares plane of the points within threshold of `plane`, oriented like up; false
 //! with fewer than 3 points.
-bool refit(const std::vector<Point3>& points, std::size_t stride, const detail::Plane& plane,
-           double threshold, const Eigen::Vector3d& up, detail::Plane& out) {
+bool refit(const Point3* points, std::size_t n_points, std::size_t stride,
+           const detail::Plane& plane, double threshold, const Eigen::Vector3d& up,
+           detail::Plane& out) {
   const Eigen::Vector3f n = plane.n.cast<float>();
   const float d = static_cast<float>(plane.d), thr = static_cast<float>(threshold);
   // Moments relative to a point of the plane, in double; without a branch (an outlier adds
@@ -266,7 +267,7 @@ bool refit(const std::vector<Point3>& points, std::size_t stride, const detail::
   const double ox = origin.x(), oy = origin.y(), oz = origin.z();
   double sx = 0, sy = 0, sz = 0, sxx = 0, sxy = 0, sxz = 0, syy = 0, syz = 0, szz = 0;
   std::size_t count = 0;
-  for (std::size_t k = 0; k < points.size(); k += stride) {
+  for (std::size_t k = 0; k < n_points; k += stride) {
     const Point3& q = points[k];
     const bool inlier = std::abs(n.x() * q[0] + n.y() * q[1] + n.z() * q[2] + d) <= thr;
     const double w = inlier ? 1.0 : 0.0;
@@ -338,8 +339,11 @@ void TabletopSegmenter::segment(const OrganisedCloud& input, TabletopResult& res
   // The samples are copied out of the frame (to be read again from a compact array), with
   // no branch, so that many of these first reads of the frame are in flight at once.
   cell_point_.resize(n_cells);
-  active_.resize(n_cells);
-  active_cell_.resize(n_cells);
+  // The samples still searched are the first n_active of active_ (the vectors keep their
+  // size from frame to frame, so that none is filled anew).
+  for (auto* list : {&active_, &next_active_}) list->resize(std::max(list->size(), n_cells));
+  for (auto* list : {&active_cell_, &next_active_cell_})
+    list->resize(std::max(list->size(), n_cells));
   std::size_t n_in = 0;
   for (unsigned gv = 0; gv < gh; ++gv) {
     const std::uint32_t row = gv * step * W, cell0 = gv * gw;
@@ -356,10 +360,9 @@ void TabletopSegmenter::segment(const OrganisedCloud& input, TabletopResult& res
       n_in += in;
     }
   }
-  active_.resize(n_in);
-  active_cell_.resize(n_in);
-  if (active_.empty() && std::none_of(input.points.begin(), input.points.end(),
-                                      [](const CloudPoint& p) { return detail::in_range(p); })) {
+  std::size_t n_active = n_in;
+  if (n_active == 0 && std::none_of(input.points.begin(), input.points.end(),
+                                    [](const CloudPoint& p) { return detail::in_range(p); })) {
     result.dropped_points = detail::count_out_of_range(input);
     return;
   }
@@ -372,17 +375,16 @@ void TabletopSegmenter::segment(const OrganisedCloud& input, TabletopResult& res
   detail::Plane plane;
   std::size_t plane_inliers = 0;
   const float link2 = static_cast<float>(params_.plane_patch_link * params_.plane_patch_link);
-  for (int search = 0; search < params_.max_plane_searches && active_.size() >= 3; ++search) {
+  for (int search = 0; search < params_.max_plane_searches && n_active >= 3; ++search) {
     // RANSAC on the active samples, scored on about 4000 of them.
-    const std::uint32_t n_active = static_cast<std::uint32_t>(active_.size());
-    const std::size_t stride = std::max<std::size_t>(1, active_.size() / 3000);
-    const std::size_t n_scored = (active_.size() + stride - 1) / stride;
+    const std::uint32_t n_drawn = static_cast<std::uint32_t>(n_active);
+    const std::size_t stride = std::max<std::size_t>(1, n_active / 3000);
+    const std::size_t n_scored = (n_active + stride - 1) / stride;
     double needed = std::numeric_limits<double>::infinity();
     std::size_t best_score = 0;
     detail::Plane best;
     for (int it = 0; it < params_.ransac_iterations; ++it) {
-      const std::uint32_t i0 = rng.below(n_active), i1 = rng.below(n_active),
-                          i2 = rng.below(n_active);
+      const std::uint32_t i0 = rng.below(n_drawn), i1 = rng.below(n_drawn), i2 = rng.below(n_drawn);
       if (i0 == i1 || i1 == i2 || i0 == i2) continue;
       const Point3 &a = active_[i0], &b = active_[i1], &c = active_[i2];
       const Eigen::Vector3f p0(a[0], a[1], a[2]), p1(b[0], b[1], b[2]), p2(c[0], c[1], c[2]);
@@ -394,7 +396,7 @@ void TabletopSegmenter::segment(const OrganisedCloud& input, TabletopResult& res
       if (n.dot(upf) < cos_max) continue;
       const float d = -n.dot(p0);
       std::size_t score = 0;
-      for (std::size_t k = 0; k < active_.size(); k += stride) {
+      for (std::size_t k = 0; k < n_active; k += stride) {
         const Point3& p = active_[k];
         score += std::abs(n.x() * p[0] + n.y() * p[1] + n.z() * p[2] + d) <= thr ? 1 : 0;
       }
@@ -415,7 +417,7 @@ void TabletopSegmenter::segment(const OrganisedCloud& input, TabletopResult& res
     detail::Plane candidate = best;
     bool ok = true;
     for (int k = 0; k < 2 && ok; ++k)
-      ok = refit(active_, std::max<std::size_t>(1, active_.size() / 8000), candidate,
+      ok = refit(active_.data(), n_active, std::max<std::size_t>(1, n_active / 8000), candidate,
                  params_.plane_threshold, up, candidate);
     if (!ok) candidate = best;
     ok = ok && candidate.n.dot(up) >= static_cast<double>(cos_max);
@@ -428,7 +430,7 @@ void TabletopSegmenter::segment(const OrganisedCloud& input, TabletopResult& res
     if (ok) {
       // The largest connected patch of inlier samples (4-neighbours on the sample grid).
       grid_label_.assign(n_cells, kNotCandidate);
-      for (std::size_t k = 0; k < active_.size(); ++k)
+      for (std::size_t k = 0; k < n_active; ++k)
         if (std::abs(height(active_[k])) <= thr) grid_label_[active_cell_[k]] = kUnlabelled;
       grid_queue_.resize(n_cells);
       std::size_t best_start = 0, best_size = 0;
@@ -467,27 +469,27 @@ void TabletopSegmenter::segment(const OrganisedCloud& input, TabletopResult& res
       count = sampled * step * step;
       ok = detail::accepted(count, detail::in_plane_width(patch_, candidate), params_);
     }
-    next_active_.clear();
-    next_active_cell_.clear();
+    std::size_t n_next = 0;
     auto keep = [&](std::size_t k) {
-      next_active_.push_back(active_[k]);
-      next_active_cell_.push_back(active_cell_[k]);
+      next_active_[n_next] = active_[k];
+      next_active_cell_[n_next++] = active_cell_[k];
     };
     if (ok) {
       found = true;
       plane = candidate;
       plane_inliers = count;
       const float above = static_cast<float>(params_.plane_separation);
-      for (std::size_t k = 0; k < active_.size(); ++k)  // a table may stand on this plane
+      for (std::size_t k = 0; k < n_active; ++k)  // a table may stand on this plane
         if (height(active_[k]) > above) keep(k);
     } else if (found) {
       break;  // what stands on the table is not a table
     } else {
-      for (std::size_t k = 0; k < active_.size(); ++k)  // not a table: search the others
+      for (std::size_t k = 0; k < n_active; ++k)  // not a table: search the others
         if (std::abs(height(active_[k])) > thr) keep(k);
     }
     active_.swap(next_active_);
     active_cell_.swap(next_active_cell_);
+    n_active = n_next;
   }
   if (!found) {
     result.dropped_points = detail::count_out_of_range(input);
