@@ -44,8 +44,9 @@ struct RowCounts {
 //! architecture's) baseline.
 enum class RowIsa { Best, Baseline };
 
-// The height pass is bound by its many masks and selects: on x86-64 it is built twice, for
-// the baseline and for AVX2 (three-operand, eight lanes), and run as the processor allows.
+// The height pass is bound by its many masks and selects: on x86-64 it has two builds, the
+// vectorised C++ for the baseline and AVX2 intrinsics (eight points at a time, the points'
+// coordinates transposed in registers), and runs the one the processor allows.
 #if defined(__GNUC__) && defined(__x86_64__)
 #define VISTASK_HEIGHT_ROW_AVX2 1
 #else

@@ -18,26 +18,31 @@
 
 #include "tabletop_common.hpp"
 
+#if VISTASK_HEIGHT_ROW_AVX2
+#include <immintrin.h>
+#endif
+
 namespace vistask::perception {
 
 namespace detail {
 
 namespace {
 
-// The body of height_row, inlined into each build of it.
+// height_row on the pixels [u0, w) of the row, in plain C++ the compiler vectorises: the
+// baseline build, and the last few pixels of the AVX2 one.
 #if defined(__GNUC__)
 __attribute__((always_inline))
 #endif
 inline RowCounts
-height_row_body(const CloudPoint* __restrict row, std::int32_t w, const HeightPass& k,
-                std::int32_t* __restrict label, std::uint8_t* __restrict flags,
+height_row_body(const CloudPoint* __restrict row, std::int32_t u0, std::int32_t w,
+                const HeightPass& k, std::int32_t* __restrict label, std::uint8_t* __restrict flags,
                 std::int32_t* __restrict col_first, std::int32_t* __restrict col_last) {
   const float finite = std::numeric_limits<float>::max();
   const float nx = k.n[0], ny = k.n[1], nz = k.n[2], d = k.d, lim = k.lim;
   const float hbase = k.hbase, hmin = k.hmin, hmax = k.hmax, thr = k.thr;
   const std::int32_t vi = k.v;
   std::int32_t out = 0, inliers = 0, first = w, last = -1;
-  for (std::int32_t u = 0; u < w; ++u) {
+  for (std::int32_t u = u0; u < w; ++u) {
     const CloudPoint& p = row[u];
     const float ax = std::abs(p.x), ay = std::abs(p.y), az = std::abs(p.z);
     const bool in = (ax <= lim) & (ay <= lim) & (az <= lim);  // false for NaN
@@ -62,19 +67,92 @@ height_row_body(const CloudPoint* __restrict row, std::int32_t w, const HeightPa
 RowCounts height_row_baseline(const CloudPoint* row, std::int32_t w, const HeightPass& k,
                               std::int32_t* label, std::uint8_t* flags, std::int32_t* col_first,
                               std::int32_t* col_last) {
-  return height_row_body(row, w, k, label, flags, col_first, col_last);
+  return height_row_body(row, 0, w, k, label, flags, col_first, col_last);
 }
 
 #if VISTASK_HEIGHT_ROW_AVX2
-__attribute__((target("avx2"))) RowCounts height_row_avx2(const CloudPoint* row, std::int32_t w,
-                                                          const HeightPass& k, std::int32_t* label,
-                                                          std::uint8_t* flags,
-                                                          std::int32_t* col_first,
-                                                          std::int32_t* col_last) {
-  return height_row_body(row, w, k, label, flags, col_first, col_last);
+//! The points p[0] and p[4] in one register (x, y, z and the colour's bytes of each).
+__attribute__((target("avx2"))) inline __m256 load_pair(const CloudPoint* p) {
+  return _mm256_insertf128_ps(_mm256_castps128_ps256(_mm_loadu_ps(&p[0].x)), _mm_loadu_ps(&p[4].x),
+                              1);
 }
 
-const bool kHasAvx2 = __builtin_cpu_supports("avx2");
+// Eight points at a time: loaded as the pairs (u, u + 4), (u + 1, u + 5), ... so that
+// an in-lane transpose gives x, y and z in pixel order; the same operations in the same
+// order as height_row_body (no fused multiply-add), so the same results.
+__attribute__((target("avx2,popcnt"))) RowCounts height_row_avx2(
+    const CloudPoint* row, std::int32_t w, const HeightPass& k, std::int32_t* label,
+    std::uint8_t* flags, std::int32_t* col_first, std::int32_t* col_last) {
+  static_assert(sizeof(CloudPoint) == 4 * sizeof(float), "a point is 16 bytes, x first");
+  const __m256 abs_mask = _mm256_castsi256_ps(_mm256_set1_epi32(0x7fffffff));
+  const __m256 lim = _mm256_set1_ps(k.lim),
+               finite = _mm256_set1_ps(std::numeric_limits<float>::max());
+  const __m256 nx = _mm256_set1_ps(k.n[0]), ny = _mm256_set1_ps(k.n[1]),
+               nz = _mm256_set1_ps(k.n[2]);
+  const __m256 d = _mm256_set1_ps(k.d), thr = _mm256_set1_ps(k.thr);
+  const __m256 hbase = _mm256_set1_ps(k.hbase), hmin = _mm256_set1_ps(k.hmin),
+               hmax = _mm256_set1_ps(k.hmax);
+  const __m256i row_v = _mm256_set1_epi32(k.v), zero = _mm256_setzero_si256();
+  const __m256i unlabelled = _mm256_set1_epi32(kUnlabelled), low_label = _mm256_set1_epi32(kLow),
+                not_candidate = _mm256_set1_epi32(kNotCandidate);
+  const __m256i one = _mm256_set1_epi32(1), two = _mm256_set1_epi32(2);
+  RowCounts c{0, 0, w, -1};
+  std::int32_t u = 0;
+  for (; u + 8 <= w; u += 8) {
+    const __m256 r0 = load_pair(row + u), r1 = load_pair(row + u + 1), r2 = load_pair(row + u + 2),
+                 r3 = load_pair(row + u + 3);
+    const __m256 t0 = _mm256_unpacklo_ps(r0, r1), t1 = _mm256_unpacklo_ps(r2, r3);
+    const __m256 t2 = _mm256_unpackhi_ps(r0, r1), t3 = _mm256_unpackhi_ps(r2, r3);
+    const __m256 x = _mm256_shuffle_ps(t0, t1, _MM_SHUFFLE(1, 0, 1, 0));
+    const __m256 y = _mm256_shuffle_ps(t0, t1, _MM_SHUFFLE(3, 2, 3, 2));
+    const __m256 z = _mm256_shuffle_ps(t2, t3, _MM_SHUFFLE(1, 0, 1, 0));
+    const __m256 az = _mm256_and_ps(z, abs_mask);
+    const __m256 in =
+        _mm256_and_ps(_mm256_and_ps(_mm256_cmp_ps(_mm256_and_ps(x, abs_mask), lim, _CMP_LE_OQ),
+                                    _mm256_cmp_ps(_mm256_and_ps(y, abs_mask), lim, _CMP_LE_OQ)),
+                      _mm256_cmp_ps(az, lim, _CMP_LE_OQ));
+    const __m256 out = _mm256_andnot_ps(in, _mm256_cmp_ps(az, finite, _CMP_LE_OQ));
+    c.out += __builtin_popcount(static_cast<unsigned>(_mm256_movemask_ps(out)));
+    const __m256 h =
+        _mm256_add_ps(_mm256_add_ps(_mm256_add_ps(_mm256_mul_ps(nx, x), _mm256_mul_ps(ny, y)),
+                                    _mm256_mul_ps(nz, z)),
+                      d);
+    const __m256 low = _mm256_and_ps(
+        in, _mm256_and_ps(_mm256_cmp_ps(h, hbase, _CMP_GE_OQ), _mm256_cmp_ps(h, hmin, _CMP_LT_OQ)));
+    const __m256 candidate = _mm256_and_ps(
+        in, _mm256_and_ps(_mm256_cmp_ps(h, hmin, _CMP_GE_OQ), _mm256_cmp_ps(h, hmax, _CMP_LE_OQ)));
+    const __m256 inlier =
+        _mm256_and_ps(in, _mm256_cmp_ps(_mm256_and_ps(h, abs_mask), thr, _CMP_LE_OQ));
+    const __m256i lm = _mm256_castps_si256(low), cm = _mm256_castps_si256(candidate),
+                  im = _mm256_castps_si256(inlier);
+    _mm256_storeu_si256(
+        reinterpret_cast<__m256i*>(label + u),
+        _mm256_blendv_epi8(_mm256_blendv_epi8(not_candidate, low_label, lm), unlabelled, cm));
+    const __m256i f = _mm256_or_si256(_mm256_and_si256(cm, one), _mm256_and_si256(lm, two));
+    const __m128i f16 = _mm_packs_epi32(_mm256_castsi256_si128(f), _mm256_extracti128_si256(f, 1));
+    _mm_storel_epi64(reinterpret_cast<__m128i*>(flags + u), _mm_packus_epi16(f16, f16));
+    const unsigned bits = static_cast<unsigned>(_mm256_movemask_ps(inlier));
+    if (bits != 0) {
+      c.inliers += __builtin_popcount(bits);
+      c.first = std::min(c.first, u + __builtin_ctz(bits));
+      c.last = std::max(c.last, u + 31 - __builtin_clz(bits));
+    }
+    __m256i* cf_at = reinterpret_cast<__m256i*>(col_first + u);
+    __m256i* cl_at = reinterpret_cast<__m256i*>(col_last + u);
+    const __m256i cf = _mm256_loadu_si256(cf_at), cl = _mm256_loadu_si256(cl_at);
+    const __m256i set_first = _mm256_and_si256(im, _mm256_cmpgt_epi32(zero, cf));
+    _mm256_storeu_si256(cf_at, _mm256_blendv_epi8(cf, row_v, set_first));
+    _mm256_storeu_si256(cl_at, _mm256_blendv_epi8(cl, row_v, im));
+  }
+  const RowCounts t = height_row_body(row, u, w, k, label, flags, col_first, col_last);
+  c.out += t.out;
+  c.inliers += t.inliers;
+  c.first = std::min(c.first, t.first);
+  c.last = std::max(c.last, t.last);
+  return c;
+}
+
+const bool kHasAvx2 = __builtin_cpu_supports("avx2") && __builtin_cpu_supports("popcnt");
 #endif
 
 }  // namespace

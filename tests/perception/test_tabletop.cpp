@@ -873,13 +873,16 @@ TEST(TabletopHeightPass, BothBuildsGiveEachPixelItsClassAndEachRowItsInliers) {
         }
       }
       k.v = static_cast<std::int32_t>(v);
+      // Every other row a few pixels short, so that the AVX2 build's last ones are run
+      // by its remainder loop.
+      const std::int32_t wr = v % 14 == 0 ? w : w - 5;
       RowCounts got[2];
       for (int b = 0; b < 2; ++b)
-        got[b] = detail::height_row(row.data(), w, k, labels[b].data(), flags[b].data(),
+        got[b] = detail::height_row(row.data(), wr, k, labels[b].data(), flags[b].data(),
                                     cols[b][0].data(), cols[b][1].data(),
                                     b == 0 ? RowIsa::Best : RowIsa::Baseline);
-      RowCounts want{0, 0, w, -1};
-      for (unsigned u = 0; u < W; ++u) {
+      RowCounts want{0, 0, wr, -1};
+      for (unsigned u = 0; u < static_cast<unsigned>(wr); ++u) {
         const CloudPoint& p = row[u];
         const float lim = k.lim;
         const bool in = std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z) &&
