@@ -11,6 +11,7 @@
 
 #include <Eigen/Core>
 
+#include <vistask/core/simd.hpp>
 #include <vistask/perception/cloud.hpp>
 #include <vistask/perception/tabletop.hpp>
 
@@ -40,29 +41,16 @@ struct RowCounts {
   std::int32_t out, inliers, first, last;
 };
 
-//! Which build of height_row runs: the best the processor has, or the x86-64 (or other
-//! architecture's) baseline.
-enum class RowIsa { Best, Baseline };
-
-// The height pass is bound by its many masks and selects: on x86-64 it has two builds, the
-// vectorised C++ for the baseline and AVX2 intrinsics (eight points at a time, the points'
-// coordinates transposed in registers), and runs the one the processor allows.
-#if defined(__GNUC__) && defined(__x86_64__)
-#define VISTASK_HEIGHT_ROW_AVX2 1
-#else
-#define VISTASK_HEIGHT_ROW_AVX2 0
-#endif
-
 //! One row of the fast path's height pass over w points: each pixel's class in `label`
 //! (kUnlabelled for a candidate, kLow or kNotCandidate) and in `flags` (1 for a candidate,
 //! 2 for a low pixel, else 0), and each column's first and last inlier row updated with
-//! row k.v. Branch-free, with
-//! selects as bit masks, so that it vectorises. Both builds give the same results.
+//! row k.v. Bound by its many masks and selects, it has two builds (core/simd.hpp):
+//! branch-free C++ with selects as bit masks, which the compiler vectorises for the
+//! baseline, and AVX2 intrinsics (eight points at a time, their coordinates transposed in
+//! registers). Both give the same results.
 RowCounts height_row(const CloudPoint* row, std::int32_t w, const HeightPass& k,
                      std::int32_t* label, std::uint8_t* flags, std::int32_t* col_first,
-                     std::int32_t* col_last, RowIsa isa = RowIsa::Best);
-//! Whether height_row's AVX2 build runs here.
-bool height_row_has_avx2();
+                     std::int32_t* col_last, KernelBuild build = KernelBuild::Best);
 
 //! Whether a point with depth can be segmented: every coordinate finite and within
 //! kMaxTabletopCoordinate.

@@ -18,7 +18,7 @@
 
 #include "tabletop_common.hpp"
 
-#if VISTASK_HEIGHT_ROW_AVX2
+#if VISTASK_AVX2_BUILDS
 #include <immintrin.h>
 #endif
 
@@ -30,13 +30,12 @@ namespace {
 
 // height_row on the pixels [u0, w) of the row, in plain C++ the compiler vectorises: the
 // baseline build, and the last few pixels of the AVX2 one.
-#if defined(__GNUC__)
-__attribute__((always_inline))
-#endif
-inline RowCounts
-height_row_body(const CloudPoint* __restrict row, std::int32_t u0, std::int32_t w,
-                const HeightPass& k, std::int32_t* __restrict label, std::uint8_t* __restrict flags,
-                std::int32_t* __restrict col_first, std::int32_t* __restrict col_last) {
+VISTASK_KERNEL_INLINE RowCounts height_row_body(const CloudPoint* __restrict row, std::int32_t u0,
+                                                std::int32_t w, const HeightPass& k,
+                                                std::int32_t* __restrict label,
+                                                std::uint8_t* __restrict flags,
+                                                std::int32_t* __restrict col_first,
+                                                std::int32_t* __restrict col_last) {
   const float finite = std::numeric_limits<float>::max();
   const float nx = k.n[0], ny = k.n[1], nz = k.n[2], d = k.d, lim = k.lim;
   const float hbase = k.hbase, hmin = k.hmin, hmax = k.hmax, thr = k.thr;
@@ -70,9 +69,9 @@ RowCounts height_row_baseline(const CloudPoint* row, std::int32_t w, const Heigh
   return height_row_body(row, 0, w, k, label, flags, col_first, col_last);
 }
 
-#if VISTASK_HEIGHT_ROW_AVX2
+#if VISTASK_AVX2_BUILDS
 //! The points p[0] and p[4] in one register (x, y, z and the colour's bytes of each).
-__attribute__((target("avx2"))) inline __m256 load_pair(const CloudPoint* p) {
+VISTASK_AVX2_TARGET inline __m256 load_pair(const CloudPoint* p) {
   return _mm256_insertf128_ps(_mm256_castps128_ps256(_mm_loadu_ps(&p[0].x)), _mm_loadu_ps(&p[4].x),
                               1);
 }
@@ -80,9 +79,10 @@ __attribute__((target("avx2"))) inline __m256 load_pair(const CloudPoint* p) {
 // Eight points at a time: loaded as the pairs (u, u + 4), (u + 1, u + 5), ... so that
 // an in-lane transpose gives x, y and z in pixel order; the same operations in the same
 // order as height_row_body (no fused multiply-add), so the same results.
-__attribute__((target("avx2,popcnt"))) RowCounts height_row_avx2(
-    const CloudPoint* row, std::int32_t w, const HeightPass& k, std::int32_t* label,
-    std::uint8_t* flags, std::int32_t* col_first, std::int32_t* col_last) {
+VISTASK_AVX2_TARGET RowCounts height_row_avx2(const CloudPoint* row, std::int32_t w,
+                                              const HeightPass& k, std::int32_t* label,
+                                              std::uint8_t* flags, std::int32_t* col_first,
+                                              std::int32_t* col_last) {
   static_assert(sizeof(CloudPoint) == 4 * sizeof(float), "a point is 16 bytes, x first");
   const __m256 abs_mask = _mm256_castsi256_ps(_mm256_set1_epi32(0x7fffffff));
   const __m256 lim = _mm256_set1_ps(k.lim),
@@ -152,29 +152,20 @@ __attribute__((target("avx2,popcnt"))) RowCounts height_row_avx2(
   return c;
 }
 
-const bool kHasAvx2 = __builtin_cpu_supports("avx2") && __builtin_cpu_supports("popcnt");
 #endif
 
 }  // namespace
 
 RowCounts height_row(const CloudPoint* row, std::int32_t w, const HeightPass& k,
                      std::int32_t* label, std::uint8_t* flags, std::int32_t* col_first,
-                     std::int32_t* col_last, RowIsa isa) {
-#if VISTASK_HEIGHT_ROW_AVX2
-  if (isa == RowIsa::Best && kHasAvx2)
+                     std::int32_t* col_last, KernelBuild build) {
+#if VISTASK_AVX2_BUILDS
+  if (build == KernelBuild::Best && cpu_has_avx2())
     return height_row_avx2(row, w, k, label, flags, col_first, col_last);
 #else
-  (void)isa;
+  (void)build;
 #endif
   return height_row_baseline(row, w, k, label, flags, col_first, col_last);
-}
-
-bool height_row_has_avx2() {
-#if VISTASK_HEIGHT_ROW_AVX2
-  return kHasAvx2;
-#else
-  return false;
-#endif
 }
 
 }  // namespace detail

@@ -814,9 +814,8 @@ TEST(TabletopAcceptance, FastPathOn200Scenes) {
 TEST(TabletopHeightPass, BothBuildsGiveEachPixelItsClassAndEachRowItsInliers) {
   using detail::HeightPass;
   using detail::RowCounts;
-  using detail::RowIsa;
   std::printf("height pass: the AVX2 build %s here\n",
-              detail::height_row_has_avx2() ? "runs" : "does not run");
+              vistask::cpu_has_avx2() ? "runs" : "does not run");
   const float inf = std::numeric_limits<float>::infinity(),
               nan = std::numeric_limits<float>::quiet_NaN();
   std::size_t candidates = 0, lows = 0, inliers = 0, outs = 0;
@@ -878,9 +877,10 @@ TEST(TabletopHeightPass, BothBuildsGiveEachPixelItsClassAndEachRowItsInliers) {
       const std::int32_t wr = v % 14 == 0 ? w : w - 5;
       RowCounts got[2];
       for (int b = 0; b < 2; ++b)
-        got[b] = detail::height_row(row.data(), wr, k, labels[b].data(), flags[b].data(),
-                                    cols[b][0].data(), cols[b][1].data(),
-                                    b == 0 ? RowIsa::Best : RowIsa::Baseline);
+        got[b] = detail::height_row(
+            row.data(), wr, k, labels[b].data(), flags[b].data(), cols[b][0].data(),
+            cols[b][1].data(),
+            b == 0 ? vistask::KernelBuild::Best : vistask::KernelBuild::Baseline);
       RowCounts want{0, 0, wr, -1};
       for (unsigned u = 0; u < static_cast<unsigned>(wr); ++u) {
         const CloudPoint& p = row[u];
