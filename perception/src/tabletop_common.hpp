@@ -56,7 +56,8 @@ RowCounts height_row(const CloudPoint* row, std::int32_t w, const HeightPass& k,
 //! kMaxTabletopCoordinate.
 inline bool in_range(const CloudPoint& p) {
   const float m = static_cast<float>(kMaxTabletopCoordinate);
-  return (std::abs(p.x) <= m) & (std::abs(p.y) <= m) & (std::abs(p.z) <= m);  // NaN: false
+  const float ax = std::abs(p.x), ay = std::abs(p.y), az = std::abs(p.z);
+  return (ax <= m) & (ay <= m) & (az <= m);  // without a branch; false for NaN
 }
 
 //! The number of points with depth (CloudPoint::valid) that are not in_range.
