@@ -28,10 +28,10 @@ constexpr std::int32_t kNotCandidate = -2;
 constexpr std::int32_t kUnlabelled = -1;  //!< a candidate, not yet given a component
 constexpr std::int32_t kLow = -3;         //!< between base_height and min_height
 
-//! The constants of the fast path's height pass: the plane (n, d), the coordinate limit
-//! (kMaxTabletopCoordinate), the classes' heights, the inlier threshold, and the row v.
+//! The constants of the fast path's height pass: the plane (n, d), the classes' heights,
+//! the inlier threshold, and the row v. Points out of in_range have no class.
 struct HeightPass {
-  float n[3], d, lim, hbase, hmin, hmax, thr;
+  float n[3], d, hbase, hmin, hmax, thr;
   std::int32_t v;
 };
 

@@ -37,15 +37,14 @@ VISTASK_KERNEL_INLINE RowCounts height_row_body(const CloudPoint* __restrict row
                                                 std::int32_t* __restrict col_first,
                                                 std::int32_t* __restrict col_last) {
   const float finite = std::numeric_limits<float>::max();
-  const float nx = k.n[0], ny = k.n[1], nz = k.n[2], d = k.d, lim = k.lim;
+  const float nx = k.n[0], ny = k.n[1], nz = k.n[2], d = k.d;
   const float hbase = k.hbase, hmin = k.hmin, hmax = k.hmax, thr = k.thr;
   const std::int32_t vi = k.v;
   std::int32_t out = 0, inliers = 0, first = w, last = -1;
   for (std::int32_t u = u0; u < w; ++u) {
     const CloudPoint& p = row[u];
-    const float ax = std::abs(p.x), ay = std::abs(p.y), az = std::abs(p.z);
-    const bool in = (ax <= lim) & (ay <= lim) & (az <= lim);  // false for NaN
-    out += (az <= finite) & !in;                              // with depth, out of range
+    const bool in = in_range(p);             // false for NaN
+    out += (std::abs(p.z) <= finite) & !in;  // with depth, out of range
     const float h = nx * p.x + ny * p.y + nz * p.z + d;
     const bool low = in & (h >= hbase) & (h < hmin);
     const bool candidate = in & (h >= hmin) & (h <= hmax);
@@ -85,7 +84,7 @@ VISTASK_AVX2_TARGET RowCounts height_row_avx2(const CloudPoint* row, std::int32_
                                               std::int32_t* col_last) {
   static_assert(sizeof(CloudPoint) == 4 * sizeof(float), "a point is 16 bytes, x first");
   const __m256 abs_mask = _mm256_castsi256_ps(_mm256_set1_epi32(0x7fffffff));
-  const __m256 lim = _mm256_set1_ps(k.lim),
+  const __m256 lim = _mm256_set1_ps(static_cast<float>(kMaxTabletopCoordinate)),
                finite = _mm256_set1_ps(std::numeric_limits<float>::max());
   const __m256 nx = _mm256_set1_ps(k.n[0]), ny = _mm256_set1_ps(k.n[1]),
                nz = _mm256_set1_ps(k.n[2]);
@@ -575,7 +574,6 @@ void TabletopSegmenter::segment(const OrganisedCloud& input, TabletopResult& res
   const float hmin = static_cast<float>(params_.min_height);
   const float hmax = static_cast<float>(params_.max_height);
   const float hbase = static_cast<float>(params_.base_height);
-  const float lim = static_cast<float>(kMaxTabletopCoordinate);
   component_.resize(N);
   candidates_.resize(N + 1);
   row_start_.resize(static_cast<std::size_t>(H) + 1);
@@ -592,7 +590,7 @@ void TabletopSegmenter::segment(const OrganisedCloud& input, TabletopResult& res
   // Each row's height pass (height_row), then its candidates listed.
   std::int32_t *col_first = col_first_.data(), *col_last = col_last_.data();
   const std::int32_t w = static_cast<std::int32_t>(W);
-  detail::HeightPass pass{{n.x(), n.y(), n.z()}, d, lim, hbase, hmin, hmax, thr, 0};
+  detail::HeightPass pass{{n.x(), n.y(), n.z()}, d, hbase, hmin, hmax, thr, 0};
   for (unsigned v = 0; v < H; ++v) {
     pass.v = static_cast<std::int32_t>(v);
     row_start_[v] = static_cast<std::uint32_t>(n_listed);

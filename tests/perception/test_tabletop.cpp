@@ -829,7 +829,6 @@ TEST(TabletopHeightPass, BothBuildsGiveEachPixelItsClassAndEachRowItsInliers) {
     HeightPass k{{static_cast<float>(r.plane.normal[0]), static_cast<float>(r.plane.normal[1]),
                   static_cast<float>(r.plane.normal[2])},
                  static_cast<float>(r.plane.d),
-                 static_cast<float>(kMaxTabletopCoordinate),
                  static_cast<float>(s.params.base_height),
                  static_cast<float>(s.params.min_height),
                  static_cast<float>(s.params.max_height),
@@ -884,7 +883,7 @@ TEST(TabletopHeightPass, BothBuildsGiveEachPixelItsClassAndEachRowItsInliers) {
       RowCounts want{0, 0, wr, -1};
       for (unsigned u = 0; u < static_cast<unsigned>(wr); ++u) {
         const CloudPoint& p = row[u];
-        const float lim = k.lim;
+        const float lim = static_cast<float>(kMaxTabletopCoordinate);
         const bool in = std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z) &&
                         std::abs(p.x) <= lim && std::abs(p.y) <= lim && std::abs(p.z) <= lim;
         if (p.valid() && !in) ++want.out;
